@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.25)
+project(ariadne VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # A default, not a forced type: -DCMAKE_BUILD_TYPE overrides it.
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(ARIADNE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ARIADNE_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(ARIADNE_BUILD_TOOLS "Build the simulator, tools and trainer (need OpenCV)" ON)
+
+# Where ../shared (maps, reference fixtures) lives; tests skip when it is absent.
+set(ARIADNE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Shared data folder")
+
+add_subdirectory(runtime)
+if(ARIADNE_BUILD_TOOLS)
+  add_subdirectory(sim)
+  add_subdirectory(tools)
+endif()
+if(ARIADNE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ARIADNE_BUILD_BENCH AND ARIADNE_BUILD_TOOLS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,14 @@
+add_library(ariadne_runtime
+  src/grid_view.cc
+  src/line_of_sight.cc
+  src/nearest_frontier_planner.cc
+  src/observation_builder.cc
+  src/observation_config.cc
+  src/status.cc
+)
+add_library(ariadne::runtime ALIAS ariadne_runtime)
+target_include_directories(ariadne_runtime
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The runtime is firmware-side: no exceptions, no RTTI.
+target_compile_options(ariadne_runtime PRIVATE -Wall -Wextra -Wpedantic -fno-exceptions -fno-rtti)

@@ -1,0 +1,66 @@
+// Settings of the observation the policy sees. The defaults are the published
+// setting (reference-setting.md, "Frontiers", "Viewpoint graph", "Utility and
+// features"); a model file records the values it was trained with.
+#ifndef ARIADNE_OBSERVATION_CONFIG_H_
+#define ARIADNE_OBSERVATION_CONFIG_H_
+
+#include <cstdint>
+
+#include "ariadne/status.h"
+
+namespace ariadne {
+
+enum class UtilityRule : uint8_t {
+  // The published update rule, quirks included: only nodes within
+  // `utility_update_radius` of the robot are updated, a node whose utility
+  // reached 0 is never updated again, an updated node drops the frontiers that
+  // disappeared this step and adds the new ones within `utility_update_range`
+  // and sight, and an updated utility of `utility_zero_threshold` or less
+  // becomes 0. A visited node has utility 0 for good.
+  kPublished = 0,
+  // Every node's utility is the number of frontiers it observes now (within
+  // `utility_range` and sight); visited nodes included. No history.
+  kExact = 1,
+};
+
+struct ObservationConfig {
+  int map_width = 640;   // Cells; the caller's grid must have exactly this size.
+  int map_height = 480;
+
+  // Frontiers: a cell of the belief min-pooled by `frontier_downsample` is a
+  // frontier when it is free and has between `frontier_min_unknown` and
+  // `frontier_max_unknown` unknown cells among its 8 neighbours.
+  int frontier_downsample = 4;
+  int frontier_min_unknown = 2;
+  int frontier_max_unknown = 7;
+
+  // Candidate viewpoints: a lattice of round(linspace(0, size - 1, n)) points.
+  int lattice_cols = 30;
+  int lattice_rows = 30;
+  // Edges: each node links to those of its `k` nearest nodes (itself first)
+  // that it sees along a clear line.
+  int k = 20;
+  // Capacity of the graph: the start plus every lattice point by default.
+  int max_nodes = 901;
+
+  // Utility: frontiers within `utility_range` (strictly) and in sight.
+  int utility_range = 70;
+  UtilityRule utility_rule = UtilityRule::kPublished;
+  // kPublished only (see UtilityRule).
+  int utility_update_radius = 160;
+  int utility_update_range = 70;
+  int utility_zero_threshold = 2;
+
+  // Node features: (x / coord_scale, y / coord_scale, utility / utility_scale, guidepost).
+  float coord_scale = 640.0f;
+  float utility_scale = 50.0f;
+
+  // Checks ranges and consistency; the message names the offending field.
+  Status Validate() const;
+
+  friend bool operator==(const ObservationConfig&, const ObservationConfig&) = default;
+};
+
+}  // namespace ariadne
+
+#endif  // ARIADNE_OBSERVATION_CONFIG_H_

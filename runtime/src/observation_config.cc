@@ -1,0 +1,38 @@
+#include "ariadne/observation_config.h"
+
+namespace ariadne {
+
+Status ObservationConfig::Validate() const {
+  ARIADNE_ENSURE(map_width >= 2 && map_width <= 32767, kInvalidArgument,
+                 "map_width must be in [2, 32767]");
+  ARIADNE_ENSURE(map_height >= 2 && map_height <= 32767, kInvalidArgument,
+                 "map_height must be in [2, 32767]");
+  ARIADNE_ENSURE(frontier_downsample >= 1 && frontier_downsample <= 64, kInvalidArgument,
+                 "frontier_downsample must be in [1, 64]");
+  ARIADNE_ENSURE(frontier_min_unknown >= 0 && frontier_min_unknown <= frontier_max_unknown &&
+                     frontier_max_unknown <= 8,
+                 kInvalidArgument,
+                 "frontier unknown-neighbour bounds must satisfy 0 <= min <= max <= 8");
+  ARIADNE_ENSURE(lattice_cols >= 2 && lattice_cols <= map_width, kInvalidArgument,
+                 "lattice_cols must be in [2, map_width]");
+  ARIADNE_ENSURE(lattice_rows >= 2 && lattice_rows <= map_height, kInvalidArgument,
+                 "lattice_rows must be in [2, map_height]");
+  ARIADNE_ENSURE(k >= 1 && k <= 255, kInvalidArgument, "k must be in [1, 255]");
+  ARIADNE_ENSURE(max_nodes >= 1 && max_nodes <= 1 << 20, kInvalidArgument,
+                 "max_nodes must be in [1, 2^20]");
+  ARIADNE_ENSURE(utility_range >= 1 && utility_range <= 1024, kInvalidArgument,
+                 "utility_range must be in [1, 1024]");
+  ARIADNE_ENSURE(utility_update_range >= 0 && utility_update_range <= utility_range,
+                 kInvalidArgument, "utility_update_range must be in [0, utility_range]");
+  ARIADNE_ENSURE(utility_update_radius >= 0, kInvalidArgument,
+                 "utility_update_radius must be >= 0");
+  ARIADNE_ENSURE(utility_zero_threshold >= 0, kInvalidArgument,
+                 "utility_zero_threshold must be >= 0");
+  ARIADNE_ENSURE(utility_rule == UtilityRule::kPublished || utility_rule == UtilityRule::kExact,
+                 kInvalidArgument, "utility_rule is not a known rule");
+  ARIADNE_ENSURE(coord_scale > 0.0f && utility_scale > 0.0f, kInvalidArgument,
+                 "coord_scale and utility_scale must be > 0");
+  return Status::Ok();
+}
+
+}  // namespace ariadne

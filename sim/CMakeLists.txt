@@ -1,0 +1,14 @@
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
+add_library(ariadne_sim
+  src/episode.cc
+  src/ground_truth.cc
+  src/lidar.cc
+  src/map_generator.cc
+  src/map_png.cc
+)
+add_library(ariadne::sim ALIAS ariadne_sim)
+target_include_directories(ariadne_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ariadne_sim PUBLIC ariadne::runtime PRIVATE ${OpenCV_LIBS})
+target_include_directories(ariadne_sim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(ariadne_sim PRIVATE -Wall -Wextra)

@@ -1,0 +1,105 @@
+// One exploration episode in the published setting (reference-setting.md,
+// "Episode, reward, done"): the robot starts on the map's start cell, senses,
+// and at every decision moves in a straight line to a neighbouring viewpoint,
+// where it senses again.
+#ifndef ARIADNE_SIM_EPISODE_H_
+#define ARIADNE_SIM_EPISODE_H_
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "ariadne/geometry.h"
+#include "ariadne/grid_view.h"
+#include "ariadne/observation_builder.h"
+#include "ariadne/observation_config.h"
+#include "ariadne/sim/ground_truth.h"
+#include "ariadne/sim/lidar.h"
+#include "ariadne/status.h"
+
+namespace ariadne::sim {
+
+enum class DoneRule : uint8_t {
+  kTraining = 0,  // Done when the sum of node utilities is 0.
+  kTesting = 1,   // Also done when at most `free_cells_margin` free cells are still unknown.
+};
+
+struct EpisodeConfig {
+  ObservationConfig observation;
+  LidarConfig lidar;
+  DoneRule done_rule = DoneRule::kTesting;
+  int free_cells_margin = 250;
+  int max_steps = 128;
+  // Reward: -distance / distance_scale + frontiers_removed / frontier_scale (+ done_bonus).
+  double distance_scale = 64.0;
+  double frontier_scale = 50.0;
+  double done_bonus = 20.0;
+  UpdateMode update_mode = UpdateMode::kIncremental;
+};
+
+enum class MoveRule : uint8_t {
+  kAlongEdge = 0,       // The target must be in the current node's neighbour list (not itself).
+  kAlongClearLine = 1,  // Also accept a node seen along a clear line (replaying foreign traces).
+};
+
+struct StepResult {
+  double reward = 0.0;
+  double distance = 0.0;
+  bool done = false;       // By the done rule (the bonus is in the reward).
+  bool truncated = false;  // The step limit was reached without done.
+  bool off_graph = false;  // kAlongClearLine accepted a target that is not a neighbour.
+  int frontiers_removed = 0;
+  double sensor_ms = 0.0;
+  double observation_ms = 0.0;
+};
+
+class Episode {
+ public:
+  Episode() = default;
+
+  // Starts on `truth`, which must outlive the episode. Buffers are sized on the
+  // first Reset and again only when the observation config changes.
+  Status Reset(const GroundTruth& truth, const EpisodeConfig& config);
+
+  // Moves to node `target`, senses, updates the observation.
+  Status Step(int target, StepResult* result, MoveRule rule = MoveRule::kAlongEdge);
+
+  const EpisodeConfig& config() const { return config_; }
+  const GroundTruth& truth() const { return *truth_; }
+  const ObservationBuilder& observation() const { return *builder_; }
+  GridView belief() const {
+    return {belief_.data(), truth_->width, truth_->height, truth_->width, CellEncoding::kPublished};
+  }
+  Point robot() const { return robot_; }
+  const std::vector<Point>& trajectory() const { return trajectory_; }
+  double travel_distance() const { return travel_distance_; }
+  int steps() const { return steps_; }
+  bool done() const { return done_; }
+  bool finished() const { return done_ || steps_ >= config_.max_steps; }
+  int known_free_cells() const { return known_free_; }
+  int known_occupied_cells() const { return known_occupied_; }
+  double explored_ratio() const;
+  double last_sensor_ms() const { return last_sensor_ms_; }
+  double last_observation_ms() const { return last_observation_ms_; }
+
+ private:
+  bool CheckDone() const;
+
+  EpisodeConfig config_;
+  const GroundTruth* truth_ = nullptr;
+  std::unique_ptr<ObservationBuilder> builder_;
+  std::vector<uint8_t> belief_;
+  std::vector<Point> trajectory_;
+  Point robot_;
+  double travel_distance_ = 0.0;
+  int steps_ = 0;
+  bool done_ = false;
+  int known_free_ = 0;
+  int known_occupied_ = 0;
+  double last_sensor_ms_ = 0.0;
+  double last_observation_ms_ = 0.0;
+};
+
+}  // namespace ariadne::sim
+
+#endif  // ARIADNE_SIM_EPISODE_H_

@@ -1,0 +1,27 @@
+// Reads and writes maps in the DungeonMaps PNG encoding
+// (reference-setting.md, "Maps"): walls (127, 127, 127), free (195, 195, 194),
+// a 16 x 16 start square (255, 216, 0).
+#ifndef ARIADNE_SIM_MAP_PNG_H_
+#define ARIADNE_SIM_MAP_PNG_H_
+
+#include <string>
+
+#include "ariadne/sim/ground_truth.h"
+
+namespace ariadne::sim {
+
+// Loads `path` exactly as the published loader does: luma = 0.2125 R +
+// 0.7154 G + 0.0721 B truncated, > 150 free; the start is the 128th pixel
+// (row-major) of the start square. Returns false with a message naming the
+// problem (missing or unreadable file, no start square, start not free, size
+// other than `expected_width` x `expected_height` when those are > 0).
+bool LoadDungeonMap(const std::string& path, GroundTruth* out, std::string* error,
+                    int expected_width = 640, int expected_height = 480);
+
+// Writes `truth` in the same encoding, the start square drawn so that
+// LoadDungeonMap() finds the same start. Returns false with a message on failure.
+bool SaveDungeonMap(const GroundTruth& truth, const std::string& path, std::string* error);
+
+}  // namespace ariadne::sim
+
+#endif  // ARIADNE_SIM_MAP_PNG_H_

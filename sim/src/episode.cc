@@ -1,0 +1,115 @@
+#include "ariadne/sim/episode.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "ariadne/line_of_sight.h"
+
+namespace ariadne::sim {
+namespace {
+
+double MillisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+}  // namespace
+
+Status Episode::Reset(const GroundTruth& truth, const EpisodeConfig& config) {
+  ARIADNE_ENSURE(truth.width == config.observation.map_width &&
+                     truth.height == config.observation.map_height,
+                 kInvalidArgument, "map size differs from the configured map size");
+  ARIADNE_ENSURE(truth.cells.size() == size_t(truth.width) * truth.height, kInvalidArgument,
+                 "ground truth cell count differs from width x height");
+  ARIADNE_ENSURE(truth.start.x >= 0 && truth.start.x < truth.width && truth.start.y >= 0 &&
+                     truth.start.y < truth.height,
+                 kOutOfRange, "start position is outside the map");
+  ARIADNE_ENSURE(truth.at(truth.start.x, truth.start.y) == kCellFree, kInvalidArgument,
+                 "start position is not free in the ground truth");
+  ARIADNE_ENSURE(config.max_steps >= 0, kInvalidArgument, "max_steps must be >= 0");
+  if (!builder_ || !(builder_->config() == config.observation)) {
+    builder_ = std::make_unique<ObservationBuilder>();
+    ARIADNE_RETURN_IF_ERROR(builder_->Init(config.observation));
+  }
+  config_ = config;
+  truth_ = &truth;
+  belief_.assign(truth.cells.size(), kCellUnknown);
+  robot_ = truth.start;
+  trajectory_.assign(1, robot_);
+  travel_distance_ = 0.0;
+  steps_ = 0;
+  done_ = false;
+
+  auto start = std::chrono::steady_clock::now();
+  const ScanResult scan = ApplyLidarScan(truth, robot_, config_.lidar, belief_.data());
+  last_sensor_ms_ = MillisecondsSince(start);
+  known_free_ = scan.newly_free;
+  known_occupied_ = scan.newly_occupied;
+  start = std::chrono::steady_clock::now();
+  ARIADNE_RETURN_IF_ERROR(builder_->Reset(belief(), robot_));
+  last_observation_ms_ = MillisecondsSince(start);
+  return Status::Ok();
+}
+
+Status Episode::Step(int target, StepResult* result, MoveRule rule) {
+  ARIADNE_ENSURE(truth_ != nullptr, kFailedPrecondition, "Episode::Step called before Reset");
+  ARIADNE_ENSURE(result != nullptr, kInvalidArgument, "result must not be null");
+  ARIADNE_ENSURE(!finished(), kFailedPrecondition, "episode is already finished");
+  const ObservationBuilder& obs = *builder_;
+  ARIADNE_ENSURE(target >= 0 && target < obs.node_count(), kOutOfRange,
+                 "target node does not exist in the graph");
+  ARIADNE_ENSURE(target != obs.current_node(), kInvalidArgument,
+                 "target is the robot's own node");
+  const auto neighbors = obs.neighbors(obs.current_node());
+  const bool linked = std::find(neighbors.begin(), neighbors.end(), target) != neighbors.end();
+  const Point next = obs.node_coords()[target];
+  bool off_graph = false;
+  if (!linked) {
+    ARIADNE_ENSURE(rule == MoveRule::kAlongClearLine, kInvalidArgument,
+                   "target is not a neighbour of the robot's node");
+    ARIADNE_ENSURE(LineOfSightClear(belief(), robot_, next), kInvalidArgument,
+                   "target is not a neighbour and the straight line to it is not clear");
+    off_graph = true;
+  }
+
+  *result = StepResult{};
+  result->off_graph = off_graph;
+  result->distance = std::hypot(double(next.x - robot_.x), double(next.y - robot_.y));
+  travel_distance_ += result->distance;
+  robot_ = next;
+  trajectory_.push_back(robot_);
+  ++steps_;
+
+  auto start = std::chrono::steady_clock::now();
+  const ScanResult scan = ApplyLidarScan(*truth_, robot_, config_.lidar, belief_.data());
+  last_sensor_ms_ = result->sensor_ms = MillisecondsSince(start);
+  known_free_ += scan.newly_free;
+  known_occupied_ += scan.newly_occupied;
+  start = std::chrono::steady_clock::now();
+  ARIADNE_RETURN_IF_ERROR(builder_->Step(belief(), robot_, scan.changed, config_.update_mode));
+  last_observation_ms_ = result->observation_ms = MillisecondsSince(start);
+
+  result->frontiers_removed = builder_->frontiers_removed();
+  result->reward = -result->distance / config_.distance_scale +
+                   result->frontiers_removed / config_.frontier_scale;
+  done_ = CheckDone();
+  if (done_) result->reward += config_.done_bonus;
+  result->done = done_;
+  result->truncated = !done_ && steps_ >= config_.max_steps;
+  return Status::Ok();
+}
+
+bool Episode::CheckDone() const {
+  if (config_.done_rule == DoneRule::kTesting &&
+      truth_->free_cells - known_free_ <= config_.free_cells_margin) {
+    return true;
+  }
+  return builder_->total_utility() == 0;
+}
+
+double Episode::explored_ratio() const {
+  return truth_ && truth_->free_cells > 0 ? double(known_free_) / truth_->free_cells : 0.0;
+}
+
+}  // namespace ariadne::sim

@@ -1,0 +1,180 @@
+// The DungeonMaps PNG encoding (reference-setting.md, "Maps"). The published
+// loader is skimage's io.imread(path, as_gray=True) * 255, truncated to int:
+// RGBA is first composited over white (rgba2rgb), then luma = 0.2125 R +
+// 0.7154 G + 0.0721 B. On the three colours of the real maps that gives 127,
+// 194 and 208, each far enough from the next integer that the order of the
+// floating-point operations cannot change the truncated value.
+#include "ariadne/sim/map_png.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace ariadne::sim {
+namespace {
+
+constexpr int kFreeLumaAbove = 150;  // Luma > 150 is free, the start square included.
+constexpr int kStartLuma = 208;      // The start square's colour (255, 216, 0).
+constexpr int kStartSquareSide = 16;
+// The start is the 128th start pixel in row-major order: in a 16 x 16 square
+// with top-left (x0, y0), that is (x0 + 15, y0 + 7).
+constexpr int kStartPixelIndex = 127;
+constexpr int kStartDx = kStartPixelIndex % kStartSquareSide;
+constexpr int kStartDy = kStartPixelIndex / kStartSquareSide;
+
+// Colours written by SaveDungeonMap, in OpenCV's BGRA order.
+const cv::Vec4b kWallBgra(127, 127, 127, 255);
+const cv::Vec4b kFreeBgra(194, 195, 195, 255);
+const cv::Vec4b kStartBgra(0, 216, 255, 255);
+
+bool Fail(std::string* error, std::string message) {
+  if (error != nullptr) *error = std::move(message);
+  return false;
+}
+
+int Luma(double r, double g, double b) { return int(0.2125 * r + 0.7154 * g + 0.0721 * b); }
+
+// skimage's rgba2rgb: c' = (1 - alpha) * white + alpha * c, on a 0..255 scale.
+double OverWhite(uint8_t c, double alpha) { return (1.0 - alpha) * 255.0 + alpha * c; }
+
+// Per-pixel luma of an 8-bit image with 1, 3 (BGR) or 4 (BGRA) channels. A
+// grey image's value is taken as its luma (the published loader mishandles
+// grey images: it multiplies the uint8 values by 255 with wrap-around).
+std::vector<int> LumaOf(const cv::Mat& image) {
+  std::vector<int> luma(size_t(image.rows) * size_t(image.cols));
+  const int channels = image.channels();
+  for (int y = 0; y < image.rows; ++y) {
+    const uint8_t* row = image.ptr<uint8_t>(y);
+    int* out = luma.data() + size_t(y) * size_t(image.cols);
+    for (int x = 0; x < image.cols; ++x) {
+      const uint8_t* p = row + size_t(x) * size_t(channels);
+      if (channels == 1) {
+        out[x] = p[0];
+      } else if (channels == 3) {
+        out[x] = Luma(p[2], p[1], p[0]);
+      } else {
+        const double alpha = p[3] / 255.0;
+        out[x] = Luma(OverWhite(p[2], alpha), OverWhite(p[1], alpha), OverWhite(p[0], alpha));
+      }
+    }
+  }
+  return luma;
+}
+
+bool ReadFile(const std::string& path, std::vector<uint8_t>* bytes, std::string* error) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return Fail(error, path + ": no such file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Fail(error, path + ": cannot open for reading");
+  bytes->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (in.bad()) return Fail(error, path + ": read error");
+  return true;
+}
+
+}  // namespace
+
+bool LoadDungeonMap(const std::string& path, GroundTruth* out, std::string* error,
+                    int expected_width, int expected_height) {
+  std::vector<uint8_t> bytes;
+  if (!ReadFile(path, &bytes, error)) return false;
+  // imdecode rather than imread: a missing file is reported above, and OpenCV
+  // prints nothing of its own.
+  const cv::Mat image = bytes.empty() ? cv::Mat() : cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+  if (image.empty()) return Fail(error, path + ": not a readable image (PNG expected)");
+  if (image.depth() != CV_8U) {
+    return Fail(error, path + ": " + std::to_string(8 * image.elemSize1()) +
+                           "-bit channels, 8-bit expected");
+  }
+  const int channels = image.channels();
+  if (channels != 1 && channels != 3 && channels != 4) {
+    return Fail(error, path + ": " + std::to_string(channels) +
+                           " channels, expected 1 (grey), 3 (RGB) or 4 (RGBA)");
+  }
+  const std::string size_text = std::to_string(image.cols) + "x" + std::to_string(image.rows);
+  if (expected_width > 0 && expected_height > 0 &&
+      (image.cols != expected_width || image.rows != expected_height)) {
+    return Fail(error, path + ": image is " + size_text + ", expected " +
+                           std::to_string(expected_width) + "x" +
+                           std::to_string(expected_height));
+  }
+
+  const std::vector<int> luma = LumaOf(image);
+  std::vector<uint8_t> cells(luma.size());
+  int start_pixels = 0;
+  Point start;
+  for (size_t i = 0; i < luma.size(); ++i) {
+    cells[i] = luma[i] > kFreeLumaAbove ? kCellFree : kCellOccupied;
+    if (luma[i] == kStartLuma) {
+      if (start_pixels == kStartPixelIndex) {
+        start = {int(i % size_t(image.cols)), int(i / size_t(image.cols))};
+      }
+      ++start_pixels;
+    }
+  }
+  if (start_pixels <= kStartPixelIndex) {
+    return Fail(error, path + ": no start square (" + std::to_string(start_pixels) +
+                           " pixels of luma 208, at least " +
+                           std::to_string(kStartPixelIndex + 1) + " needed)");
+  }
+  const std::string name = std::filesystem::path(path).filename().string();
+  std::string message;
+  if (!MakeGroundTruth(image.cols, image.rows, std::move(cells), start, name, out, &message)) {
+    return Fail(error, path + ": " + message);
+  }
+  return true;
+}
+
+bool SaveDungeonMap(const GroundTruth& truth, const std::string& path, std::string* error) {
+  if (truth.width <= 0 || truth.height <= 0 ||
+      truth.cells.size() != size_t(truth.width) * size_t(truth.height)) {
+    return Fail(error, path + ": ground truth '" + truth.name + "' has inconsistent sizes");
+  }
+  // The loader only finds the same start if the whole square is drawn, and
+  // only gives back the same cells if the square covers free cells.
+  const int x0 = truth.start.x - kStartDx;
+  const int y0 = truth.start.y - kStartDy;
+  const Window square{x0, y0, x0 + kStartSquareSide - 1, y0 + kStartSquareSide - 1};
+  const Window full = Window::Full(truth.width, truth.height);
+  bool square_free = full.Contains({square.x0, square.y0}) && full.Contains({square.x1, square.y1});
+  for (int y = square.y0; square_free && y <= square.y1; ++y) {
+    for (int x = square.x0; square_free && x <= square.x1; ++x) {
+      square_free = truth.at(x, y) == kCellFree;
+    }
+  }
+  if (!square_free) {
+    return Fail(error, path + ": the 16x16 start square of start (" +
+                           std::to_string(truth.start.x) + ", " +
+                           std::to_string(truth.start.y) + ") is not inside free space");
+  }
+
+  cv::Mat image(truth.height, truth.width, CV_8UC4);
+  for (int y = 0; y < truth.height; ++y) {
+    cv::Vec4b* row = image.ptr<cv::Vec4b>(y);
+    for (int x = 0; x < truth.width; ++x) {
+      row[x] = square.Contains({x, y})         ? kStartBgra
+               : truth.at(x, y) == kCellFree ? kFreeBgra
+                                             : kWallBgra;
+    }
+  }
+  // Encoded in memory so that the file is PNG whatever its extension, and so
+  // that a failed write is reported here rather than by an OpenCV exception.
+  std::vector<uint8_t> png;
+  if (!cv::imencode(".png", image, png)) return Fail(error, path + ": PNG encoding failed");
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (!file) return Fail(error, path + ": cannot open for writing");
+  file.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size()));
+  file.close();
+  if (!file) return Fail(error, path + ": write error");
+  return true;
+}
+
+}  // namespace ariadne::sim

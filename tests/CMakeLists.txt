@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(ariadne_tests
+  runtime/grid_view_test.cc
+  runtime/nearest_frontier_planner_test.cc
+  runtime/observation_builder_test.cc
+  sim/episode_test.cc
+  sim/lidar_test.cc
+  sim/map_generator_test.cc
+  sim/map_png_test.cc
+  tools/cli_parse_test.cc
+  tools/explore_cli_test.cc
+  integration/incremental_vs_full_test.cc
+  integration/trace_replay_test.cc
+)
+target_include_directories(ariadne_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(ariadne_tests PRIVATE ariadne::tools_common GTest::gtest GTest::gtest_main)
+target_compile_definitions(ariadne_tests PRIVATE
+  ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}"
+  ARIADNE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+target_compile_options(ariadne_tests PRIVATE -Wall -Wextra)
+add_dependencies(ariadne_tests ariadne-explore ariadne-mapgen)
+# Tests whose name contains "Slow" carry the label "slow" and stay out of the
+# default run (ctest -LE slow).
+gtest_discover_tests(ariadne_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

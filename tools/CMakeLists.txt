@@ -1,0 +1,22 @@
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(ariadne_tools_common
+  common/cli_parse.cc
+  common/render.cc
+  common/trace_json.cc
+)
+add_library(ariadne::tools_common ALIAS ariadne_tools_common)
+target_include_directories(ariadne_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(ariadne_tools_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(ariadne_tools_common
+  PUBLIC ariadne::sim ariadne::runtime nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_compile_options(ariadne_tools_common PRIVATE -Wall -Wextra)
+
+add_executable(ariadne-explore explore/main.cc)
+target_link_libraries(ariadne-explore PRIVATE ariadne::tools_common)
+target_compile_options(ariadne-explore PRIVATE -Wall -Wextra)
+
+add_executable(ariadne-mapgen mapgen/main.cc)
+target_link_libraries(ariadne-mapgen PRIVATE ariadne::sim)
+target_compile_options(ariadne-mapgen PRIVATE -Wall -Wextra)

@@ -1,0 +1,360 @@
+// ariadne-explore: runs one exploration episode in the published setting
+// (reference-setting.md) on a DungeonMaps PNG or a generated map, driven by the
+// nearest-frontier planner or by a fixed list of actions, and writes pictures,
+// a video or a trace of it.
+//
+// Exit status: 0 on success, 2 for a bad command line, 1 for a failure while
+// running (unreadable map, impossible action, planner or output error).
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ariadne/nearest_frontier_planner.h"
+#include "ariadne/sim/episode.h"
+#include "ariadne/sim/ground_truth.h"
+#include "ariadne/sim/map_generator.h"
+#include "ariadne/sim/map_png.h"
+#include "tools/common/cli_parse.h"
+#include "tools/common/render.h"
+#include "tools/common/trace_json.h"
+
+namespace ariadne::tools {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: ariadne-explore (--map FILE.png | --generate easy|medium|complex [--seed S])\n"
+    "                       [--planner nearest] [--actions 12,40,7] [--dump FILE.json]\n"
+    "                       [--out RUN.png] [--frames DIR | --video FILE.mp4]\n"
+    "                       [--max-steps N] [--done-rule test|train] [--full-rebuild] [--quiet]\n"
+    "\n"
+    "  --map FILE.png     a 640 x 480 DungeonMaps PNG with a yellow start square\n"
+    "  --generate LEVEL   a generated dungeon map; --seed S picks it (default 1)\n"
+    "  --planner nearest  nearest-frontier planner (the default)\n"
+    "  --actions LIST     move to these node indices in order instead of planning; a node\n"
+    "                     that is not a neighbour is accepted along a clear line\n"
+    "  --dump FILE.json   write the episode trace in the reference fixtures' format\n"
+    "  --out RUN.png      picture of the final state (default run.png)\n"
+    "  --frames DIR       a picture of every state as DIR/frame_NNNNN.png\n"
+    "  --video FILE       a video of every state (.mp4 or .avi)\n"
+    "  --max-steps N      decision steps at most (default 128)\n"
+    "  --done-rule RULE   test: ~99 % explored or no utility left (default);\n"
+    "                     train: no utility left\n"
+    "  --full-rebuild     recompute the whole observation each step (reference path)\n"
+    "  --quiet            no per-step lines\n";
+
+// A bad command line; main() prints it with the usage and exits with 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Options {
+  std::string map_path;
+  std::optional<sim::MapLevel> level;
+  uint64_t seed = 1;
+  bool seed_given = false;
+  std::optional<std::vector<int>> actions;
+  std::string dump_path;
+  std::string out_path = "run.png";
+  std::string frames_dir;
+  std::string video_path;
+  std::optional<int> max_steps;
+  sim::DoneRule done_rule = sim::DoneRule::kTesting;
+  bool full_rebuild = false;
+  bool quiet = false;
+  bool help = false;
+};
+
+Options ParseArgs(int argc, char** argv) {
+  Options options;
+  bool planner_given = false;
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    std::optional<std::string> inline_value;
+    if (const size_t eq = arg.find('='); arg.starts_with("--") && eq != std::string::npos) {
+      inline_value = arg.substr(eq + 1);
+      arg.resize(eq);
+    }
+    const auto value = [&]() -> std::string {
+      if (inline_value) return *inline_value;
+      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
+      return argv[++i];
+    };
+    const auto no_value = [&] {
+      if (inline_value) throw UsageError(arg + " takes no value");
+    };
+    std::string error;
+    if (arg == "--help" || arg == "-h") {
+      no_value();
+      options.help = true;
+    } else if (arg == "--map") {
+      options.map_path = value();
+    } else if (arg == "--generate") {
+      const std::string text = value();
+      sim::MapLevel level;
+      if (!sim::ParseMapLevel(text, &level)) {
+        throw UsageError("--generate: '" + text + "' is not easy, medium or complex");
+      }
+      options.level = level;
+    } else if (arg == "--seed") {
+      if (!ParseUint64(value(), &options.seed, &error)) throw UsageError("--seed: " + error);
+      options.seed_given = true;
+    } else if (arg == "--planner") {
+      const std::string text = value();
+      if (text != "nearest") {
+        throw UsageError("--planner: '" + text + "' is not a planner (only 'nearest')");
+      }
+      planner_given = true;
+    } else if (arg == "--actions") {
+      std::vector<int> actions;
+      if (!ParseActionList(value(), &actions, &error)) throw UsageError("--actions: " + error);
+      options.actions = std::move(actions);
+    } else if (arg == "--dump") {
+      options.dump_path = value();
+    } else if (arg == "--out") {
+      options.out_path = value();
+    } else if (arg == "--frames") {
+      options.frames_dir = value();
+    } else if (arg == "--video") {
+      options.video_path = value();
+    } else if (arg == "--max-steps") {
+      int steps = 0;
+      if (!ParseInt(value(), &steps, &error)) throw UsageError("--max-steps: " + error);
+      if (steps < 1) throw UsageError("--max-steps: must be at least 1");
+      options.max_steps = steps;
+    } else if (arg == "--done-rule") {
+      const std::string text = value();
+      if (text == "test") {
+        options.done_rule = sim::DoneRule::kTesting;
+      } else if (text == "train") {
+        options.done_rule = sim::DoneRule::kTraining;
+      } else {
+        throw UsageError("--done-rule: '" + text + "' is not test or train");
+      }
+    } else if (arg == "--full-rebuild") {
+      no_value();
+      options.full_rebuild = true;
+    } else if (arg == "--quiet") {
+      no_value();
+      options.quiet = true;
+    } else {
+      throw UsageError("unknown argument '" + std::string(argv[i]) + "'");
+    }
+  }
+  if (options.help) return options;
+  if (options.map_path.empty() == !options.level.has_value()) {
+    throw UsageError("give exactly one of --map FILE.png and --generate LEVEL");
+  }
+  if (options.seed_given && !options.level) throw UsageError("--seed needs --generate");
+  if (planner_given && options.actions) {
+    throw UsageError("--planner and --actions exclude each other");
+  }
+  if (!options.frames_dir.empty() && !options.video_path.empty()) {
+    throw UsageError("--frames and --video exclude each other");
+  }
+  if (options.out_path.empty()) throw UsageError("--out needs a file name");
+  return options;
+}
+
+int Fail(const std::string& message) {
+  std::fprintf(stderr, "ariadne-explore: error: %s\n", message.c_str());
+  return 1;
+}
+
+// Median, 99th percentile (nearest rank) and maximum of `values`, in a line.
+std::string TimingSummary(std::vector<double> values) {
+  if (values.empty()) return "n/a (no steps)";
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  const double median = n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  const size_t p99_rank = (99 * n + 99) / 100;  // ceil(0.99 n), 1-based.
+  char text[128];
+  std::snprintf(text, sizeof(text), "median %.3f  p99 %.3f  max %.3f ms (%zu steps)", median,
+                values[p99_rank - 1], values.back(), n);
+  return text;
+}
+
+// Writes a picture of every state to --frames or --video when one is given.
+class FrameSink {
+ public:
+  explicit FrameSink(const Options& options) : options_(options) {}
+
+  bool Add(const sim::Episode& episode, std::string* error) {
+    if (options_.frames_dir.empty() && options_.video_path.empty()) return true;
+    const cv::Mat frame = RenderEpisode(episode);
+    if (!opened_) {
+      const bool ok = options_.frames_dir.empty()
+                          ? writer_.OpenVideo(options_.video_path, kFps, frame.size(), error)
+                          : writer_.OpenFrames(options_.frames_dir, error);
+      if (!ok) return false;
+      opened_ = true;
+    }
+    return writer_.Write(frame, error);
+  }
+
+  int frames() const { return writer_.frames_written(); }
+
+ private:
+  static constexpr double kFps = 4.0;
+  const Options& options_;
+  AnimationWriter writer_;
+  bool opened_ = false;
+};
+
+int Run(const Options& options) {
+  sim::EpisodeConfig config;
+  config.done_rule = options.done_rule;
+  if (options.max_steps) config.max_steps = *options.max_steps;
+  if (options.full_rebuild) config.update_mode = UpdateMode::kFullRebuild;
+
+  sim::GroundTruth truth;
+  if (options.level) {
+    sim::MapGeneratorConfig generator;
+    generator.width = config.observation.map_width;
+    generator.height = config.observation.map_height;
+    generator.level = *options.level;
+    generator.seed = options.seed;
+    truth = sim::GenerateDungeonMap(generator);
+  } else {
+    std::string error;
+    if (!sim::LoadDungeonMap(options.map_path, &truth, &error, config.observation.map_width,
+                             config.observation.map_height)) {
+      return Fail(error);
+    }
+  }
+
+  sim::Episode episode;
+  if (const Status s = episode.Reset(truth, config); !s.ok()) {
+    return Fail(std::string("cannot start the episode on ") + truth.name + ": " + s.message());
+  }
+  NearestFrontierPlanner planner;
+  if (!options.actions) {
+    if (const Status s = planner.Init(config.observation.max_nodes, config.observation.k);
+        !s.ok()) {
+      return Fail(std::string("cannot set up the planner: ") + s.message());
+    }
+  }
+
+  TraceRecorder recorder;
+  recorder.BeginEpisode(episode);
+  recorder.RecordState(episode);
+  FrameSink frames(options);
+  std::string error;
+  if (!frames.Add(episode, &error)) return Fail(error);
+
+  std::vector<double> sensor_ms;
+  std::vector<double> observation_ms;
+  std::string stop_reason;
+  size_t next_action = 0;
+  while (!episode.finished()) {
+    const ObservationBuilder& obs = episode.observation();
+    const int from = obs.current_node();
+    const int step = episode.steps() + 1;
+    int target = 0;
+    if (options.actions) {
+      if (next_action == options.actions->size()) {
+        stop_reason = "end of the action list";
+        break;
+      }
+      target = (*options.actions)[next_action++];
+      if (target >= obs.node_count()) {
+        return Fail("step " + std::to_string(step) + ": action " + std::to_string(target) +
+                    " names no node (the graph has " + std::to_string(obs.node_count()) +
+                    " nodes)");
+      }
+    } else {
+      const Status s = planner.Plan(obs, &target);
+      if (s.code() == StatusCode::kFailedPrecondition) {
+        stop_reason = "no reachable node with utility > 0";
+        break;
+      }
+      if (!s.ok()) {
+        return Fail("step " + std::to_string(step) + ": planner failed: " + s.message());
+      }
+    }
+
+    sim::StepResult result;
+    const sim::MoveRule rule =
+        options.actions ? sim::MoveRule::kAlongClearLine : sim::MoveRule::kAlongEdge;
+    if (const Status s = episode.Step(target, &result, rule); !s.ok()) {
+      return Fail("step " + std::to_string(step) + ": cannot move from node " +
+                  std::to_string(from) + " to node " + std::to_string(target) + ": " +
+                  s.message());
+    }
+    recorder.RecordAction(target, result.reward, result.done);
+    recorder.RecordState(episode);
+    if (!frames.Add(episode, &error)) return Fail(error);
+    sensor_ms.push_back(result.sensor_ms);
+    observation_ms.push_back(result.observation_ms);
+
+    if (result.off_graph) {
+      std::printf("step %d: node %d is not a neighbour of node %d; moved along a clear line\n",
+                  step, target, from);
+    }
+    if (!options.quiet) {
+      std::printf(
+          "step %3d  action %4d  reward %8.4f  nodes %4d  frontiers %4d  sensor %7.3f ms  "
+          "observation %7.3f ms\n",
+          step, target, result.reward, episode.observation().node_count(),
+          static_cast<int>(episode.observation().frontiers().size()), result.sensor_ms,
+          result.observation_ms);
+    }
+  }
+  if (stop_reason.empty()) {
+    stop_reason = episode.done() ? "done" : "step limit";
+  }
+
+  if (!options.dump_path.empty() && !recorder.WriteFile(options.dump_path, &error)) {
+    return Fail(error);
+  }
+  if (!WritePng(RenderEpisode(episode), options.out_path, &error)) return Fail(error);
+
+  std::printf("map: %s\n", truth.name.c_str());
+  std::printf("stopped: %s\n", stop_reason.c_str());
+  std::printf("steps: %d\n", episode.steps());
+  std::printf("done: %s\n", episode.done() ? "yes" : "no");
+  std::printf("trajectory length: %.2f\n", episode.travel_distance());
+  std::printf("explored: %.2f %% (%d of %d free cells known)\n", 100.0 * episode.explored_ratio(),
+              episode.known_free_cells(), truth.free_cells);
+  std::printf("observation update: %s\n", TimingSummary(observation_ms).c_str());
+  std::printf("sensor: %s\n", TimingSummary(sensor_ms).c_str());
+  std::printf("picture: %s\n", options.out_path.c_str());
+  if (!options.dump_path.empty()) std::printf("trace: %s\n", options.dump_path.c_str());
+  if (frames.frames() > 0) {
+    std::printf("frames: %d in %s\n", frames.frames(),
+                options.frames_dir.empty() ? options.video_path.c_str()
+                                           : options.frames_dir.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace ariadne::tools
+
+int main(int argc, char** argv) {
+  try {
+    ariadne::tools::Options options;
+    try {
+      options = ariadne::tools::ParseArgs(argc, argv);
+    } catch (const ariadne::tools::UsageError& e) {
+      std::fprintf(stderr, "ariadne-explore: error: %s\n\n%s", e.what(), ariadne::tools::kUsage);
+      return 2;
+    }
+    if (options.help) {
+      std::fputs(ariadne::tools::kUsage, stdout);
+      return 0;
+    }
+    return ariadne::tools::Run(options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ariadne-explore: error: %s\n", e.what());
+    return 1;
+  } catch (...) {
+    std::fprintf(stderr, "ariadne-explore: error: unknown internal error\n");
+    return 1;
+  }
+}

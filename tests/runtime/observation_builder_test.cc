@@ -1,0 +1,229 @@
+#include "ariadne/observation_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+namespace ariadne {
+namespace {
+
+// A 16 x 16 map, down-sampled by 4 to 4 x 4, with a 4 x 4 lattice at
+// x, y in {0, 5, 10, 15}.
+ObservationConfig SmallConfig() {
+  ObservationConfig c;
+  c.map_width = 16;
+  c.map_height = 16;
+  c.lattice_cols = 4;
+  c.lattice_rows = 4;
+  c.k = 5;
+  c.max_nodes = 17;
+  c.utility_range = 12;
+  c.utility_update_range = 12;
+  c.utility_update_radius = 40;
+  return c;
+}
+
+// Left half (x < 8) free, the rest unknown.
+std::vector<uint8_t> HalfKnownGrid() {
+  std::vector<uint8_t> cells(16 * 16, kCellUnknown);
+  for (int y = 0; y < 16; ++y) {
+    for (int x = 0; x < 8; ++x) cells[y * 16 + x] = kCellFree;
+  }
+  return cells;
+}
+
+GridView View(const std::vector<uint8_t>& cells) { return {cells.data(), 16, 16, 16}; }
+
+TEST(ObservationBuilderTest, FrontiersNodesAndUtilitiesOnAHandMadeMap) {
+  ObservationBuilder builder;
+  ASSERT_TRUE(builder.Init(SmallConfig()).ok());
+  const auto cells = HalfKnownGrid();
+  ASSERT_TRUE(builder.Reset(View(cells), {2, 2}).ok());
+
+  // Down-sampled column 1 is free next to unknown column 2: 2 or 3 unknown
+  // neighbours each, so all four of its cells are frontiers.
+  const std::vector<Point> frontiers(builder.frontiers().begin(), builder.frontiers().end());
+  EXPECT_EQ(frontiers, (std::vector<Point>{{4, 0}, {4, 4}, {4, 8}, {4, 12}}));
+
+  // Node 0 is the start, then the free lattice points by x, then y.
+  const std::vector<Point> nodes(builder.node_coords().begin(), builder.node_coords().end());
+  EXPECT_EQ(nodes, (std::vector<Point>{{2, 2}, {0, 0}, {0, 5}, {0, 10}, {0, 15}, {5, 0}, {5, 5},
+                                       {5, 10}, {5, 15}}));
+  // (5, 5) sees all four frontiers within 12 cells; (0, 15) all but (4, 0).
+  EXPECT_EQ(builder.utilities()[6], 4);
+  EXPECT_EQ(builder.utilities()[4], 3);
+  EXPECT_EQ(builder.guidepost()[0], 1);
+  EXPECT_EQ(builder.guidepost()[6], 0);
+
+  // Each list starts with the node itself and is sorted by distance.
+  for (int i = 0; i < builder.node_count(); ++i) {
+    const auto list = builder.neighbors(i);
+    ASSERT_FALSE(list.empty());
+    EXPECT_EQ(list[0], i);
+    for (size_t j = 1; j < list.size(); ++j) {
+      EXPECT_LE(SquaredDistance(nodes[i], nodes[list[j - 1]]),
+                SquaredDistance(nodes[i], nodes[list[j]]));
+    }
+  }
+  std::vector<float> features(builder.node_count() * kNodeFeatureDim);
+  ASSERT_TRUE(builder.FillNodeFeatures(features).ok());
+  EXPECT_FLOAT_EQ(features[6 * 4 + 0], 5.0f / 640.0f);
+  EXPECT_FLOAT_EQ(features[6 * 4 + 2], 4.0f / 50.0f);
+  EXPECT_FLOAT_EQ(features[0 * 4 + 3], 1.0f);
+}
+
+TEST(ObservationBuilderTest, StepVisitsNodeAndAddsNewlyFreeLatticePoints) {
+  ObservationBuilder builder;
+  ASSERT_TRUE(builder.Init(SmallConfig()).ok());
+  auto cells = HalfKnownGrid();
+  ASSERT_TRUE(builder.Reset(View(cells), {2, 2}).ok());
+  // Reveal x in [8, 11]: lattice column x = 10 becomes free.
+  for (int y = 0; y < 16; ++y) {
+    for (int x = 8; x < 12; ++x) cells[y * 16 + x] = kCellFree;
+  }
+  ASSERT_TRUE(builder.Step(View(cells), {5, 5}, {8, 0, 11, 15}).ok());
+  EXPECT_EQ(builder.current_node(), 6);
+  EXPECT_EQ(builder.utilities()[6], 0);
+  EXPECT_EQ(builder.guidepost()[6], 1);
+  ASSERT_EQ(builder.node_count(), 13);
+  EXPECT_EQ(builder.node_coords()[9], (Point{10, 0}));
+  EXPECT_EQ(builder.node_coords()[12], (Point{10, 15}));
+  // The old frontier column is gone, a new one at down-sampled x = 2.
+  EXPECT_EQ(builder.frontiers_removed(), 4);
+  for (const Point f : builder.frontiers()) EXPECT_EQ(f.x, 8);
+}
+
+TEST(ObservationBuilderTest, RosOccupancyGridGivesTheSameObservation) {
+  const auto cells = HalfKnownGrid();
+  std::vector<uint8_t> ros(cells.size());
+  for (size_t i = 0; i < cells.size(); ++i) {
+    ros[i] = cells[i] == kCellFree ? 0 : cells[i] == kCellUnknown ? uint8_t(int8_t(-1)) : 100;
+  }
+  ObservationBuilder a;
+  ObservationBuilder b;
+  ASSERT_TRUE(a.Init(SmallConfig()).ok());
+  ASSERT_TRUE(b.Init(SmallConfig()).ok());
+  ASSERT_TRUE(a.Reset(View(cells), {2, 2}).ok());
+  GridView ros_view = View(ros);
+  ros_view.encoding = CellEncoding::kRosOccupancy;
+  ASSERT_TRUE(b.Reset(ros_view, {2, 2}).ok());
+  ASSERT_EQ(a.node_count(), b.node_count());
+  EXPECT_TRUE(std::equal(a.utilities().begin(), a.utilities().end(), b.utilities().begin()));
+  EXPECT_EQ(a.frontiers().size(), b.frontiers().size());
+  for (int i = 0; i < a.node_count(); ++i) {
+    EXPECT_TRUE(std::ranges::equal(a.neighbors(i), b.neighbors(i)));
+  }
+}
+
+TEST(ObservationBuilderTest, StridedGridIsReadInPlace) {
+  const auto cells = HalfKnownGrid();
+  std::vector<uint8_t> padded(16 * 20, 0);
+  for (int y = 0; y < 16; ++y) std::copy_n(&cells[y * 16], 16, &padded[y * 20]);
+  ObservationBuilder a;
+  ObservationBuilder b;
+  ASSERT_TRUE(a.Init(SmallConfig()).ok());
+  ASSERT_TRUE(b.Init(SmallConfig()).ok());
+  ASSERT_TRUE(a.Reset(View(cells), {2, 2}).ok());
+  ASSERT_TRUE(b.Reset({padded.data(), 16, 16, 20}, {2, 2}).ok());
+  EXPECT_TRUE(std::ranges::equal(a.utilities(), b.utilities()));
+  EXPECT_EQ(a.frontiers().size(), b.frontiers().size());
+}
+
+TEST(ObservationBuilderTest, RejectsBadInputWithAMessage) {
+  ObservationBuilder builder;
+  const auto cells = HalfKnownGrid();
+  EXPECT_EQ(builder.Reset(View(cells), {2, 2}).code(), StatusCode::kFailedPrecondition);
+
+  ObservationConfig bad = SmallConfig();
+  bad.k = 0;
+  const Status invalid = builder.Init(bad);
+  EXPECT_EQ(invalid.code(), StatusCode::kInvalidArgument);
+  EXPECT_STREQ(invalid.message(), "k must be in [1, 255]");
+
+  ASSERT_TRUE(builder.Init(SmallConfig()).ok());
+  EXPECT_EQ(builder.Init(SmallConfig()).code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(builder.Step(View(cells), {2, 2}, Window::Full(16, 16)).code(),
+            StatusCode::kFailedPrecondition);
+
+  GridView wrong_size = View(cells);
+  wrong_size.width = 15;
+  Status s = builder.Reset(wrong_size, {2, 2});
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_STREQ(s.message(), "grid size differs from the configured map size");
+
+  GridView no_cells = View(cells);
+  no_cells.cells = nullptr;
+  EXPECT_EQ(builder.Reset(no_cells, {2, 2}).code(), StatusCode::kInvalidArgument);
+
+  GridView narrow = View(cells);
+  narrow.stride = 8;
+  EXPECT_EQ(builder.Reset(narrow, {2, 2}).code(), StatusCode::kInvalidArgument);
+
+  EXPECT_EQ(builder.Reset(View(cells), {16, 2}).code(), StatusCode::kOutOfRange);
+  EXPECT_EQ(builder.Reset(View(cells), {-1, 0}).code(), StatusCode::kOutOfRange);
+  s = builder.Reset(View(cells), {12, 2});
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_STREQ(s.message(), "start position is not a free cell of the grid");
+
+  ASSERT_TRUE(builder.Reset(View(cells), {2, 2}).ok());
+  s = builder.Step(View(cells), {3, 3}, Window::Full(16, 16));
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_STREQ(s.message(), "robot position is not a node of the graph");
+
+  std::vector<float> too_small(3);
+  EXPECT_EQ(builder.FillNodeFeatures(too_small).code(), StatusCode::kCapacityExceeded);
+}
+
+TEST(ObservationBuilderTest, GraphOverCapacityIsAnErrorAndChangesNothing) {
+  ObservationConfig config = SmallConfig();
+  config.max_nodes = 8;
+  ObservationBuilder builder;
+  ASSERT_TRUE(builder.Init(config).ok());
+  auto cells = HalfKnownGrid();
+  // 1 start + 8 free lattice points do not fit in 8.
+  EXPECT_EQ(builder.Reset(View(cells), {2, 2}).code(), StatusCode::kCapacityExceeded);
+
+  config.max_nodes = 9;
+  ObservationBuilder fits;
+  ASSERT_TRUE(fits.Init(config).ok());
+  ASSERT_TRUE(fits.Reset(View(cells), {2, 2}).ok());
+  const std::vector<int32_t> utilities(fits.utilities().begin(), fits.utilities().end());
+  for (int y = 0; y < 16; ++y) {
+    for (int x = 8; x < 12; ++x) cells[y * 16 + x] = kCellFree;
+  }
+  const Status s = fits.Step(View(cells), {5, 5}, Window::Full(16, 16));
+  EXPECT_EQ(s.code(), StatusCode::kCapacityExceeded);
+  EXPECT_STREQ(s.message(), "viewpoint graph would exceed max_nodes");
+  EXPECT_EQ(fits.node_count(), 9);
+  EXPECT_EQ(fits.current_node(), 0);
+  EXPECT_TRUE(std::ranges::equal(fits.utilities(), utilities));
+}
+
+TEST(ObservationBuilderTest, CallerArenaIsUsedAndMustBeLargeEnough) {
+  const ObservationConfig config = SmallConfig();
+  const size_t need = ObservationBuilder::RequiredArenaBytes(config);
+  ASSERT_GT(need, 0u);
+  std::vector<std::byte> arena(need);
+  ObservationBuilder small;
+  EXPECT_EQ(small.Init(config, {arena.data(), need / 2}).code(), StatusCode::kCapacityExceeded);
+  ObservationBuilder builder;
+  ASSERT_TRUE(builder.Init(config, arena).ok());
+  EXPECT_LE(builder.arena_used_bytes(), need);
+  const auto cells = HalfKnownGrid();
+  ASSERT_TRUE(builder.Reset(View(cells), {2, 2}).ok());
+  const auto* first = reinterpret_cast<const std::byte*>(builder.node_coords().data());
+  EXPECT_GE(first, arena.data());
+  EXPECT_LT(first, arena.data() + arena.size());
+}
+
+TEST(ObservationBuilderTest, PublishedArenaSize) {
+  // The published setting needed 622,784 bytes when this was written; fail
+  // if that grows by more than 3 % without a reason.
+  const size_t bytes = ObservationBuilder::RequiredArenaBytes(ObservationConfig{});
+  EXPECT_GT(bytes, 100'000u);
+  EXPECT_LT(bytes, 641'500u);
+}
+
+}  // namespace
+}  // namespace ariadne

@@ -18,8 +18,8 @@ bool Fail(std::string* error, std::string message) {
 bool MakeGroundTruth(int width, int height, std::vector<uint8_t> cells, Point start,
                      std::string name, GroundTruth* out, std::string* error) {
   if (width <= 0 || height <= 0) {
-    return Fail(error, name + ": map size " + std::to_string(width) + "x" +
-                           std::to_string(height) + " is not positive");
+    return Fail(error, name + ": map size " + std::to_string(width) + "x" + std::to_string(height) +
+                           " is not positive");
   }
   const size_t expected = size_t(width) * size_t(height);
   if (cells.size() != expected) {

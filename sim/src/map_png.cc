@@ -1,9 +1,10 @@
 // The DungeonMaps PNG encoding (reference-setting.md, "Maps"). The published
 // loader is skimage's io.imread(path, as_gray=True) * 255, truncated to int:
 // RGBA is first composited over white (rgba2rgb), then luma = 0.2125 R +
-// 0.7154 G + 0.0721 B. On the three colours of the real maps that gives 127,
-// 194 and 208, each far enough from the next integer that the order of the
-// floating-point operations cannot change the truncated value.
+// 0.7154 G + 0.0721 B. On the colours of the real maps that gives 194.93
+// (free) and 208.71 (start square), far from an integer, so the order of the
+// floating-point operations cannot change them; walls give 127 within
+// rounding, which may truncate to 126 but is occupied either way.
 #include "ariadne/sim/map_png.h"
 
 #include <cstddef>
@@ -11,11 +12,16 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "ariadne/cell_values.h"
+#include "ariadne/geometry.h"
+#include "ariadne/sim/ground_truth.h"
 
 namespace ariadne::sim {
 namespace {
@@ -44,28 +50,14 @@ int Luma(double r, double g, double b) { return int(0.2125 * r + 0.7154 * g + 0.
 // skimage's rgba2rgb: c' = (1 - alpha) * white + alpha * c, on a 0..255 scale.
 double OverWhite(uint8_t c, double alpha) { return (1.0 - alpha) * 255.0 + alpha * c; }
 
-// Per-pixel luma of an 8-bit image with 1, 3 (BGR) or 4 (BGRA) channels. A
-// grey image's value is taken as its luma (the published loader mishandles
-// grey images: it multiplies the uint8 values by 255 with wrap-around).
-std::vector<int> LumaOf(const cv::Mat& image) {
-  std::vector<int> luma(size_t(image.rows) * size_t(image.cols));
-  const int channels = image.channels();
-  for (int y = 0; y < image.rows; ++y) {
-    const uint8_t* row = image.ptr<uint8_t>(y);
-    int* out = luma.data() + size_t(y) * size_t(image.cols);
-    for (int x = 0; x < image.cols; ++x) {
-      const uint8_t* p = row + size_t(x) * size_t(channels);
-      if (channels == 1) {
-        out[x] = p[0];
-      } else if (channels == 3) {
-        out[x] = Luma(p[2], p[1], p[0]);
-      } else {
-        const double alpha = p[3] / 255.0;
-        out[x] = Luma(OverWhite(p[2], alpha), OverWhite(p[1], alpha), OverWhite(p[0], alpha));
-      }
-    }
-  }
-  return luma;
+// The luma of one pixel of an 8-bit image with 1, 3 (BGR) or 4 (BGRA)
+// channels. A grey image's value is taken as its luma (the published loader
+// mishandles grey images: it multiplies the uint8 values by 255 with wrap-around).
+int PixelLuma(const uint8_t* p, int channels) {
+  if (channels == 1) return p[0];
+  if (channels == 3) return Luma(p[2], p[1], p[0]);
+  const double alpha = p[3] / 255.0;
+  return Luma(OverWhite(p[2], alpha), OverWhite(p[1], alpha), OverWhite(p[0], alpha));
 }
 
 bool ReadFile(const std::string& path, std::vector<uint8_t>* bytes, std::string* error) {
@@ -99,31 +91,41 @@ bool LoadDungeonMap(const std::string& path, GroundTruth* out, std::string* erro
     return Fail(error, path + ": " + std::to_string(channels) +
                            " channels, expected 1 (grey), 3 (RGB) or 4 (RGBA)");
   }
-  const std::string size_text = std::to_string(image.cols) + "x" + std::to_string(image.rows);
   if (expected_width > 0 && expected_height > 0 &&
       (image.cols != expected_width || image.rows != expected_height)) {
-    return Fail(error, path + ": image is " + size_text + ", expected " +
-                           std::to_string(expected_width) + "x" +
-                           std::to_string(expected_height));
+    return Fail(error, path + ": image is " + std::to_string(image.cols) + "x" +
+                           std::to_string(image.rows) + ", expected " +
+                           std::to_string(expected_width) + "x" + std::to_string(expected_height));
   }
 
-  const std::vector<int> luma = LumaOf(image);
-  std::vector<uint8_t> cells(luma.size());
+  std::vector<uint8_t> cells(size_t(image.rows) * size_t(image.cols));
   int start_pixels = 0;
   Point start;
-  for (size_t i = 0; i < luma.size(); ++i) {
-    cells[i] = luma[i] > kFreeLumaAbove ? kCellFree : kCellOccupied;
-    if (luma[i] == kStartLuma) {
-      if (start_pixels == kStartPixelIndex) {
-        start = {int(i % size_t(image.cols)), int(i / size_t(image.cols))};
+  // The maps hold long runs of one colour: the last pixel's luma is reused.
+  uint32_t last_pixel = 0;
+  int last_luma = -1;
+  for (int y = 0; y < image.rows; ++y) {
+    const uint8_t* row = image.ptr<uint8_t>(y);
+    uint8_t* out_row = cells.data() + size_t(y) * size_t(image.cols);
+    for (int x = 0; x < image.cols; ++x) {
+      const uint8_t* p = row + size_t(x) * size_t(channels);
+      uint32_t pixel = 0;
+      for (int c = 0; c < channels; ++c) pixel = (pixel << 8) | p[c];
+      if (last_luma < 0 || pixel != last_pixel) {
+        last_pixel = pixel;
+        last_luma = PixelLuma(p, channels);
       }
-      ++start_pixels;
+      out_row[x] = last_luma > kFreeLumaAbove ? kCellFree : kCellOccupied;
+      if (last_luma == kStartLuma) {
+        if (start_pixels == kStartPixelIndex) start = {x, y};
+        ++start_pixels;
+      }
     }
   }
   if (start_pixels <= kStartPixelIndex) {
     return Fail(error, path + ": no start square (" + std::to_string(start_pixels) +
-                           " pixels of luma 208, at least " +
-                           std::to_string(kStartPixelIndex + 1) + " needed)");
+                           " pixels of luma 208, at least " + std::to_string(kStartPixelIndex + 1) +
+                           " needed)");
   }
   const std::string name = std::filesystem::path(path).filename().string();
   std::string message;
@@ -152,15 +154,15 @@ bool SaveDungeonMap(const GroundTruth& truth, const std::string& path, std::stri
   }
   if (!square_free) {
     return Fail(error, path + ": the 16x16 start square of start (" +
-                           std::to_string(truth.start.x) + ", " +
-                           std::to_string(truth.start.y) + ") is not inside free space");
+                           std::to_string(truth.start.x) + ", " + std::to_string(truth.start.y) +
+                           ") is not inside free space");
   }
 
   cv::Mat image(truth.height, truth.width, CV_8UC4);
   for (int y = 0; y < truth.height; ++y) {
     cv::Vec4b* row = image.ptr<cv::Vec4b>(y);
     for (int x = 0; x < truth.width; ++x) {
-      row[x] = square.Contains({x, y})         ? kStartBgra
+      row[x] = square.Contains({x, y})       ? kStartBgra
                : truth.at(x, y) == kCellFree ? kFreeBgra
                                              : kWallBgra;
     }

@@ -10,7 +10,11 @@
 namespace ariadne::tools {
 namespace {
 
-using ::testing::HasSubstr;
+// The suite links GoogleTest without GoogleMock, so no HasSubstr matcher.
+::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
+  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";
+}
 
 TEST(CliParseTest, ActionListAcceptsDigitsCommasAndSpaces) {
   std::vector<int> actions;
@@ -36,7 +40,7 @@ TEST_P(CliParseBadActionListTest, RejectsWithMessageAndKeepsOutput) {
   std::vector<int> actions = {42};
   std::string error;
   EXPECT_FALSE(ParseActionList(GetParam().text, &actions, &error));
-  EXPECT_THAT(error, HasSubstr(GetParam().message_part)) << "for '" << GetParam().text << "'";
+  EXPECT_TRUE(Contains(error, GetParam().message_part)) << "for '" << GetParam().text << "'";
   EXPECT_EQ(actions, (std::vector<int>{42}));
 }
 
@@ -46,9 +50,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadList{"1,,2", "item 2 is empty"}, BadList{",1", "item 1 is empty"},
                       BadList{"1,2,", "item 3 is empty (trailing comma)"},
                       BadList{"1,x7", "item 2 ('x7')"}, BadList{"1,2,3a", "item 3 ('3a')"},
-                      BadList{"4,-4", "item 2 ('-4') is negative"},
-                      BadList{"+4", "item 1 ('+4')"}, BadList{"1 2", "item 1 ('1 2')"},
-                      BadList{"1.5", "item 1 ('1.5')"},
+                      BadList{"4,-4", "item 2 ('-4') is negative"}, BadList{"+4", "item 1 ('+4')"},
+                      BadList{"1 2", "item 1 ('1 2')"}, BadList{"1.5", "item 1 ('1.5')"},
                       BadList{"1,99999999999", "item 2 ('99999999999') is too large"},
                       BadList{"1;2", "item 1 ('1;2')"}));
 
@@ -66,7 +69,7 @@ TEST(CliParseTest, IntIsStrict) {
     EXPECT_FALSE(error.empty());
   }
   EXPECT_FALSE(ParseInt("2147483648", &value, &error));
-  EXPECT_THAT(error, HasSubstr("out of range"));
+  EXPECT_TRUE(Contains(error, "out of range"));
 }
 
 TEST(CliParseTest, Uint64TakesDigitsOnly) {
@@ -80,7 +83,7 @@ TEST(CliParseTest, Uint64TakesDigitsOnly) {
     EXPECT_EQ(value, 9u);
   }
   EXPECT_FALSE(ParseUint64("18446744073709551616", &value, &error));
-  EXPECT_THAT(error, HasSubstr("out of range"));
+  EXPECT_TRUE(Contains(error, "out of range"));
 }
 
 TEST(CliParseTest, DoubleIsFiniteAndWhole) {

@@ -87,8 +87,8 @@ bool ParseActionList(const std::string& text, std::vector<int>* out, std::string
     const char* const end = item.data() + item.size();
     const auto [ptr, ec] = std::from_chars(item.data(), end, value);
     if (ec == std::errc::result_out_of_range) {
-      *error = where + " (" + Quoted(item) + ") is too large (at most " +
-               std::to_string(INT_MAX) + ")";
+      *error =
+          where + " (" + Quoted(item) + ") is too large (at most " + std::to_string(INT_MAX) + ")";
       return false;
     }
     if (ec != std::errc() || ptr != end) {

@@ -80,8 +80,8 @@ void DrawBanner(const sim::Episode& episode, const cv::Mat& lut, const RenderOpt
     cv::line(*image, cv::Point(bar_x0 + i, bar_y0), cv::Point(bar_x0 + i, bar_y0 + bar_h - 1),
              cv::Scalar(c[0], c[1], c[2]));
   }
-  cv::putText(*image, "0", cv::Point(bar_x0 - 12, baseline), cv::FONT_HERSHEY_SIMPLEX,
-              font_scale, kTextColor, 1, cv::LINE_AA);
+  cv::putText(*image, "0", cv::Point(bar_x0 - 12, baseline), cv::FONT_HERSHEY_SIMPLEX, font_scale,
+              kTextColor, 1, cv::LINE_AA);
   cv::putText(*image, std::to_string(options.utility_max), cv::Point(bar_x1 + 4, baseline),
               cv::FONT_HERSHEY_SIMPLEX, font_scale, kTextColor, 1, cv::LINE_AA);
 }
@@ -129,8 +129,7 @@ cv::Mat RenderEpisode(const sim::Episode& episode, const RenderOptions& options)
   for (const Point& f : obs.frontiers()) {
     const cv::Point c = at(f);
     cv::rectangle(map_area, cv::Point(c.x - frontier_half, c.y - frontier_half),
-                  cv::Point(c.x + frontier_half, c.y + frontier_half), kFrontierColor,
-                  cv::FILLED);
+                  cv::Point(c.x + frontier_half, c.y + frontier_half), kFrontierColor, cv::FILLED);
   }
 
   const int node_radius = std::max(2, scale + 1);
@@ -165,7 +164,8 @@ bool WritePng(const cv::Mat& image, const std::string& path, std::string* error)
     return false;
   }
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  file.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  file.write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
   file.close();
   if (!file) {
     *error = "cannot write " + path;

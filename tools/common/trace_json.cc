@@ -57,8 +57,7 @@ bool GetPoint(const Json& j, const std::string& where, Point* out, std::string* 
     *error = where + ": expected [x, y]";
     return false;
   }
-  return GetInt(j[0], where + "[0]", &out->x, error) &&
-         GetInt(j[1], where + "[1]", &out->y, error);
+  return GetInt(j[0], where + "[0]", &out->x, error) && GetInt(j[1], where + "[1]", &out->y, error);
 }
 
 bool GetInts(const Json& j, const std::string& where, std::vector<int>* out, std::string* error) {

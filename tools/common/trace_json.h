@@ -37,8 +37,6 @@ class TraceRecorder {
   // (replacing an earlier one); does nothing before the first RecordState().
   void RecordAction(int action, double reward, bool done);
 
-  int step_count() const { return static_cast<int>(steps_.size()); }
-
   nlohmann::ordered_json ToJson() const;
   // Writes ToJson() to `path`; false with a message when the file cannot be written.
   bool WriteFile(const std::string& path, std::string* error) const;
@@ -52,16 +50,16 @@ struct TraceStep {
   int step = 0;
   Point robot;
   std::vector<Point> node_coords;
-  std::vector<int> utility;            // One per node.
-  std::vector<int> guidepost;          // One per node, 0 or 1.
+  std::vector<int> utility;                 // One per node.
+  std::vector<int> guidepost;               // One per node, 0 or 1.
   std::vector<std::vector<int>> neighbors;  // One list per node, nearest first.
-  std::vector<Point> frontiers;        // Full resolution.
+  std::vector<Point> frontiers;             // Full resolution.
   int known_free_cells = 0;
   int known_occupied_cells = 0;
   double travel_dist = 0.0;
-  std::optional<int> action;           // Empty on the last step ("action": null or absent).
-  double reward_after_action = 0.0;    // Meaningful only with an action.
-  bool done_after_action = false;      // Meaningful only with an action.
+  std::optional<int> action;         // Empty on the last step ("action": null or absent).
+  double reward_after_action = 0.0;  // Meaningful only with an action.
+  bool done_after_action = false;    // Meaningful only with an action.
 };
 
 struct Trace {

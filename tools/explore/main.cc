@@ -122,6 +122,9 @@ Options ParseArgs(int argc, char** argv) {
       options.frames_dir = value();
     } else if (arg == "--video") {
       options.video_path = value();
+      if (!options.video_path.ends_with(".mp4") && !options.video_path.ends_with(".avi")) {
+        throw UsageError("--video: '" + options.video_path + "' is not .mp4 or .avi");
+      }
     } else if (arg == "--max-steps") {
       int steps = 0;
       if (!ParseInt(value(), &steps, &error)) throw UsageError("--max-steps: " + error);
@@ -283,8 +286,7 @@ int Run(const Options& options) {
         options.actions ? sim::MoveRule::kAlongClearLine : sim::MoveRule::kAlongEdge;
     if (const Status s = episode.Step(target, &result, rule); !s.ok()) {
       return Fail("step " + std::to_string(step) + ": cannot move from node " +
-                  std::to_string(from) + " to node " + std::to_string(target) + ": " +
-                  s.message());
+                  std::to_string(from) + " to node " + std::to_string(target) + ": " + s.message());
     }
     recorder.RecordAction(target, result.reward, result.done);
     recorder.RecordState(episode);
@@ -326,9 +328,9 @@ int Run(const Options& options) {
   std::printf("picture: %s\n", options.out_path.c_str());
   if (!options.dump_path.empty()) std::printf("trace: %s\n", options.dump_path.c_str());
   if (frames.frames() > 0) {
-    std::printf("frames: %d in %s\n", frames.frames(),
-                options.frames_dir.empty() ? options.video_path.c_str()
-                                           : options.frames_dir.c_str());
+    std::printf(
+        "frames: %d in %s\n", frames.frames(),
+        options.frames_dir.empty() ? options.video_path.c_str() : options.frames_dir.c_str());
   }
   return 0;
 }

@@ -13,7 +13,7 @@ namespace ariadne::sim {
 
 enum class MapLevel : uint8_t {
   kEasy = 0,     // One room.
-  kMedium = 1,   // A few rooms, straight corridors.
+  kMedium = 1,   // A few rooms, straight or L-shaped corridors.
   kComplex = 2,  // Many rooms, winding corridors.
 };
 
@@ -28,8 +28,8 @@ struct MapGeneratorConfig {
   uint64_t seed = 1;
 };
 
-// Always succeeds for sizes of at least 64 x 64; the start lies in free space
-// with room for the 16 x 16 start square around it.
+// For sizes of at least 64 x 64 the start lies in free space with room for
+// the 16 x 16 start square around it; smaller sizes give an empty map (width 0).
 GroundTruth GenerateDungeonMap(const MapGeneratorConfig& config);
 
 }  // namespace ariadne::sim

@@ -5,7 +5,8 @@
 // The episode is the nearest-frontier run on a real DungeonMaps validation map
 // when ../shared is present, else on a generated complex map (seed 11). The
 // per-step times are collected over all iterations; the counters report their
-// median and 99th percentile in microseconds.
+// median, 99th percentile, mean and maximum in microseconds, and "Time" is one
+// whole episode's updates.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -64,6 +65,9 @@ void Report(benchmark::State& state, std::vector<double> step_us, const Recorded
   state.counters["median_us"] = step_us[step_us.size() / 2];
   state.counters["p99_us"] = step_us[std::min(step_us.size() - 1, step_us.size() * 99 / 100)];
   state.counters["max_us"] = step_us.back();
+  double sum = 0.0;
+  for (const double t : step_us) sum += t;
+  state.counters["mean_us"] = sum / double(step_us.size());
   state.counters["steps"] = double(r.positions.size());
   state.SetLabel(r.truth.name);
 }
@@ -104,13 +108,13 @@ void RunUpdates(benchmark::State& state, UpdateMode mode) {
       total += seconds;
       step_us.push_back(seconds * 1e6);
     }
-    state.SetIterationTime(total / double(r.positions.size()));
+    state.SetIterationTime(total);
   }
   state.counters["nodes"] = builder.node_count();
   Report(state, std::move(step_us), r);
 }
 
-// Time per step (manual time) of the incremental update.
+// Manual time: the updates of one whole episode; the counters give per step.
 void BM_ObservationUpdate(benchmark::State& state) { RunUpdates(state, UpdateMode::kIncremental); }
 // Same episode, everything recomputed every step: the reference path.
 void BM_ObservationFullRebuild(benchmark::State& state) {

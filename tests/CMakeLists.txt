@@ -24,3 +24,9 @@ add_dependencies(ariadne_tests ariadne-explore ariadne-mapgen)
 # Tests whose name contains "Slow" carry the label "slow" and stay out of the
 # default run (ctest -LE slow).
 gtest_discover_tests(ariadne_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
+# Replaces the global operator new to count allocations, so it is a binary of its own.
+add_executable(ariadne_allocation_tests runtime/allocation_test.cc)
+target_link_libraries(ariadne_allocation_tests PRIVATE ariadne::sim GTest::gtest GTest::gtest_main)
+target_compile_options(ariadne_allocation_tests PRIVATE -Wall -Wextra)
+gtest_discover_tests(ariadne_allocation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

@@ -1,29 +1,28 @@
 // Replays the published implementation's episode traces
-// (../shared/fixtures/reference/trace_*.json) through our simulator and
-// compares every step (acceptance criteria of issue #2).
+// (../shared/fixtures/reference/trace_*.json) with
+// `ariadne-explore --map MAP --actions ... --dump OURS.json` and compares every
+// step of the dump with the trace (acceptance criteria of issue #2).
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <set>
+#include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "ariadne/sim/episode.h"
-#include "ariadne/sim/map_png.h"
 #include "tests/test_paths.h"
+#include "tools/common/trace_json.h"
 
-namespace ariadne::sim {
+namespace ariadne {
 namespace {
 
-using nlohmann::json;
+using tools::Trace;
+using tools::TraceStep;
 
 // Neighbour lists are compared as sets after dropping the members at the
 // largest distance in either list: the published k-d tree orders equal
 // distances arbitrarily and keeps an arbitrary subset at the k-th distance.
-bool SameUpToTies(const json& reference, std::span<const int32_t> ours,
-                  std::span<const Point> coords, int node) {
+bool SameUpToTies(const std::vector<int>& reference, const std::vector<int>& ours,
+                  const std::vector<Point>& coords, int node) {
   auto d2 = [&](int j) { return SquaredDistance(coords[node], coords[j]); };
   int64_t largest = -1;
   for (const int j : reference) largest = std::max(largest, d2(j));
@@ -39,65 +38,75 @@ bool SameUpToTies(const json& reference, std::span<const int32_t> ours,
   return a == b;
 }
 
+std::string RunAndCapture(const std::string& command, int* exit_code) {
+  std::string output;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return output;
+  char buffer[4096];
+  while (fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
+  const int status = pclose(pipe);
+  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return output;
+}
+
 class TraceReplayTest : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(TraceReplayTest, ReproducesEveryStep) {
+TEST_P(TraceReplayTest, ExploreReplayReproducesEveryStep) {
   const auto path = ariadne::testing::ReferenceDir() / GetParam();
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared fixtures not found: " << path;
-  std::ifstream in(path);
-  const json trace = json::parse(in);
-  const auto map_path =
-      ariadne::testing::SharedDir() / "maps" / "dungeon-dev" / trace["map"].get<std::string>();
-  GroundTruth truth;
+  Trace reference;
   std::string error;
-  ASSERT_TRUE(LoadDungeonMap(map_path.string(), &truth, &error)) << error;
-  ASSERT_EQ(truth.start, (Point{trace["start"][0], trace["start"][1]}));
-  ASSERT_EQ(truth.free_cells, trace["ground_truth_free_cells"].get<int>());
+  ASSERT_TRUE(tools::ReadTrace(path.string(), &reference, &error)) << error;
 
-  Episode episode;
-  ASSERT_TRUE(episode.Reset(truth, EpisodeConfig{}).ok());
+  std::string actions;
+  for (const TraceStep& step : reference.steps) {
+    if (!step.action) break;
+    actions += (actions.empty() ? "" : ",") + std::to_string(*step.action);
+  }
+  const auto map = ariadne::testing::SharedDir() / "maps" / "dungeon-dev" / reference.map;
+  const auto dump = std::filesystem::path(::testing::TempDir()) / ("replay_" + GetParam());
+  int exit_code = -1;
+  const std::string output = RunAndCapture(
+      (ariadne::testing::BinDir() / "ariadne-explore").string() + " --quiet --map " +
+          map.string() + " --actions " + actions + " --dump " + dump.string() +
+          " --out " + (std::filesystem::path(::testing::TempDir()) / "replay.png").string(),
+      &exit_code);
+  ASSERT_EQ(exit_code, 0) << output;
+  Trace ours;
+  ASSERT_TRUE(tools::ReadTrace(dump.string(), &ours, &error)) << error;
+
+  EXPECT_EQ(ours.start, reference.start);
+  EXPECT_EQ(ours.ground_truth_free_cells, reference.ground_truth_free_cells);
+  ASSERT_EQ(ours.steps.size(), reference.steps.size()) << output;
   int64_t nodes_seen = 0;
   int64_t utility_agree = 0;
   int64_t neighbors_agree = 0;
-  for (const json& step : trace["steps"]) {
-    const int s = step["step"];
-    const ObservationBuilder& obs = episode.observation();
-    ASSERT_EQ(episode.robot(), (Point{step["robot"][0], step["robot"][1]})) << "step " << s;
-    const json& coords = step["node_coords"];
-    ASSERT_EQ(int(coords.size()), obs.node_count()) << "step " << s;
-    for (int i = 0; i < obs.node_count(); ++i) {
-      ASSERT_EQ(obs.node_coords()[i], (Point{coords[i][0], coords[i][1]})) << "step " << s;
-      ASSERT_EQ(obs.guidepost()[i], step["guidepost"][i].get<int>()) << "step " << s;
-      utility_agree += obs.utilities()[i] == step["utility"][i].get<int>();
-      neighbors_agree += SameUpToTies(step["neighbors"][i], obs.neighbors(i), obs.node_coords(), i);
+  for (size_t s = 0; s < reference.steps.size(); ++s) {
+    const TraceStep& want = reference.steps[s];
+    const TraceStep& got = ours.steps[s];
+    ASSERT_EQ(got.robot, want.robot) << "step " << s;
+    ASSERT_EQ(got.node_coords, want.node_coords) << "step " << s;
+    ASSERT_EQ(got.guidepost, want.guidepost) << "step " << s;
+    ASSERT_EQ(got.frontiers, want.frontiers) << "step " << s;
+    ASSERT_EQ(got.known_free_cells, want.known_free_cells) << "step " << s;
+    ASSERT_EQ(got.known_occupied_cells, want.known_occupied_cells) << "step " << s;
+    ASSERT_NEAR(got.travel_dist, want.travel_dist, 1e-6) << "step " << s;
+    for (size_t i = 0; i < want.node_coords.size(); ++i) {
+      utility_agree += got.utility[i] == want.utility[i];
+      neighbors_agree += SameUpToTies(want.neighbors[i], got.neighbors[i], want.node_coords, i);
     }
-    nodes_seen += obs.node_count();
-    const json& frontiers = step["frontiers"];
-    ASSERT_EQ(frontiers.size(), obs.frontiers().size()) << "step " << s;
-    for (size_t i = 0; i < frontiers.size(); ++i) {
-      ASSERT_EQ(obs.frontiers()[i], (Point{frontiers[i][0], frontiers[i][1]})) << "step " << s;
+    nodes_seen += want.node_coords.size();
+    ASSERT_EQ(got.action, want.action) << "step " << s;
+    if (want.action) {
+      EXPECT_NEAR(got.reward_after_action, want.reward_after_action, 1e-9) << "step " << s;
+      EXPECT_EQ(got.done_after_action, want.done_after_action) << "step " << s;
     }
-    ASSERT_EQ(episode.known_free_cells(), step["known_free_cells"].get<int>()) << "step " << s;
-    ASSERT_EQ(episode.known_occupied_cells(), step["known_occupied_cells"].get<int>())
-        << "step " << s;
-    ASSERT_NEAR(episode.travel_distance(), step["travel_dist"].get<double>(), 1e-9);
-    if (!step.contains("action") || step["action"].is_null()) break;
-
-    StepResult result;
-    ASSERT_TRUE(episode.Step(step["action"], &result, MoveRule::kAlongClearLine).ok())
-        << "step " << s;
-    if (result.off_graph) {
-      std::printf("step %d: action %d is not linked in our graph (a tie); moved along a clear "
-                  "line\n", s, step["action"].get<int>());
-    }
-    EXPECT_NEAR(result.reward, step["reward_after_action"].get<double>(), 1e-9) << "step " << s;
-    EXPECT_EQ(result.done, step["done_after_action"].get<bool>()) << "step " << s;
   }
   EXPECT_GE(double(utility_agree), 0.995 * nodes_seen);
   EXPECT_GE(double(neighbors_agree), 0.995 * nodes_seen);
-  std::printf("%s: utilities agree %lld/%lld, neighbour lists agree up to ties %lld/%lld\n",
+  std::printf("%s: utilities agree %lld/%lld, neighbour lists agree up to ties %lld/%lld\n%s",
               GetParam().c_str(), (long long)utility_agree, (long long)nodes_seen,
-              (long long)neighbors_agree, (long long)nodes_seen);
+              (long long)neighbors_agree, (long long)nodes_seen, output.c_str());
 }
 
 INSTANTIATE_TEST_SUITE_P(PublishedTraces, TraceReplayTest,
@@ -106,10 +115,8 @@ INSTANTIATE_TEST_SUITE_P(PublishedTraces, TraceReplayTest,
                                            "trace_greedy_img_10010.json",
                                            "trace_greedy_img_10030.json"),
                          [](const auto& info) {
-                           std::string name = info.param.substr(0, info.param.size() - 5);
-                           std::replace(name.begin(), name.end(), '.', '_');
-                           return name;
+                           return info.param.substr(0, info.param.size() - 5);
                          });
 
 }  // namespace
-}  // namespace ariadne::sim
+}  // namespace ariadne

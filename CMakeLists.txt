@@ -14,10 +14,18 @@ endif()
 option(ARIADNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ARIADNE_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(ARIADNE_BUILD_TOOLS "Build the simulator, tools and trainer (need OpenCV)" ON)
+# The network kernels are written for the compiler to vectorise; -march=native
+# lets it use the build machine's vector units (AVX-512 here). Turn it off to
+# build for another machine.
+option(ARIADNE_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+if(ARIADNE_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 # Where ../shared (maps, reference fixtures) lives; tests skip when it is absent.
 set(ARIADNE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Shared data folder")
 
+add_subdirectory(schema)
 add_subdirectory(runtime)
 if(ARIADNE_BUILD_TOOLS)
   add_subdirectory(sim)

@@ -1,14 +1,20 @@
 add_library(ariadne_runtime
+  src/attention_network.cc
+  src/dense_kernels.cc
   src/grid_view.cc
   src/line_of_sight.cc
+  src/model.cc
   src/nearest_frontier_planner.cc
   src/observation_builder.cc
   src/observation_config.cc
+  src/planner.cc
+  src/policy_planner.cc
   src/status.cc
 )
 add_library(ariadne::runtime ALIAS ariadne_runtime)
 target_include_directories(ariadne_runtime
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ariadne_runtime PUBLIC ariadne::schema)
 # The runtime is firmware-side: no exceptions, no RTTI.
 target_compile_options(ariadne_runtime PRIVATE -Wall -Wextra -Wpedantic -fno-exceptions -fno-rtti)

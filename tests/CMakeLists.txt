@@ -2,7 +2,10 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(ariadne_tests
+  runtime/attention_network_test.cc
+  runtime/dense_kernels_test.cc
   runtime/grid_view_test.cc
+  runtime/model_test.cc
   runtime/nearest_frontier_planner_test.cc
   runtime/observation_builder_test.cc
   sim/episode_test.cc
@@ -11,22 +14,25 @@ add_executable(ariadne_tests
   sim/map_png_test.cc
   tools/cli_parse_test.cc
   tools/explore_cli_test.cc
+  tools/model_tool_test.cc
+  tools/model_writer_test.cc
+  tools/pth_reader_test.cc
   integration/incremental_vs_full_test.cc
   integration/trace_replay_test.cc
 )
-target_include_directories(ariadne_tests PRIVATE ${PROJECT_SOURCE_DIR})
+# runtime/src for the private kernel headers that tests check directly.
+target_include_directories(ariadne_tests PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/runtime/src)
 target_link_libraries(ariadne_tests PRIVATE ariadne::tools_common GTest::gtest GTest::gtest_main)
 target_compile_definitions(ariadne_tests PRIVATE
   ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}"
   ARIADNE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 target_compile_options(ariadne_tests PRIVATE -Wall -Wextra)
-add_dependencies(ariadne_tests ariadne-explore ariadne-mapgen)
-# Tests whose name contains "Slow" carry the label "slow" and stay out of the
-# default run (ctest -LE slow).
+add_dependencies(ariadne_tests ariadne-explore ariadne-mapgen ariadne-model)
 gtest_discover_tests(ariadne_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 # Replaces the global operator new to count allocations, so it is a binary of its own.
 add_executable(ariadne_allocation_tests runtime/allocation_test.cc)
-target_link_libraries(ariadne_allocation_tests PRIVATE ariadne::sim GTest::gtest GTest::gtest_main)
+target_include_directories(ariadne_allocation_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(ariadne_allocation_tests PRIVATE ariadne::tools_common GTest::gtest GTest::gtest_main)
 target_compile_options(ariadne_allocation_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(ariadne_allocation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

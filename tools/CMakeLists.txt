@@ -1,8 +1,11 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 add_library(ariadne_tools_common
   common/cli_parse.cc
+  common/model_writer.cc
+  common/pth_reader.cc
   common/render.cc
   common/trace_json.cc
 )
@@ -10,7 +13,8 @@ add_library(ariadne::tools_common ALIAS ariadne_tools_common)
 target_include_directories(ariadne_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(ariadne_tools_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(ariadne_tools_common
-  PUBLIC ariadne::sim ariadne::runtime nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  PUBLIC ariadne::sim ariadne::runtime nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+  PRIVATE ZLIB::ZLIB)
 target_compile_options(ariadne_tools_common PRIVATE -Wall -Wextra)
 
 add_executable(ariadne-explore explore/main.cc)
@@ -20,3 +24,8 @@ target_compile_options(ariadne-explore PRIVATE -Wall -Wextra)
 add_executable(ariadne-mapgen mapgen/main.cc)
 target_link_libraries(ariadne-mapgen PRIVATE ariadne::sim)
 target_compile_options(ariadne-mapgen PRIVATE -Wall -Wextra)
+
+add_executable(ariadne-model model/main.cc)
+target_link_libraries(ariadne-model PRIVATE ariadne::tools_common)
+target_compile_definitions(ariadne-model PRIVATE ARIADNE_VERSION="${PROJECT_VERSION}")
+target_compile_options(ariadne-model PRIVATE -Wall -Wextra)

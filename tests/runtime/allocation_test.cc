@@ -1,6 +1,8 @@
 // The runtime must not touch the heap after Init(): this binary replaces the
-// global operator new and counts every call made between Init() and the end
-// of whole episodes.
+// global operator new and interposes malloc, calloc, realloc and the aligned
+// allocators (glibc lets a program define them; the originals stay reachable
+// as __libc_*), and counts every call made between Init() and the end of
+// whole episodes.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -10,21 +12,53 @@
 
 #include "ariadne/nearest_frontier_planner.h"
 #include "ariadne/observation_builder.h"
+#include "ariadne/planner.h"
 #include "ariadne/sim/lidar.h"
 #include "ariadne/sim/map_generator.h"
+#include "tools/common/model_writer.h"
 
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
-void* operator new(size_t size) {
+extern "C" {
+void* __libc_malloc(size_t size);
+void* __libc_calloc(size_t count, size_t size);
+void* __libc_realloc(void* p, size_t size);
+void* __libc_memalign(size_t alignment, size_t size);
+void __libc_free(void* p);
+
+void* malloc(size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(size_t count, size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, size);
+}
+void* memalign(size_t alignment, size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(size_t alignment, size_t size) { return memalign(alignment, size); }
+int posix_memalign(void** out, size_t alignment, size_t size) {
+  *out = memalign(alignment, size);
+  return *out != nullptr ? 0 : 12;  // ENOMEM
+}
+void free(void* p) { __libc_free(p); }
+}  // extern "C"
+
+// operator new goes through the counted malloc above.
+void* operator new(size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](size_t size) { return operator new(size); }
 void* operator new(size_t size, const std::nothrow_t&) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
   return std::malloc(size == 0 ? 1 : size);
 }
 void* operator new[](size_t size, const std::nothrow_t& tag) noexcept {
@@ -67,12 +101,61 @@ TEST(AllocationTest, ObservationAndPlannerAllocateNothingAfterInit) {
   EXPECT_EQ(g_allocations.load() - before, 0);
 }
 
+TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
+  const sim::GroundTruth truth =
+      sim::GenerateDungeonMap({.level = sim::MapLevel::kMedium, .seed = 9});
+  std::vector<uint8_t> bytes;
+  std::string error;
+  const NetworkConfig network;
+  ASSERT_TRUE(tools::BuildModelFile(network, ObservationConfig{}, 80,
+                                    tools::InitTensors(network, NetworkRole::kPolicy, 2), {},
+                                    tools::Provenance{}, &bytes, &error))
+      << error;
+  Model model;
+  ASSERT_TRUE(model.Load(bytes).ok());
+  std::vector<uint8_t> belief(truth.cells.size(), kCellUnknown);
+  // A robot's ROS grid: -1 unknown, 0 free, 100 occupied, read in place.
+  const GridView view{belief.data(), truth.width, truth.height, truth.width,
+                      CellEncoding::kRosOccupancy, 65};
+  std::vector<uint8_t> published(truth.cells.size());
+  auto to_ros = [&] {
+    for (size_t i = 0; i < published.size(); ++i) {
+      belief[i] = published[i] == kCellFree      ? 0
+                  : published[i] == kCellUnknown ? uint8_t(int8_t(-1))
+                                                 : 100;
+    }
+  };
+  Planner planner;
+  ASSERT_TRUE(planner.Init(model, PlannerConfig{.max_nodes = 901, .greedy = false}).ok());
+
+  const long before = g_allocations.load();
+  int steps = 0;
+  for (int episode = 0; episode < 2; ++episode) {
+    std::fill(published.begin(), published.end(), kCellUnknown);
+    sim::ApplyLidarScan(truth, truth.start, sim::LidarConfig{}, published.data());
+    to_ros();
+    ASSERT_TRUE(planner.Reset(view, truth.start).ok());
+    for (int step = 0; step < 128; ++step, ++steps) {
+      PlanResult plan;
+      ASSERT_TRUE(planner.Plan(&plan).ok());
+      const sim::ScanResult scan =
+          sim::ApplyLidarScan(truth, plan.target, sim::LidarConfig{}, published.data());
+      to_ros();
+      ASSERT_TRUE(planner.Update(view, plan.target, scan.changed).ok());
+    }
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(steps, 256);
+}
+
 TEST(AllocationTest, CounterSeesAllocations) {
   // Guards the test above against a counter that never counts.
   const long before = g_allocations.load();
   auto* p = new std::vector<int>(10);
   delete p;
-  EXPECT_GE(g_allocations.load() - before, 2);
+  void* raw = std::malloc(64);
+  std::free(raw);
+  EXPECT_GE(g_allocations.load() - before, 3);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // ariadne-explore: runs one exploration episode in the published setting
 // (reference-setting.md) on a DungeonMaps PNG or a generated map, driven by the
-// nearest-frontier planner or by a fixed list of actions, and writes pictures,
+// nearest-frontier planner, the learned policy of a model file or a fixed list
+// of actions, and writes pictures,
 // a video or a trace of it.
 //
 // Exit status: 0 on success, 2 for a bad command line, 1 for a failure while
@@ -14,12 +15,15 @@
 #include <string>
 #include <vector>
 
+#include "ariadne/model.h"
 #include "ariadne/nearest_frontier_planner.h"
+#include "ariadne/policy_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/sim/map_png.h"
 #include "tools/common/cli_parse.h"
+#include "tools/common/model_writer.h"
 #include "tools/common/render.h"
 #include "tools/common/trace_json.h"
 
@@ -28,13 +32,17 @@ namespace {
 
 constexpr char kUsage[] =
     "usage: ariadne-explore (--map FILE.png | --generate easy|medium|complex [--seed S])\n"
-    "                       [--planner nearest] [--actions 12,40,7] [--dump FILE.json]\n"
+    "                       [--planner nearest | --planner ariadne --model M.ariadne [--sample]]\n"
+    "                       [--actions 12,40,7] [--dump FILE.json]\n"
     "                       [--out RUN.png] [--frames DIR | --video FILE.mp4]\n"
     "                       [--max-steps N] [--done-rule test|train] [--full-rebuild] [--quiet]\n"
     "\n"
     "  --map FILE.png     a 640 x 480 DungeonMaps PNG with a yellow start square\n"
     "  --generate LEVEL   a generated dungeon map; --seed S picks it (default 1)\n"
-    "  --planner nearest  nearest-frontier planner (the default)\n"
+    "  --planner NAME     nearest: nearest-frontier planner (the default);\n"
+    "                     ariadne: the learned policy of --model, greedy unless --sample\n"
+    "  --model FILE       a model file (ariadne-model import or init)\n"
+    "  --sample           sample the policy (seeded by --policy-seed, default 1)\n"
     "  --actions LIST     move to these node indices in order instead of planning; a node\n"
     "                     that is not a neighbour is accepted along a clear line\n"
     "  --dump FILE.json   write the episode trace in the reference fixtures' format\n"
@@ -59,6 +67,10 @@ struct Options {
   uint64_t seed = 1;
   bool seed_given = false;
   std::optional<std::vector<int>> actions;
+  bool use_policy = false;
+  std::string model_path;
+  bool sample = false;
+  uint64_t policy_seed = 1;
   std::string dump_path;
   std::string out_path = "run.png";
   std::string frames_dir;
@@ -106,10 +118,20 @@ Options ParseArgs(int argc, char** argv) {
       options.seed_given = true;
     } else if (arg == "--planner") {
       const std::string text = value();
-      if (text != "nearest") {
-        throw UsageError("--planner: '" + text + "' is not a planner (only 'nearest')");
+      if (text != "nearest" && text != "ariadne") {
+        throw UsageError("--planner: '" + text + "' is not a planner (nearest or ariadne)");
       }
+      options.use_policy = text == "ariadne";
       planner_given = true;
+    } else if (arg == "--model") {
+      options.model_path = value();
+    } else if (arg == "--sample") {
+      no_value();
+      options.sample = true;
+    } else if (arg == "--policy-seed") {
+      if (!ParseUint64(value(), &options.policy_seed, &error)) {
+        throw UsageError("--policy-seed: " + error);
+      }
     } else if (arg == "--actions") {
       std::vector<int> actions;
       if (!ParseActionList(value(), &actions, &error)) throw UsageError("--actions: " + error);
@@ -157,6 +179,10 @@ Options ParseArgs(int argc, char** argv) {
   if (planner_given && options.actions) {
     throw UsageError("--planner and --actions exclude each other");
   }
+  if (options.use_policy == options.model_path.empty()) {
+    throw UsageError("--planner ariadne needs --model, and --model needs --planner ariadne");
+  }
+  if (options.sample && !options.use_policy) throw UsageError("--sample needs --planner ariadne");
   if (!options.frames_dir.empty() && !options.video_path.empty()) {
     throw UsageError("--frames and --video exclude each other");
   }
@@ -211,6 +237,17 @@ class FrameSink {
 
 int Run(const Options& options) {
   sim::EpisodeConfig config;
+  // The learned policy sees the observation it was trained with.
+  std::vector<uint8_t> model_bytes;
+  Model model;
+  if (options.use_policy) {
+    std::string error;
+    if (!ReadFileBytes(options.model_path, &model_bytes, &error)) return Fail(error);
+    if (const Status s = model.Load(model_bytes); !s.ok()) {
+      return Fail(options.model_path + ": " + s.message());
+    }
+    config.observation = model.observation();
+  }
   config.done_rule = options.done_rule;
   if (options.max_steps) config.max_steps = *options.max_steps;
   if (options.full_rebuild) config.update_mode = UpdateMode::kFullRebuild;
@@ -236,11 +273,13 @@ int Run(const Options& options) {
     return Fail(std::string("cannot start the episode on ") + truth.name + ": " + s.message());
   }
   NearestFrontierPlanner planner;
+  PolicyPlanner policy;
   if (!options.actions) {
-    if (const Status s = planner.Init(config.observation.max_nodes, config.observation.k);
-        !s.ok()) {
-      return Fail(std::string("cannot set up the planner: ") + s.message());
-    }
+    const Status s =
+        options.use_policy
+            ? policy.Init(model, config.observation.max_nodes, !options.sample, options.policy_seed)
+            : planner.Init(config.observation.max_nodes, config.observation.k);
+    if (!s.ok()) return Fail(std::string("cannot set up the planner: ") + s.message());
   }
 
   TraceRecorder recorder;
@@ -270,6 +309,12 @@ int Run(const Options& options) {
                     " names no node (the graph has " + std::to_string(obs.node_count()) +
                     " nodes)");
       }
+    } else if (options.use_policy) {
+      PlanResult plan;
+      if (const Status s = policy.Plan(obs, &plan); !s.ok()) {
+        return Fail("step " + std::to_string(step) + ": policy failed: " + s.message());
+      }
+      target = plan.node;
     } else {
       const Status s = planner.Plan(obs, &target);
       if (s.code() == StatusCode::kFailedPrecondition) {

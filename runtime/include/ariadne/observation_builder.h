@@ -86,6 +86,10 @@ class ObservationBuilder {
   std::span<const int32_t> neighbors(int node) const {
     return {neighbors_ + size_t(node) * config_.k, size_t(neighbor_count_[node])};
   }
+  // All lists as one node_count() x config().k table (row i holds
+  // neighbor_counts()[i] entries), the layout GraphInput takes.
+  const int32_t* neighbor_table() const { return neighbors_; }
+  const uint8_t* neighbor_counts() const { return neighbor_count_; }
   // Frontier cells at full resolution (down-sampled cell times the factor),
   // ascending x, then y.
   std::span<const Point> frontiers() const { return {frontiers_, size_t(frontier_count_)}; }

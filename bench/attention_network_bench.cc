@@ -1,0 +1,155 @@
+// The attention network's forward pass at the published sizes (d = 128,
+// 8 heads, 6 encoder layers, k = 20), single thread, with the machine's limits
+// beside it: a register-only FMA loop (the core's peak) and our GEMM kernel at
+// the network's shapes.
+#include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
+
+#include "ariadne/attention_network.h"
+#include "dense_kernels.h"
+#include "tools/common/model_writer.h"
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+namespace ariadne {
+namespace {
+
+// Floating-point operations of one policy forward pass with n nodes
+// (multiply-adds count 2; softmax, LayerNorm and tanh are left out).
+double PolicyFlops(const NetworkConfig& c, int n) {
+  const double d = c.embedding_dim;
+  const double ff = c.feed_forward_dim;
+  const double encoder = 2.0 * n * (4 * d * d + 2 * d * ff) + 4.0 * n * c.k * d;
+  const double decoder = 2.0 * n * 2 * d * d + 4.0 * n * d + 2.0 * (4 * d * d + 2 * d * ff);
+  const double head = 2.0 * (3 * d * d + c.k * d);
+  return c.encoder_layers * encoder + c.decoder_layers * decoder + head + 2.0 * n * 4 * d;
+}
+
+const std::vector<uint8_t>& InitModelBytes() {
+  static const std::vector<uint8_t> bytes = [] {
+    std::vector<uint8_t> out;
+    std::string error;
+    const NetworkConfig config;
+    tools::BuildModelFile(config, ObservationConfig{}, 80,
+                          tools::InitTensors(config, NetworkRole::kPolicy, 1),
+                          tools::InitTensors(config, NetworkRole::kCritic, 1), tools::Provenance{},
+                          &out, &error);
+    return out;
+  }();
+  return bytes;
+}
+
+// n nodes on a lattice, each linked to its k nearest (itself first), as the
+// viewpoint graph is.
+struct LatticeGraph {
+  std::vector<float> features;
+  std::vector<int32_t> neighbors;
+  std::vector<uint8_t> counts;
+  GraphInput input;
+  LatticeGraph(int n, int k) : features(size_t(n) * 4), neighbors(size_t(n) * k), counts(n, uint8_t(k)) {
+    const int cols = 20;
+    for (int i = 0; i < n; ++i) {
+      features[i * 4 + 0] = float(i % cols) * 22.0f / 640.0f;
+      features[i * 4 + 1] = float(i / cols) * 16.5f / 640.0f;
+      features[i * 4 + 2] = float((i * 13) % 40) / 50.0f;
+      features[i * 4 + 3] = float(i % 9 == 0);
+      std::vector<std::pair<float, int>> by_distance;
+      for (int j = 0; j < n; ++j) {
+        const float dx = features[i * 4] - features[j * 4];
+        const float dy = features[i * 4 + 1] - features[j * 4 + 1];
+        by_distance.push_back({dx * dx + dy * dy, j});
+      }
+      std::partial_sort(by_distance.begin(), by_distance.begin() + std::min(n, k), by_distance.end());
+      counts[i] = uint8_t(std::min(n, k));
+      for (int a = 0; a < counts[i]; ++a) neighbors[size_t(i) * k + a] = by_distance[a].second;
+    }
+    input = {n, features.data(), neighbors.data(), counts.data(), k, n / 2};
+  }
+};
+
+void BM_PolicyForward(benchmark::State& state) {
+  const int n = int(state.range(0));
+  Model model;
+  AttentionNetwork policy;
+  if (!model.Load(InitModelBytes()).ok() ||
+      !policy.Init(model, NetworkRole::kPolicy, 360).ok()) {
+    state.SkipWithError("could not build the init model");
+    return;
+  }
+  const LatticeGraph graph(n, model.network().k);
+  for (auto _ : state) {
+    if (!policy.Forward(graph.input).ok()) {
+      state.SkipWithError("Forward failed");
+      return;
+    }
+    benchmark::DoNotOptimize(policy.log_probs().data());
+  }
+  state.counters["GFLOP/s"] = benchmark::Counter(
+      PolicyFlops(model.network(), n) * double(state.iterations()), benchmark::Counter::kIsRate,
+      benchmark::Counter::kIs1000);
+  state.counters["arena_MiB"] = double(policy.arena_used_bytes()) / (1 << 20);
+}
+BENCHMARK(BM_PolicyForward)
+    ->Arg(50)   // a young graph
+    ->Arg(100)
+    ->Arg(200)  // a typical mid-episode graph
+    ->Arg(360)  // the training padding, the published worst case
+    ->Unit(benchmark::kMillisecond);
+
+// The network's dense shapes through our GEMM kernel, 368 node columns.
+void BM_Gemm(benchmark::State& state) {
+  const int out = int(state.range(0));
+  const int in = int(state.range(1));
+  const int cols = 360;
+  const int ld = internal::PaddedColumns(cols);
+  std::vector<float> w(size_t(out) * in, 0.01f);
+  std::vector<float> bias(out, 0.1f);
+  std::vector<float> x(size_t(in) * ld, 0.5f);
+  std::vector<float> y(size_t(out) * ld);
+  for (auto _ : state) {
+    internal::Gemm({w.data(), in, 1}, bias.data(), out, in, x.data(), ld, cols, y.data(), ld,
+                   internal::GemmOutput::kStore);
+    benchmark::DoNotOptimize(y.data());
+  }
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(2.0 * out * in * cols * double(state.iterations()),
+                         benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_Gemm)
+    ->Args({512, 128})  // feed-forward 0
+    ->Args({128, 512})  // feed-forward 2
+    ->Args({128, 128})  // attention output
+    ->Args({16, 128});  // one head's projection
+
+// The core's limit: independent FMA chains held in registers, no memory.
+void BM_FmaPeak(benchmark::State& state) {
+#if defined(__AVX512F__)
+  constexpr int kChains = 16;
+  constexpr int kSteps = 1024;
+  __m512 acc[kChains];
+  for (int i = 0; i < kChains; ++i) acc[i] = _mm512_set1_ps(float(i));
+  const __m512 a = _mm512_set1_ps(0.999f);
+  const __m512 b = _mm512_set1_ps(0.001f);
+  for (auto _ : state) {
+    for (int s = 0; s < kSteps; ++s) {
+      for (int i = 0; i < kChains; ++i) acc[i] = _mm512_fmadd_ps(acc[i], a, b);
+    }
+    for (int i = 0; i < kChains; ++i) benchmark::DoNotOptimize(acc[i]);
+  }
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(2.0 * 16 * kChains * kSteps * double(state.iterations()),
+                         benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
+#else
+  state.SkipWithError("built without AVX-512");
+  for (auto _ : state) {
+  }
+#endif
+}
+BENCHMARK(BM_FmaPeak);
+
+}  // namespace
+}  // namespace ariadne

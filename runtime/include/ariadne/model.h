@@ -1,0 +1,104 @@
+// A model file: the attention networks' architecture, the observation
+// settings they were trained with, their weights and their provenance, in the
+// flatbuffers schema schema/model.fbs.
+//
+// Load() verifies the buffer once (flatbuffers Verifier, schema version,
+// every tensor present with the shape the architecture implies, finite
+// values, checksum) and then reads the weights in place: the caller's bytes
+// must stay alive and unchanged, and 4-byte aligned, for as long as the Model
+// and any network bound to it are used.
+#ifndef ARIADNE_MODEL_H_
+#define ARIADNE_MODEL_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "ariadne/observation_config.h"
+#include "ariadne/status.h"
+
+namespace ariadne {
+
+namespace schema {
+struct Model;
+}  // namespace schema
+
+// Files with a schema_version above this are rejected; older or equal are read.
+inline constexpr uint32_t kModelSchemaVersion = 1;
+
+// Sizes of the published network (reference-setting.md, "Network").
+struct NetworkConfig {
+  int input_dim = 4;
+  int embedding_dim = 128;  // d.
+  int heads = 8;            // d must be a multiple of heads.
+  int encoder_layers = 6;
+  int decoder_layers = 1;
+  int feed_forward_dim = 512;
+  int k = 20;               // Neighbour list length, the action count.
+  int max_nodes = 360;      // Node padding used in training.
+  float tanh_clip = 10.0f;  // Pointer logits are tanh_clip * tanh(q . k / sqrt(d)).
+
+  Status Validate() const;
+  friend bool operator==(const NetworkConfig&, const NetworkConfig&) = default;
+};
+
+enum class NetworkRole : uint8_t {
+  kPolicy = 0,  // PolicyNet: log-probabilities over the current node's neighbours.
+  kCritic = 1,  // QNet: one Q value per neighbour.
+};
+
+inline constexpr int kMaxTensorRank = 4;
+inline constexpr int kMaxTensorName = 80;
+
+// A float32 tensor read in place; data is null when absent.
+struct TensorView {
+  const float* data = nullptr;
+  int rank = 0;
+  int32_t shape[kMaxTensorRank] = {};
+  size_t size() const;  // The product of shape; 0 when data is null.
+};
+
+// One tensor a network needs: its PyTorch state_dict name and shape.
+struct TensorSpec {
+  char name[kMaxTensorName] = {};
+  int rank = 0;
+  int32_t shape[kMaxTensorRank] = {};
+};
+
+// The tensors a network of `role` with `config` consists of, in the
+// state_dict's order: index in [0, ExpectedTensorCount()). The count is 0 and
+// ExpectedTensor() fails (with config.Validate()'s status) for an invalid config.
+int ExpectedTensorCount(const NetworkConfig& config, NetworkRole role);
+Status ExpectedTensor(const NetworkConfig& config, NetworkRole role, int index, TensorSpec* out);
+
+// FNV-1a (64 bit) over the raw bytes of every tensor of both networks, in file order.
+uint64_t WeightsChecksum(std::span<const uint8_t> bytes, uint64_t seed = 0xcbf29ce484222325ull);
+
+class Model {
+ public:
+  Model() = default;
+
+  Status Load(std::span<const uint8_t> bytes);
+
+  bool loaded() const { return model_ != nullptr; }
+  const NetworkConfig& network() const { return network_; }
+  // The observation settings the model was trained with.
+  const ObservationConfig& observation() const { return observation_; }
+  bool has_critic() const { return has_critic_; }
+  // The tensor called `name` (state_dict name) of `role`; data null if absent
+  // or not loaded. A linear scan with string compares: for binding weights at
+  // Init() time, not for hot paths.
+  TensorView tensor(NetworkRole role, const char* name) const;
+  // The generated flatbuffers accessor, for tools (provenance, listing).
+  const schema::Model* flatbuffer() const { return model_; }
+
+ private:
+  const schema::Model* model_ = nullptr;
+  NetworkConfig network_;
+  ObservationConfig observation_;
+  bool has_critic_ = false;
+};
+
+}  // namespace ariadne
+
+#endif  // ARIADNE_MODEL_H_

@@ -1,0 +1,66 @@
+// Picks the next viewpoint with the learned ARiADNE policy (Cao et al., ICRA
+// 2023) from an observation someone else keeps: the same shape of call as
+// NearestFrontierPlanner::Plan(), so the simulator and the tools can swap
+// planners. Robots use Planner (planner.h), which owns the observation too.
+#ifndef ARIADNE_POLICY_PLANNER_H_
+#define ARIADNE_POLICY_PLANNER_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "ariadne/attention_network.h"
+#include "ariadne/geometry.h"
+#include "ariadne/model.h"
+#include "ariadne/observation_builder.h"
+#include "ariadne/status.h"
+
+namespace ariadne {
+
+struct PlanResult {
+  int node = -1;    // Node index of the next viewpoint.
+  Point target;     // Its coordinates.
+  int action = -1;  // Its index in the current node's neighbour list.
+  // The policy's k log-probabilities (masked entries about -1e8); valid until
+  // the next Plan().
+  std::span<const float> log_probs;
+};
+
+class PolicyPlanner {
+ public:
+  PolicyPlanner();
+  ~PolicyPlanner();
+  PolicyPlanner(const PolicyPlanner&) = delete;
+  PolicyPlanner& operator=(const PolicyPlanner&) = delete;
+
+  static size_t RequiredArenaBytes(const Model& model, int max_nodes);
+
+  // Binds the model's policy for graphs of up to `max_nodes` nodes. Greedy
+  // (argmax, as in the paper's tests) or sampled with a generator seeded by
+  // `seed`. `model` must outlive the planner.
+  Status Init(const Model& model, int max_nodes, bool greedy, uint64_t seed,
+              std::span<std::byte> arena = {});
+  // Restarts the sampling sequence from the seed.
+  void Reset() { rng_state_ = seed_; }
+
+  // kFailedPrecondition when every action is masked.
+  Status Plan(const ObservationBuilder& observation, PlanResult* result);
+
+  const AttentionNetwork& policy() const { return policy_; }
+  size_t arena_used_bytes() const { return arena_used_; }
+
+ private:
+  AttentionNetwork policy_;
+  std::unique_ptr<std::byte[]> owned_arena_;
+  size_t arena_used_ = 0;
+  float* features_ = nullptr;
+  int max_nodes_ = 0;
+  bool greedy_ = true;
+  uint64_t seed_ = 0;
+  uint64_t rng_state_ = 0;
+};
+
+}  // namespace ariadne
+
+#endif  // ARIADNE_POLICY_PLANNER_H_

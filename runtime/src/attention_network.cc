@@ -1,0 +1,517 @@
+#include "ariadne/attention_network.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <new>
+
+#include "dense_kernels.h"
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+namespace ariadne {
+namespace {
+
+using internal::Gemm;
+using internal::GemmOutput;
+using internal::LayerNormColumns;
+using internal::PaddedColumns;
+using internal::StridedWeights;
+using internal::Transpose;
+
+constexpr int kMaxEncoderLayers = 16;
+constexpr int kMaxDecoderLayers = 4;
+constexpr float kMasked = -1e8f;  // The published masked_fill value.
+constexpr size_t kAlign = 64;
+
+size_t AlignUp(size_t n) { return (n + kAlign - 1) / kAlign * kAlign; }
+
+// Activation sizes, in floats, for `config` and `max_nodes`.
+struct Sizes {
+  size_t columns, node_matrix, hidden, small;
+};
+
+Sizes MakeSizes(const NetworkConfig& c, int max_nodes) {
+  Sizes s;
+  s.columns = size_t(PaddedColumns(max_nodes));
+  s.node_matrix = size_t(c.embedding_dim) * s.columns;
+  s.hidden = size_t(c.feed_forward_dim) * s.columns;
+  // Decoder vectors (d each, a dozen of them), the feed-forward hidden vector,
+  // attention scores over all nodes per head, and per-action scratch.
+  s.small = 16 * size_t(c.embedding_dim) + size_t(c.feed_forward_dim) +
+            size_t(c.heads) * s.columns + 4 * size_t(c.k);
+  return s;
+}
+
+#if defined(__AVX512F__)
+// exp(x) for x <= 0 on 16 lanes (x = -inf gives 0): 2^n e^r with
+// |r| <= ln2 / 2 and a degree-6 polynomial, about 2 ulp from expf.
+inline __m512 Exp16(__m512 x) {
+  x = _mm512_max_ps(x, _mm512_set1_ps(-87.0f));
+  const __m512 n = _mm512_roundscale_ps(_mm512_mul_ps(x, _mm512_set1_ps(1.44269504f)),
+                                        _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+  __m512 r = _mm512_fnmadd_ps(n, _mm512_set1_ps(0.693359375f), x);
+  r = _mm512_fnmadd_ps(n, _mm512_set1_ps(-2.12194440e-4f), r);
+  __m512 p = _mm512_set1_ps(1.9875691500e-4f);
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.3981999507e-3f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(8.3334519073e-3f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(4.1665795894e-2f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.6666665459e-1f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(5.0000001201e-1f));
+  p = _mm512_fmadd_ps(p, _mm512_mul_ps(r, r), _mm512_add_ps(r, _mm512_set1_ps(1.0f)));
+  return _mm512_scalef_ps(p, n);
+}
+#endif
+
+// One node's multi-head attention over its neighbour list: for each head,
+// softmax(scale * q . k_j) over the list, then the weighted sum of the v_j.
+// Rows of `keys` and `values` are node-major, d floats each.
+void NeighbourAttention(const float* query, const float* keys, const float* values, int d,
+                        int heads, const int32_t* list, int count, float scale, float* out) {
+  const int dh = d / heads;
+  float scores[256];
+#if defined(__AVX512F__)
+  if (dh == 16 && count <= 32) {
+    // Lanes past `count` are masked off: their scores never count.
+    const __mmask16 low = count >= 16 ? 0xFFFF : __mmask16((1u << count) - 1);
+    const __mmask16 high = count > 16 ? __mmask16((1u << (count - 16)) - 1) : 0;
+    for (int h = 0; h < heads; ++h) {
+      const __m512 q = _mm512_loadu_ps(query + h * 16);
+      for (int j = 0; j < count; ++j) {
+        const __m512 k = _mm512_loadu_ps(keys + size_t(list[j]) * d + h * 16);
+        scores[j] = scale * _mm512_reduce_add_ps(_mm512_mul_ps(q, k));
+      }
+      const __m512 neg = _mm512_set1_ps(-INFINITY);
+      __m512 s0 = _mm512_mask_loadu_ps(neg, low, scores);
+      __m512 s1 = _mm512_mask_loadu_ps(neg, high, scores + 16);
+      const __m512 top = _mm512_set1_ps(_mm512_reduce_max_ps(_mm512_max_ps(s0, s1)));
+      s0 = _mm512_maskz_mov_ps(low, Exp16(_mm512_sub_ps(s0, top)));
+      s1 = _mm512_maskz_mov_ps(high, Exp16(_mm512_sub_ps(s1, top)));
+      const float inv_sum = 1.0f / _mm512_reduce_add_ps(_mm512_add_ps(s0, s1));
+      _mm512_storeu_ps(scores, _mm512_mul_ps(s0, _mm512_set1_ps(inv_sum)));
+      _mm512_storeu_ps(scores + 16, _mm512_mul_ps(s1, _mm512_set1_ps(inv_sum)));
+      __m512 acc = _mm512_setzero_ps();
+      for (int j = 0; j < count; ++j) {
+        const __m512 v = _mm512_loadu_ps(values + size_t(list[j]) * d + h * 16);
+        acc = _mm512_fmadd_ps(_mm512_set1_ps(scores[j]), v, acc);
+      }
+      _mm512_storeu_ps(out + h * 16, acc);
+    }
+    return;
+  }
+#endif
+  for (int h = 0; h < heads; ++h) {
+    const float* qh = query + h * dh;
+    float top = -INFINITY;
+    for (int j = 0; j < count; ++j) {
+      const float* kj = keys + size_t(list[j]) * d + h * dh;
+      float dot = 0.0f;
+      for (int t = 0; t < dh; ++t) dot += qh[t] * kj[t];
+      scores[j] = scale * dot;
+      top = std::max(top, scores[j]);
+    }
+    float sum = 0.0f;
+    for (int j = 0; j < count; ++j) sum += (scores[j] = std::exp(scores[j] - top));
+    float* oh = out + h * dh;
+    for (int t = 0; t < dh; ++t) oh[t] = 0.0f;
+    for (int j = 0; j < count; ++j) {
+      const float p = scores[j] / sum;
+      const float* vj = values + size_t(list[j]) * d + h * dh;
+      for (int t = 0; t < dh; ++t) oh[t] += p * vj[t];
+    }
+  }
+}
+
+}  // namespace
+
+struct AttentionNetwork::Weights {
+  struct Layer {
+    const float *w_query, *w_key, *w_value, *w_out;
+    const float *norm1_weight, *norm1_bias, *norm2_weight, *norm2_bias;
+    const float *ff0_weight, *ff0_bias, *ff2_weight, *ff2_bias;
+  };
+  const float *embed_weight, *embed_bias;
+  Layer encoder[kMaxEncoderLayers];
+  Layer decoder[kMaxDecoderLayers];
+  // Policy: current_embedding (d x 2d) and the pointer; critic: action_embedding (d x 3d)
+  // and q_values_layer.
+  const float *head_weight, *head_bias;
+  const float *pointer_query, *pointer_key;
+  const float *q_weight, *q_bias;
+};
+
+AttentionNetwork::AttentionNetwork() = default;
+AttentionNetwork::~AttentionNetwork() = default;
+
+size_t AttentionNetwork::RequiredArenaBytes(const NetworkConfig& config, int max_nodes) {
+  if (!config.Validate().ok() || max_nodes < 1) return 0;
+  const Sizes s = MakeSizes(config, max_nodes);
+  size_t bytes = 0;
+  bytes += 10 * AlignUp(s.node_matrix * sizeof(float));
+  bytes += AlignUp(s.hidden * sizeof(float));
+  bytes += AlignUp(s.small * sizeof(float));
+  bytes += AlignUp(size_t(config.k) * sizeof(float));    // outputs
+  bytes += AlignUp(size_t(config.k));                    // mask
+  bytes += AlignUp(size_t(config.k) * sizeof(int32_t));  // action nodes
+  return bytes + kAlign;
+}
+
+Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_nodes,
+                              std::span<std::byte> arena) {
+  ARIADNE_ENSURE(weights_ == nullptr, kFailedPrecondition, "AttentionNetwork::Init called twice");
+  ARIADNE_ENSURE(model.loaded(), kFailedPrecondition, "model is not loaded");
+  ARIADNE_ENSURE(role == NetworkRole::kPolicy || (role == NetworkRole::kCritic && model.has_critic()),
+                 kInvalidArgument, "model has no critic network");
+  const NetworkConfig& config = model.network();
+  ARIADNE_RETURN_IF_ERROR(config.Validate());
+  ARIADNE_ENSURE(config.encoder_layers <= kMaxEncoderLayers, kInvalidArgument,
+                 "encoder_layers above what the runtime supports (16)");
+  ARIADNE_ENSURE(config.decoder_layers >= 1 && config.decoder_layers <= kMaxDecoderLayers,
+                 kInvalidArgument, "decoder_layers must be in [1, 4]");
+  ARIADNE_ENSURE(max_nodes >= 1 && max_nodes <= (1 << 20), kInvalidArgument,
+                 "max_nodes must be in [1, 2^20]");
+
+  auto weights = std::unique_ptr<Weights>(new (std::nothrow) Weights{});
+  ARIADNE_ENSURE(weights != nullptr, kCapacityExceeded, "could not allocate the weight table");
+  bool missing = false;
+  char name[kMaxTensorName];
+  auto bind = [&](const char* text) {
+    const TensorView t = model.tensor(role, text);
+    missing |= t.data == nullptr;
+    return t.data;
+  };
+  auto bind_layer = [&](const char* stack, int index, Weights::Layer* layer) {
+    auto get = [&](const char* leaf) {
+      std::snprintf(name, sizeof name, "%s.layers.%d.%s", stack, index, leaf);
+      return bind(name);
+    };
+    layer->w_query = get("multiHeadAttention.w_query");
+    layer->w_key = get("multiHeadAttention.w_key");
+    layer->w_value = get("multiHeadAttention.w_value");
+    layer->w_out = get("multiHeadAttention.w_out");
+    layer->norm1_weight = get("normalization1.normalizer.weight");
+    layer->norm1_bias = get("normalization1.normalizer.bias");
+    layer->ff0_weight = get("feedForward.0.weight");
+    layer->ff0_bias = get("feedForward.0.bias");
+    layer->ff2_weight = get("feedForward.2.weight");
+    layer->ff2_bias = get("feedForward.2.bias");
+    layer->norm2_weight = get("normalization2.normalizer.weight");
+    layer->norm2_bias = get("normalization2.normalizer.bias");
+  };
+  weights->embed_weight = bind("initial_embedding.weight");
+  weights->embed_bias = bind("initial_embedding.bias");
+  for (int l = 0; l < config.encoder_layers; ++l) bind_layer("encoder", l, &weights->encoder[l]);
+  for (int l = 0; l < config.decoder_layers; ++l) bind_layer("decoder", l, &weights->decoder[l]);
+  if (role == NetworkRole::kPolicy) {
+    weights->head_weight = bind("current_embedding.weight");
+    weights->head_bias = bind("current_embedding.bias");
+    weights->pointer_query = bind("pointer.w_query");
+    weights->pointer_key = bind("pointer.w_key");
+  } else {
+    weights->head_weight = bind("action_embedding.weight");
+    weights->head_bias = bind("action_embedding.bias");
+    weights->q_weight = bind("q_values_layer.weight");
+    weights->q_bias = bind("q_values_layer.bias");
+  }
+  // Model::Load checked names and shapes; this guards a model that was not.
+  ARIADNE_ENSURE(!missing, kDataLoss, "model lacks a tensor the network needs");
+
+  const size_t need = RequiredArenaBytes(config, max_nodes);
+  if (arena.empty()) {
+    owned_arena_.reset(new (std::nothrow) std::byte[need]);
+    ARIADNE_ENSURE(owned_arena_ != nullptr, kCapacityExceeded,
+                   "could not allocate the network arena");
+    arena = {owned_arena_.get(), need};
+  }
+  ARIADNE_ENSURE(arena.size() >= need, kCapacityExceeded,
+                 "arena smaller than AttentionNetwork::RequiredArenaBytes()");
+  const auto base = reinterpret_cast<uintptr_t>(arena.data());
+  std::byte* cursor = arena.data() + (AlignUp(base) - base);
+  std::memset(cursor, 0, need - kAlign);
+  auto take = [&](size_t bytes) {
+    std::byte* p = cursor;
+    cursor += AlignUp(bytes);
+    return p;
+  };
+  const Sizes s = MakeSizes(config, max_nodes);
+  float* matrices[10];
+  for (float*& m : matrices) m = reinterpret_cast<float*>(take(s.node_matrix * sizeof(float)));
+  h_ = matrices[0];
+  norm_ = matrices[1];
+  q_ = matrices[2];
+  k_ = matrices[3];
+  v_ = matrices[4];
+  q_nodes_ = matrices[5];
+  k_nodes_ = matrices[6];
+  v_nodes_ = matrices[7];
+  heads_nodes_ = matrices[8];
+  heads_ = matrices[9];
+  hidden_ = reinterpret_cast<float*>(take(s.hidden * sizeof(float)));
+  small_ = reinterpret_cast<float*>(take(s.small * sizeof(float)));
+  outputs_ = reinterpret_cast<float*>(take(size_t(config.k) * sizeof(float)));
+  mask_ = reinterpret_cast<uint8_t*>(take(size_t(config.k)));
+  action_nodes_ = reinterpret_cast<int32_t*>(take(size_t(config.k) * sizeof(int32_t)));
+  arena_used_ = size_t(cursor - arena.data());
+
+  config_ = config;
+  role_ = role;
+  max_nodes_ = max_nodes;
+  weights_ = std::move(weights);
+  return Status::Ok();
+}
+
+Status AttentionNetwork::Forward(const GraphInput& in) {
+  ARIADNE_ENSURE(weights_ != nullptr, kFailedPrecondition, "AttentionNetwork used before Init()");
+  const int n = in.node_count;
+  ARIADNE_ENSURE(n >= 1, kInvalidArgument, "graph has no nodes");
+  ARIADNE_ENSURE(n <= max_nodes_, kCapacityExceeded, "graph has more nodes than max_nodes");
+  ARIADNE_ENSURE(in.features != nullptr && in.neighbors != nullptr && in.neighbor_counts != nullptr,
+                 kInvalidArgument, "graph input has a null buffer");
+  ARIADNE_ENSURE(in.neighbor_stride >= 1, kInvalidArgument, "neighbor_stride must be >= 1");
+  ARIADNE_ENSURE(in.current >= 0 && in.current < n, kOutOfRange,
+                 "current node is outside the graph");
+  for (int i = 0; i < n; ++i) {
+    const int count = in.neighbor_counts[i];
+    ARIADNE_ENSURE(count >= 1 && count <= in.neighbor_stride, kInvalidArgument,
+                   "a neighbour list is empty or longer than neighbor_stride");
+    const int32_t* list = in.neighbors + size_t(i) * in.neighbor_stride;
+    for (int j = 0; j < count; ++j) {
+      ARIADNE_ENSURE(list[j] >= 0 && list[j] < n, kOutOfRange,
+                     "a neighbour index is outside the graph");
+    }
+  }
+
+  const NetworkConfig& c = config_;
+  const Weights& w = *weights_;
+  const int d = c.embedding_dim;
+  const int dh = d / c.heads;
+  const int ld = PaddedColumns(n);
+  const float head_scale = 1.0f / std::sqrt(float(dh));
+
+  // Embedding, feature-major: h[o][i] = sum_p W[o][p] features[i][p] + b[o].
+  // Padding columns hold the bias alone, so every value stays finite.
+  for (int o = 0; o < d; ++o) {
+    float* row = h_ + size_t(o) * ld;
+    const float* wo = w.embed_weight + size_t(o) * c.input_dim;
+    for (int i = 0; i < ld; ++i) {
+      float acc = w.embed_bias[o];
+      if (i < n) {
+        for (int p = 0; p < c.input_dim; ++p) acc += wo[p] * in.features[size_t(i) * c.input_dim + p];
+      }
+      row[i] = acc;
+    }
+  }
+
+  // Per-head projections: Wq[h] is d x dh, read as weights[c][p] = Wq[h][p][c].
+  auto project = [&](const float* weight, const float* x, float* y) {
+    for (int h = 0; h < c.heads; ++h) {
+      Gemm({weight + size_t(h) * d * dh, 1, dh}, nullptr, dh, d, x, ld, n,
+           y + size_t(h) * dh * ld, ld, GemmOutput::kStore);
+    }
+  };
+  auto feed_forward = [&](const Weights::Layer& layer) {
+    LayerNormColumns(h_, d, ld, n, layer.norm2_weight, layer.norm2_bias, norm_);
+    Gemm({layer.ff0_weight, d, 1}, layer.ff0_bias, c.feed_forward_dim, d, norm_, ld, n, hidden_,
+         ld, GemmOutput::kStoreRelu);
+    Gemm({layer.ff2_weight, c.feed_forward_dim, 1}, layer.ff2_bias, d, c.feed_forward_dim,
+         hidden_, ld, n, h_, ld, GemmOutput::kAccumulate);
+  };
+
+  for (int l = 0; l < c.encoder_layers; ++l) {
+    const Weights::Layer& layer = w.encoder[l];
+    LayerNormColumns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
+    project(layer.w_query, norm_, q_);
+    project(layer.w_key, norm_, k_);
+    project(layer.w_value, norm_, v_);
+    Transpose(q_, d, n, ld, q_nodes_, d);
+    Transpose(k_, d, n, ld, k_nodes_, d);
+    Transpose(v_, d, n, ld, v_nodes_, d);
+    // Attention over each node's neighbour list only (the published edge mask).
+    for (int i = 0; i < n; ++i) {
+      NeighbourAttention(q_nodes_ + size_t(i) * d, k_nodes_, v_nodes_, d, c.heads,
+                         in.neighbors + size_t(i) * in.neighbor_stride, in.neighbor_counts[i],
+                         head_scale, heads_nodes_ + size_t(i) * d);
+    }
+    Transpose(heads_nodes_, n, d, d, heads_, ld);
+    // w_out is heads x dh x d: weights[e][p] = w_out[p][e] with p = (head, t).
+    Gemm({layer.w_out, 1, d}, nullptr, d, d, heads_, ld, n, h_, ld, GemmOutput::kAccumulate);
+    feed_forward(layer);
+  }
+
+  // Decoder: the current node's feature attends to every node.
+  float* current = small_;            // d: encoder output at the current node.
+  float* target = current + d;        // d: the decoder's running query feature.
+  float* normed = target + d;         // d
+  float* query = normed + d;          // d
+  float* attended = query + d;        // d
+  float* decoded = attended + d;      // d (used by the heads)
+  float* base = decoded + d;          // d
+  float* pointer_q = base + d;        // d
+  float* pointer_u = pointer_q + d;   // d
+  float* hidden = pointer_u + d;      // feed_forward_dim
+  float* scores = hidden + c.feed_forward_dim;  // heads x ld
+  for (int e = 0; e < d; ++e) current[e] = h_[size_t(e) * ld + in.current];
+  std::memcpy(target, current, sizeof(float) * d);
+  auto layer_norm_vector = [&](const float* x, const float* gamma, const float* beta, float* y) {
+    double mean = 0.0;
+    for (int e = 0; e < d; ++e) mean += x[e];
+    mean /= d;
+    double var = 0.0;
+    for (int e = 0; e < d; ++e) var += (x[e] - mean) * (x[e] - mean);
+    const float inv = float(1.0 / std::sqrt(var / d + 1e-5));
+    for (int e = 0; e < d; ++e) y[e] = (x[e] - float(mean)) * inv * gamma[e] + beta[e];
+  };
+  for (int l = 0; l < c.decoder_layers; ++l) {
+    const Weights::Layer& layer = w.decoder[l];
+    layer_norm_vector(target, layer.norm1_weight, layer.norm1_bias, normed);
+    LayerNormColumns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
+    project(layer.w_key, norm_, k_);
+    project(layer.w_value, norm_, v_);
+    for (int h = 0; h < c.heads; ++h) {
+      const float* wq = layer.w_query + size_t(h) * d * dh;
+      for (int t = 0; t < dh; ++t) {
+        float acc = 0.0f;
+        for (int p = 0; p < d; ++p) acc += normed[p] * wq[size_t(p) * dh + t];
+        query[h * dh + t] = acc;
+      }
+      float* s = scores + size_t(h) * ld;
+      for (int j = 0; j < n; ++j) s[j] = 0.0f;
+      for (int t = 0; t < dh; ++t) {
+        const float qt = query[h * dh + t];
+        const float* kr = k_ + size_t(h * dh + t) * ld;
+        for (int j = 0; j < n; ++j) s[j] += qt * kr[j];
+      }
+      float top = -INFINITY;
+      for (int j = 0; j < n; ++j) top = std::max(top, s[j] *= head_scale);
+      float sum = 0.0f;
+      for (int j = 0; j < n; ++j) sum += (s[j] = std::exp(s[j] - top));
+      for (int t = 0; t < dh; ++t) {
+        const float* vr = v_ + size_t(h * dh + t) * ld;
+        float acc = 0.0f;
+        for (int j = 0; j < n; ++j) acc += s[j] * vr[j];
+        attended[h * dh + t] = acc / sum;
+      }
+    }
+    for (int e = 0; e < d; ++e) {
+      float acc = 0.0f;
+      for (int p = 0; p < d; ++p) acc += attended[p] * layer.w_out[size_t(p) * d + e];
+      target[e] += acc;
+    }
+    layer_norm_vector(target, layer.norm2_weight, layer.norm2_bias, normed);
+    for (int f = 0; f < c.feed_forward_dim; ++f) {
+      const float* wf = layer.ff0_weight + size_t(f) * d;
+      float acc = layer.ff0_bias[f];
+      for (int p = 0; p < d; ++p) acc += wf[p] * normed[p];
+      hidden[f] = acc > 0.0f ? acc : 0.0f;
+    }
+    for (int e = 0; e < d; ++e) {
+      const float* we = layer.ff2_weight + size_t(e) * c.feed_forward_dim;
+      float acc = layer.ff2_bias[e];
+      for (int f = 0; f < c.feed_forward_dim; ++f) acc += we[f] * hidden[f];
+      target[e] += acc;
+    }
+  }
+  std::memcpy(decoded, target, sizeof(float) * d);
+
+  // Actions: the current node's list padded with node 0 to k; entry 0 and
+  // every node-0 entry are masked (the published quirk).
+  const int32_t* current_list = in.neighbors + size_t(in.current) * in.neighbor_stride;
+  const int current_count = std::min<int>(in.neighbor_counts[in.current], c.k);
+  for (int a = 0; a < c.k; ++a) {
+    action_nodes_[a] = a < current_count ? current_list[a] : 0;
+    mask_[a] = a == 0 || action_nodes_[a] == 0;
+  }
+  auto node_feature = [&](int node, int e) { return h_[size_t(e) * ld + node]; };
+
+  if (role_ == NetworkRole::kPolicy) {
+    // current_embedding([decoded, current]) then the pointer:
+    // logit_a = clip * tanh((e Wq) . (h_a Wk) / sqrt(d)) = clip * tanh(h_a . (Wk (e Wq)^T) / sqrt(d)).
+    for (int o = 0; o < d; ++o) {
+      const float* wo = w.head_weight + size_t(o) * 2 * d;
+      float acc = w.head_bias[o];
+      for (int p = 0; p < d; ++p) acc += wo[p] * decoded[p] + wo[d + p] * current[p];
+      base[o] = acc;
+    }
+    for (int o = 0; o < d; ++o) {
+      float acc = 0.0f;
+      for (int p = 0; p < d; ++p) acc += base[p] * w.pointer_query[size_t(p) * d + o];
+      pointer_q[o] = acc;
+    }
+    for (int p = 0; p < d; ++p) {
+      const float* wk = w.pointer_key + size_t(p) * d;
+      float acc = 0.0f;
+      for (int o = 0; o < d; ++o) acc += wk[o] * pointer_q[o];
+      pointer_u[p] = acc;
+    }
+    const float norm = 1.0f / std::sqrt(float(d));
+    float top = -INFINITY;
+    for (int a = 0; a < c.k; ++a) {
+      float logit = kMasked;
+      if (!mask_[a]) {
+        float dot = 0.0f;
+        for (int p = 0; p < d; ++p) dot += node_feature(action_nodes_[a], p) * pointer_u[p];
+        logit = c.tanh_clip * std::tanh(norm * dot);
+      }
+      outputs_[a] = logit;
+      top = std::max(top, logit);
+    }
+    double sum = 0.0;
+    for (int a = 0; a < c.k; ++a) sum += std::exp(double(outputs_[a]) - top);
+    const float log_sum = float(std::log(sum)) + top;
+    for (int a = 0; a < c.k; ++a) outputs_[a] -= log_sum;
+  } else {
+    // action_embedding([decoded, current, h_a]) then q_values_layer, with the
+    // first two thirds of the product shared by every action.
+    for (int o = 0; o < d; ++o) {
+      const float* wo = w.head_weight + size_t(o) * 3 * d;
+      float acc = w.head_bias[o];
+      for (int p = 0; p < d; ++p) acc += wo[p] * decoded[p] + wo[d + p] * current[p];
+      base[o] = acc;
+    }
+    for (int a = 0; a < c.k; ++a) {
+      if (mask_[a]) {
+        outputs_[a] = 0.0f;
+        continue;
+      }
+      float q = w.q_bias[0];
+      for (int o = 0; o < d; ++o) {
+        const float* wo = w.head_weight + size_t(o) * 3 * d + 2 * d;
+        float acc = base[o];
+        for (int p = 0; p < d; ++p) acc += wo[p] * node_feature(action_nodes_[a], p);
+        q += w.q_weight[o] * acc;
+      }
+      outputs_[a] = q;
+    }
+  }
+  return Status::Ok();
+}
+
+int AttentionNetwork::GreedyAction() const {
+  int best = -1;
+  for (int a = 0; a < config_.k; ++a) {
+    if (mask_[a]) continue;
+    if (best < 0 || outputs_[a] > outputs_[best]) best = a;
+  }
+  return best;
+}
+
+int AttentionNetwork::SampleAction(double uniform) const {
+  double total = 0.0;
+  for (int a = 0; a < config_.k; ++a) {
+    if (!mask_[a]) total += std::exp(double(outputs_[a]));
+  }
+  double cumulative = 0.0;
+  int last = -1;
+  for (int a = 0; a < config_.k; ++a) {
+    if (mask_[a]) continue;
+    cumulative += std::exp(double(outputs_[a])) / total;
+    last = a;
+    if (uniform < cumulative) return a;
+  }
+  return last;
+}
+
+}  // namespace ariadne

@@ -1,0 +1,198 @@
+#include "dense_kernels.h"
+
+#include <cmath>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+namespace ariadne::internal {
+namespace {
+
+constexpr float kLayerNormEps = 1e-5f;
+constexpr int kRowBlock = 8;
+constexpr int kWideColumns = 2 * kColumnBlock;
+
+inline float Finish(float acc, GemmOutput mode, float old) {
+  switch (mode) {
+    case GemmOutput::kStore:
+      return acc;
+    case GemmOutput::kStoreRelu:
+      return acc > 0.0f ? acc : 0.0f;
+    case GemmOutput::kAccumulate:
+      return old + acc;
+  }
+  return acc;
+}
+
+#if defined(__AVX512F__)
+// One register tile: R weight rows by 16 V node columns, accumulated over
+// `in` in R V zmm registers; each weight is broadcast once per step.
+template <int R, int V>
+inline void Tile(StridedWeights w, const float* bias, int o, int in, const float* x, int ld_x,
+                 int c0, float* y, int ld_y, GemmOutput mode) {
+  __m512 acc[R][V];
+  for (int r = 0; r < R; ++r) {
+    for (int v = 0; v < V; ++v) acc[r][v] = _mm512_set1_ps(bias ? bias[o + r] : 0.0f);
+  }
+  const float* wp = w.w + size_t(o) * w.row_stride;
+  for (int p = 0; p < in; ++p) {
+    const float* xr = x + size_t(p) * ld_x + c0;
+    __m512 xv[V];
+    for (int v = 0; v < V; ++v) xv[v] = _mm512_loadu_ps(xr + 16 * v);
+    const float* wc = wp + size_t(p) * w.col_stride;
+    for (int r = 0; r < R; ++r) {
+      const __m512 wv = _mm512_set1_ps(wc[size_t(r) * w.row_stride]);
+      for (int v = 0; v < V; ++v) acc[r][v] = _mm512_fmadd_ps(wv, xv[v], acc[r][v]);
+    }
+  }
+  const __m512 zero = _mm512_setzero_ps();
+  for (int r = 0; r < R; ++r) {
+    float* yr = y + size_t(o + r) * ld_y + c0;
+    for (int v = 0; v < V; ++v) {
+      __m512 out = acc[r][v];
+      if (mode == GemmOutput::kStoreRelu) {
+        out = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(out, zero, _CMP_GT_OQ), out);
+      }
+      if (mode == GemmOutput::kAccumulate) out = _mm512_add_ps(out, _mm512_loadu_ps(yr + 16 * v));
+      _mm512_storeu_ps(yr + 16 * v, out);
+    }
+  }
+}
+#else
+// Portable tile: R weight rows by 16 V node columns.
+template <int R, int V>
+inline void Tile(StridedWeights w, const float* bias, int o, int in, const float* x, int ld_x,
+                 int c0, float* y, int ld_y, GemmOutput mode) {
+  constexpr int kColumns = 16 * V;
+  float acc[R][kColumns];
+  for (int r = 0; r < R; ++r) {
+    for (int c = 0; c < kColumns; ++c) acc[r][c] = bias ? bias[o + r] : 0.0f;
+  }
+  for (int p = 0; p < in; ++p) {
+    const float* xr = x + size_t(p) * ld_x + c0;
+    for (int r = 0; r < R; ++r) {
+      const float wv = w.w[size_t(o + r) * w.row_stride + size_t(p) * w.col_stride];
+      for (int c = 0; c < kColumns; ++c) acc[r][c] += wv * xr[c];
+    }
+  }
+  for (int r = 0; r < R; ++r) {
+    float* yr = y + size_t(o + r) * ld_y + c0;
+    for (int c = 0; c < kColumns; ++c) yr[c] = Finish(acc[r][c], mode, yr[c]);
+  }
+}
+#endif
+
+}  // namespace
+
+void Gemm(StridedWeights w, const float* bias, int out, int in, const float* x, int ld_x,
+          int cols, float* y, int ld_y, GemmOutput mode) {
+  // Tiles cover 32 columns, then 16: the callers' buffers hold
+  // PaddedColumns(cols) columns, so the last tile may run into the padding.
+  const int wide = cols / kWideColumns * kWideColumns;
+  int o = 0;
+  for (; o + kRowBlock <= out; o += kRowBlock) {
+    for (int c = 0; c < wide; c += kWideColumns) {
+      Tile<kRowBlock, 2>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
+    }
+    for (int c = wide; c < cols; c += kColumnBlock) {
+      Tile<kRowBlock, 1>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
+    }
+  }
+  for (; o < out; ++o) {
+    for (int c = 0; c < wide; c += kWideColumns) Tile<1, 2>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
+    for (int c = wide; c < cols; c += kColumnBlock) {
+      Tile<1, 1>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
+    }
+  }
+}
+
+void GemmReference(StridedWeights w, const float* bias, int out, int in, const float* x,
+                   int ld_x, int cols, float* y, int ld_y, GemmOutput mode) {
+  for (int o = 0; o < out; ++o) {
+    for (int c = 0; c < cols; ++c) {
+      double acc = bias ? bias[o] : 0.0;
+      for (int p = 0; p < in; ++p) {
+        acc += double(w.w[size_t(o) * w.row_stride + size_t(p) * w.col_stride]) *
+               x[size_t(p) * ld_x + c];
+      }
+      float& out_value = y[size_t(o) * ld_y + c];
+      out_value = Finish(float(acc), mode, out_value);
+    }
+  }
+}
+
+void LayerNormColumns(const float* x, int rows, int ld, int cols, const float* gamma,
+                      const float* beta, float* y) {
+  const int padded = PaddedColumns(cols);
+  for (int c0 = 0; c0 < padded; c0 += kColumnBlock) {
+    float mean[kColumnBlock] = {};
+    float var[kColumnBlock] = {};
+    for (int r = 0; r < rows; ++r) {
+      const float* xr = x + size_t(r) * ld + c0;
+      for (int c = 0; c < kColumnBlock; ++c) mean[c] += xr[c];
+    }
+    for (int c = 0; c < kColumnBlock; ++c) mean[c] /= float(rows);
+    for (int r = 0; r < rows; ++r) {
+      const float* xr = x + size_t(r) * ld + c0;
+      for (int c = 0; c < kColumnBlock; ++c) {
+        const float d = xr[c] - mean[c];
+        var[c] += d * d;
+      }
+    }
+    float inv[kColumnBlock];
+    for (int c = 0; c < kColumnBlock; ++c) inv[c] = 1.0f / std::sqrt(var[c] / float(rows) + kLayerNormEps);
+    for (int r = 0; r < rows; ++r) {
+      const float* xr = x + size_t(r) * ld + c0;
+      float* yr = y + size_t(r) * ld + c0;
+      for (int c = 0; c < kColumnBlock; ++c) yr[c] = (xr[c] - mean[c]) * inv[c] * gamma[r] + beta[r];
+    }
+  }
+}
+
+void LayerNormColumnsReference(const float* x, int rows, int ld, int cols, const float* gamma,
+                               const float* beta, float* y) {
+  for (int c = 0; c < cols; ++c) {
+    double mean = 0.0;
+    for (int r = 0; r < rows; ++r) mean += x[size_t(r) * ld + c];
+    mean /= rows;
+    double var = 0.0;
+    for (int r = 0; r < rows; ++r) {
+      const double d = x[size_t(r) * ld + c] - mean;
+      var += d * d;
+    }
+    const double inv = 1.0 / std::sqrt(var / rows + kLayerNormEps);
+    for (int r = 0; r < rows; ++r) {
+      y[size_t(r) * ld + c] = float((x[size_t(r) * ld + c] - mean) * inv * gamma[r] + beta[r]);
+    }
+  }
+}
+
+void Transpose(const float* x, int rows, int cols, int ld_x, float* y, int ld_y) {
+  constexpr int kTile = 16;
+  for (int r0 = 0; r0 < rows; r0 += kTile) {
+    const int r1 = r0 + kTile < rows ? r0 + kTile : rows;
+    for (int c0 = 0; c0 < cols; c0 += kTile) {
+      const int c1 = c0 + kTile < cols ? c0 + kTile : cols;
+#if defined(__AVX512F__)
+      if (r1 - r0 == kTile && c1 - c0 == kTile) {
+        // Gather one source column per output row: 16 strided loads become
+        // one 16-lane gather.
+        const __m512i offsets = _mm512_mullo_epi32(
+            _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
+            _mm512_set1_epi32(ld_x));
+        for (int c = c0; c < c1; ++c) {
+          const __m512 column = _mm512_i32gather_ps(offsets, x + size_t(r0) * ld_x + c, 4);
+          _mm512_storeu_ps(y + size_t(c) * ld_y + r0, column);
+        }
+        continue;
+      }
+#endif
+      for (int r = r0; r < r1; ++r) {
+        for (int c = c0; c < c1; ++c) y[size_t(c) * ld_y + r] = x[size_t(r) * ld_x + c];
+      }
+    }
+  }
+}
+
+}  // namespace ariadne::internal

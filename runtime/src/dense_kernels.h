@@ -1,0 +1,46 @@
+// Dense kernels of the attention network. Activations are feature-major: a
+// matrix of `rows` features by `ld` node columns (ld a multiple of
+// kColumnBlock), so every kernel vectorises over nodes and reads the
+// PyTorch-layout weights in place through a (row, column) stride pair.
+// Private to the runtime; tests/runtime/dense_kernels_test.cc checks each fast
+// kernel against its reference.
+#ifndef ARIADNE_SRC_DENSE_KERNELS_H_
+#define ARIADNE_SRC_DENSE_KERNELS_H_
+
+#include <cstddef>
+
+namespace ariadne::internal {
+
+inline constexpr int kColumnBlock = 16;
+
+inline int PaddedColumns(int n) { return (n + kColumnBlock - 1) / kColumnBlock * kColumnBlock; }
+
+// A weight matrix W[out][in] read as w[o * row_stride + p * col_stride].
+struct StridedWeights {
+  const float* w;
+  int row_stride;
+  int col_stride;
+};
+
+enum class GemmOutput { kStore, kStoreRelu, kAccumulate };
+
+// Y[o][c] (op)= sum_p W[o][p] * X[p][c] (+ bias[o]) for o < out, c < cols.
+// X is in x ld_x, Y is out x ld_y; `bias` may be null. kAccumulate adds to Y.
+void Gemm(StridedWeights w, const float* bias, int out, int in, const float* x, int ld_x,
+          int cols, float* y, int ld_y, GemmOutput mode);
+void GemmReference(StridedWeights w, const float* bias, int out, int in, const float* x,
+                   int ld_x, int cols, float* y, int ld_y, GemmOutput mode);
+
+// LayerNorm of every column over its `rows` features (eps 1e-5, biased
+// variance, as torch.nn.LayerNorm); x and y may not alias.
+void LayerNormColumns(const float* x, int rows, int ld, int cols, const float* gamma,
+                      const float* beta, float* y);
+void LayerNormColumnsReference(const float* x, int rows, int ld, int cols, const float* gamma,
+                               const float* beta, float* y);
+
+// y[c][r] = x[r][c]: feature-major (rows x ld_x) to node-major (cols x rows) and back.
+void Transpose(const float* x, int rows, int cols, int ld_x, float* y, int ld_y);
+
+}  // namespace ariadne::internal
+
+#endif  // ARIADNE_SRC_DENSE_KERNELS_H_

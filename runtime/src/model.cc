@@ -1,0 +1,341 @@
+#include "ariadne/model.h"
+
+#include <bit>
+#include <cstdio>
+#include <cstring>
+#include <initializer_list>
+
+#include "ariadne/cell_values.h"
+#include "ariadne/observation_builder.h"
+#include "ariadne/schema/model_generated.h"
+
+namespace ariadne {
+namespace {
+
+// Weights are read in place as float, so the file's little-endian values must be native.
+static_assert(std::endian::native == std::endian::little,
+              "model files hold little-endian floats that the runtime reads in place");
+
+constexpr uint64_t kFnvPrime = 0x100000001b3ull;
+// The root offset and the file identifier.
+constexpr size_t kMinModelBytes =
+    sizeof(flatbuffers::uoffset_t) + flatbuffers::kFileIdentifierLength;
+// Head (2 embedding tensors and 2 projection tensors), tail (2), and per attention layer.
+constexpr int kHeadTensors = 4;
+constexpr int kTailTensors = 2;
+constexpr int kTensorsPerLayer = 12;
+
+void SetSpec(TensorSpec* out, const char* prefix, int layer, const char* suffix,
+             std::initializer_list<int32_t> shape) {
+  if (layer >= 0) {
+    std::snprintf(out->name, sizeof(out->name), "%s%d.%s", prefix, layer, suffix);
+  } else {
+    std::snprintf(out->name, sizeof(out->name), "%s%s", prefix, suffix);
+  }
+  out->rank = static_cast<int>(shape.size());
+  int i = 0;
+  for (const int32_t dim : shape) out->shape[i++] = dim;
+}
+
+// Tensor `index` in [0, kTensorsPerLayer) of an encoder or decoder layer (the
+// published EncoderLayer / DecoderLayer, which share one layout).
+void SetLayerSpec(const NetworkConfig& c, const char* prefix, int layer, int index,
+                  TensorSpec* out) {
+  const int32_t d = c.embedding_dim;
+  const int32_t h = c.heads;
+  const int32_t head_dim = d / h;
+  const int32_t ff = c.feed_forward_dim;
+  switch (index) {
+    case 0:
+      return SetSpec(out, prefix, layer, "multiHeadAttention.w_query", {h, d, head_dim});
+    case 1:
+      return SetSpec(out, prefix, layer, "multiHeadAttention.w_key", {h, d, head_dim});
+    case 2:
+      return SetSpec(out, prefix, layer, "multiHeadAttention.w_value", {h, d, head_dim});
+    case 3:
+      return SetSpec(out, prefix, layer, "multiHeadAttention.w_out", {h, head_dim, d});
+    case 4:
+      return SetSpec(out, prefix, layer, "normalization1.normalizer.weight", {d});
+    case 5:
+      return SetSpec(out, prefix, layer, "normalization1.normalizer.bias", {d});
+    case 6:
+      return SetSpec(out, prefix, layer, "feedForward.0.weight", {ff, d});
+    case 7:
+      return SetSpec(out, prefix, layer, "feedForward.0.bias", {ff});
+    case 8:
+      return SetSpec(out, prefix, layer, "feedForward.2.weight", {d, ff});
+    case 9:
+      return SetSpec(out, prefix, layer, "feedForward.2.bias", {d});
+    case 10:
+      return SetSpec(out, prefix, layer, "normalization2.normalizer.weight", {d});
+    default:
+      return SetSpec(out, prefix, layer, "normalization2.normalizer.bias", {d});
+  }
+}
+
+bool IsFinite(const uint8_t* bytes) {
+  uint32_t bits;
+  std::memcpy(&bits, bytes, sizeof(bits));
+  return (bits & 0x7f800000u) != 0x7f800000u;
+}
+
+using TensorVector = flatbuffers::Vector<flatbuffers::Offset<schema::Tensor>>;
+
+// The tensor of `tensors` called `name`: `tensors[hint]` when it is (files
+// written in state_dict order), else the first match; null when none.
+const schema::Tensor* FindTensor(const TensorVector& tensors, const char* name, int hint) {
+  if (hint < static_cast<int>(tensors.size()) &&
+      std::strcmp(tensors.Get(hint)->name()->c_str(), name) == 0) {
+    return tensors.Get(hint);
+  }
+  for (const schema::Tensor* t : tensors) {
+    if (std::strcmp(t->name()->c_str(), name) == 0) return t;
+  }
+  return nullptr;
+}
+
+// Checks that `tensors` holds exactly the tensors of `role`, each float32 with
+// the expected shape, data size and finite values, and chains their data into
+// `checksum` in file order.
+Status CheckTensors(const NetworkConfig& config, NetworkRole role, const TensorVector& tensors,
+                    uint64_t* checksum) {
+  const bool policy = role == NetworkRole::kPolicy;
+  const int count = ExpectedTensorCount(config, role);
+  for (int i = 0; i < count; ++i) {
+    TensorSpec spec;
+    ARIADNE_RETURN_IF_ERROR(ExpectedTensor(config, role, i, &spec));
+    const schema::Tensor* t = FindTensor(tensors, spec.name, i);
+    if (t == nullptr) {
+      return policy ? Status(StatusCode::kDataLoss, "model is missing a policy tensor")
+                    : Status(StatusCode::kDataLoss,
+                             "model is missing a critic tensor (a critic must be complete or "
+                             "absent)");
+    }
+    ARIADNE_ENSURE(t->dtype() == schema::DType::Float32, kInvalidArgument,
+                   "model tensor dtype is not Float32, the only one supported");
+    const flatbuffers::Vector<int32_t>* shape = t->shape();
+    ARIADNE_ENSURE(shape != nullptr && static_cast<int>(shape->size()) == spec.rank, kDataLoss,
+                   "model tensor has the wrong shape");
+    size_t values = 1;
+    for (int dim = 0; dim < spec.rank; ++dim) {
+      ARIADNE_ENSURE(shape->Get(dim) == spec.shape[dim], kDataLoss,
+                     "model tensor has the wrong shape");
+      values *= static_cast<size_t>(spec.shape[dim]);
+    }
+    // The verifier checked that `data` lies inside the buffer and that its
+    // length prefix is 4-byte aligned; the values follow the prefix, so with a
+    // 4-byte aligned buffer they are float-aligned too.
+    ARIADNE_ENSURE(t->data() != nullptr && t->data()->size() == values * sizeof(float), kDataLoss,
+                   "model tensor data size does not match its shape");
+  }
+  // Every expected name was found and the names are distinct, so an equal
+  // count means the file holds nothing else.
+  if (static_cast<int>(tensors.size()) != count) {
+    return policy
+               ? Status(StatusCode::kDataLoss, "model has an unexpected or duplicate policy tensor")
+               : Status(StatusCode::kDataLoss,
+                        "model has an unexpected or duplicate critic tensor");
+  }
+  for (const schema::Tensor* t : tensors) {
+    const flatbuffers::Vector<uint8_t>& data = *t->data();
+    for (size_t offset = 0; offset < data.size(); offset += sizeof(float)) {
+      ARIADNE_ENSURE(IsFinite(data.data() + offset), kDataLoss,
+                     "model tensor holds a NaN or infinite value");
+    }
+    *checksum = WeightsChecksum({data.data(), data.size()}, *checksum);
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status NetworkConfig::Validate() const {
+  ARIADNE_ENSURE(input_dim >= 1 && input_dim <= 64, kInvalidArgument,
+                 "network input_dim must be in [1, 64]");
+  ARIADNE_ENSURE(embedding_dim >= 1 && embedding_dim <= 4096, kInvalidArgument,
+                 "network embedding_dim must be in [1, 4096]");
+  ARIADNE_ENSURE(heads >= 1 && heads <= embedding_dim, kInvalidArgument,
+                 "network heads must be in [1, embedding_dim]");
+  ARIADNE_ENSURE(embedding_dim % heads == 0, kInvalidArgument,
+                 "network embedding_dim must be a multiple of heads");
+  ARIADNE_ENSURE(encoder_layers >= 0 && encoder_layers <= 64, kInvalidArgument,
+                 "network encoder_layers must be in [0, 64]");
+  ARIADNE_ENSURE(decoder_layers >= 1 && decoder_layers <= 64, kInvalidArgument,
+                 "network decoder_layers must be in [1, 64]");
+  ARIADNE_ENSURE(feed_forward_dim >= 1 && feed_forward_dim <= 65536, kInvalidArgument,
+                 "network feed_forward_dim must be in [1, 65536]");
+  // Entry 0 of a neighbour list is the node itself, so k = 1 leaves no action;
+  // neighbour counts are bytes.
+  ARIADNE_ENSURE(k >= 2 && k <= 255, kInvalidArgument, "network k must be in [2, 255]");
+  ARIADNE_ENSURE(max_nodes >= 1 && max_nodes <= 1 << 20, kInvalidArgument,
+                 "network max_nodes must be in [1, 2^20]");
+  // Written so that NaN fails too.
+  ARIADNE_ENSURE(tanh_clip > 0.0f && tanh_clip <= 1e6f, kInvalidArgument,
+                 "network tanh_clip must be in (0, 1e6]");
+  return Status::Ok();
+}
+
+int ExpectedTensorCount(const NetworkConfig& config, NetworkRole role) {
+  if (!config.Validate().ok() || (role != NetworkRole::kPolicy && role != NetworkRole::kCritic)) {
+    return 0;
+  }
+  return kHeadTensors + kTensorsPerLayer * (config.encoder_layers + config.decoder_layers) +
+         kTailTensors;
+}
+
+Status ExpectedTensor(const NetworkConfig& config, NetworkRole role, int index, TensorSpec* out) {
+  ARIADNE_RETURN_IF_ERROR(config.Validate());
+  ARIADNE_ENSURE(role == NetworkRole::kPolicy || role == NetworkRole::kCritic, kInvalidArgument,
+                 "network role is not policy or critic");
+  ARIADNE_ENSURE(index >= 0 && index < ExpectedTensorCount(config, role), kOutOfRange,
+                 "tensor index is out of range");
+  *out = TensorSpec();
+  const bool policy = role == NetworkRole::kPolicy;
+  const int32_t d = config.embedding_dim;
+  const int encoder_end = kHeadTensors + kTensorsPerLayer * config.encoder_layers;
+  const int decoder_end = encoder_end + kTensorsPerLayer * config.decoder_layers;
+  if (index < kHeadTensors) {
+    // PolicyNet: current_embedding of [decoder output, current node] (2d);
+    // QNet: action_embedding of [decoder output, current node, neighbour] (3d).
+    const char* projection = policy ? "current_embedding." : "action_embedding.";
+    const int32_t projection_in = (policy ? 2 : 3) * d;
+    switch (index) {
+      case 0:
+        SetSpec(out, "initial_embedding.", -1, "weight", {d, config.input_dim});
+        break;
+      case 1:
+        SetSpec(out, "initial_embedding.", -1, "bias", {d});
+        break;
+      case 2:
+        SetSpec(out, projection, -1, "weight", {d, projection_in});
+        break;
+      default:
+        SetSpec(out, projection, -1, "bias", {d});
+        break;
+    }
+  } else if (index < encoder_end) {
+    const int i = index - kHeadTensors;
+    SetLayerSpec(config, "encoder.layers.", i / kTensorsPerLayer, i % kTensorsPerLayer, out);
+  } else if (index < decoder_end) {
+    const int i = index - encoder_end;
+    SetLayerSpec(config, "decoder.layers.", i / kTensorsPerLayer, i % kTensorsPerLayer, out);
+  } else if (policy) {
+    SetSpec(out, "pointer.", -1, index == decoder_end ? "w_query" : "w_key", {d, d});
+  } else if (index == decoder_end) {
+    SetSpec(out, "q_values_layer.", -1, "weight", {1, d});
+  } else {
+    SetSpec(out, "q_values_layer.", -1, "bias", {1});
+  }
+  return Status::Ok();
+}
+
+uint64_t WeightsChecksum(std::span<const uint8_t> bytes, uint64_t seed) {
+  uint64_t hash = seed;
+  for (const uint8_t byte : bytes) {
+    hash ^= byte;
+    hash *= kFnvPrime;
+  }
+  return hash;
+}
+
+size_t TensorView::size() const {
+  if (data == nullptr) return 0;
+  size_t values = 1;
+  for (int i = 0; i < rank; ++i) values *= static_cast<size_t>(shape[i]);
+  return values;
+}
+
+Status Model::Load(std::span<const uint8_t> bytes) {
+  *this = Model();
+  ARIADNE_ENSURE(!bytes.empty(), kDataLoss, "model buffer is empty");
+  ARIADNE_ENSURE(reinterpret_cast<uintptr_t>(bytes.data()) % alignof(float) == 0, kInvalidArgument,
+                 "model buffer is not 4-byte aligned");
+  ARIADNE_ENSURE(bytes.size() >= kMinModelBytes, kDataLoss,
+                 "model buffer is too short to be a model file");
+  ARIADNE_ENSURE(bytes.size() < FLATBUFFERS_MAX_BUFFER_SIZE, kInvalidArgument,
+                 "model buffer is larger than flatbuffers' 2 GiB limit");
+  ARIADNE_ENSURE(flatbuffers::BufferHasIdentifier(bytes.data(), schema::ModelIdentifier()),
+                 kDataLoss, "model file identifier is not \"ARDN\" (not an ariadne model)");
+  flatbuffers::Verifier verifier(bytes.data(), bytes.size());
+  ARIADNE_ENSURE(schema::VerifyModelBuffer(verifier), kDataLoss,
+                 "model file is not a valid ariadne model (flatbuffers verification failed)");
+  const schema::Model* model = schema::GetModel(bytes.data());
+  ARIADNE_ENSURE(model->schema_version() <= kModelSchemaVersion, kInvalidArgument,
+                 "model schema_version is newer than this runtime supports");
+
+  // The verifier checked that the required tables are present.
+  const schema::Architecture& a = *model->architecture();
+  NetworkConfig network;
+  network.input_dim = a.input_dim();
+  network.embedding_dim = a.embedding_dim();
+  network.heads = a.heads();
+  network.encoder_layers = a.encoder_layers();
+  network.decoder_layers = a.decoder_layers();
+  network.feed_forward_dim = a.feed_forward_dim();
+  network.k = a.k();
+  network.max_nodes = a.max_nodes();
+  network.tanh_clip = a.tanh_clip();
+  ARIADNE_RETURN_IF_ERROR(network.Validate());
+  ARIADNE_ENSURE(network.input_dim == kNodeFeatureDim, kInvalidArgument,
+                 "model input_dim differs from the node features the observation builder makes");
+
+  const schema::Observation& o = *model->observation();
+  ObservationConfig observation;
+  observation.map_width = o.map_width();
+  observation.map_height = o.map_height();
+  observation.frontier_downsample = o.frontier_downsample();
+  observation.frontier_min_unknown = o.frontier_min_unknown();
+  observation.frontier_max_unknown = o.frontier_max_unknown();
+  observation.lattice_cols = o.lattice_cols();
+  observation.lattice_rows = o.lattice_rows();
+  observation.k = o.k();
+  observation.max_nodes = o.max_nodes();
+  observation.utility_range = o.utility_range();
+  observation.utility_rule = static_cast<UtilityRule>(o.utility_rule());
+  observation.utility_update_radius = o.utility_update_radius();
+  observation.utility_update_range = o.utility_update_range();
+  observation.utility_zero_threshold = o.utility_zero_threshold();
+  observation.coord_scale = o.coord_scale();
+  observation.utility_scale = o.utility_scale();
+  ARIADNE_RETURN_IF_ERROR(observation.Validate());
+  ARIADNE_ENSURE(observation.k == network.k, kInvalidArgument,
+                 "model observation k differs from the architecture's k");
+  ARIADNE_ENSURE(o.sensor_range() >= 1, kInvalidArgument, "model sensor_range must be >= 1");
+  ARIADNE_ENSURE(o.cell_free() == kCellFree && o.cell_unknown() == kCellUnknown &&
+                     o.cell_occupied() == kCellOccupied,
+                 kInvalidArgument,
+                 "model cell encoding differs from the runtime's (cell_values.h)");
+
+  uint64_t checksum = WeightsChecksum({});
+  ARIADNE_RETURN_IF_ERROR(CheckTensors(network, NetworkRole::kPolicy, *model->policy(), &checksum));
+  const TensorVector* critic = model->critic();
+  const bool has_critic = critic != nullptr && critic->size() > 0;
+  if (has_critic) {
+    ARIADNE_RETURN_IF_ERROR(CheckTensors(network, NetworkRole::kCritic, *critic, &checksum));
+  }
+  ARIADNE_ENSURE(checksum == model->checksum(), kDataLoss, "model weights checksum mismatch");
+
+  model_ = model;
+  network_ = network;
+  observation_ = observation;
+  has_critic_ = has_critic;
+  return Status::Ok();
+}
+
+TensorView Model::tensor(NetworkRole role, const char* name) const {
+  TensorView view;
+  if (model_ == nullptr) return view;
+  const TensorVector* tensors = role == NetworkRole::kPolicy ? model_->policy() : model_->critic();
+  if (tensors == nullptr) return view;
+  for (const schema::Tensor* t : *tensors) {
+    if (std::strcmp(t->name()->c_str(), name) != 0) continue;
+    // Load() checked the dtype, the rank (at most kMaxTensorRank) and the data size.
+    view.data = reinterpret_cast<const float*>(t->data()->data());
+    view.rank = static_cast<int>(t->shape()->size());
+    for (int i = 0; i < view.rank; ++i) view.shape[i] = t->shape()->Get(i);
+    return view;
+  }
+  return view;
+}
+
+}  // namespace ariadne

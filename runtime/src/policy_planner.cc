@@ -1,0 +1,88 @@
+#include "ariadne/policy_planner.h"
+
+#include <new>
+
+namespace ariadne {
+namespace {
+
+constexpr size_t kAlign = 64;
+
+size_t AlignUp(size_t n) { return (n + kAlign - 1) / kAlign * kAlign; }
+
+// SplitMix64: a tiny seeded generator, so sampling is the same everywhere.
+uint64_t NextRandom(uint64_t* state) {
+  uint64_t z = (*state += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+PolicyPlanner::PolicyPlanner() = default;
+PolicyPlanner::~PolicyPlanner() = default;
+
+size_t PolicyPlanner::RequiredArenaBytes(const Model& model, int max_nodes) {
+  if (!model.loaded()) return 0;
+  const size_t network = AttentionNetwork::RequiredArenaBytes(model.network(), max_nodes);
+  if (network == 0) return 0;
+  return AlignUp(network) + AlignUp(size_t(max_nodes) * kNodeFeatureDim * sizeof(float)) + kAlign;
+}
+
+Status PolicyPlanner::Init(const Model& model, int max_nodes, bool greedy, uint64_t seed,
+                           std::span<std::byte> arena) {
+  ARIADNE_ENSURE(features_ == nullptr, kFailedPrecondition, "PolicyPlanner::Init called twice");
+  ARIADNE_ENSURE(model.loaded(), kFailedPrecondition, "model is not loaded");
+  const size_t need = RequiredArenaBytes(model, max_nodes);
+  ARIADNE_ENSURE(need > 0, kInvalidArgument, "model or max_nodes is invalid");
+  if (arena.empty()) {
+    owned_arena_.reset(new (std::nothrow) std::byte[need]);
+    ARIADNE_ENSURE(owned_arena_ != nullptr, kCapacityExceeded,
+                   "could not allocate the planner arena");
+    arena = {owned_arena_.get(), need};
+  }
+  ARIADNE_ENSURE(arena.size() >= need, kCapacityExceeded,
+                 "arena smaller than PolicyPlanner::RequiredArenaBytes()");
+  const auto base = reinterpret_cast<uintptr_t>(arena.data());
+  std::byte* cursor = arena.data() + (AlignUp(base) - base);
+  const size_t network = AttentionNetwork::RequiredArenaBytes(model.network(), max_nodes);
+  ARIADNE_RETURN_IF_ERROR(policy_.Init(model, NetworkRole::kPolicy, max_nodes, {cursor, network}));
+  cursor += AlignUp(network);
+  features_ = reinterpret_cast<float*>(cursor);
+  cursor += AlignUp(size_t(max_nodes) * kNodeFeatureDim * sizeof(float));
+  arena_used_ = size_t(cursor - arena.data());
+  max_nodes_ = max_nodes;
+  greedy_ = greedy;
+  seed_ = rng_state_ = seed;
+  return Status::Ok();
+}
+
+Status PolicyPlanner::Plan(const ObservationBuilder& observation, PlanResult* result) {
+  ARIADNE_ENSURE(features_ != nullptr, kFailedPrecondition, "PolicyPlanner used before Init()");
+  ARIADNE_ENSURE(result != nullptr, kInvalidArgument, "result must not be null");
+  const int n = observation.node_count();
+  ARIADNE_ENSURE(n > 0, kFailedPrecondition, "observation has no graph yet");
+  ARIADNE_ENSURE(n <= max_nodes_, kCapacityExceeded, "graph has more nodes than max_nodes");
+  ARIADNE_ENSURE(observation.config().k == policy_.config().k, kInvalidArgument,
+                 "observation k differs from the model's k");
+  ARIADNE_RETURN_IF_ERROR(observation.FillNodeFeatures({features_, size_t(n) * kNodeFeatureDim}));
+  GraphInput input;
+  input.node_count = n;
+  input.features = features_;
+  input.neighbors = observation.neighbor_table();
+  input.neighbor_counts = observation.neighbor_counts();
+  input.neighbor_stride = observation.config().k;
+  input.current = observation.current_node();
+  ARIADNE_RETURN_IF_ERROR(policy_.Forward(input));
+  const int action =
+      greedy_ ? policy_.GreedyAction()
+              : policy_.SampleAction(double(NextRandom(&rng_state_) >> 11) * 0x1.0p-53);
+  ARIADNE_ENSURE(action >= 0, kFailedPrecondition, "every action of the current node is masked");
+  result->action = action;
+  result->node = policy_.action_nodes()[action];
+  result->target = observation.node_coords()[result->node];
+  result->log_probs = policy_.log_probs();
+  return Status::Ok();
+}
+
+}  // namespace ariadne

@@ -1,0 +1,30 @@
+# The model file schema. flatc generates the C++ accessors at build time into
+# ${CMAKE_BINARY_DIR}/generated/ariadne/schema/model_generated.h, included as
+# "ariadne/schema/model_generated.h". Besides the read-only accessors the header
+# has the mutable accessors (--gen-mutable) and the object API (--gen-object-api)
+# that the tools and tests use to write and edit files; the runtime uses only
+# the accessors and the Verifier, which are header-only and need neither
+# exceptions nor RTTI.
+find_program(FLATC flatc REQUIRED)
+find_package(FlatBuffers CONFIG REQUIRED)
+get_target_property(ARIADNE_FLATBUFFERS_INCLUDE_DIRS flatbuffers::flatbuffers
+                    INTERFACE_INCLUDE_DIRECTORIES)
+
+set(ARIADNE_SCHEMA_OUT_DIR ${CMAKE_BINARY_DIR}/generated/ariadne/schema)
+set(ARIADNE_SCHEMA_HEADER ${ARIADNE_SCHEMA_OUT_DIR}/model_generated.h)
+add_custom_command(
+  OUTPUT ${ARIADNE_SCHEMA_HEADER}
+  COMMAND ${FLATC} --cpp --scoped-enums --gen-mutable --gen-object-api
+          -o ${ARIADNE_SCHEMA_OUT_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/model.fbs
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/model.fbs
+  COMMENT "flatc: generating model_generated.h from model.fbs"
+  VERBATIM)
+add_custom_target(ariadne_schema_generate DEPENDS ${ARIADNE_SCHEMA_HEADER})
+
+# Header-only: the generated header and the flatbuffers headers. Linking it
+# makes the target wait for the generation.
+add_library(ariadne_schema INTERFACE)
+add_library(ariadne::schema ALIAS ariadne_schema)
+add_dependencies(ariadne_schema ariadne_schema_generate)
+target_include_directories(ariadne_schema INTERFACE ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(ariadne_schema SYSTEM INTERFACE ${ARIADNE_FLATBUFFERS_INCLUDE_DIRS})

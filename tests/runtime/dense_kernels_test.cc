@@ -1,0 +1,92 @@
+// Each fast kernel of runtime/src/dense_kernels.h against its reference.
+#include "dense_kernels.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace ariadne::internal {
+namespace {
+
+std::vector<float> Random(size_t n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<float> v(n);
+  for (float& x : v) x = float(int(rng() % 2001) - 1000) / 1000.0f;
+  return v;
+}
+
+struct GemmCase {
+  int out, in, cols;
+  bool transposed;  // Weights read with (row, column) strides (1, out) instead of (in, 1).
+  GemmOutput mode;
+};
+
+class GemmTest : public ::testing::TestWithParam<GemmCase> {};
+
+TEST_P(GemmTest, FastMatchesReference) {
+  const GemmCase c = GetParam();
+  const int ld = PaddedColumns(c.cols);
+  const auto w = Random(size_t(c.out) * c.in, 1);
+  const auto bias = Random(c.out, 2);
+  const auto x = Random(size_t(c.in) * ld, 3);
+  const StridedWeights sw = c.transposed ? StridedWeights{w.data(), 1, c.out}
+                                         : StridedWeights{w.data(), c.in, 1};
+  std::vector<float> fast = Random(size_t(c.out) * ld, 4);
+  std::vector<float> reference = fast;
+  Gemm(sw, bias.data(), c.out, c.in, x.data(), ld, c.cols, fast.data(), ld, c.mode);
+  GemmReference(sw, bias.data(), c.out, c.in, x.data(), ld, c.cols, reference.data(), ld, c.mode);
+  double worst = 0.0;
+  for (int o = 0; o < c.out; ++o) {
+    for (int col = 0; col < c.cols; ++col) {
+      const size_t i = size_t(o) * ld + col;
+      worst = std::max(worst, double(std::abs(fast[i] - reference[i])));
+    }
+  }
+  // Float32 accumulation against a double reference over `in` terms of |.| <= 1.
+  EXPECT_LE(worst, 2e-6 * c.in) << "out " << c.out << " in " << c.in << " cols " << c.cols;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, GemmTest,
+    ::testing::Values(GemmCase{16, 128, 37, true, GemmOutput::kStore},         // one head's Q
+                      GemmCase{128, 128, 360, true, GemmOutput::kAccumulate},  // w_out
+                      GemmCase{512, 128, 50, false, GemmOutput::kStoreRelu},   // feed-forward 0
+                      GemmCase{128, 512, 100, false, GemmOutput::kAccumulate}, // feed-forward 2
+                      GemmCase{13, 7, 5, false, GemmOutput::kStore}));         // ragged tails
+
+TEST(LayerNormColumnsTest, FastMatchesReference) {
+  const int rows = 128;
+  const int cols = 45;
+  const int ld = PaddedColumns(cols);
+  const auto x = Random(size_t(rows) * ld, 5);
+  const auto gamma = Random(rows, 6);
+  const auto beta = Random(rows, 7);
+  std::vector<float> fast(x.size());
+  std::vector<float> reference(x.size());
+  LayerNormColumns(x.data(), rows, ld, cols, gamma.data(), beta.data(), fast.data());
+  LayerNormColumnsReference(x.data(), rows, ld, cols, gamma.data(), beta.data(), reference.data());
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      EXPECT_NEAR(fast[size_t(r) * ld + c], reference[size_t(r) * ld + c], 1e-5);
+    }
+  }
+}
+
+TEST(TransposeTest, RoundTrip) {
+  const int rows = 19;
+  const int cols = 33;
+  const auto x = Random(size_t(rows) * 48, 8);
+  std::vector<float> t(size_t(cols) * rows);
+  std::vector<float> back(x.size(), 0.0f);
+  Transpose(x.data(), rows, cols, 48, t.data(), rows);
+  EXPECT_EQ(t[size_t(5) * rows + 3], x[size_t(3) * 48 + 5]);
+  Transpose(t.data(), cols, rows, rows, back.data(), 48);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) EXPECT_EQ(back[size_t(r) * 48 + c], x[size_t(r) * 48 + c]);
+  }
+}
+
+}  // namespace
+}  // namespace ariadne::internal

@@ -1,0 +1,214 @@
+// Runs the ariadne-model binary as a user would: init, inspect, validate,
+// import of the shared fixture weights and the parity run on the published
+// network's cases.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ariadne/model.h"
+#include "ariadne/schema/model_generated.h"
+#include "tests/test_paths.h"
+#include "tools/common/model_writer.h"
+
+namespace ariadne::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
+  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";
+}
+
+// The last non-empty line of `text`.
+std::string LastLine(const std::string& text) {
+  std::string last;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.empty()) last = line;
+  }
+  return last;
+}
+
+// The checksum a model file records (of its tensor data only).
+uint64_t FileChecksum(const std::string& path) {
+  std::vector<uint8_t> bytes;
+  std::string error;
+  EXPECT_TRUE(ReadFileBytes(path, &bytes, &error)) << error;
+  Model model;
+  EXPECT_TRUE(model.Load(bytes).ok());
+  return model.loaded() ? model.flatbuffer()->checksum() : 0;
+}
+
+class ModelToolTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(::testing::TempDir()) / (std::string("model_tool_") + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+
+  // Runs the binary with `args` (already shell-quoted where needed).
+  CliResult Run(const std::string& args) const {
+    const std::string binary = (testing::BinDir() / "ariadne-model").string();
+    const std::string command = "cd '" + dir_.string() + "' && '" + binary + "' " + args + " >'" +
+                                Path("stdout.txt") + "' 2>'" + Path("stderr.txt") + "'";
+    const int status = std::system(command.c_str());
+    CliResult result;
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = ReadText(Path("stdout.txt"));
+    result.err = ReadText(Path("stderr.txt"));
+    return result;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ModelToolTest, InitInspectValidate) {
+  CliResult r = Run("init --seed 3 --out m.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  r = Run("inspect m.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "embedding_dim 128, heads 8, encoder_layers 6"));
+  EXPECT_TRUE(Contains(r.out, "sensor_range 80, cells free 255 unknown 127 occupied 1"));
+  EXPECT_TRUE(Contains(r.out, "encoder.layers.0.multiHeadAttention.w_query"));
+  EXPECT_TRUE(Contains(r.out, "policy: 90 tensors, 1450624 parameters"));
+  EXPECT_TRUE(Contains(r.out, "critic: 90 tensors, 1434369 parameters"));
+  EXPECT_TRUE(Contains(r.out, "source: init seed 3"));
+  EXPECT_TRUE(Contains(r.out, "planner (builder, policy, features): "));
+
+  r = Run("validate m.ariadne");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "critic: forward pass"));
+  EXPECT_EQ(LastLine(r.out), "valid");
+}
+
+TEST_F(ModelToolTest, InitIsDeterministicPerSeed) {
+  ASSERT_EQ(Run("init --seed 3 --out a.ariadne").exit_code, 0);
+  ASSERT_EQ(Run("init --seed 3 --out b.ariadne").exit_code, 0);
+  ASSERT_EQ(Run("init --seed 4 --out c.ariadne").exit_code, 0);
+  EXPECT_EQ(FileChecksum(Path("a.ariadne")), FileChecksum(Path("b.ariadne")));
+  EXPECT_NE(FileChecksum(Path("a.ariadne")), FileChecksum(Path("c.ariadne")));
+}
+
+TEST_F(ModelToolTest, ValidateFailsOnACorruptedFile) {
+  ASSERT_EQ(Run("init --seed 1 --out m.ariadne").exit_code, 0);
+  std::vector<uint8_t> bytes;
+  std::string error;
+  ASSERT_TRUE(ReadFileBytes(Path("m.ariadne"), &bytes, &error)) << error;
+
+  std::vector<uint8_t> flipped = bytes;
+  const schema::Model* model = schema::GetModel(flipped.data());
+  flipped[model->critic()->Get(20)->data()->data() - flipped.data()] ^= 0x01;
+  ASSERT_TRUE(WriteFileBytes(Path("flipped.ariadne"), flipped, &error)) << error;
+  CliResult r = Run("validate flipped.ariadne");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(Contains(r.err, "model weights checksum mismatch"));
+
+  ASSERT_TRUE(WriteFileBytes(Path("cut.ariadne"), {bytes.data(), bytes.size() / 3}, &error));
+  r = Run("validate cut.ariadne");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(Contains(r.err, "flatbuffers verification failed"));
+
+  r = Run("validate absent.ariadne");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(Contains(r.err, "cannot open"));
+}
+
+TEST_F(ModelToolTest, BadCommandLinesExitWith2) {
+  EXPECT_EQ(Run("").exit_code, 2);
+  EXPECT_EQ(Run("frobnicate").exit_code, 2);
+  EXPECT_EQ(Run("init --out m.ariadne").exit_code, 2);
+  EXPECT_EQ(Run("init --seed x --out m.ariadne").exit_code, 2);
+  EXPECT_EQ(Run("inspect").exit_code, 2);
+  EXPECT_EQ(Run("run --model m.ariadne").exit_code, 2);
+  EXPECT_EQ(Run("import --pth a.pth --policy-weights b.json --out m.ariadne").exit_code, 2);
+  const CliResult r = Run("validate --fast m.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "unknown option '--fast'"));
+  EXPECT_EQ(Run("--help").exit_code, 0);
+}
+
+// The parity test of issue #3: the fixture weights imported, the published
+// network's cases reproduced within 1e-4 (log-probabilities) and 1e-5 of the
+// case's largest |Q| (Q values), padded and unpadded cases alike.
+TEST_F(ModelToolTest, ImportedFixtureReproducesThePublishedNetwork) {
+  const fs::path ref = testing::ReferenceDir();
+  if (!fs::exists(ref / "network_cases.json")) GTEST_SKIP() << "no reference fixtures at " << ref;
+  CliResult r =
+      Run("import --policy-weights '" + (ref / "policy_weights.json").string() +
+          "' --critic-weights '" + (ref / "critic_weights.json").string() + "' --out ref.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = Run("run --model ref.ariadne --cases '" + (ref / "network_cases.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  double policy = -1.0;
+  double q = -1.0;
+  double rel_q = -1.0;
+  const std::string last = LastLine(r.out);
+  ASSERT_EQ(
+      std::sscanf(last.c_str(), "max_abs_error_policy=%lf max_abs_error_q=%lf max_rel_error_q=%lf",
+                  &policy, &q, &rel_q),
+      3)
+      << last;
+  EXPECT_LE(policy, 1e-4) << r.out;
+  EXPECT_LE(rel_q, 1e-5) << r.out;
+  EXPECT_GE(policy, 0.0);
+  EXPECT_GE(q, 0.0);
+
+  r = Run("validate ref.ariadne");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// The PyTorch checkpoint of the same policy gives the same weights, bit for bit.
+TEST_F(ModelToolTest, ImportedCheckpointMatchesTheManifest) {
+  const fs::path ref = testing::ReferenceDir();
+  if (!fs::exists(ref / "policy_state_dict.pth")) {
+    GTEST_SKIP() << "no reference fixtures at " << ref;
+  }
+  CliResult r =
+      Run("import --pth '" + (ref / "policy_state_dict.pth").string() + "' --out pth.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = Run("import --policy-weights '" + (ref / "policy_weights.json").string() +
+          "' --out json.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(FileChecksum(Path("pth.ariadne")), FileChecksum(Path("json.ariadne")));
+
+  r = Run("run --model pth.ariadne --cases '" + (ref / "network_cases.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  double policy = -1.0;
+  const std::string last = LastLine(r.out);
+  ASSERT_EQ(std::sscanf(last.c_str(), "max_abs_error_policy=%lf", &policy), 1) << last;
+  EXPECT_LE(policy, 1e-4) << r.out;
+  EXPECT_TRUE(Contains(last, "max_abs_error_q=n/a"));
+}
+
+}  // namespace
+}  // namespace ariadne::tools

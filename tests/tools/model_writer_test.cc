@@ -1,0 +1,198 @@
+// BuildModelFile's checks, the weight manifest reader, the published
+// initialisation and the size inference.
+#include "tools/common/model_writer.h"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ariadne/schema/model_generated.h"
+#include "tests/test_paths.h"
+
+namespace ariadne::tools {
+namespace {
+
+NetworkConfig SmallConfig() {
+  NetworkConfig c;
+  c.embedding_dim = 16;
+  c.heads = 2;
+  c.encoder_layers = 1;
+  c.decoder_layers = 1;
+  c.feed_forward_dim = 32;
+  return c;
+}
+
+// BuildModelFile's message for `policy` (empty when it succeeds).
+std::string BuildError(const std::vector<NamedTensor>& policy,
+                       const NetworkConfig& config = SmallConfig()) {
+  std::vector<uint8_t> bytes;
+  std::string error;
+  if (BuildModelFile(config, ObservationConfig{}, 80, policy, {}, Provenance{}, &bytes, &error)) {
+    return "";
+  }
+  return error;
+}
+
+TEST(ModelWriterTest, BuildsAFileThatLoadsWithTheProvenance) {
+  const NetworkConfig config = SmallConfig();
+  std::vector<NamedTensor> policy = InitTensors(config, NetworkRole::kPolicy, 1);
+  // Any order in, state_dict order out.
+  std::swap(policy.front(), policy.back());
+  Provenance provenance;
+  provenance.trainer_version = "test";
+  provenance.config = "{\"lr\": 1e-5}";
+  provenance.seed = 5;
+  provenance.steps = 1234;
+  provenance.created = "2024-01-02T03:04:05Z";
+  provenance.data = "maps";
+  provenance.evaluation = "none";
+  provenance.source = "unit test";
+  std::vector<uint8_t> bytes;
+  std::string error;
+  ASSERT_TRUE(BuildModelFile(config, ObservationConfig{}, 80, policy,
+                             InitTensors(config, NetworkRole::kCritic, 1), provenance, &bytes,
+                             &error))
+      << error;
+  Model model;
+  ASSERT_TRUE(model.Load(bytes).ok());
+  EXPECT_EQ(model.network(), config);
+  EXPECT_TRUE(model.has_critic());
+  const auto* fb = model.flatbuffer();
+  EXPECT_EQ(fb->policy()->Get(0)->name()->str(), "initial_embedding.weight");
+  EXPECT_EQ(fb->provenance()->config()->str(), provenance.config);
+  EXPECT_EQ(fb->provenance()->steps(), 1234u);
+  EXPECT_EQ(fb->provenance()->created()->str(), provenance.created);
+  EXPECT_EQ(fb->provenance()->source()->str(), "unit test");
+}
+
+TEST(ModelWriterTest, NamesTheTensorThatIsWrong) {
+  const NetworkConfig config = SmallConfig();
+  const std::vector<NamedTensor> good = InitTensors(config, NetworkRole::kPolicy, 1);
+  EXPECT_EQ(BuildError(good), "");
+
+  std::vector<NamedTensor> bad = good;
+  bad.erase(bad.begin() + 5);
+  EXPECT_EQ(BuildError(bad),
+            "policy tensor 'encoder.layers.0.multiHeadAttention.w_key' is missing");
+
+  bad = good;
+  bad.push_back(good[0]);
+  EXPECT_EQ(BuildError(bad), "policy tensor 'initial_embedding.weight' appears twice");
+
+  bad = good;
+  bad.push_back(good[0]);
+  bad.back().name = "value_head.weight";
+  EXPECT_EQ(BuildError(bad),
+            "policy tensor 'value_head.weight' is not part of the network (it has 30 tensors)");
+
+  bad = good;
+  bad[0].shape = {4, 16};
+  EXPECT_EQ(
+      BuildError(bad),
+      "policy tensor 'initial_embedding.weight' has shape [4, 16], the network needs [16, 4]");
+
+  bad = good;
+  bad[1].data.pop_back();
+  EXPECT_EQ(BuildError(bad),
+            "policy tensor 'initial_embedding.bias' has 15 values, its shape needs 16");
+
+  bad = good;
+  bad[2].data[3] = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(BuildError(bad),
+            "policy tensor 'current_embedding.weight' holds a NaN or infinite value");
+
+  NetworkConfig invalid = config;
+  invalid.heads = 5;
+  EXPECT_EQ(BuildError(good, invalid), "network embedding_dim must be a multiple of heads");
+}
+
+TEST(ModelWriterTest, InitIsThePublishedInitialisation) {
+  const NetworkConfig config;
+  const std::vector<NamedTensor> a = InitTensors(config, NetworkRole::kPolicy, 3);
+  const std::vector<NamedTensor> b = InitTensors(config, NetworkRole::kPolicy, 3);
+  const std::vector<NamedTensor> other = InitTensors(config, NetworkRole::kPolicy, 4);
+  const std::vector<NamedTensor> critic = InitTensors(config, NetworkRole::kCritic, 3);
+  ASSERT_EQ(a.size(), 90u);
+  EXPECT_EQ(a[0].data, b[0].data);
+  EXPECT_NE(a[0].data, other[0].data);
+  // The critic's shared layers do not repeat the policy's values.
+  EXPECT_EQ(critic[0].name, a[0].name);
+  EXPECT_NE(critic[0].data, a[0].data);
+
+  for (const NamedTensor& t : a) {
+    float lo = 0.0f;
+    float hi = 0.0f;
+    double sum = 0.0;
+    for (const float v : t.data) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      sum += v;
+    }
+    if (t.name.ends_with("normalizer.weight")) {
+      EXPECT_EQ(lo, 0.0f);
+      EXPECT_EQ(hi, 1.0f);
+      EXPECT_EQ(sum, double(t.data.size())) << t.name;
+      continue;
+    }
+    if (t.name.ends_with("normalizer.bias")) {
+      EXPECT_EQ(sum, 0.0) << t.name;
+      continue;
+    }
+    // Attention: 1/sqrt(last dim); nn.Linear weight and bias: 1/sqrt(in).
+    int64_t n = t.shape.back();
+    if (t.name.starts_with("initial_embedding.")) n = 4;
+    if (t.name.starts_with("current_embedding.")) n = 256;
+    if (t.name.find("feedForward.0.") != std::string::npos) n = 128;
+    if (t.name.find("feedForward.2.") != std::string::npos) n = 512;
+    const float bound = 1.0f / std::sqrt(float(n));
+    EXPECT_GE(lo, -bound) << t.name;
+    EXPECT_LE(hi, bound) << t.name;
+    // Uniform: the extremes come close to the bound for any tensor of 100+ values.
+    if (t.data.size() >= 100) {
+      EXPECT_LT(lo, -0.9f * bound) << t.name;
+      EXPECT_GT(hi, 0.9f * bound) << t.name;
+    }
+  }
+}
+
+TEST(ModelWriterTest, InfersTheSizesFromAStateDict) {
+  NetworkConfig config = SmallConfig();
+  config.encoder_layers = 3;
+  NetworkConfig inferred;
+  std::string error;
+  ASSERT_TRUE(InferNetworkConfig(InitTensors(config, NetworkRole::kCritic, 1), &inferred, &error))
+      << error;
+  EXPECT_EQ(inferred, config);
+  EXPECT_FALSE(InferNetworkConfig({}, &inferred, &error));
+  EXPECT_EQ(error,
+            "the state_dict has no 'initial_embedding.weight' (not an ARiADNE PolicyNet or QNet)");
+}
+
+TEST(ModelWriterTest, ReadsTheFixtureManifests) {
+  const std::filesystem::path dir = testing::ReferenceDir();
+  if (!std::filesystem::exists(dir / "policy_weights.json")) {
+    GTEST_SKIP() << "no reference fixtures at " << dir;
+  }
+  std::vector<NamedTensor> policy;
+  std::string error;
+  ASSERT_TRUE(ReadWeightsManifest((dir / "policy_weights.json").string(), &policy, &error))
+      << error;
+  ASSERT_EQ(policy.size(), 90u);
+  EXPECT_EQ(policy[4].name, "encoder.layers.0.multiHeadAttention.w_query");
+  EXPECT_EQ(policy[4].shape, (std::vector<int64_t>{8, 128, 16}));
+  EXPECT_EQ(policy[4].data.size(), 8u * 128 * 16);
+  NetworkConfig inferred;
+  ASSERT_TRUE(InferNetworkConfig(policy, &inferred, &error)) << error;
+  EXPECT_EQ(inferred, NetworkConfig{});
+
+  EXPECT_FALSE(ReadWeightsManifest((dir / "network_cases.json").string(), &policy, &error));
+  EXPECT_TRUE(policy.empty());
+  EXPECT_FALSE(ReadWeightsManifest((dir / "absent.json").string(), &policy, &error));
+}
+
+}  // namespace
+}  // namespace ariadne::tools

@@ -1,0 +1,398 @@
+#include "tools/common/model_writer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <set>
+#include <unordered_map>
+
+#include <nlohmann/json.hpp>
+
+#include "ariadne/cell_values.h"
+#include "ariadne/schema/model_generated.h"
+
+namespace ariadne::tools {
+namespace {
+
+static_assert(alignof(std::max_align_t) >= 16,
+              "std::vector storage must be 16-byte aligned for the schema's tensor data");
+
+// Uniform in [lo, hi] from the top 24 bits of one draw: a float conversion
+// that is the same everywhere, unlike std::uniform_real_distribution's.
+float UniformFloat(std::mt19937_64& rng, float lo, float hi) {
+  const float unit = static_cast<float>(rng() >> 40) * 0x1p-24f;
+  return lo + (hi - lo) * unit;
+}
+
+const char* RoleName(NetworkRole role) {
+  return role == NetworkRole::kPolicy ? "policy" : "critic";
+}
+
+std::string ShapeText(const std::vector<int64_t>& shape) {
+  std::string text = "[";
+  for (size_t i = 0; i < shape.size(); ++i) {
+    if (i > 0) text += ", ";
+    text += std::to_string(shape[i]);
+  }
+  return text + "]";
+}
+
+std::vector<int64_t> SpecShape(const TensorSpec& spec) {
+  return std::vector<int64_t>(spec.shape, spec.shape + spec.rank);
+}
+
+// Checks `tensors` against the `role` network of `config` and appends them,
+// in ExpectedTensor() order, to `out`, chaining their bytes into `checksum`.
+bool CollectTensors(const NetworkConfig& config, NetworkRole role,
+                    const std::vector<NamedTensor>& tensors,
+                    std::vector<std::unique_ptr<schema::TensorT>>* out, uint64_t* checksum,
+                    std::string* error) {
+  const std::string role_name = RoleName(role);
+  std::unordered_map<std::string, const NamedTensor*> by_name;
+  for (const NamedTensor& t : tensors) {
+    if (!by_name.emplace(t.name, &t).second) {
+      *error = role_name + " tensor '" + t.name + "' appears twice";
+      return false;
+    }
+  }
+  std::set<std::string> expected;
+  const int count = ExpectedTensorCount(config, role);
+  for (int i = 0; i < count; ++i) {
+    TensorSpec spec;
+    if (const Status s = ExpectedTensor(config, role, i, &spec); !s.ok()) {
+      *error = s.message();
+      return false;
+    }
+    expected.insert(spec.name);
+    const auto found = by_name.find(spec.name);
+    if (found == by_name.end()) {
+      *error = role_name + " tensor '" + spec.name + "' is missing";
+      return false;
+    }
+    const NamedTensor& t = *found->second;
+    const std::vector<int64_t> shape = SpecShape(spec);
+    if (t.shape != shape) {
+      *error = role_name + " tensor '" + t.name + "' has shape " + ShapeText(t.shape) +
+               ", the network needs " + ShapeText(shape);
+      return false;
+    }
+    size_t values = 1;
+    for (const int64_t dim : shape) values *= static_cast<size_t>(dim);
+    if (t.data.size() != values) {
+      *error = role_name + " tensor '" + t.name + "' has " + std::to_string(t.data.size()) +
+               " values, its shape needs " + std::to_string(values);
+      return false;
+    }
+    for (const float v : t.data) {
+      if (!std::isfinite(v)) {
+        *error = role_name + " tensor '" + t.name + "' holds a NaN or infinite value";
+        return false;
+      }
+    }
+    auto tensor = std::make_unique<schema::TensorT>();
+    tensor->name = t.name;
+    tensor->shape.assign(spec.shape, spec.shape + spec.rank);
+    tensor->dtype = schema::DType::Float32;
+    tensor->data.resize(values * sizeof(float));
+    std::memcpy(tensor->data.data(), t.data.data(), tensor->data.size());
+    *checksum = WeightsChecksum(tensor->data, *checksum);
+    out->push_back(std::move(tensor));
+  }
+  for (const NamedTensor& t : tensors) {
+    if (!expected.contains(t.name)) {
+      *error = role_name + " tensor '" + t.name + "' is not part of the network (it has " +
+               std::to_string(count) + " tensors)";
+      return false;
+    }
+  }
+  return true;
+}
+
+const NamedTensor* FindByName(const std::vector<NamedTensor>& tensors, const std::string& name) {
+  for (const NamedTensor& t : tensors) {
+    if (t.name == name) return &t;
+  }
+  return nullptr;
+}
+
+// 1 + the largest L of the names "<prefix>L.*"; 0 when there is none.
+int CountLayers(const std::vector<NamedTensor>& tensors, const std::string& prefix) {
+  int layers = 0;
+  for (const NamedTensor& t : tensors) {
+    if (!t.name.starts_with(prefix)) continue;
+    const size_t dot = t.name.find('.', prefix.size());
+    const std::string index = t.name.substr(prefix.size(), dot - prefix.size());
+    if (dot == std::string::npos || index.empty() || index.size() > 4 ||
+        index.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    layers = std::max(layers, std::stoi(index) + 1);
+  }
+  return layers;
+}
+
+}  // namespace
+
+bool BuildModelFile(const NetworkConfig& network, const ObservationConfig& observation,
+                    int sensor_range, const std::vector<NamedTensor>& policy,
+                    const std::vector<NamedTensor>& critic, const Provenance& provenance,
+                    std::vector<uint8_t>* out, std::string* error) {
+  if (const Status s = network.Validate(); !s.ok()) {
+    *error = s.message();
+    return false;
+  }
+  if (const Status s = observation.Validate(); !s.ok()) {
+    *error = s.message();
+    return false;
+  }
+  schema::ModelT model;
+  model.schema_version = kModelSchemaVersion;
+  uint64_t checksum = WeightsChecksum({});
+  if (!CollectTensors(network, NetworkRole::kPolicy, policy, &model.policy, &checksum, error)) {
+    return false;
+  }
+  if (!critic.empty() &&
+      !CollectTensors(network, NetworkRole::kCritic, critic, &model.critic, &checksum, error)) {
+    return false;
+  }
+  model.checksum = checksum;
+
+  auto a = std::make_unique<schema::ArchitectureT>();
+  a->input_dim = network.input_dim;
+  a->embedding_dim = network.embedding_dim;
+  a->heads = network.heads;
+  a->encoder_layers = network.encoder_layers;
+  a->decoder_layers = network.decoder_layers;
+  a->feed_forward_dim = network.feed_forward_dim;
+  a->k = network.k;
+  a->max_nodes = network.max_nodes;
+  a->tanh_clip = network.tanh_clip;
+  model.architecture = std::move(a);
+
+  auto o = std::make_unique<schema::ObservationT>();
+  o->map_width = observation.map_width;
+  o->map_height = observation.map_height;
+  o->frontier_downsample = observation.frontier_downsample;
+  o->frontier_min_unknown = observation.frontier_min_unknown;
+  o->frontier_max_unknown = observation.frontier_max_unknown;
+  o->lattice_cols = observation.lattice_cols;
+  o->lattice_rows = observation.lattice_rows;
+  o->k = observation.k;
+  o->max_nodes = observation.max_nodes;
+  o->utility_range = observation.utility_range;
+  o->utility_rule = static_cast<schema::UtilityRule>(observation.utility_rule);
+  o->utility_update_radius = observation.utility_update_radius;
+  o->utility_update_range = observation.utility_update_range;
+  o->utility_zero_threshold = observation.utility_zero_threshold;
+  o->coord_scale = observation.coord_scale;
+  o->utility_scale = observation.utility_scale;
+  o->sensor_range = sensor_range;
+  o->cell_free = kCellFree;
+  o->cell_unknown = kCellUnknown;
+  o->cell_occupied = kCellOccupied;
+  model.observation = std::move(o);
+
+  auto p = std::make_unique<schema::ProvenanceT>();
+  p->trainer_version = provenance.trainer_version;
+  p->config = provenance.config;
+  p->seed = provenance.seed;
+  p->steps = provenance.steps;
+  p->created = provenance.created;
+  p->data = provenance.data;
+  p->evaluation = provenance.evaluation;
+  p->source = provenance.source;
+  model.provenance = std::move(p);
+
+  flatbuffers::FlatBufferBuilder builder;
+  // Every field is stored, so none reads back as a schema default (model.fbs).
+  builder.ForceDefaults(true);
+  schema::FinishModelBuffer(builder, schema::Model::Pack(builder, &model));
+  out->assign(builder.GetBufferPointer(), builder.GetBufferPointer() + builder.GetSize());
+
+  Model check;
+  if (const Status s = check.Load(*out); !s.ok()) {
+    *error = std::string("the written model does not load: ") + s.message();
+    return false;
+  }
+  return true;
+}
+
+bool ReadWeightsManifest(const std::string& json_path, std::vector<NamedTensor>* out,
+                         std::string* error) {
+  out->clear();
+  std::ifstream file(json_path);
+  if (!file) {
+    *error = "cannot open " + json_path;
+    return false;
+  }
+  const nlohmann::json manifest = nlohmann::json::parse(file, nullptr, /*allow_exceptions=*/false);
+  if (manifest.is_discarded()) {
+    *error = json_path + " is not valid JSON";
+    return false;
+  }
+  const std::string bin_path = std::filesystem::path(json_path).replace_extension(".bin").string();
+  std::vector<uint8_t> bytes;
+  if (!ReadFileBytes(bin_path, &bytes, error)) return false;
+  try {
+    const std::string dtype = manifest.at("dtype").get<std::string>();
+    if (dtype != "float32 little-endian" && dtype != "float32") {
+      *error = json_path + ": dtype '" + dtype + "' is not float32 little-endian";
+      return false;
+    }
+    const uint64_t total = manifest.at("total_floats").get<uint64_t>();
+    if (bytes.size() != total * sizeof(float)) {
+      *error = bin_path + " has " + std::to_string(bytes.size()) + " bytes, the manifest says " +
+               std::to_string(total) + " floats";
+      return false;
+    }
+    for (const nlohmann::json& entry : manifest.at("tensors")) {
+      NamedTensor t;
+      t.name = entry.at("name").get<std::string>();
+      uint64_t values = 1;
+      for (const nlohmann::json& dim : entry.at("shape")) {
+        const int64_t d = dim.get<int64_t>();
+        if (d < 0 || d > (int64_t{1} << 31)) {
+          *error = json_path + ": tensor '" + t.name + "' has a bad dimension";
+          return false;
+        }
+        t.shape.push_back(d);
+        values *= static_cast<uint64_t>(d);
+      }
+      const uint64_t offset = entry.at("offset_floats").get<uint64_t>();
+      if (offset > total || values > total - offset) {
+        *error = json_path + ": tensor '" + t.name + "' reaches past the end of " + bin_path;
+        return false;
+      }
+      t.data.resize(values);
+      std::memcpy(t.data.data(), bytes.data() + offset * sizeof(float), values * sizeof(float));
+      out->push_back(std::move(t));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    out->clear();
+    *error = json_path + ": not a weights manifest (" + e.what() + ")";
+    return false;
+  }
+  return true;
+}
+
+bool InferNetworkConfig(const std::vector<NamedTensor>& tensors, NetworkConfig* out,
+                        std::string* error) {
+  const auto shape_of = [&](const std::string& name, size_t rank) -> const NamedTensor* {
+    const NamedTensor* t = FindByName(tensors, name);
+    if (t == nullptr) {
+      *error = "the state_dict has no '" + name + "' (not an ARiADNE PolicyNet or QNet)";
+    } else if (t->shape.size() != rank) {
+      *error = "'" + name + "' has shape " + ShapeText(t->shape) + ", expected rank " +
+               std::to_string(rank);
+      t = nullptr;
+    }
+    return t;
+  };
+  const NamedTensor* embedding = shape_of("initial_embedding.weight", 2);
+  if (embedding == nullptr) return false;
+  const NamedTensor* query = shape_of("decoder.layers.0.multiHeadAttention.w_query", 3);
+  if (query == nullptr) return false;
+  const NamedTensor* feed_forward = shape_of("decoder.layers.0.feedForward.0.weight", 2);
+  if (feed_forward == nullptr) return false;
+  NetworkConfig config;
+  config.embedding_dim = static_cast<int>(embedding->shape[0]);
+  config.input_dim = static_cast<int>(embedding->shape[1]);
+  config.heads = static_cast<int>(query->shape[0]);
+  config.feed_forward_dim = static_cast<int>(feed_forward->shape[0]);
+  config.encoder_layers = CountLayers(tensors, "encoder.layers.");
+  config.decoder_layers = CountLayers(tensors, "decoder.layers.");
+  if (const Status s = config.Validate(); !s.ok()) {
+    *error = std::string("the state_dict's sizes are not a valid network: ") + s.message();
+    return false;
+  }
+  *out = config;
+  return true;
+}
+
+std::vector<NamedTensor> InitTensors(const NetworkConfig& config, NetworkRole role, uint64_t seed) {
+  std::vector<NamedTensor> tensors;
+  // A fixed odd constant (2^64 / golden ratio) separates the critic's stream.
+  std::mt19937_64 rng(role == NetworkRole::kPolicy ? seed : seed ^ 0x9e3779b97f4a7c15ull);
+  const int count = ExpectedTensorCount(config, role);
+  int64_t linear_fan_in = 1;  // in of the last nn.Linear weight: its bias comes next.
+  for (int i = 0; i < count; ++i) {
+    TensorSpec spec;
+    if (!ExpectedTensor(config, role, i, &spec).ok()) return {};
+    NamedTensor t;
+    t.name = spec.name;
+    t.shape = SpecShape(spec);
+    size_t values = 1;
+    for (const int64_t dim : t.shape) values *= static_cast<size_t>(dim);
+    t.data.resize(values);
+    const bool attention =
+        t.name.find("multiHeadAttention.") != std::string::npos || t.name.starts_with("pointer.");
+    const bool weight = t.name.ends_with(".weight");
+    if (t.name.find("normalizer.") != std::string::npos) {
+      std::fill(t.data.begin(), t.data.end(), weight ? 1.0f : 0.0f);
+      tensors.push_back(std::move(t));
+      continue;
+    }
+    int64_t fan_in = t.shape.back();
+    if (!attention) {
+      if (weight) linear_fan_in = t.shape[1];
+      fan_in = linear_fan_in;
+    }
+    const float bound = 1.0f / std::sqrt(static_cast<float>(fan_in));
+    for (float& v : t.data) v = UniformFloat(rng, -bound, bound);
+    tensors.push_back(std::move(t));
+  }
+  return tensors;
+}
+
+std::string IsoTimestampNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc;
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+bool ReadFileBytes(const std::string& path, std::vector<uint8_t>* out, std::string* error) {
+  std::ifstream file(path, std::ios::binary | std::ios::ate);
+  if (!file) {
+    *error = "cannot open " + path;
+    return false;
+  }
+  const std::streamoff size = file.tellg();
+  if (size < 0) {
+    *error = "cannot read " + path;
+    return false;
+  }
+  out->resize(static_cast<size_t>(size));
+  file.seekg(0);
+  if (!file.read(reinterpret_cast<char*>(out->data()), size)) {
+    *error = "cannot read " + path;
+    return false;
+  }
+  return true;
+}
+
+bool WriteFileBytes(const std::string& path, std::span<const uint8_t> bytes, std::string* error) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (!file) {
+    *error = "cannot create " + path;
+    return false;
+  }
+  file.write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
+  file.close();
+  if (!file) {
+    *error = "cannot write " + path;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace ariadne::tools

@@ -1,0 +1,85 @@
+// Writing model files (schema/model.fbs) and reading the weight formats they
+// are made from, for ariadne-model and the tests. Tools-side: allocates
+// freely; every function reports failure as false plus a one-line message.
+#ifndef ARIADNE_TOOLS_COMMON_MODEL_WRITER_H_
+#define ARIADNE_TOOLS_COMMON_MODEL_WRITER_H_
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ariadne/model.h"
+#include "ariadne/observation_config.h"
+#include "tools/common/named_tensor.h"
+
+namespace ariadne::tools {
+
+// Where a model's weights come from (the schema's Provenance table).
+struct Provenance {
+  std::string trainer_version;  // Trainer or tool that made the weights.
+  std::string config;           // The training configuration, e.g. JSON.
+  uint64_t seed = 0;            // Training or initialisation seed.
+  uint64_t steps = 0;           // Training steps behind the weights; 0 untrained.
+  std::string created;          // ISO 8601 date, e.g. from IsoTimestampNow().
+  std::string data;             // The maps trained on.
+  std::string evaluation;       // Evaluation summary.
+  std::string source;           // How the file was made, e.g. "init seed 1".
+};
+
+// Serialises a model file into `out`: `network` and `observation` (plus the
+// lidar range `sensor_range` in cells and the cell encoding of cell_values.h),
+// the `policy` tensors and, when `critic` is not empty, the critic tensors,
+// each list reordered into ExpectedTensor() order, the checksum and
+// `provenance`. Fails, naming the tensor, when a list is not exactly the
+// network's tensors (a name missing, unknown or repeated, a wrong shape, data
+// of the wrong size, a NaN or infinite value), and when the configs are
+// invalid; as a last check the result must pass ariadne::Model::Load().
+bool BuildModelFile(const NetworkConfig& network, const ObservationConfig& observation,
+                    int sensor_range, const std::vector<NamedTensor>& policy,
+                    const std::vector<NamedTensor>& critic, const Provenance& provenance,
+                    std::vector<uint8_t>* out, std::string* error);
+
+// Reads a weights manifest in the shared fixture format
+// (../shared/fixtures/reference/policy_weights.json):
+//   {"dtype": "float32 little-endian" (or "float32"), "total_floats": N,
+//    "tensors": [{"name", "shape", "offset_floats"}, ...]}
+// with the values, float32 little-endian, in the file beside it with the
+// extension .bin. Tensors come out in the manifest's order.
+bool ReadWeightsManifest(const std::string& json_path, std::vector<NamedTensor>* out,
+                         std::string* error);
+
+// The sizes a PolicyNet or QNet state_dict implies: input_dim, embedding_dim,
+// heads, feed_forward_dim and the encoder and decoder layer counts come from
+// the tensors' names and shapes; k, max_nodes and tanh_clip, which no tensor
+// records, are the published values of NetworkConfig{}. The names and the
+// remaining shapes are checked later by BuildModelFile().
+bool InferNetworkConfig(const std::vector<NamedTensor>& tensors, NetworkConfig* out,
+                        std::string* error);
+
+// The published initialisation of a `role` network (reference-setting.md,
+// "Network"): attention parameters (multiHeadAttention.*, pointer.*) uniform in
+// [-1/sqrt(n), 1/sqrt(n)] with n their last dimension; nn.Linear weights [out,
+// in] and biases uniform in [-1/sqrt(in), 1/sqrt(in)] (PyTorch's default,
+// kaiming_uniform with a = sqrt(5)); LayerNorm weight 1, bias 0. Drawn from
+// std::mt19937_64 seeded with `seed` (the critic with a different stream than
+// the policy of the same seed), through a float conversion of our own, so the
+// values are the same on every platform. `config` must be valid (an empty list
+// otherwise).
+std::vector<NamedTensor> InitTensors(const NetworkConfig& config, NetworkRole role, uint64_t seed);
+
+// The current UTC time as "YYYY-MM-DDTHH:MM:SSZ".
+std::string IsoTimestampNow();
+
+// Reads the whole file. The bytes live in a std::vector's storage, which
+// ::operator new aligns for std::max_align_t (16 bytes on the platforms we
+// build for), enough for Model::Load() (4 bytes) and for the 16-byte aligned
+// tensor data of the schema.
+bool ReadFileBytes(const std::string& path, std::vector<uint8_t>* out, std::string* error);
+
+// Writes `bytes` to `path`, replacing the file.
+bool WriteFileBytes(const std::string& path, std::span<const uint8_t> bytes, std::string* error);
+
+}  // namespace ariadne::tools
+
+#endif  // ARIADNE_TOOLS_COMMON_MODEL_WRITER_H_

@@ -1,0 +1,649 @@
+// ariadne-model: makes, inspects, validates and runs model files
+// (schema/model.fbs): imports the published network's weights (the shared
+// fixture manifests or a PyTorch checkpoint), writes the published
+// initialisation, and compares a model with the published network's outputs.
+//
+// Exit status: 0 on success, 2 for a bad command line, 1 for a failure (an
+// unreadable or invalid file, a network that fails, a comparison that could
+// not be made).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ariadne/attention_network.h"
+#include "ariadne/model.h"
+#include "ariadne/observation_builder.h"
+#include "ariadne/planner.h"
+#include "ariadne/schema/model_generated.h"
+#include "ariadne/sim/lidar.h"
+#include "tools/common/cli_parse.h"
+#include "tools/common/model_writer.h"
+#include "tools/common/pth_reader.h"
+
+namespace ariadne::tools {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: ariadne-model COMMAND ...\n"
+    "\n"
+    "  import --policy-weights P.json [--critic-weights C.json] --out M.ariadne\n"
+    "      a model from weight manifests in the shared fixture format (.json + .bin)\n"
+    "  import --pth CHECKPOINT.pth [--critic-pth C.pth] --out M.ariadne\n"
+    "      a model from PyTorch checkpoints: a policy state_dict or a training\n"
+    "      checkpoint (its policy_model); the critic from a QNet state_dict or a\n"
+    "      training checkpoint's q_net1_model\n"
+    "  inspect M.ariadne\n"
+    "      architecture, observation settings, tensors, provenance, arena sizes\n"
+    "  validate M.ariadne\n"
+    "      load checks and one forward pass of each network on a synthetic graph;\n"
+    "      exit 0 only if all pass\n"
+    "  run --model M.ariadne --cases CASES.json\n"
+    "      run the cases (../shared/fixtures/reference/network_cases.json format)\n"
+    "      and compare with their expected outputs\n"
+    "  init --seed S --out M.ariadne\n"
+    "      the published initialisation of the policy and the critic\n"
+    "\n"
+    "Networks are sized from the weights; k, max_nodes, tanh_clip and the\n"
+    "observation settings are the published ones.\n";
+
+// A bad command line; main() prints it with the usage and exits with 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A command's options (--name value) and positional arguments.
+struct Args {
+  std::string command;
+  std::map<std::string, std::string> options;
+  std::vector<std::string> positional;
+
+  bool has(const std::string& name) const { return options.contains(name); }
+  std::string get(const std::string& name) const {
+    const auto it = options.find(name);
+    return it == options.end() ? std::string() : it->second;
+  }
+};
+
+// Parses argv for `command`, which takes the options `allowed` (all with a
+// value) and `positional_count` positional arguments.
+Args ParseArgs(int argc, char** argv, const std::vector<std::string>& allowed,
+               size_t positional_count) {
+  Args args;
+  args.command = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (!arg.starts_with("--")) {
+      args.positional.push_back(arg);
+      continue;
+    }
+    std::string value;
+    if (const size_t eq = arg.find('='); eq != std::string::npos) {
+      value = arg.substr(eq + 1);
+      arg.resize(eq);
+    } else {
+      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
+      value = argv[++i];
+    }
+    if (std::find(allowed.begin(), allowed.end(), arg) == allowed.end()) {
+      throw UsageError(args.command + ": unknown option '" + arg + "'");
+    }
+    if (!args.options.emplace(arg, value).second) throw UsageError(arg + " given twice");
+    if (value.empty()) throw UsageError(arg + " needs a value");
+  }
+  if (args.positional.size() != positional_count) {
+    throw UsageError(args.command + " takes " + std::to_string(positional_count) +
+                     " file argument(s), got " + std::to_string(args.positional.size()));
+  }
+  return args;
+}
+
+int Fail(const std::string& message) {
+  std::fprintf(stderr, "ariadne-model: error: %s\n", message.c_str());
+  return 1;
+}
+
+// A loaded model with the bytes it reads in place.
+struct LoadedModel {
+  std::vector<uint8_t> bytes;
+  Model model;
+};
+
+bool LoadModel(const std::string& path, LoadedModel* out, std::string* error) {
+  if (!ReadFileBytes(path, &out->bytes, error)) return false;
+  if (const Status s = out->model.Load(out->bytes); !s.ok()) {
+    *error = path + ": " + s.message();
+    return false;
+  }
+  return true;
+}
+
+std::string FileName(const std::string& path) {
+  return std::filesystem::path(path).filename().string();
+}
+
+// Writes a model with the published observation settings and lidar range.
+int WriteModel(const NetworkConfig& network, const std::vector<NamedTensor>& policy,
+               const std::vector<NamedTensor>& critic, const Provenance& provenance,
+               const std::string& out_path) {
+  std::vector<uint8_t> bytes;
+  std::string error;
+  if (!BuildModelFile(network, ObservationConfig{}, sim::LidarConfig{}.range, policy, critic,
+                      provenance, &bytes, &error) ||
+      !WriteFileBytes(out_path, bytes, &error)) {
+    return Fail(error);
+  }
+  std::printf("wrote %s: %zu bytes, policy %zu tensors, critic %zu tensors\n", out_path.c_str(),
+              bytes.size(), policy.size(), critic.size());
+  return 0;
+}
+
+int Import(const Args& args) {
+  const bool manifests = args.has("--policy-weights");
+  const bool pth = args.has("--pth");
+  if (manifests == pth) throw UsageError("import: give exactly one of --policy-weights and --pth");
+  if (manifests && args.has("--critic-pth")) {
+    throw UsageError("import: --critic-pth goes with --pth (use --critic-weights)");
+  }
+  if (pth && args.has("--critic-weights")) {
+    throw UsageError("import: --critic-weights goes with --policy-weights (use --critic-pth)");
+  }
+  if (!args.has("--out")) throw UsageError("import needs --out M.ariadne");
+
+  std::vector<NamedTensor> policy;
+  std::vector<NamedTensor> critic;
+  std::string error;
+  Provenance provenance;
+  provenance.created = IsoTimestampNow();
+  if (manifests) {
+    const std::string policy_path = args.get("--policy-weights");
+    if (!ReadWeightsManifest(policy_path, &policy, &error)) return Fail(error);
+    provenance.source = "imported from " + FileName(policy_path);
+    if (args.has("--critic-weights")) {
+      const std::string critic_path = args.get("--critic-weights");
+      if (!ReadWeightsManifest(critic_path, &critic, &error)) return Fail(error);
+      provenance.source += " and " + FileName(critic_path);
+    }
+  } else {
+    const std::string policy_path = args.get("--pth");
+    if (!ReadPthStateDict(policy_path, &policy, &error)) return Fail(policy_path + ": " + error);
+    provenance.source = "imported from " + FileName(policy_path);
+    if (args.has("--critic-pth")) {
+      const std::string critic_path = args.get("--critic-pth");
+      // A training checkpoint keeps its first critic under q_net1_model; else
+      // the file is a QNet state_dict.
+      if (!ReadPthStateDict(critic_path, &critic, &error, "q_net1_model") &&
+          !ReadPthStateDict(critic_path, &critic, &error)) {
+        return Fail(critic_path + ": " + error);
+      }
+      provenance.source += " and " + FileName(critic_path);
+    }
+  }
+  NetworkConfig network;
+  if (!InferNetworkConfig(policy, &network, &error)) return Fail("policy: " + error);
+  return WriteModel(network, policy, critic, provenance, args.get("--out"));
+}
+
+int Init(const Args& args) {
+  if (!args.has("--seed") || !args.has("--out")) {
+    throw UsageError("init needs --seed S and --out M.ariadne");
+  }
+  uint64_t seed = 0;
+  std::string error;
+  if (!ParseUint64(args.get("--seed"), &seed, &error)) throw UsageError("--seed: " + error);
+  const NetworkConfig network;
+  Provenance provenance;
+  provenance.trainer_version = "ariadne-model " ARIADNE_VERSION;
+  provenance.seed = seed;
+  provenance.created = IsoTimestampNow();
+  provenance.source = "init seed " + std::to_string(seed);
+  return WriteModel(network, InitTensors(network, NetworkRole::kPolicy, seed),
+                    InitTensors(network, NetworkRole::kCritic, seed), provenance,
+                    args.get("--out"));
+}
+
+std::string ShapeText(const flatbuffers::Vector<int32_t>* shape) {
+  std::string text = "[";
+  for (uint32_t i = 0; shape != nullptr && i < shape->size(); ++i) {
+    if (i > 0) text += ", ";
+    text += std::to_string(shape->Get(i));
+  }
+  return text + "]";
+}
+
+std::string Text(const flatbuffers::String* s) { return s == nullptr ? "" : s->str(); }
+
+// Prints one network's tensors; returns its parameter count.
+uint64_t PrintTensors(const char* role,
+                      const flatbuffers::Vector<flatbuffers::Offset<schema::Tensor>>* tensors) {
+  uint64_t parameters = 0;
+  uint64_t bytes = 0;
+  const uint32_t count = tensors == nullptr ? 0 : tensors->size();
+  for (uint32_t i = 0; i < count; ++i) {
+    const schema::Tensor* t = tensors->Get(i);
+    const uint64_t size = t->data()->size();
+    std::printf("  %-55s %-15s %10llu bytes\n", t->name()->c_str(), ShapeText(t->shape()).c_str(),
+                static_cast<unsigned long long>(size));
+    parameters += size / sizeof(float);
+    bytes += size;
+  }
+  std::printf("%s: %u tensors, %llu parameters, %llu bytes\n", role, count,
+              static_cast<unsigned long long>(parameters), static_cast<unsigned long long>(bytes));
+  return parameters;
+}
+
+int Inspect(const Args& args) {
+  const std::string path = args.positional[0];
+  LoadedModel loaded;
+  std::string error;
+  if (!LoadModel(path, &loaded, &error)) return Fail(error);
+  const Model& model = loaded.model;
+  const schema::Model& fb = *model.flatbuffer();
+  const NetworkConfig& n = model.network();
+  const ObservationConfig& o = model.observation();
+  const schema::Observation& fo = *fb.observation();
+
+  std::printf("file: %s (%zu bytes)\n", path.c_str(), loaded.bytes.size());
+  std::printf("schema_version: %u (runtime reads up to %u)\n", fb.schema_version(),
+              kModelSchemaVersion);
+  std::printf(
+      "architecture: input_dim %d, embedding_dim %d, heads %d, encoder_layers %d, "
+      "decoder_layers %d, feed_forward_dim %d, k %d, max_nodes %d, tanh_clip %g\n",
+      n.input_dim, n.embedding_dim, n.heads, n.encoder_layers, n.decoder_layers, n.feed_forward_dim,
+      n.k, n.max_nodes, n.tanh_clip);
+  std::printf(
+      "observation: map %d x %d, frontier_downsample %d, frontier unknown neighbours %d..%d, "
+      "lattice %d x %d, k %d, max_nodes %d\n",
+      o.map_width, o.map_height, o.frontier_downsample, o.frontier_min_unknown,
+      o.frontier_max_unknown, o.lattice_cols, o.lattice_rows, o.k, o.max_nodes);
+  std::printf(
+      "  utility_range %d, utility_rule %s, utility_update_radius %d, utility_update_range %d, "
+      "utility_zero_threshold %d, coord_scale %g, utility_scale %g\n",
+      o.utility_range, o.utility_rule == UtilityRule::kPublished ? "published" : "exact",
+      o.utility_update_radius, o.utility_update_range, o.utility_zero_threshold, o.coord_scale,
+      o.utility_scale);
+  std::printf("  sensor_range %d, cells free %u unknown %u occupied %u\n", fo.sensor_range(),
+              fo.cell_free(), fo.cell_unknown(), fo.cell_occupied());
+
+  uint64_t parameters = PrintTensors("policy", fb.policy());
+  if (model.has_critic()) {
+    parameters += PrintTensors("critic", fb.critic());
+  } else {
+    std::printf("critic: none\n");
+  }
+  std::printf("total parameters: %llu\n", static_cast<unsigned long long>(parameters));
+  std::printf("checksum: 0x%016llx (FNV-1a 64 over the tensor data, verified)\n",
+              static_cast<unsigned long long>(fb.checksum()));
+
+  if (const schema::Provenance* p = fb.provenance(); p != nullptr) {
+    std::printf("provenance:\n");
+    std::printf("  source: %s\n", Text(p->source()).c_str());
+    std::printf("  created: %s\n", Text(p->created()).c_str());
+    std::printf("  trainer_version: %s\n", Text(p->trainer_version()).c_str());
+    std::printf("  seed: %llu\n", static_cast<unsigned long long>(p->seed()));
+    std::printf("  steps: %llu\n", static_cast<unsigned long long>(p->steps()));
+    std::printf("  data: %s\n", Text(p->data()).c_str());
+    std::printf("  evaluation: %s\n", Text(p->evaluation()).c_str());
+    std::printf("  config: %s\n", Text(p->config()).c_str());
+  } else {
+    std::printf("provenance: none\n");
+  }
+
+  // Sized, as the Planner does, for graphs of the observation's max_nodes.
+  const size_t network_bytes = AttentionNetwork::RequiredArenaBytes(n, o.max_nodes);
+  const size_t builder_bytes = ObservationBuilder::RequiredArenaBytes(o);
+  std::printf("arena bytes at %d nodes:\n", o.max_nodes);
+  std::printf("  network (each of policy, critic): %zu\n", network_bytes);
+  std::printf("  observation builder: %zu\n", builder_bytes);
+  std::printf("  network + observation builder: %zu\n", network_bytes + builder_bytes);
+  std::printf("  planner (builder, policy, features): %zu\n",
+              Planner::RequiredArenaBytes(model, PlannerConfig{}));
+  return 0;
+}
+
+// Neighbour lists and features of a graph, laid out for GraphInput.
+struct Graph {
+  int node_count = 0;
+  int stride = 0;
+  int current = 0;
+  std::vector<float> features;
+  std::vector<int32_t> neighbors;
+  std::vector<uint8_t> counts;
+
+  GraphInput input() const {
+    GraphInput in;
+    in.node_count = node_count;
+    in.features = features.data();
+    in.neighbors = neighbors.data();
+    in.neighbor_counts = counts.data();
+    in.neighbor_stride = stride;
+    in.current = current;
+    return in;
+  }
+};
+
+// 30 viewpoints on a 6 x 5 lattice 40 cells apart, each linked to its k
+// nearest (itself first, ties to the lower index), some with utility, the
+// robot in the middle.
+Graph SyntheticGraph(const Model& model) {
+  constexpr int kCols = 6;
+  constexpr int kRows = 5;
+  constexpr float kSpacing = 40.0f;
+  const ObservationConfig& o = model.observation();
+  Graph g;
+  g.node_count = kCols * kRows;
+  g.stride = model.network().k;
+  g.current = 14;
+  std::vector<float> xs(g.node_count), ys(g.node_count);
+  for (int i = 0; i < g.node_count; ++i) {
+    xs[i] = 100.0f + kSpacing * static_cast<float>(i % kCols);
+    ys[i] = 100.0f + kSpacing * static_cast<float>(i / kCols);
+    const float utility = static_cast<float>((i * 7) % 11);
+    g.features.insert(g.features.end(), {xs[i] / o.coord_scale, ys[i] / o.coord_scale,
+                                         utility / o.utility_scale, i == 3 ? 1.0f : 0.0f});
+  }
+  g.neighbors.assign(size_t(g.node_count) * g.stride, 0);
+  g.counts.assign(g.node_count, 0);
+  for (int i = 0; i < g.node_count; ++i) {
+    std::vector<int> order(g.node_count);
+    for (int j = 0; j < g.node_count; ++j) order[j] = j;
+    const auto dist = [&](int j) {
+      return (xs[j] - xs[i]) * (xs[j] - xs[i]) + (ys[j] - ys[i]) * (ys[j] - ys[i]);
+    };
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return dist(a) < dist(b); });
+    const int count = std::min(g.node_count, g.stride);
+    for (int j = 0; j < count; ++j) g.neighbors[size_t(i) * g.stride + j] = order[j];
+    g.counts[i] = static_cast<uint8_t>(count);
+  }
+  return g;
+}
+
+// One forward pass of `role` on `graph`; an empty string if every output is
+// finite (and, for the policy, the probabilities sum to 1), else what failed.
+std::string CheckForward(const Model& model, NetworkRole role, const Graph& graph) {
+  AttentionNetwork net;
+  if (const Status s = net.Init(model, role, model.observation().max_nodes); !s.ok()) {
+    return std::string("init failed: ") + s.message();
+  }
+  if (const Status s = net.Forward(graph.input()); !s.ok()) {
+    return std::string("forward failed: ") + s.message();
+  }
+  const std::span<const float> out =
+      role == NetworkRole::kPolicy ? net.log_probs() : net.q_values();
+  double probability = 0.0;
+  int unmasked = 0;
+  for (size_t j = 0; j < out.size(); ++j) {
+    if (!std::isfinite(out[j])) return "output " + std::to_string(j) + " is not finite";
+    if (net.action_mask()[j] == 0) {
+      probability += std::exp(double(out[j]));
+      ++unmasked;
+    }
+  }
+  if (unmasked == 0) return "every action is masked";
+  if (role == NetworkRole::kPolicy && std::abs(probability - 1.0) > 1e-3) {
+    return "the action probabilities sum to " + std::to_string(probability);
+  }
+  return "";
+}
+
+int Validate(const Args& args) {
+  const std::string path = args.positional[0];
+  LoadedModel loaded;
+  std::string error;
+  if (!LoadModel(path, &loaded, &error)) return Fail(error);
+  std::printf("%s: load checks passed (verifier, schema_version, shapes, finite, checksum)\n",
+              path.c_str());
+  const Graph graph = SyntheticGraph(loaded.model);
+  bool ok = true;
+  for (const NetworkRole role : {NetworkRole::kPolicy, NetworkRole::kCritic}) {
+    const char* name = role == NetworkRole::kPolicy ? "policy" : "critic";
+    if (role == NetworkRole::kCritic && !loaded.model.has_critic()) {
+      std::printf("critic: none in the file\n");
+      continue;
+    }
+    const std::string problem = CheckForward(loaded.model, role, graph);
+    if (problem.empty()) {
+      std::printf("%s: forward pass on a %d-node synthetic graph: outputs finite\n", name,
+                  graph.node_count);
+    } else {
+      std::fprintf(stderr, "ariadne-model: error: %s: %s: %s\n", path.c_str(), name,
+                   problem.c_str());
+      ok = false;
+    }
+  }
+  std::printf("%s\n", ok ? "valid" : "INVALID");
+  return ok ? 0 : 1;
+}
+
+// One case of the shared network_cases.json format.
+struct Case {
+  std::string label;
+  Graph graph;
+  std::vector<int> neighbor_list;
+  std::vector<double> expected_logp;
+  std::vector<double> expected_q;
+};
+
+// Reads case `index` of a cases file for a network with `k` actions. The JSON
+// accessors throw nlohmann::json::exception on a missing key or a wrong type;
+// the caller turns that into a message.
+bool ParseCase(const nlohmann::json& c, size_t index, int k, Case* out, std::string* error) {
+  out->label = "case " + std::to_string(index) + " " + c.at("map").get<std::string>() + " step " +
+               std::to_string(c.at("step").get<int>()) + " padded_to " +
+               (c.at("padded_to").is_null() ? std::string("none") : c.at("padded_to").dump());
+  const auto fail = [&](const std::string& what) {
+    *error = out->label + ": " + what;
+    return false;
+  };
+  Graph& g = out->graph;
+  const nlohmann::json& inputs = c.at("node_inputs");
+  const nlohmann::json& neighbors = c.at("node_neighbors");
+  g.node_count = static_cast<int>(inputs.size());
+  g.stride = k;
+  g.current = c.at("current_index").get<int>();
+  if (g.node_count == 0) return fail("no nodes");
+  if (static_cast<int>(neighbors.size()) != g.node_count) {
+    return fail("node_neighbors and node_inputs differ in length");
+  }
+  if (g.current < 0 || g.current >= g.node_count) return fail("current_index names no node");
+  for (const nlohmann::json& row : inputs) {
+    if (row.size() != size_t(kNodeFeatureDim)) return fail("a node input is not 4 values");
+    for (const nlohmann::json& v : row) g.features.push_back(v.get<float>());
+  }
+  g.neighbors.assign(size_t(g.node_count) * k, 0);
+  g.counts.assign(g.node_count, 0);
+  for (int i = 0; i < g.node_count; ++i) {
+    const nlohmann::json& row = neighbors[i];
+    if (row.empty() || row.size() > size_t(k)) {
+      return fail("a neighbour list is empty or longer than k");
+    }
+    for (size_t j = 0; j < row.size(); ++j) {
+      const int node = row[j].get<int>();
+      if (node < 0 || node >= g.node_count) return fail("a neighbour names no node");
+      g.neighbors[size_t(i) * k + j] = node;
+    }
+    g.counts[i] = static_cast<uint8_t>(row.size());
+  }
+  out->neighbor_list = c.at("neighbor_list").get<std::vector<int>>();
+  out->expected_logp = c.at("expected_policy_logp").get<std::vector<double>>();
+  out->expected_q = c.at("expected_q").get<std::vector<double>>();
+  if (out->neighbor_list.size() != size_t(k) || out->expected_logp.size() != size_t(k) ||
+      out->expected_q.size() != size_t(k)) {
+    return fail("neighbor_list, expected_policy_logp and expected_q must have k entries");
+  }
+  return true;
+}
+
+bool ReadCases(const std::string& path, int k, std::vector<Case>* cases, std::string* error) {
+  std::ifstream file(path);
+  if (!file) {
+    *error = "cannot open " + path;
+    return false;
+  }
+  const nlohmann::json doc = nlohmann::json::parse(file, nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded()) {
+    *error = path + " is not valid JSON";
+    return false;
+  }
+  try {
+    const nlohmann::json& list = doc.at("cases");
+    for (size_t i = 0; i < list.size(); ++i) {
+      Case c;
+      if (!ParseCase(list[i], i, k, &c, error)) return false;
+      cases->push_back(std::move(c));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    *error = path + ": not a network cases file (" + e.what() + ")";
+    return false;
+  }
+  if (cases->empty()) {
+    *error = path + " holds no cases";
+    return false;
+  }
+  return true;
+}
+
+int RunCases(const Args& args) {
+  if (!args.has("--model") || !args.has("--cases")) {
+    throw UsageError("run needs --model M.ariadne and --cases CASES.json");
+  }
+  LoadedModel loaded;
+  std::string error;
+  if (!LoadModel(args.get("--model"), &loaded, &error)) return Fail(error);
+  const Model& model = loaded.model;
+  const int k = model.network().k;
+  std::vector<Case> cases;
+  if (!ReadCases(args.get("--cases"), k, &cases, &error)) return Fail(error);
+
+  int max_nodes = 1;
+  for (const Case& c : cases) max_nodes = std::max(max_nodes, c.graph.node_count);
+  AttentionNetwork policy;
+  AttentionNetwork critic;
+  if (const Status s = policy.Init(model, NetworkRole::kPolicy, max_nodes); !s.ok()) {
+    return Fail(std::string("policy init: ") + s.message());
+  }
+  if (model.has_critic()) {
+    if (const Status s = critic.Init(model, NetworkRole::kCritic, max_nodes); !s.ok()) {
+      return Fail(std::string("critic init: ") + s.message());
+    }
+  }
+
+  double max_policy = 0.0;
+  double max_q = 0.0;
+  double max_rel_q = 0.0;
+  int inconsistent = 0;
+  for (const Case& c : cases) {
+    const GraphInput input = c.graph.input();
+    // The published mask: entry 0 (the node itself) and every entry naming node 0.
+    std::vector<uint8_t> mask(k);
+    for (int j = 0; j < k; ++j) mask[j] = j == 0 || c.neighbor_list[j] == 0;
+    std::vector<int> padded(k, 0);
+    const int32_t* row = c.graph.neighbors.data() + size_t(c.graph.current) * k;
+    std::copy(row, row + c.graph.counts[c.graph.current], padded.begin());
+    std::string notes;
+    if (padded != c.neighbor_list) {
+      notes += " [neighbor_list is not node_neighbors[current] padded with 0]";
+      ++inconsistent;
+    }
+
+    if (const Status s = policy.Forward(input); !s.ok()) {
+      return Fail(c.label + ": policy forward: " + s.message());
+    }
+    if (!std::equal(mask.begin(), mask.end(), policy.action_mask().begin())) {
+      notes += " [the network's action mask differs from the case's]";
+      ++inconsistent;
+    }
+    double policy_error = 0.0;
+    for (int j = 0; j < k; ++j) {
+      if (mask[j]) continue;
+      policy_error = std::max(policy_error, std::abs(policy.log_probs()[j] - c.expected_logp[j]));
+    }
+    max_policy = std::max(max_policy, policy_error);
+    char text[160];
+    std::snprintf(text, sizeof(text), " nodes %d: policy max_abs_error=%.3e", c.graph.node_count,
+                  policy_error);
+    std::string line = c.label + text;
+
+    if (model.has_critic()) {
+      if (const Status s = critic.Forward(input); !s.ok()) {
+        return Fail(c.label + ": critic forward: " + s.message());
+      }
+      double q_error = 0.0;
+      double largest_q = 0.0;
+      for (int j = 0; j < k; ++j) {
+        largest_q = std::max(largest_q, std::abs(c.expected_q[j]));
+        if (mask[j]) continue;
+        q_error = std::max(q_error, std::abs(critic.q_values()[j] - c.expected_q[j]));
+      }
+      const double rel = largest_q > 0.0 ? q_error / largest_q : q_error;
+      max_q = std::max(max_q, q_error);
+      max_rel_q = std::max(max_rel_q, rel);
+      std::snprintf(text, sizeof(text), " q max_abs_error=%.3e rel=%.3e (largest |Q| %.3f)",
+                    q_error, rel, largest_q);
+      line += text;
+    }
+    std::printf("%s%s\n", line.c_str(), notes.c_str());
+  }
+  if (inconsistent > 0) {
+    std::fprintf(stderr,
+                 "ariadne-model: error: %d inconsistencies between the cases and their neighbour "
+                 "lists or masks (see the case lines)\n",
+                 inconsistent);
+  }
+  if (model.has_critic()) {
+    std::printf("max_abs_error_policy=%.6e max_abs_error_q=%.6e max_rel_error_q=%.6e\n", max_policy,
+                max_q, max_rel_q);
+  } else {
+    std::printf("max_abs_error_policy=%.6e max_abs_error_q=n/a max_rel_error_q=n/a\n", max_policy);
+  }
+  return inconsistent > 0 ? 1 : 0;
+}
+
+int Main(int argc, char** argv) {
+  if (argc < 2) throw UsageError("no command given");
+  const std::string command = argv[1];
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h" || (i == 1 && arg == "help")) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+  }
+  if (command == "import") {
+    return Import(ParseArgs(
+        argc, argv, {"--policy-weights", "--critic-weights", "--pth", "--critic-pth", "--out"}, 0));
+  }
+  if (command == "inspect") return Inspect(ParseArgs(argc, argv, {}, 1));
+  if (command == "validate") return Validate(ParseArgs(argc, argv, {}, 1));
+  if (command == "run") return RunCases(ParseArgs(argc, argv, {"--model", "--cases"}, 0));
+  if (command == "init") return Init(ParseArgs(argc, argv, {"--seed", "--out"}, 0));
+  throw UsageError("unknown command '" + command + "'");
+}
+
+}  // namespace
+}  // namespace ariadne::tools
+
+int main(int argc, char** argv) {
+  try {
+    return ariadne::tools::Main(argc, argv);
+  } catch (const ariadne::tools::UsageError& e) {
+    std::fprintf(stderr, "ariadne-model: error: %s\n\n%s", e.what(), ariadne::tools::kUsage);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ariadne-model: error: %s\n", e.what());
+    return 1;
+  } catch (...) {
+    std::fprintf(stderr, "ariadne-model: error: unknown internal error\n");
+    return 1;
+  }
+}

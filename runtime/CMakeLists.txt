@@ -18,3 +18,6 @@ target_include_directories(ariadne_runtime
 target_link_libraries(ariadne_runtime PUBLIC ariadne::schema)
 # The runtime is firmware-side: no exceptions, no RTTI.
 target_compile_options(ariadne_runtime PRIVATE -Wall -Wextra -Wpedantic -fno-exceptions -fno-rtti)
+# GCC 12's AVX-512 intrinsic headers trip -Wmaybe-uninitialized on their own
+# _mm512_undefined_ps() (GCC bug 105593); silence it for the kernels only.
+set_source_files_properties(src/dense_kernels.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -8,9 +8,6 @@
 
 #include "dense_kernels.h"
 
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
 namespace ariadne {
 namespace {
@@ -18,6 +15,7 @@ namespace {
 using internal::Gemm;
 using internal::GemmOutput;
 using internal::LayerNormColumns;
+using internal::NeighbourAttention;
 using internal::PaddedColumns;
 using internal::StridedWeights;
 using internal::Transpose;
@@ -44,85 +42,6 @@ Sizes MakeSizes(const NetworkConfig& c, int max_nodes) {
   s.small = 16 * size_t(c.embedding_dim) + size_t(c.feed_forward_dim) +
             size_t(c.heads) * s.columns + 4 * size_t(c.k);
   return s;
-}
-
-#if defined(__AVX512F__)
-// exp(x) for x <= 0 on 16 lanes (x = -inf gives 0): 2^n e^r with
-// |r| <= ln2 / 2 and a degree-6 polynomial, about 2 ulp from expf.
-inline __m512 Exp16(__m512 x) {
-  x = _mm512_max_ps(x, _mm512_set1_ps(-87.0f));
-  const __m512 n = _mm512_roundscale_ps(_mm512_mul_ps(x, _mm512_set1_ps(1.44269504f)),
-                                        _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-  __m512 r = _mm512_fnmadd_ps(n, _mm512_set1_ps(0.693359375f), x);
-  r = _mm512_fnmadd_ps(n, _mm512_set1_ps(-2.12194440e-4f), r);
-  __m512 p = _mm512_set1_ps(1.9875691500e-4f);
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.3981999507e-3f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(8.3334519073e-3f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(4.1665795894e-2f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.6666665459e-1f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(5.0000001201e-1f));
-  p = _mm512_fmadd_ps(p, _mm512_mul_ps(r, r), _mm512_add_ps(r, _mm512_set1_ps(1.0f)));
-  return _mm512_scalef_ps(p, n);
-}
-#endif
-
-// One node's multi-head attention over its neighbour list: for each head,
-// softmax(scale * q . k_j) over the list, then the weighted sum of the v_j.
-// Rows of `keys` and `values` are node-major, d floats each.
-void NeighbourAttention(const float* query, const float* keys, const float* values, int d,
-                        int heads, const int32_t* list, int count, float scale, float* out) {
-  const int dh = d / heads;
-  float scores[256];
-#if defined(__AVX512F__)
-  if (dh == 16 && count <= 32) {
-    // Lanes past `count` are masked off: their scores never count.
-    const __mmask16 low = count >= 16 ? 0xFFFF : __mmask16((1u << count) - 1);
-    const __mmask16 high = count > 16 ? __mmask16((1u << (count - 16)) - 1) : 0;
-    for (int h = 0; h < heads; ++h) {
-      const __m512 q = _mm512_loadu_ps(query + h * 16);
-      for (int j = 0; j < count; ++j) {
-        const __m512 k = _mm512_loadu_ps(keys + size_t(list[j]) * d + h * 16);
-        scores[j] = scale * _mm512_reduce_add_ps(_mm512_mul_ps(q, k));
-      }
-      const __m512 neg = _mm512_set1_ps(-INFINITY);
-      __m512 s0 = _mm512_mask_loadu_ps(neg, low, scores);
-      __m512 s1 = _mm512_mask_loadu_ps(neg, high, scores + 16);
-      const __m512 top = _mm512_set1_ps(_mm512_reduce_max_ps(_mm512_max_ps(s0, s1)));
-      s0 = _mm512_maskz_mov_ps(low, Exp16(_mm512_sub_ps(s0, top)));
-      s1 = _mm512_maskz_mov_ps(high, Exp16(_mm512_sub_ps(s1, top)));
-      const float inv_sum = 1.0f / _mm512_reduce_add_ps(_mm512_add_ps(s0, s1));
-      _mm512_storeu_ps(scores, _mm512_mul_ps(s0, _mm512_set1_ps(inv_sum)));
-      _mm512_storeu_ps(scores + 16, _mm512_mul_ps(s1, _mm512_set1_ps(inv_sum)));
-      __m512 acc = _mm512_setzero_ps();
-      for (int j = 0; j < count; ++j) {
-        const __m512 v = _mm512_loadu_ps(values + size_t(list[j]) * d + h * 16);
-        acc = _mm512_fmadd_ps(_mm512_set1_ps(scores[j]), v, acc);
-      }
-      _mm512_storeu_ps(out + h * 16, acc);
-    }
-    return;
-  }
-#endif
-  for (int h = 0; h < heads; ++h) {
-    const float* qh = query + h * dh;
-    float top = -INFINITY;
-    for (int j = 0; j < count; ++j) {
-      const float* kj = keys + size_t(list[j]) * d + h * dh;
-      float dot = 0.0f;
-      for (int t = 0; t < dh; ++t) dot += qh[t] * kj[t];
-      scores[j] = scale * dot;
-      top = std::max(top, scores[j]);
-    }
-    float sum = 0.0f;
-    for (int j = 0; j < count; ++j) sum += (scores[j] = std::exp(scores[j] - top));
-    float* oh = out + h * dh;
-    for (int t = 0; t < dh; ++t) oh[t] = 0.0f;
-    for (int j = 0; j < count; ++j) {
-      const float p = scores[j] / sum;
-      const float* vj = values + size_t(list[j]) * d + h * dh;
-      for (int t = 0; t < dh; ++t) oh[t] += p * vj[t];
-    }
-  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #define ARIADNE_SRC_DENSE_KERNELS_H_
 
 #include <cstddef>
+#include <cstdint>
 
 namespace ariadne::internal {
 
@@ -37,6 +38,16 @@ void LayerNormColumns(const float* x, int rows, int ld, int cols, const float* g
                       const float* beta, float* y);
 void LayerNormColumnsReference(const float* x, int rows, int ld, int cols, const float* gamma,
                                const float* beta, float* y);
+
+// One node's multi-head attention over its neighbour list `list` (`count`
+// node indices, at most 255): for each head, softmax(scale * q . k_j) over the
+// list, then the weighted sum of the v_j. `keys` and `values` are node-major
+// (d floats a row); `query` and `out` are the node's d floats.
+void NeighbourAttention(const float* query, const float* keys, const float* values, int d,
+                        int heads, const int32_t* list, int count, float scale, float* out);
+void NeighbourAttentionReference(const float* query, const float* keys, const float* values,
+                                 int d, int heads, const int32_t* list, int count, float scale,
+                                 float* out);
 
 // y[c][r] = x[r][c]: feature-major (rows x ld_x) to node-major (cols x rows) and back.
 void Transpose(const float* x, int rows, int cols, int ld_x, float* y, int ld_y);

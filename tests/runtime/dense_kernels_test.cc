@@ -74,6 +74,26 @@ TEST(LayerNormColumnsTest, FastMatchesReference) {
   }
 }
 
+TEST(NeighbourAttentionTest, FastMatchesReference) {
+  const int d = 128;
+  const int heads = 8;
+  const int nodes = 50;
+  const auto q = Random(size_t(nodes) * d, 9);
+  const auto k = Random(size_t(nodes) * d, 10);
+  const auto v = Random(size_t(nodes) * d, 11);
+  for (const int count : {1, 5, 16, 20, 32, 40}) {
+    std::vector<int32_t> list(count);
+    for (int j = 0; j < count; ++j) list[j] = (j * 7 + 3) % nodes;
+    std::vector<float> fast(d);
+    std::vector<float> reference(d);
+    NeighbourAttention(q.data(), k.data(), v.data(), d, heads, list.data(), count, 0.25f,
+                       fast.data());
+    NeighbourAttentionReference(q.data(), k.data(), v.data(), d, heads, list.data(), count, 0.25f,
+                                reference.data());
+    for (int e = 0; e < d; ++e) EXPECT_NEAR(fast[e], reference[e], 1e-5) << count << " " << e;
+  }
+}
+
 TEST(TransposeTest, RoundTrip) {
   const int rows = 19;
   const int cols = 33;

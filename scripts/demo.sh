@@ -11,5 +11,5 @@ if [ -f "$map" ]; then
 else
   source_args=(--generate medium --seed 7)
 fi
-build/bin/ariadne-explore "${source_args[@]}" --planner nearest --out run.png --quiet "$@"
+build/bin/ariadne-explore "${source_args[@]}" --out run.png --quiet "$@"
 echo "demo: wrote run.png"

@@ -8,41 +8,44 @@
 #ifndef ARIADNE_NEAREST_FRONTIER_PLANNER_H_
 #define ARIADNE_NEAREST_FRONTIER_PLANNER_H_
 
-#include <cstdint>
 #include <memory>
 
+#include "ariadne/exploration_planner.h"
+#include "ariadne/grid_view.h"
 #include "ariadne/observation_builder.h"
 #include "ariadne/status.h"
 
 namespace ariadne {
+namespace internal {
+class GraphSearch;
+}  // namespace internal
 
-class NearestFrontierPlanner {
+class NearestFrontierPlanner final : public ExplorationPlanner {
  public:
   NearestFrontierPlanner();
-  ~NearestFrontierPlanner();
+  ~NearestFrontierPlanner() override;
+
+  const char* name() const override { return "nearest"; }
 
   // Takes memory for graphs of up to `max_nodes` nodes with `k` neighbours; the
   // only allocation the planner makes.
   Status Init(int max_nodes, int k);
 
-  // The neighbour of the current node to move to. kFailedPrecondition when no
-  // node with utility > 0 is reachable.
-  Status Plan(const ObservationBuilder& observation, int* next_node);
+  // The neighbour of the current node to move to; `belief` is not read.
+  // kFailedPrecondition before Init() and when no node with utility > 0 is
+  // reachable, kCapacityExceeded for a graph larger than Init() allowed.
+  Status Plan(const GridView& belief, const ObservationBuilder& observation,
+              int* next_node) override;
 
-  // Graph path length (pixels) from the current node to the last target.
-  double last_target_distance() const { return last_target_distance_; }
+  // The last Plan()'s target (-1 when it found none) and its graph path
+  // length in pixels from the robot's node.
   int last_target() const { return last_target_; }
+  double last_target_distance() const { return last_target_distance_; }
 
  private:
-  int max_nodes_ = 0;
-  int k_ = 0;
-  std::unique_ptr<double[]> dist_;
-  std::unique_ptr<int32_t[]> parent_;
-  std::unique_ptr<uint8_t[]> settled_;
-  std::unique_ptr<int32_t[]> heap_;
-  std::unique_ptr<double[]> heap_key_;
-  double last_target_distance_ = 0.0;
+  std::unique_ptr<internal::GraphSearch> search_;
   int last_target_ = -1;
+  double last_target_distance_ = 0.0;
 };
 
 }  // namespace ariadne

@@ -1,0 +1,154 @@
+// Receding-horizon next-best-view exploration (Bircher, Kamel, Alexis,
+// Oleynikova, Siegwart, "Receding Horizon 'Next-Best-View' Planner for 3D
+// Exploration", ICRA 2016), in the 2D form the ARiADNE paper compares
+// against (Cao et al., ICRA 2023, Sec. V): at every decision an RRT is grown
+// in known free space from the robot, each vertex is scored by the gain of
+// its branch, and the robot executes the first edge of the best branch only.
+//
+// The tree. Each iteration draws a point uniformly over the map (SplitMix64,
+// seeded; the same seed gives the same decisions everywhere), finds the
+// nearest vertex (Euclidean, ties to the oldest vertex), steers at most
+// `max_edge_length` pixels towards the point, and keeps the new vertex when its
+// cell is known free and the line from its parent is clear on the belief
+// (LineOfSightClear: occupied and unknown cells block). As in NBVP, the rest
+// of the previous decision's best branch is put back first, vertex by vertex
+// while each still connects, so that the robot keeps its plan unless the new
+// map gives a reason to change it; each re-inserted vertex uses one iteration.
+//
+// The gain, as in NBVP (and in the code its authors published, nbvplanner,
+// where C is the path length from the root):
+//   Gain(v) = Gain(parent(v)) + Visible(v) * exp(-lambda * C(v)),   Gain(root) = 0,
+// with C(v) the length of the tree path from the robot to v in the network's
+// normalised units, pixels / cost_scale (640), and lambda = 10, the value the
+// ARiADNE paper found best for this discount. Visible(v) is the number of
+// current frontiers (ObservationBuilder::frontiers()) strictly within
+// `gain_range` pixels of v with a clear line of sight from v: the 2D analogue
+// of NBVP's visible unmapped volume and the definition of a node's utility
+// (reference-setting.md, "Utility and features"), but evaluated at the
+// sampled vertex itself and without the published update quirks (visited
+// nodes at 0, counts of 2 or less dropped), which belong to the lattice and
+// would hide views the tree actually offers. The best vertex is the one of
+// highest Gain (ties to the oldest).
+//
+// Differences from Bircher et al.:
+// - The robot only moves between viewpoint-graph nodes in our episodes, so
+//   Plan() returns the graph node nearest to the end of the best branch's
+//   first edge among the nodes the robot sees along a clear straight line
+//   (never its own node; ties to the lowest index): MovesAlongGraph() is
+//   false and the simulator must accept such a move (sim::MoveRule::
+//   kAlongClearLine). The kept branch continues from that node.
+// - N_max = `iterations` = 300 per decision, the ARiADNE paper's setting (15
+//   in NBVP's default). As in NBVP's Algorithm 1 the tree keeps growing past
+//   N_max while no vertex has gain, up to N_TOL = `max_iterations`; with no
+//   gain then, Plan() reports that it found nothing to explore.
+// - No yaw, no 3D, and no RRT* rewiring (the ICRA paper's tree is a plain RRT).
+//
+// Memory: Init() takes buffers for max_iterations + 1 vertices and for
+// `max_nodes` graph nodes, the only allocation the planner makes; Plan()
+// never allocates.
+#ifndef ARIADNE_NBVP_PLANNER_H_
+#define ARIADNE_NBVP_PLANNER_H_
+
+#include <cstdint>
+#include <memory>
+
+#include "ariadne/exploration_planner.h"
+#include "ariadne/geometry.h"
+#include "ariadne/grid_view.h"
+#include "ariadne/observation_builder.h"
+#include "ariadne/status.h"
+
+namespace ariadne {
+
+struct NbvpConfig {
+  // N_max: tree extension attempts per decision, in [1, max_iterations].
+  int iterations = 300;
+  // N_TOL: attempts at most while no vertex has gain, in [iterations, 100000].
+  int max_iterations = 3000;
+  // Steering distance in pixels, in [1, 1024]; about one lattice spacing
+  // diagonal of the published 30 x 30 lattice (22 x 16.5 pixels).
+  int max_edge_length = 30;
+  // Frontiers strictly closer than this (pixels) and in sight count towards a
+  // vertex's gain, in [1, 1024]; the published utility range d_s - 10.
+  int gain_range = 70;
+  // The discount exp(-lambda * length / cost_scale): lambda in [0, 1000],
+  // cost_scale (pixels) > 0.
+  double lambda = 10.0;
+  double cost_scale = 640.0;
+
+  // Checks the ranges above; the message names the field.
+  Status Validate() const;
+};
+
+class NbvpPlanner final : public ExplorationPlanner {
+ public:
+  NbvpPlanner();
+  ~NbvpPlanner() override;
+  NbvpPlanner(const NbvpPlanner&) = delete;
+  NbvpPlanner& operator=(const NbvpPlanner&) = delete;
+
+  // Validates `config` and takes memory for graphs of up to `max_nodes` nodes;
+  // `seed` starts the sampling sequence (and Reset() restarts it).
+  Status Init(int max_nodes, uint64_t seed, const NbvpConfig& config = {});
+
+  const char* name() const override { return "nbvp"; }
+  // Back to the seed, and no kept branch.
+  void Reset() override;
+
+  // `belief` is the grid `observation` was last built from (same size); the
+  // robot stands on observation.current_node(). Writes a node the robot sees
+  // along a clear line. kFailedPrecondition before Init(), on an empty graph,
+  // when no vertex of the tree sees a frontier, or when the robot sees no other
+  // node; kInvalidArgument for a null `next_node` or a belief that does not fit;
+  // kCapacityExceeded for a graph above max_nodes.
+  Status Plan(const GridView& belief, const ObservationBuilder& observation,
+              int* next_node) override;
+
+  bool MovesAlongGraph() const override { return false; }
+
+  const NbvpConfig& config() const { return config_; }
+  // Of the last successful Plan(): vertices of the tree (root included), the
+  // best branch's gain and the end of its first edge.
+  int tree_size() const { return vertex_count_; }
+  double best_gain() const { return best_gain_; }
+  Point first_edge_end() const { return first_edge_end_; }
+
+ private:
+  // Appends a vertex at `p` under `parent` with its gain; returns its index.
+  int AddVertex(Point p, int parent, const GridView& belief, const CellClassifier& classify,
+                const ObservationBuilder& observation);
+  // Frontiers strictly within gain_range of `p` with a clear line from `p`.
+  int VisibleFrontiers(Point p, const GridView& belief, const CellClassifier& classify,
+                       const ObservationBuilder& observation) const;
+  // One attempt to extend the tree towards a random point.
+  void Extend(const GridView& belief, const CellClassifier& classify,
+              const ObservationBuilder& observation);
+  // Index of the node nearest to `p` that `robot` sees, other than `current`; -1 if none.
+  int NearestVisibleNode(Point p, Point robot, int current, const GridView& belief,
+                         const CellClassifier& classify, const ObservationBuilder& observation);
+
+  NbvpConfig config_;
+  int max_nodes_ = 0;
+  int max_vertices_ = 0;
+  uint64_t seed_ = 0;
+  uint64_t rng_state_ = 0;
+
+  // The tree, max_vertices_ long; vertex 0 is the robot.
+  std::unique_ptr<Point[]> position_;
+  std::unique_ptr<int32_t[]> parent_;
+  std::unique_ptr<double[]> cost_;  // Path length from the root, pixels.
+  std::unique_ptr<double[]> gain_;
+  int vertex_count_ = 0;
+  // The previous best branch after its first edge, root side first.
+  std::unique_ptr<Point[]> kept_;
+  int kept_count_ = 0;
+  // max_nodes_ keys (squared distance << 32 | node) for the snap to the graph.
+  std::unique_ptr<uint64_t[]> node_key_;
+
+  double best_gain_ = 0.0;
+  Point first_edge_end_;
+};
+
+}  // namespace ariadne
+
+#endif  // ARIADNE_NBVP_PLANNER_H_

@@ -1,0 +1,75 @@
+// Single-source shortest paths over the viewpoint graph, shared by the graph
+// planners (nearest_frontier_planner.h, utility_planner.h,
+// tare_local_planner.h). Private to the runtime.
+//
+// Dijkstra (1959) with a lazy binary min-heap in fixed memory: edges are the
+// builder's directed neighbour lists, an edge's length is the Euclidean
+// distance between its nodes in pixels. Ties are broken towards lower node
+// indices: the heap pops the smallest (distance, node) pair first, and a node
+// keeps the parent that first reached it with its final distance.
+#ifndef ARIADNE_SRC_GRAPH_SEARCH_H_
+#define ARIADNE_SRC_GRAPH_SEARCH_H_
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+
+#include "ariadne/observation_builder.h"
+#include "ariadne/status.h"
+
+namespace ariadne::internal {
+
+class GraphSearch {
+ public:
+  static constexpr double kUnreachable = std::numeric_limits<double>::infinity();
+
+  GraphSearch();
+  ~GraphSearch();
+  GraphSearch(const GraphSearch&) = delete;
+  GraphSearch& operator=(const GraphSearch&) = delete;
+
+  // Takes memory for graphs of up to `max_nodes` nodes with `k` neighbours per
+  // node; the only allocation the search makes. May be called again to resize.
+  Status Init(int max_nodes, int k);
+
+  // Shortest paths from `source` to every node of `observation`'s graph.
+  // kFailedPrecondition before Init(), kCapacityExceeded for a larger graph,
+  // kOutOfRange for a source that is not a node. The results below describe
+  // the last successful run and stay valid until the next Run().
+  Status Run(const ObservationBuilder& observation, int source);
+
+  int source() const { return source_; }
+  int node_count() const { return node_count_; }
+  // Path length in pixels from the source, kUnreachable when there is no path.
+  std::span<const double> distances() const { return {dist_.get(), size_t(node_count_)}; }
+  double distance(int node) const { return dist_[node]; }
+  bool reachable(int node) const { return dist_[node] != kUnreachable; }
+  // The node before `node` on its shortest path; -1 for the source and for
+  // unreachable nodes.
+  int parent(int node) const { return parent_[node]; }
+  // The node after the source on the shortest path to `target`; -1 when
+  // `target` is the source or unreachable.
+  int FirstStep(int target) const;
+
+ private:
+  bool HeapLess(int a, int b) const;
+  void HeapSwap(int a, int b);
+  void Push(int node, double key);
+  int Pop();
+
+  int max_nodes_ = 0;
+  int k_ = 0;
+  int source_ = -1;
+  int node_count_ = 0;
+  int heap_size_ = 0;
+  std::unique_ptr<double[]> dist_;
+  std::unique_ptr<int32_t[]> parent_;
+  std::unique_ptr<uint8_t[]> settled_;
+  std::unique_ptr<int32_t[]> heap_;  // max_nodes * k + 1 entries: one per relaxation.
+  std::unique_ptr<double[]> heap_key_;
+};
+
+}  // namespace ariadne::internal
+
+#endif  // ARIADNE_SRC_GRAPH_SEARCH_H_

@@ -31,7 +31,7 @@ const RecordedEpisode& Recorded(int map) {
   while (!episode.finished()) {
     int next = -1;
     sim::StepResult result;
-    if (!planner.Plan(episode.observation(), &next).ok()) break;
+    if (!planner.Plan(episode.belief(), episode.observation(), &next).ok()) break;
     if (!episode.Step(next, &result).ok()) break;
     r.positions.push_back(episode.robot());
   }

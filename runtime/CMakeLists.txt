@@ -1,15 +1,19 @@
 add_library(ariadne_runtime
   src/attention_network.cc
   src/dense_kernels.cc
+  src/graph_search.cc
   src/grid_view.cc
   src/line_of_sight.cc
   src/model.cc
+  src/nbvp_planner.cc
   src/nearest_frontier_planner.cc
   src/observation_builder.cc
   src/observation_config.cc
   src/planner.cc
   src/policy_planner.cc
   src/status.cc
+  src/tare_local_planner.cc
+  src/utility_planner.cc
 )
 add_library(ariadne::runtime ALIAS ariadne_runtime)
 target_include_directories(ariadne_runtime

@@ -5,6 +5,7 @@ find_package(ZLIB REQUIRED)
 add_library(ariadne_tools_common
   common/cli_parse.cc
   common/model_writer.cc
+  common/planner_registry.cc
   common/pth_reader.cc
   common/render.cc
   common/trace_json.cc
@@ -16,6 +17,10 @@ target_link_libraries(ariadne_tools_common
   PUBLIC ariadne::sim ariadne::runtime nlohmann_json::nlohmann_json ${OpenCV_LIBS}
   PRIVATE ZLIB::ZLIB)
 target_compile_options(ariadne_tools_common PRIVATE -Wall -Wextra)
+
+add_executable(ariadne-eval eval/main.cc)
+target_link_libraries(ariadne-eval PRIVATE ariadne::tools_common)
+target_compile_options(ariadne-eval PRIVATE -Wall -Wextra)
 
 add_executable(ariadne-explore explore/main.cc)
 target_link_libraries(ariadne-explore PRIVATE ariadne::tools_common)

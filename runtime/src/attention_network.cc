@@ -242,12 +242,19 @@ Status AttentionNetwork::Forward(const GraphInput& in) {
   for (int l = 0; l < c.encoder_layers; ++l) {
     const Weights::Layer& layer = w.encoder[l];
     LayerNormColumns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
-    project(layer.w_query, norm_, q_);
-    project(layer.w_key, norm_, k_);
-    project(layer.w_value, norm_, v_);
-    Transpose(q_, d, n, ld, q_nodes_, d);
-    Transpose(k_, d, n, ld, k_nodes_, d);
-    Transpose(v_, d, n, ld, v_nodes_, d);
+    if (dh == 16) {
+      // Node-major straight from the projection: the attention reads rows.
+      internal::ProjectHeadsNodeMajor(layer.w_query, c.heads, d, norm_, ld, n, q_nodes_, d);
+      internal::ProjectHeadsNodeMajor(layer.w_key, c.heads, d, norm_, ld, n, k_nodes_, d);
+      internal::ProjectHeadsNodeMajor(layer.w_value, c.heads, d, norm_, ld, n, v_nodes_, d);
+    } else {
+      project(layer.w_query, norm_, q_);
+      project(layer.w_key, norm_, k_);
+      project(layer.w_value, norm_, v_);
+      Transpose(q_, d, n, ld, q_nodes_, d);
+      Transpose(k_, d, n, ld, k_nodes_, d);
+      Transpose(v_, d, n, ld, v_nodes_, d);
+    }
     // Attention over each node's neighbour list only (the published edge mask).
     for (int i = 0; i < n; ++i) {
       NeighbourAttention(q_nodes_ + size_t(i) * d, k_nodes_, v_nodes_, d, c.heads,

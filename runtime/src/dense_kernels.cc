@@ -102,6 +102,26 @@ inline __m512 Exp16(__m512 x) {
   p = _mm512_fmadd_ps(p, _mm512_mul_ps(r, r), _mm512_add_ps(r, _mm512_set1_ps(1.0f)));
   return _mm512_scalef_ps(p, n);
 }
+
+// Lane h of the result (h < 8) is the sum of the 16 lanes of p[h]; lanes 8..15
+// hold copies. About 20 shuffles and adds instead of eight full reductions.
+inline __m512 HorizontalSums8(const __m512 p[8]) {
+  // Within each 128-bit chunk: [p0, p1, p0, p1] partial sums, and so on.
+  const __m512 t0 = _mm512_add_ps(_mm512_unpacklo_ps(p[0], p[1]), _mm512_unpackhi_ps(p[0], p[1]));
+  const __m512 t1 = _mm512_add_ps(_mm512_unpacklo_ps(p[2], p[3]), _mm512_unpackhi_ps(p[2], p[3]));
+  const __m512 t2 = _mm512_add_ps(_mm512_unpacklo_ps(p[4], p[5]), _mm512_unpackhi_ps(p[4], p[5]));
+  const __m512 t3 = _mm512_add_ps(_mm512_unpacklo_ps(p[6], p[7]), _mm512_unpackhi_ps(p[6], p[7]));
+  // Each chunk: [p0, p1, p2, p3] (u0) and [p4, p5, p6, p7] (u1), one partial per chunk.
+  const __m512 u0 = _mm512_add_ps(_mm512_shuffle_ps(t0, t1, 0x44), _mm512_shuffle_ps(t0, t1, 0xEE));
+  const __m512 u1 = _mm512_add_ps(_mm512_shuffle_ps(t2, t3, 0x44), _mm512_shuffle_ps(t2, t3, 0xEE));
+  // Chunks: [u0c0 + u0c2, u0c1 + u0c3, u1c0 + u1c2, u1c1 + u1c3].
+  const __m512 w = _mm512_add_ps(_mm512_shuffle_f32x4(u0, u1, 0x88),
+                                 _mm512_shuffle_f32x4(u0, u1, 0xDD));
+  // Adjacent chunks summed: chunk 0 = p0..p3, chunk 2 = p4..p7.
+  const __m512 r = _mm512_add_ps(w, _mm512_shuffle_f32x4(w, w, 0xB1));
+  // Gather chunks 0 and 2 into lanes 0..7.
+  return _mm512_shuffle_f32x4(r, r, 0x88);
+}
 #endif
 
 }  // namespace
@@ -139,6 +159,54 @@ void GemmReference(StridedWeights w, const float* bias, int out, int in, const f
       }
       float& out_value = y[size_t(o) * ld_y + c];
       out_value = Finish(float(acc), mode, out_value);
+    }
+  }
+}
+
+void ProjectHeadsNodeMajor(const float* w, int heads, int in, const float* x, int ld_x, int cols,
+                           float* y, int ld_y) {
+  const int padded = PaddedColumns(cols);
+#if defined(__AVX512F__)
+  if (heads % 4 == 0) {
+    // Tiles of 4 heads by 4 nodes in 16 zmm accumulators; one head's 16
+    // weights for input p are one vector.
+    for (int h0 = 0; h0 < heads; h0 += 4) {
+      for (int c0 = 0; c0 < padded; c0 += 4) {
+        __m512 acc[4][4];
+        for (auto& row : acc) {
+          for (__m512& a : row) a = _mm512_setzero_ps();
+        }
+        for (int p = 0; p < in; ++p) {
+          __m512 wv[4];
+          for (int h = 0; h < 4; ++h) wv[h] = _mm512_loadu_ps(w + (size_t(h0 + h) * in + p) * 16);
+          const float* xr = x + size_t(p) * ld_x + c0;
+          for (int c = 0; c < 4; ++c) {
+            const __m512 xv = _mm512_set1_ps(xr[c]);
+            for (int h = 0; h < 4; ++h) acc[c][h] = _mm512_fmadd_ps(wv[h], xv, acc[c][h]);
+          }
+        }
+        for (int c = 0; c < 4; ++c) {
+          for (int h = 0; h < 4; ++h) {
+            _mm512_storeu_ps(y + size_t(c0 + c) * ld_y + (h0 + h) * 16, acc[c][h]);
+          }
+        }
+      }
+    }
+    return;
+  }
+#endif
+  ProjectHeadsNodeMajorReference(w, heads, in, x, ld_x, padded, y, ld_y);
+}
+
+void ProjectHeadsNodeMajorReference(const float* w, int heads, int in, const float* x, int ld_x,
+                                    int cols, float* y, int ld_y) {
+  for (int c = 0; c < cols; ++c) {
+    for (int h = 0; h < heads; ++h) {
+      for (int t = 0; t < 16; ++t) {
+        double acc = 0.0;
+        for (int p = 0; p < in; ++p) acc += double(w[(size_t(h) * in + p) * 16 + t]) * x[size_t(p) * ld_x + c];
+        y[size_t(c) * ld_y + h * 16 + t] = float(acc);
+      }
     }
   }
 }
@@ -219,33 +287,39 @@ void Transpose(const float* x, int rows, int cols, int ld_x, float* y, int ld_y)
 void NeighbourAttention(const float* query, const float* keys, const float* values, int d,
                         int heads, const int32_t* list, int count, float scale, float* out) {
 #if defined(__AVX512F__)
-  if (d == 16 * heads && count <= 32) {
-    float scores[32];
-    // Lanes past `count` are masked off: their scores never count.
-    const __mmask16 low = count >= 16 ? 0xFFFF : __mmask16((1u << count) - 1);
-    const __mmask16 high = count > 16 ? __mmask16((1u << (count - 16)) - 1) : 0;
-    for (int h = 0; h < heads; ++h) {
-      const __m512 q = _mm512_loadu_ps(query + h * 16);
-      for (int j = 0; j < count; ++j) {
-        const __m512 k = _mm512_loadu_ps(keys + size_t(list[j]) * d + h * 16);
-        scores[j] = scale * _mm512_reduce_add_ps(_mm512_mul_ps(q, k));
-      }
-      const __m512 neg = _mm512_set1_ps(-INFINITY);
-      __m512 s0 = _mm512_mask_loadu_ps(neg, low, scores);
-      __m512 s1 = _mm512_mask_loadu_ps(neg, high, scores + 16);
-      const __m512 top = _mm512_set1_ps(_mm512_reduce_max_ps(_mm512_max_ps(s0, s1)));
-      s0 = _mm512_maskz_mov_ps(low, Exp16(_mm512_sub_ps(s0, top)));
-      s1 = _mm512_maskz_mov_ps(high, Exp16(_mm512_sub_ps(s1, top)));
-      const float inv_sum = 1.0f / _mm512_reduce_add_ps(_mm512_add_ps(s0, s1));
-      _mm512_storeu_ps(scores, _mm512_mul_ps(s0, _mm512_set1_ps(inv_sum)));
-      _mm512_storeu_ps(scores + 16, _mm512_mul_ps(s1, _mm512_set1_ps(inv_sum)));
-      __m512 acc = _mm512_setzero_ps();
-      for (int j = 0; j < count; ++j) {
-        const __m512 v = _mm512_loadu_ps(values + size_t(list[j]) * d + h * 16);
-        acc = _mm512_fmadd_ps(_mm512_set1_ps(scores[j]), v, acc);
-      }
-      _mm512_storeu_ps(out + h * 16, acc);
+  if (d == 128 && heads == 8) {
+    // Eight heads of 16: the eight dot products with one neighbour are reduced
+    // together, then the softmax runs on the eight heads at once.
+    __m512 q[8];
+    for (int h = 0; h < 8; ++h) q[h] = _mm512_loadu_ps(query + h * 16);
+    alignas(64) float scores[256][16];
+    __m512 top = _mm512_set1_ps(-INFINITY);
+    for (int j = 0; j < count; ++j) {
+      const float* k = keys + size_t(list[j]) * d;
+      __m512 p[8];
+      for (int h = 0; h < 8; ++h) p[h] = _mm512_mul_ps(q[h], _mm512_loadu_ps(k + h * 16));
+      const __m512 s = _mm512_mul_ps(_mm512_set1_ps(scale), HorizontalSums8(p));
+      _mm512_store_ps(scores[j], s);
+      top = _mm512_max_ps(top, s);
     }
+    __m512 sum = _mm512_setzero_ps();
+    for (int j = 0; j < count; ++j) {
+      const __m512 e = Exp16(_mm512_sub_ps(_mm512_load_ps(scores[j]), top));
+      _mm512_store_ps(scores[j], e);
+      sum = _mm512_add_ps(sum, e);
+    }
+    alignas(64) float inv[16];
+    _mm512_store_ps(inv, _mm512_div_ps(_mm512_set1_ps(1.0f), sum));
+    __m512 acc[8];
+    for (int h = 0; h < 8; ++h) acc[h] = _mm512_setzero_ps();
+    for (int j = 0; j < count; ++j) {
+      const float* v = values + size_t(list[j]) * d;
+      for (int h = 0; h < 8; ++h) {
+        acc[h] = _mm512_fmadd_ps(_mm512_set1_ps(scores[j][h] * inv[h]),
+                                 _mm512_loadu_ps(v + h * 16), acc[h]);
+      }
+    }
+    for (int h = 0; h < 8; ++h) _mm512_storeu_ps(out + h * 16, acc[h]);
     return;
   }
 #endif

@@ -32,6 +32,15 @@ void Gemm(StridedWeights w, const float* bias, int out, int in, const float* x, 
 void GemmReference(StridedWeights w, const float* bias, int out, int in, const float* x,
                    int ld_x, int cols, float* y, int ld_y, GemmOutput mode);
 
+// The per-head projections of multi-head attention, written node-major:
+// y[c][h * 16 + t] = sum_p w[h][p][t] * x[p][c] for every column c < PaddedColumns(cols)
+// and head h < heads; w is heads x in x 16 (the published w_query layout), x
+// is in x ld_x feature-major, y has ld_y >= 16 heads floats a row.
+void ProjectHeadsNodeMajor(const float* w, int heads, int in, const float* x, int ld_x, int cols,
+                           float* y, int ld_y);
+void ProjectHeadsNodeMajorReference(const float* w, int heads, int in, const float* x, int ld_x,
+                                    int cols, float* y, int ld_y);
+
 // LayerNorm of every column over its `rows` features (eps 1e-5, biased
 // variance, as torch.nn.LayerNorm); x and y may not alias.
 void LayerNormColumns(const float* x, int rows, int ld, int cols, const float* gamma,

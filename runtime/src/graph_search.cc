@@ -85,8 +85,7 @@ Status GraphSearch::Run(const ObservationBuilder& observation, int source) {
     settled_[u] = 1;
     for (const int v : observation.neighbors(u)) {
       if (settled_[v]) continue;
-      const double d = dist_[u] + std::hypot(double(coords[v].x - coords[u].x),
-                                             double(coords[v].y - coords[u].y));
+      const double d = dist_[u] + std::sqrt(double(SquaredDistance(coords[v], coords[u])));
       if (d < dist_[v]) {
         dist_[v] = d;
         parent_[v] = u;

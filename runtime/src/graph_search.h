@@ -4,7 +4,8 @@
 //
 // Dijkstra (1959) with a lazy binary min-heap in fixed memory: edges are the
 // builder's directed neighbour lists, an edge's length is the Euclidean
-// distance between its nodes in pixels. Ties are broken towards lower node
+// distance between its nodes in pixels (the square root of the exact integer
+// squared distance, so correctly rounded). Ties are broken towards lower node
 // indices: the heap pops the smallest (distance, node) pair first, and a node
 // keeps the parent that first reached it with its final distance.
 #ifndef ARIADNE_SRC_GRAPH_SEARCH_H_

@@ -158,6 +158,34 @@ int64_t ObservationBuilder::total_utility() const {
   return sum;
 }
 
+int ObservationBuilder::ObservedFrontiers(int node, std::span<int32_t> out) const {
+  if (utility_[node] == 0) return 0;
+  const int s = config_.frontier_downsample;
+  const Point v = coords_[node];
+  const int ox = v.x / s - bitset_half_;
+  const int oy = v.y / s - bitset_half_;
+  const uint64_t* bits = observed_ + size_t(node) * bitset_words_;
+  const Point* list = frontiers_;
+  const Point* list_end = frontiers_ + frontier_count_;
+  int count = 0;
+  for (int w = 0; w < bitset_words_; ++w) {
+    for (uint64_t word = bits[w]; word != 0; word &= word - 1) {
+      const int bit = w * 64 + std::countr_zero(word);
+      const int cx = ox + bit % bitset_side_;
+      const int cy = oy + bit / bitset_side_;
+      if (!is_frontier_[cy * down_width_ + cx]) continue;
+      // The list is sorted by x, then y.
+      const Point f = {cx * s, cy * s};
+      const Point* it = std::lower_bound(list, list_end, f, [](Point a, Point b) {
+        return a.x < b.x || (a.x == b.x && a.y < b.y);
+      });
+      if (size_t(count) < out.size()) out[count] = int32_t(it - list);
+      ++count;
+    }
+  }
+  return count;
+}
+
 int ObservationBuilder::LatticeSlot(Point p) const {
   const int16_t* xs = lattice_x_;
   const int16_t* ys = lattice_y_;

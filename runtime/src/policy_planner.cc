@@ -2,20 +2,14 @@
 
 #include <new>
 
+#include "split_mix64.h"
+
 namespace ariadne {
 namespace {
 
 constexpr size_t kAlign = 64;
 
 size_t AlignUp(size_t n) { return (n + kAlign - 1) / kAlign * kAlign; }
-
-// SplitMix64: a tiny seeded generator, so sampling is the same everywhere.
-uint64_t NextRandom(uint64_t* state) {
-  uint64_t z = (*state += 0x9e3779b97f4a7c15ull);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
 
 }  // namespace
 
@@ -76,7 +70,7 @@ Status PolicyPlanner::Plan(const ObservationBuilder& observation, PlanResult* re
   ARIADNE_RETURN_IF_ERROR(policy_.Forward(input));
   const int action =
       greedy_ ? policy_.GreedyAction()
-              : policy_.SampleAction(double(NextRandom(&rng_state_) >> 11) * 0x1.0p-53);
+              : policy_.SampleAction(double(internal::NextSplitMix64(&rng_state_) >> 11) * 0x1.0p-53);
   ARIADNE_ENSURE(action >= 0, kFailedPrecondition, "every action of the current node is masked");
   result->action = action;
   result->node = policy_.action_nodes()[action];

@@ -40,6 +40,7 @@ Status Episode::Reset(const GroundTruth& truth, const EpisodeConfig& config) {
   travel_distance_ = 0.0;
   steps_ = 0;
   done_ = false;
+  failed_ = false;
 
   auto start = std::chrono::steady_clock::now();
   const ScanResult scan = ApplyLidarScan(truth, robot_, config_.lidar, belief_.data());
@@ -87,7 +88,13 @@ Status Episode::Step(int target, StepResult* result, MoveRule rule) {
   known_free_ += scan.newly_free;
   known_occupied_ += scan.newly_occupied;
   start = std::chrono::steady_clock::now();
-  ARIADNE_RETURN_IF_ERROR(builder_->Step(belief(), robot_, scan.changed, config_.update_mode));
+  const Status updated = builder_->Step(belief(), robot_, scan.changed, config_.update_mode);
+  if (!updated.ok()) {
+    // The robot has moved and sensed but the observation could not follow
+    // (a graph over capacity): the episode cannot go on.
+    failed_ = true;
+    return updated;
+  }
   last_observation_ms_ = result->observation_ms = MillisecondsSince(start);
 
   result->frontiers_removed = builder_->frontiers_removed();

@@ -7,14 +7,19 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <initializer_list>
 #include <new>
 #include <vector>
 
+#include "ariadne/exploration_planner.h"
+#include "ariadne/nbvp_planner.h"
 #include "ariadne/nearest_frontier_planner.h"
 #include "ariadne/observation_builder.h"
 #include "ariadne/planner.h"
 #include "ariadne/sim/lidar.h"
 #include "ariadne/sim/map_generator.h"
+#include "ariadne/tare_local_planner.h"
+#include "ariadne/utility_planner.h"
 #include "tools/common/model_writer.h"
 
 namespace {
@@ -72,33 +77,44 @@ void operator delete[](void* p, size_t) noexcept { std::free(p); }
 namespace ariadne {
 namespace {
 
-TEST(AllocationTest, ObservationAndPlannerAllocateNothingAfterInit) {
+TEST(AllocationTest, ObservationAndGraphPlannersAllocateNothingAfterInit) {
   // The ground truth, belief and lidar are the simulator's, set up first.
   const sim::GroundTruth truth = sim::GenerateDungeonMap({.level = sim::MapLevel::kComplex, .seed = 4});
   std::vector<uint8_t> belief(truth.cells.size(), kCellUnknown);
   const GridView view{belief.data(), truth.width, truth.height, truth.width};
   ObservationBuilder builder;
-  NearestFrontierPlanner planner;
   const ObservationConfig config;
   ASSERT_TRUE(builder.Init(config).ok());
-  ASSERT_TRUE(planner.Init(config.max_nodes, config.k).ok());
+  NearestFrontierPlanner nearest;
+  UtilityPlanner utility(10.0, "utility10");
+  TareLocalPlanner tare;
+  ASSERT_TRUE(nearest.Init(config.max_nodes, config.k).ok());
+  ASSERT_TRUE(utility.Init(config.max_nodes, config.k).ok());
+  ASSERT_TRUE(tare.Init(config.max_nodes, config.k, /*seed=*/1).ok());
   std::vector<float> features(size_t(config.max_nodes) * kNodeFeatureDim);
 
-  const long before = g_allocations.load();
-  for (int episode = 0; episode < 2; ++episode) {
-    std::fill(belief.begin(), belief.end(), kCellUnknown);
-    sim::ApplyLidarScan(truth, truth.start, sim::LidarConfig{}, belief.data());
-    ASSERT_TRUE(builder.Reset(view, truth.start).ok());
-    for (int step = 0; step < 128; ++step) {
-      int next = -1;
-      if (!planner.Plan(builder, &next).ok()) break;
-      const Point p = builder.node_coords()[next];
-      const sim::ScanResult scan = sim::ApplyLidarScan(truth, p, sim::LidarConfig{}, belief.data());
-      ASSERT_TRUE(builder.Step(view, p, scan.changed).ok());
-      ASSERT_TRUE(builder.FillNodeFeatures(features).ok());
+  for (ExplorationPlanner* planner :
+       std::initializer_list<ExplorationPlanner*>{&nearest, &utility, &tare}) {
+    const long before = g_allocations.load();
+    int steps = 0;
+    for (int episode = 0; episode < 2; ++episode) {
+      std::fill(belief.begin(), belief.end(), kCellUnknown);
+      sim::ApplyLidarScan(truth, truth.start, sim::LidarConfig{}, belief.data());
+      ASSERT_TRUE(builder.Reset(view, truth.start).ok());
+      planner->Reset();
+      for (int step = 0; step < 128; ++step, ++steps) {
+        int next = -1;
+        if (!planner->Plan(view, builder, &next).ok()) break;
+        const Point p = builder.node_coords()[next];
+        const sim::ScanResult scan =
+            sim::ApplyLidarScan(truth, p, sim::LidarConfig{}, belief.data());
+        ASSERT_TRUE(builder.Step(view, p, scan.changed).ok());
+        ASSERT_TRUE(builder.FillNodeFeatures(features).ok());
+      }
     }
+    EXPECT_EQ(g_allocations.load() - before, 0) << planner->name();
+    EXPECT_GT(steps, 40) << planner->name();
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
 }
 
 TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
@@ -146,6 +162,36 @@ TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_EQ(steps, 256);
+}
+
+TEST(AllocationTest, NbvpPlannerAllocatesNothingAfterInit) {
+  const sim::GroundTruth truth =
+      sim::GenerateDungeonMap({.level = sim::MapLevel::kComplex, .seed = 6});
+  std::vector<uint8_t> belief(truth.cells.size(), kCellUnknown);
+  const GridView view{belief.data(), truth.width, truth.height, truth.width};
+  ObservationBuilder builder;
+  NbvpPlanner planner;
+  const ObservationConfig config;
+  ASSERT_TRUE(builder.Init(config).ok());
+  ASSERT_TRUE(planner.Init(config.max_nodes, 3).ok());
+
+  const long before = g_allocations.load();
+  int steps = 0;
+  for (int episode = 0; episode < 2; ++episode) {
+    std::fill(belief.begin(), belief.end(), kCellUnknown);
+    sim::ApplyLidarScan(truth, truth.start, sim::LidarConfig{}, belief.data());
+    ASSERT_TRUE(builder.Reset(view, truth.start).ok());
+    planner.Reset();
+    for (int step = 0; step < 128; ++step, ++steps) {
+      int next = -1;
+      if (!planner.Plan(view, builder, &next).ok()) break;
+      const Point p = builder.node_coords()[next];
+      const sim::ScanResult scan = sim::ApplyLidarScan(truth, p, sim::LidarConfig{}, belief.data());
+      ASSERT_TRUE(builder.Step(view, p, scan.changed).ok());
+    }
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(steps, 20);
 }
 
 TEST(AllocationTest, CounterSeesAllocations) {

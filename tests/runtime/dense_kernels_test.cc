@@ -56,6 +56,25 @@ INSTANTIATE_TEST_SUITE_P(
                       GemmCase{128, 512, 100, false, GemmOutput::kAccumulate}, // feed-forward 2
                       GemmCase{13, 7, 5, false, GemmOutput::kStore}));         // ragged tails
 
+TEST(ProjectHeadsNodeMajorTest, FastMatchesReference) {
+  const int heads = 8;
+  const int in = 128;
+  const int cols = 37;
+  const int ld = PaddedColumns(cols);
+  const auto w = Random(size_t(heads) * in * 16, 12);
+  const auto x = Random(size_t(in) * ld, 13);
+  std::vector<float> fast(size_t(ld) * heads * 16);
+  std::vector<float> reference(fast.size());
+  ProjectHeadsNodeMajor(w.data(), heads, in, x.data(), ld, cols, fast.data(), heads * 16);
+  ProjectHeadsNodeMajorReference(w.data(), heads, in, x.data(), ld, cols, reference.data(),
+                                 heads * 16);
+  for (int c = 0; c < cols; ++c) {
+    for (int o = 0; o < heads * 16; ++o) {
+      EXPECT_NEAR(fast[size_t(c) * heads * 16 + o], reference[size_t(c) * heads * 16 + o], 2e-6 * in);
+    }
+  }
+}
+
 TEST(LayerNormColumnsTest, FastMatchesReference) {
   const int rows = 128;
   const int cols = 45;

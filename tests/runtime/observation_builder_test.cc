@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <vector>
 
+#include "ariadne/line_of_sight.h"
+#include "tests/runtime/planner_test_support.h"
+
 namespace ariadne {
 namespace {
 
@@ -223,6 +226,50 @@ TEST(ObservationBuilderTest, PublishedArenaSize) {
   const size_t bytes = ObservationBuilder::RequiredArenaBytes(ObservationConfig{});
   EXPECT_GT(bytes, 100'000u);
   EXPECT_LT(bytes, 641'500u);
+}
+
+TEST(ObservationBuilderTest, ObservedFrontiersListsWhatTheUtilityCounts) {
+  const testing::StalePocket scene;
+  ObservationBuilder builder;
+  ASSERT_TRUE(builder.Init(scene.Config()).ok());
+  ASSERT_TRUE(builder.Reset(scene.pocket.view(), scene.start).ok());
+  const auto frontiers = builder.frontiers();
+  ASSERT_FALSE(frontiers.empty());
+  std::vector<int32_t> list(builder.max_observed_frontiers());
+  int observers = 0;
+  for (int i = 0; i < builder.node_count(); ++i) {
+    // After Reset every count is fresh: the list is exactly the utility.
+    const int count = builder.ObservedFrontiers(i, list);
+    ASSERT_EQ(count, builder.utilities()[i]) << "node " << i;
+    observers += count > 0;
+    std::vector<int32_t> sorted(list.begin(), list.begin() + count);
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end());
+    for (const int32_t f : sorted) {
+      ASSERT_GE(f, 0);
+      ASSERT_LT(f, int(frontiers.size()));
+      EXPECT_LT(SquaredDistance(frontiers[f], builder.node_coords()[i]), 20 * 20);
+      EXPECT_TRUE(LineOfSightClear(scene.pocket.view(), builder.node_coords()[i], frontiers[f]));
+    }
+    // A short buffer gets the first entries; the count is the same.
+    int32_t first = -1;
+    EXPECT_EQ(builder.ObservedFrontiers(i, {&first, 1}), count);
+    if (count > 0) {
+      EXPECT_EQ(first, list[0]);
+    }
+  }
+  EXPECT_GT(observers, 3);
+
+  // The pocket is revealed while the robot stays far away: its frontiers are
+  // gone, the utilities around it are stale, and nothing is listed.
+  const int next = builder.neighbors(0)[1];
+  const Point robot = builder.node_coords()[next];
+  ASSERT_TRUE(builder.Step(scene.revealed.view(), robot, scene.changed).ok());
+  EXPECT_TRUE(builder.frontiers().empty());
+  EXPECT_GT(builder.total_utility(), 0);
+  for (int i = 0; i < builder.node_count(); ++i) {
+    EXPECT_EQ(builder.ObservedFrontiers(i, list), 0) << "node " << i;
+  }
 }
 
 }  // namespace

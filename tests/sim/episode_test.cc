@@ -112,7 +112,8 @@ TEST(EpisodeTest, TestingDoneRuleEndsBeforeTheTrainingRule) {
     EXPECT_TRUE(planner.Init(config.observation.max_nodes, config.observation.k).ok());
     StepResult r;
     int next = -1;
-    while (!episode.finished() && planner.Plan(episode.observation(), &next).ok()) {
+    while (!episode.finished() &&
+           planner.Plan(episode.belief(), episode.observation(), &next).ok()) {
       if (!episode.Step(next, &r).ok()) break;
     }
     return std::pair(episode.steps(), episode.done());
@@ -136,6 +137,24 @@ TEST(EpisodeTest, SameActionsSameEpisode) {
     }
   }
   EXPECT_EQ(rewards[0], rewards[1]);
+}
+
+TEST(EpisodeTest, AGraphOverCapacityEndsTheEpisodeWithAStatus) {
+  const GroundTruth truth = Room();
+  EpisodeConfig config;
+  // Room for the first scan's nodes only.
+  Episode probe;
+  ASSERT_TRUE(probe.Reset(truth, config).ok());
+  config.observation.max_nodes = probe.observation().node_count();
+  Episode episode;
+  ASSERT_TRUE(episode.Reset(truth, config).ok());
+  StepResult r;
+  Status s = Status::Ok();
+  while (s.ok() && !episode.finished()) s = episode.Step(FarthestNeighbor(episode), &r);
+  EXPECT_EQ(s.code(), StatusCode::kCapacityExceeded);
+  EXPECT_TRUE(episode.failed());
+  EXPECT_TRUE(episode.finished());
+  EXPECT_EQ(episode.Step(1, &r).code(), StatusCode::kFailedPrecondition);
 }
 
 TEST(EpisodeTest, RejectsAMapOfTheWrongSizeAndABadStart) {

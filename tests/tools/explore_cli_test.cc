@@ -96,7 +96,10 @@ TEST_F(ExploreCliTest, UsageErrorsExitWithTwo) {
       {"--generate easy --max-steps", "--max-steps needs a value"},
       {"--generate easy --max-steps 0", "--max-steps: must be at least 1"},
       {"--generate easy --max-steps 5x", "--max-steps: '5x'"},
-      {"--generate easy --planner greedy", "--planner: 'greedy'"},
+      {"--generate easy --planner greedy", "--planner: 'greedy' is not a planner (nearest, "},
+      {"--generate easy --planner nbvp --model m.ariadne", "--planner ariadne needs --model"},
+      {"--generate easy --planner nbvp --sample", "--sample needs --planner ariadne"},
+      {"--generate easy --planner-seed x", "--planner-seed: 'x'"},
       {"--generate easy --planner nearest --actions 1",
        "--planner and --actions exclude each other"},
       {"--generate easy --frames d --video v.mp4", "--frames and --video exclude each other"},
@@ -199,6 +202,27 @@ TEST_F(ExploreCliTest, ShortRunWritesPictureAndTrace) {
   EXPECT_EQ(trace.steps.size(), steps.size());
   EXPECT_FALSE(trace.steps.back().action.has_value());
   EXPECT_GT(trace.steps.back().travel_dist, 0.0);
+}
+
+TEST_F(ExploreCliTest, RunsEveryPlannerOfTheRegistry) {
+  const std::string model_tool = std::string(ARIADNE_BIN_DIR) + "/ariadne-model";
+  ASSERT_EQ(std::system(
+                ("'" + model_tool + "' init --seed 1 --out '" + Path("m.ariadne") + "' >/dev/null")
+                    .c_str()),
+            0);
+  for (const char* planner :
+       {"nearest", "utility1", "utility10", "utility25", "nbvp", "tare_local", "ariadne"}) {
+    const std::string model = std::string(planner) == "ariadne" ? " --model m.ariadne" : "";
+    const CliResult r =
+        Run(std::string("--generate medium --seed 2 --max-steps 3 --quiet --planner ") + planner +
+            model + " --planner-seed 4");
+    EXPECT_EQ(r.exit_code, 0) << planner << ": " << r.err;
+    EXPECT_TRUE(Contains(r.out, "steps: 3")) << planner;
+  }
+  const CliResult sampled =
+      Run("--generate medium --seed 2 --max-steps 3 --quiet --planner ariadne --model m.ariadne "
+          "--sample --planner-seed 2");
+  EXPECT_EQ(sampled.exit_code, 0) << sampled.err;
 }
 
 TEST_F(ExploreCliTest, ReplaysActionsAndWritesFrames) {

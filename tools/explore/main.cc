@@ -1,8 +1,8 @@
 // ariadne-explore: runs one exploration episode in the published setting
-// (reference-setting.md) on a DungeonMaps PNG or a generated map, driven by the
-// nearest-frontier planner, the learned policy of a model file or a fixed list
-// of actions, and writes pictures,
-// a video or a trace of it.
+// (reference-setting.md) on a DungeonMaps PNG or a generated map, driven by
+// any planner of the registry (tools/common/planner_registry.h: the baselines
+// or the learned policy of a model file) or by a fixed list of actions, and
+// writes pictures, a video or a trace of it.
 //
 // Exit status: 0 on success, 2 for a bad command line, 1 for a failure while
 // running (unreadable map, impossible action, planner or output error).
@@ -10,20 +10,21 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "ariadne/exploration_planner.h"
 #include "ariadne/model.h"
-#include "ariadne/nearest_frontier_planner.h"
-#include "ariadne/policy_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/sim/map_png.h"
 #include "tools/common/cli_parse.h"
 #include "tools/common/model_writer.h"
+#include "tools/common/planner_registry.h"
 #include "tools/common/render.h"
 #include "tools/common/trace_json.h"
 
@@ -32,17 +33,20 @@ namespace {
 
 constexpr char kUsage[] =
     "usage: ariadne-explore (--map FILE.png | --generate easy|medium|complex [--seed S])\n"
-    "                       [--planner nearest | --planner ariadne --model M.ariadne [--sample]]\n"
+    "                       [--planner NAME [--planner-seed S]\n"
+    "                        | --planner ariadne --model M.ariadne [--sample]]\n"
     "                       [--actions 12,40,7] [--dump FILE.json]\n"
     "                       [--out RUN.png] [--frames DIR | --video FILE.mp4]\n"
     "                       [--max-steps N] [--done-rule test|train] [--full-rebuild] [--quiet]\n"
     "\n"
     "  --map FILE.png     a 640 x 480 DungeonMaps PNG with a yellow start square\n"
     "  --generate LEVEL   a generated dungeon map; --seed S picks it (default 1)\n"
-    "  --planner NAME     nearest: nearest-frontier planner (the default);\n"
-    "                     ariadne: the learned policy of --model, greedy unless --sample\n"
+    "  --planner NAME     nearest (the default), utility1, utility10, utility25, nbvp,\n"
+    "                     tare_local, or ariadne: the learned policy of --model,\n"
+    "                     greedy unless --sample\n"
+    "  --planner-seed S   seeds nbvp, tare_local and --sample (default 1)\n"
     "  --model FILE       a model file (ariadne-model import or init)\n"
-    "  --sample           sample the policy (seeded by --policy-seed, default 1)\n"
+    "  --sample           sample the policy instead of taking its argmax\n"
     "  --actions LIST     move to these node indices in order instead of planning; a node\n"
     "                     that is not a neighbour is accepted along a clear line\n"
     "  --dump FILE.json   write the episode trace in the reference fixtures' format\n"
@@ -67,10 +71,10 @@ struct Options {
   uint64_t seed = 1;
   bool seed_given = false;
   std::optional<std::vector<int>> actions;
-  bool use_policy = false;
+  std::string planner = "nearest";
   std::string model_path;
   bool sample = false;
-  uint64_t policy_seed = 1;
+  uint64_t planner_seed = 1;
   std::string dump_path;
   std::string out_path = "run.png";
   std::string frames_dir;
@@ -117,20 +121,22 @@ Options ParseArgs(int argc, char** argv) {
       if (!ParseUint64(value(), &options.seed, &error)) throw UsageError("--seed: " + error);
       options.seed_given = true;
     } else if (arg == "--planner") {
-      const std::string text = value();
-      if (text != "nearest" && text != "ariadne") {
-        throw UsageError("--planner: '" + text + "' is not a planner (nearest or ariadne)");
+      options.planner = value();
+      const std::vector<std::string> names = AllPlannerNames();
+      if (std::find(names.begin(), names.end(), options.planner) == names.end()) {
+        std::string list;
+        for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
+        throw UsageError("--planner: '" + options.planner + "' is not a planner (" + list + ")");
       }
-      options.use_policy = text == "ariadne";
       planner_given = true;
     } else if (arg == "--model") {
       options.model_path = value();
     } else if (arg == "--sample") {
       no_value();
       options.sample = true;
-    } else if (arg == "--policy-seed") {
-      if (!ParseUint64(value(), &options.policy_seed, &error)) {
-        throw UsageError("--policy-seed: " + error);
+    } else if (arg == "--planner-seed") {
+      if (!ParseUint64(value(), &options.planner_seed, &error)) {
+        throw UsageError("--planner-seed: " + error);
       }
     } else if (arg == "--actions") {
       std::vector<int> actions;
@@ -179,10 +185,11 @@ Options ParseArgs(int argc, char** argv) {
   if (planner_given && options.actions) {
     throw UsageError("--planner and --actions exclude each other");
   }
-  if (options.use_policy == options.model_path.empty()) {
+  const bool use_policy = options.planner == "ariadne";
+  if (use_policy == options.model_path.empty()) {
     throw UsageError("--planner ariadne needs --model, and --model needs --planner ariadne");
   }
-  if (options.sample && !options.use_policy) throw UsageError("--sample needs --planner ariadne");
+  if (options.sample && !use_policy) throw UsageError("--sample needs --planner ariadne");
   if (!options.frames_dir.empty() && !options.video_path.empty()) {
     throw UsageError("--frames and --video exclude each other");
   }
@@ -240,7 +247,7 @@ int Run(const Options& options) {
   // The learned policy sees the observation it was trained with.
   std::vector<uint8_t> model_bytes;
   Model model;
-  if (options.use_policy) {
+  if (!options.model_path.empty()) {
     std::string error;
     if (!ReadFileBytes(options.model_path, &model_bytes, &error)) return Fail(error);
     if (const Status s = model.Load(model_bytes); !s.ok()) {
@@ -272,15 +279,26 @@ int Run(const Options& options) {
   if (const Status s = episode.Reset(truth, config); !s.ok()) {
     return Fail(std::string("cannot start the episode on ") + truth.name + ": " + s.message());
   }
-  NearestFrontierPlanner planner;
-  PolicyPlanner policy;
-  if (!options.actions) {
-    const Status s =
-        options.use_policy
-            ? policy.Init(model, config.observation.max_nodes, !options.sample, options.policy_seed)
-            : planner.Init(config.observation.max_nodes, config.observation.k);
-    if (!s.ok()) return Fail(std::string("cannot set up the planner: ") + s.message());
+  std::unique_ptr<ExplorationPlanner> planner;
+  if (options.sample) {
+    auto policy = std::make_unique<PolicyExplorationPlanner>();
+    if (const Status s = policy->Init(model, config.observation.max_nodes, /*greedy=*/false,
+                                      options.planner_seed);
+        !s.ok()) {
+      return Fail(std::string("cannot set up the planner: ") + s.message());
+    }
+    planner = std::move(policy);
+  } else if (!options.actions) {
+    std::string error;
+    planner = MakePlanner(options.planner, options.model_path.empty() ? nullptr : &model,
+                          config.observation.max_nodes, config.observation.k, options.planner_seed,
+                          &error);
+    if (planner == nullptr) return Fail(error);
   }
+  // Graph planners move along an edge; NBVP and replayed actions along a clear line.
+  const sim::MoveRule rule = planner != nullptr && planner->MovesAlongGraph()
+                                 ? sim::MoveRule::kAlongEdge
+                                 : sim::MoveRule::kAlongClearLine;
 
   TraceRecorder recorder;
   recorder.BeginEpisode(episode);
@@ -309,16 +327,10 @@ int Run(const Options& options) {
                     " names no node (the graph has " + std::to_string(obs.node_count()) +
                     " nodes)");
       }
-    } else if (options.use_policy) {
-      PlanResult plan;
-      if (const Status s = policy.Plan(obs, &plan); !s.ok()) {
-        return Fail("step " + std::to_string(step) + ": policy failed: " + s.message());
-      }
-      target = plan.node;
     } else {
-      const Status s = planner.Plan(obs, &target);
+      const Status s = planner->Plan(episode.belief(), obs, &target);
       if (s.code() == StatusCode::kFailedPrecondition) {
-        stop_reason = "no reachable node with utility > 0";
+        stop_reason = std::string("the planner found nothing to explore (") + s.message() + ")";
         break;
       }
       if (!s.ok()) {
@@ -327,8 +339,6 @@ int Run(const Options& options) {
     }
 
     sim::StepResult result;
-    const sim::MoveRule rule =
-        options.actions ? sim::MoveRule::kAlongClearLine : sim::MoveRule::kAlongEdge;
     if (const Status s = episode.Step(target, &result, rule); !s.ok()) {
       return Fail("step " + std::to_string(step) + ": cannot move from node " +
                   std::to_string(from) + " to node " + std::to_string(target) + ": " + s.message());
@@ -339,7 +349,7 @@ int Run(const Options& options) {
     sensor_ms.push_back(result.sensor_ms);
     observation_ms.push_back(result.observation_ms);
 
-    if (result.off_graph) {
+    if (result.off_graph && options.actions) {
       std::printf("step %d: node %d is not a neighbour of node %d; moved along a clear line\n",
                   step, target, from);
     }

@@ -96,6 +96,18 @@ class ObservationBuilder {
   // Frontiers of the previous state that are gone after the last Step().
   int frontiers_removed() const { return frontiers_removed_; }
   int64_t total_utility() const;
+  // The frontiers `node`'s utility counts that are still frontiers, as indices
+  // into frontiers(), each once, in the node's window order (rows of
+  // down-sampled cells). Writes the first out.size() of them and returns how
+  // many there are (at most max_observed_frontiers()); 0 when the node's
+  // utility is 0. Under the published rule this can be fewer than the
+  // utility: a node beyond the update radius keeps counting frontiers that
+  // have disappeared, and does not count new ones (nor does a node whose
+  // utility has reached 0). Never allocates; `node` must be below
+  // node_count().
+  int ObservedFrontiers(int node, std::span<int32_t> out) const;
+  // The most frontiers one node can count: the cells of its window.
+  int max_observed_frontiers() const { return bitset_side_ * bitset_side_; }
   // Index of the node at exactly `p`, or -1.
   int FindNode(Point p) const;
 

@@ -61,7 +61,9 @@ class Episode {
   // first Reset and again only when the observation config changes.
   Status Reset(const GroundTruth& truth, const EpisodeConfig& config);
 
-  // Moves to node `target`, senses, updates the observation.
+  // Moves to node `target`, senses, updates the observation. A target that is
+  // not allowed changes nothing; if the observation cannot be updated after
+  // the move (kCapacityExceeded), the episode is finished and failed().
   Status Step(int target, StepResult* result, MoveRule rule = MoveRule::kAlongEdge);
 
   const EpisodeConfig& config() const { return config_; }
@@ -75,7 +77,8 @@ class Episode {
   double travel_distance() const { return travel_distance_; }
   int steps() const { return steps_; }
   bool done() const { return done_; }
-  bool finished() const { return done_ || steps_ >= config_.max_steps; }
+  bool finished() const { return done_ || failed_ || steps_ >= config_.max_steps; }
+  bool failed() const { return failed_; }
   int known_free_cells() const { return known_free_; }
   int known_occupied_cells() const { return known_occupied_; }
   double explored_ratio() const;
@@ -94,6 +97,7 @@ class Episode {
   double travel_distance_ = 0.0;
   int steps_ = 0;
   bool done_ = false;
+  bool failed_ = false;
   int known_free_ = 0;
   int known_occupied_ = 0;
   double last_sensor_ms_ = 0.0;

@@ -1,0 +1,414 @@
+#include "ariadne/tare_local_planner.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <new>
+
+#include "graph_search.h"
+#include "split_mix64.h"
+
+namespace ariadne {
+namespace {
+
+// Stands for "no path" in the distance matrix: longer than any real path, and
+// finite so that the local search can still add and subtract it.
+constexpr double kNoPath = 1e9;
+// A local-search move must shorten the path by more than this (pixels).
+constexpr double kMinImprovement = 1e-7;
+
+template <typename T>
+bool Allocate(std::unique_ptr<T[]>* p, size_t n) {
+  p->reset(new (std::nothrow) T[n]);
+  return *p != nullptr;
+}
+
+}  // namespace
+
+Status TareLocalConfig::Validate() const {
+  ARIADNE_ENSURE(iterations >= 1 && iterations <= 64, kInvalidArgument,
+                 "iterations must be in [1, 64]");
+  ARIADNE_ENSURE(sample_range >= 1 && sample_range <= 64, kInvalidArgument,
+                 "sample_range must be in [1, 64]");
+  ARIADNE_ENSURE(min_new_frontiers >= 1 && min_new_frontiers <= 1000, kInvalidArgument,
+                 "min_new_frontiers must be in [1, 1000]");
+  ARIADNE_ENSURE(max_viewpoints >= 1 && max_viewpoints <= 1024, kInvalidArgument,
+                 "max_viewpoints must be in [1, 1024]");
+  ARIADNE_ENSURE(max_observations >= 1 && max_observations <= 1 << 26, kInvalidArgument,
+                 "max_observations must be in [1, 2^26]");
+  ARIADNE_ENSURE(max_frontiers >= 1 && max_frontiers <= 1 << 24, kInvalidArgument,
+                 "max_frontiers must be in [1, 2^24]");
+  return Status::Ok();
+}
+
+TareLocalPlanner::TareLocalPlanner() = default;
+TareLocalPlanner::~TareLocalPlanner() = default;
+
+Status TareLocalPlanner::Init(int max_nodes, int k, uint64_t seed, const TareLocalConfig& config) {
+  ARIADNE_RETURN_IF_ERROR(config.Validate());
+  ARIADNE_ENSURE(max_nodes >= 1 && max_nodes <= 1 << 24 && k >= 1, kInvalidArgument,
+                 "max_nodes must be in [1, 2^24] and k >= 1");
+  max_nodes_ = 0;
+  const size_t side = size_t(config.max_viewpoints) + 1;
+  search_.reset(new (std::nothrow) internal::GraphSearch);
+  row_search_.reset(new (std::nothrow) internal::GraphSearch);
+  const bool ok =
+      search_ && row_search_ && Allocate(&candidate_, max_nodes) &&
+      Allocate(&list_begin_, max_nodes) && Allocate(&list_size_, max_nodes) &&
+      Allocate(&gain_, max_nodes) && Allocate(&chosen_, max_nodes) &&
+      Allocate(&candidate_of_, max_nodes) && Allocate(&order_, max_nodes) &&
+      Allocate(&observed_, config.max_observations) &&
+      Allocate(&observers_, config.max_observations) &&
+      Allocate(&observer_begin_, size_t(config.max_frontiers) + 1) &&
+      Allocate(&covered_, config.max_frontiers) && Allocate(&cover_, side) &&
+      Allocate(&tour_, side) && Allocate(&scratch_, side) && Allocate(&forward_, side) &&
+      Allocate(&backward_, side) && Allocate(&nearest_, side) && Allocate(&matrix_, side * side) &&
+      Allocate(&matrix_node_, side) &&
+      Allocate(&rows_, size_t(config.max_viewpoints) * max_nodes) &&
+      Allocate(&row_node_, config.max_viewpoints) && Allocate(&row_stamp_, config.max_viewpoints) &&
+      Allocate(&row_of_, max_nodes) && Allocate(&previous_, config.max_viewpoints) &&
+      Allocate(&best_tour_, config.max_viewpoints);
+  ARIADNE_ENSURE(ok, kCapacityExceeded, "could not allocate the planner's buffers");
+  ARIADNE_RETURN_IF_ERROR(search_->Init(max_nodes, k));
+  ARIADNE_RETURN_IF_ERROR(row_search_->Init(max_nodes, k));
+  std::fill(row_of_.get(), row_of_.get() + max_nodes, -1);
+  config_ = config;
+  max_nodes_ = max_nodes;
+  max_frontiers_ = config.max_frontiers;
+  matrix_side_ = int(side);
+  row_count_ = 0;
+  seed_ = seed;
+  Reset();
+  return Status::Ok();
+}
+
+void TareLocalPlanner::Reset() {
+  rng_state_ = seed_;
+  best_count_ = 0;
+  previous_count_ = 0;
+  best_length_ = 0.0;
+  last_target_ = -1;
+}
+
+void TareLocalPlanner::CollectViewpoints(const ObservationBuilder& observation) {
+  const int n = observation.node_count();
+  const int robot = observation.current_node();
+  const auto utility = observation.utilities();
+  std::fill(candidate_of_.get(), candidate_of_.get() + n, -1);
+  // Pass 1: who covers how many current frontiers; a node that covers fewer
+  // than min_new_frontiers can never join a cover.
+  candidate_count_ = 0;
+  int64_t total = 0;
+  for (int i = 0; i < n; ++i) {
+    if (i == robot || utility[i] <= 0 || !search_->reachable(i)) continue;
+    const int size = observation.ObservedFrontiers(i, {});
+    if (size < config_.min_new_frontiers) continue;
+    candidate_[candidate_count_] = i;
+    list_size_[candidate_count_] = size;
+    ++candidate_count_;
+    total += size;
+  }
+  if (total > config_.max_observations) {
+    // Keep the viewpoints that cover most (ties to the lower index) while they fit.
+    capped_ = true;
+    for (int c = 0; c < candidate_count_; ++c) order_[c] = c;
+    std::sort(order_.get(), order_.get() + candidate_count_, [&](int a, int b) {
+      return list_size_[a] > list_size_[b] || (list_size_[a] == list_size_[b] && a < b);
+    });
+    int64_t used = 0;
+    for (int r = 0; r < candidate_count_; ++r) {
+      const int c = order_[r];
+      const bool fits = used + list_size_[c] <= config_.max_observations;
+      if (fits) used += list_size_[c];
+      chosen_[c] = fits;
+    }
+    int kept = 0;
+    for (int c = 0; c < candidate_count_; ++c) {
+      if (!chosen_[c]) continue;
+      candidate_[kept] = candidate_[c];
+      list_size_[kept] = list_size_[c];
+      ++kept;
+    }
+    candidate_count_ = kept;
+  }
+  // Pass 2: the lists, then the same pairs by frontier (a counting sort).
+  frontier_count_ = int(observation.frontiers().size());
+  std::fill(observer_begin_.get(), observer_begin_.get() + frontier_count_ + 1, 0);
+  int offset = 0;
+  for (int c = 0; c < candidate_count_; ++c) {
+    list_begin_[c] = offset;
+    observation.ObservedFrontiers(candidate_[c], {observed_.get() + offset, size_t(list_size_[c])});
+    for (int j = 0; j < list_size_[c]; ++j) ++observer_begin_[observed_[offset + j] + 1];
+    offset += list_size_[c];
+    candidate_of_[candidate_[c]] = c;
+  }
+  for (int f = 0; f < frontier_count_; ++f) observer_begin_[f + 1] += observer_begin_[f];
+  // observer_begin_[f] serves as f's cursor and ends at f + 1's start.
+  for (int c = 0; c < candidate_count_; ++c) {
+    for (int j = 0; j < list_size_[c]; ++j) {
+      observers_[observer_begin_[observed_[list_begin_[c] + j]]++] = c;
+    }
+  }
+  for (int f = frontier_count_; f > 0; --f) observer_begin_[f] = observer_begin_[f - 1];
+  observer_begin_[0] = 0;
+}
+
+void TareLocalPlanner::SelectCover(bool randomised) {
+  std::memset(covered_.get(), 0, size_t(frontier_count_));
+  for (int c = 0; c < candidate_count_; ++c) {
+    gain_[c] = list_size_[c];
+    chosen_[c] = 0;
+  }
+  cover_count_ = 0;
+  auto pick = [&](int c) {
+    chosen_[c] = 1;
+    cover_[cover_count_++] = c;
+    const int32_t* list = observed_.get() + list_begin_[c];
+    for (int j = 0; j < list_size_[c]; ++j) {
+      const int f = list[j];
+      if (covered_[f]) continue;
+      covered_[f] = 1;
+      for (int o = observer_begin_[f]; o < observer_begin_[f + 1]; ++o) --gain_[observers_[o]];
+    }
+  };
+  const int min_gain = config_.min_new_frontiers;
+  if (config_.reuse_previous) {
+    for (int p = 0; p < previous_count_ && cover_count_ < config_.max_viewpoints; ++p) {
+      const int c = candidate_of_[previous_[p]];
+      if (c >= 0 && !chosen_[c] && gain_[c] >= min_gain) pick(c);
+    }
+  }
+  // Candidates are in ascending node order, so a lower index is a lower node.
+  auto better = [&](int a, int b) {
+    if (gain_[a] != gain_[b]) return gain_[a] > gain_[b];
+    const double da = search_->distance(candidate_[a]);
+    const double db = search_->distance(candidate_[b]);
+    return da != db ? da < db : a < b;
+  };
+  const int range = randomised ? config_.sample_range : 1;
+  int32_t* top = order_.get();  // The best `range` candidates, best first.
+  for (;;) {
+    int found = 0;
+    for (int c = 0; c < candidate_count_; ++c) {
+      if (chosen_[c] || gain_[c] < min_gain) continue;
+      if (found == range && !better(c, top[range - 1])) continue;
+      int at = found < range ? found++ : range - 1;
+      for (; at > 0 && better(c, top[at - 1]); --at) top[at] = top[at - 1];
+      top[at] = c;
+    }
+    if (found == 0) break;
+    if (cover_count_ == config_.max_viewpoints) {
+      capped_ = true;
+      break;
+    }
+    pick(top[randomised ? internal::UniformBelow(&rng_state_, found) : 0]);
+  }
+}
+
+Status TareLocalPlanner::RowOf(const ObservationBuilder& observation, int node, int stamp,
+                               const double** row) {
+  int r = row_of_[node];
+  if (r < 0) {
+    if (row_count_ < config_.max_viewpoints) {
+      r = row_count_++;
+    } else {
+      // Evict the row unused for longest; the current cover needs fewer rows
+      // than there are, so one is not stamped `stamp`.
+      r = 0;
+      for (int i = 1; i < row_count_; ++i) {
+        if (row_stamp_[i] < row_stamp_[r]) r = i;
+      }
+      row_of_[row_node_[r]] = -1;
+    }
+    ARIADNE_RETURN_IF_ERROR(row_search_->Run(observation, node));
+    const auto dist = row_search_->distances();
+    std::copy(dist.begin(), dist.end(), rows_.get() + size_t(r) * max_nodes_);
+    row_node_[r] = node;
+    row_of_[node] = r;
+  }
+  row_stamp_[r] = stamp;
+  *row = rows_.get() + size_t(r) * max_nodes_;
+  return Status::Ok();
+}
+
+double TareLocalPlanner::PathLength(const int32_t* path, int m) const {
+  double length = 0.0;
+  for (int i = 0; i < m; ++i) length += Dist(path[i], path[i + 1]);
+  return length;
+}
+
+double TareLocalPlanner::SolvePath(int m) {
+  // Nearest insertion: the position nearest to the path so far goes where it
+  // lengthens the path least (the robot stays first).
+  int32_t* path = tour_.get();
+  double* key = nearest_.get();
+  path[0] = 0;
+  int length = 1;
+  for (int j = 1; j <= m; ++j) key[j] = Dist(0, j);
+  for (int step = 0; step < m; ++step) {
+    int j = -1;
+    for (int x = 1; x <= m; ++x) {
+      if (key[x] >= 0.0 && (j < 0 || key[x] < key[j])) j = x;
+    }
+    int at = length;  // Insert before path[at]; `length` appends.
+    double best = Dist(path[length - 1], j);
+    for (int p = 1; p < length; ++p) {
+      const double cost = Dist(path[p - 1], j) + Dist(j, path[p]) - Dist(path[p - 1], path[p]);
+      if (cost < best) {
+        best = cost;
+        at = p;
+      }
+    }
+    for (int p = length; p > at; --p) path[p] = path[p - 1];
+    path[at] = j;
+    ++length;
+    key[j] = -1.0;
+    for (int x = 1; x <= m; ++x) {
+      if (key[x] >= 0.0) key[x] = std::min(key[x], Dist(j, x));
+    }
+  }
+  TwoOptAndOrOpt(m);
+  return PathLength(path, m);
+}
+
+void TareLocalPlanner::TwoOptAndOrOpt(int m) {
+  int32_t* t = tour_.get();
+  double* fwd = forward_.get();   // fwd[i]: length of t[0..i] walked forwards.
+  double* bwd = backward_.get();  // bwd[i]: the same edges walked backwards.
+  const int max_rounds = 8 * (m + 1);
+  for (int round = 0; round < max_rounds; ++round) {
+    fwd[0] = bwd[0] = 0.0;
+    for (int i = 0; i < m; ++i) {
+      fwd[i + 1] = fwd[i] + Dist(t[i], t[i + 1]);
+      bwd[i + 1] = bwd[i] + Dist(t[i + 1], t[i]);
+    }
+    double best = -kMinImprovement;
+    int kind = 0;  // 1: reverse t[i..j]; 2: move t[i..j] after t[q] (reversed if rev).
+    int bi = 0, bj = 0, bq = 0;
+    bool brev = false;
+    // 2-opt on an open path: reverse t[i..j].
+    for (int i = 1; i < m; ++i) {
+      for (int j = i + 1; j <= m; ++j) {
+        double delta =
+            Dist(t[i - 1], t[j]) - Dist(t[i - 1], t[i]) + (bwd[j] - bwd[i]) - (fwd[j] - fwd[i]);
+        if (j < m) delta += Dist(t[i], t[j + 1]) - Dist(t[j], t[j + 1]);
+        if (delta < best) {
+          best = delta;
+          kind = 1;
+          bi = i;
+          bj = j;
+        }
+      }
+    }
+    // Or-opt: move a segment of 1 to 3 positions elsewhere, either way round.
+    for (int len = 1; len <= 3; ++len) {
+      for (int i = 1; i + len - 1 <= m; ++i) {
+        const int j = i + len - 1;
+        const int a = t[i - 1];
+        double removed = Dist(a, t[i]);
+        if (j < m) removed += Dist(t[j], t[j + 1]) - Dist(a, t[j + 1]);
+        const double reversal = (bwd[j] - bwd[i]) - (fwd[j] - fwd[i]);
+        for (int q = 0; q <= m; ++q) {
+          if (q >= i - 1 && q <= j) continue;
+          const bool has_next = q < m;
+          for (int rev = 0; rev < 2; ++rev) {
+            const int first = rev ? t[j] : t[i];
+            const int last = rev ? t[i] : t[j];
+            double added = Dist(t[q], first) + (rev ? reversal : 0.0);
+            if (has_next) added += Dist(last, t[q + 1]) - Dist(t[q], t[q + 1]);
+            const double delta = added - removed;
+            if (delta < best) {
+              best = delta;
+              kind = 2;
+              bi = i;
+              bj = j;
+              bq = q;
+              brev = rev;
+            }
+          }
+        }
+      }
+    }
+    if (kind == 0) return;
+    if (kind == 1) {
+      std::reverse(t + bi, t + bj + 1);
+      continue;
+    }
+    int32_t* out = scratch_.get();
+    int n = 0;
+    for (int p = 0; p <= m; ++p) {
+      if (p >= bi && p <= bj) continue;
+      out[n++] = t[p];
+      if (p != bq) continue;
+      if (brev) {
+        for (int s = bj; s >= bi; --s) out[n++] = t[s];
+      } else {
+        for (int s = bi; s <= bj; ++s) out[n++] = t[s];
+      }
+    }
+    std::copy(out, out + m + 1, t);
+  }
+}
+
+Status TareLocalPlanner::Plan(const GridView& /*belief*/, const ObservationBuilder& observation,
+                              int* next_node) {
+  ARIADNE_ENSURE(max_nodes_ > 0, kFailedPrecondition, "TareLocalPlanner used before Init()");
+  ARIADNE_ENSURE(next_node != nullptr, kInvalidArgument, "next_node must not be null");
+  ARIADNE_ENSURE(int(observation.frontiers().size()) <= max_frontiers_, kCapacityExceeded,
+                 "more frontiers than the planner's capacity");
+  const int robot = observation.current_node();
+  ARIADNE_RETURN_IF_ERROR(search_->Run(observation, robot));
+  // The last decision's path, for reuse.
+  std::copy(best_tour_.get(), best_tour_.get() + best_count_, previous_.get());
+  previous_count_ = best_count_;
+  best_count_ = 0;
+  best_length_ = 0.0;
+  last_target_ = -1;
+  capped_ = false;
+  for (int r = 0; r < row_count_; ++r) row_of_[row_node_[r]] = -1;
+  row_count_ = 0;
+  CollectViewpoints(observation);
+
+  double best = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < config_.iterations && candidate_count_ > 0; ++it) {
+    SelectCover(it > 0);
+    const int m = cover_count_;
+    if (m == 0) break;
+    matrix_node_[0] = robot;
+    for (int j = 1; j <= m; ++j) matrix_node_[j] = candidate_[cover_[j - 1]];
+    for (int j = 1; j <= m; ++j) {
+      const double* row = nullptr;
+      ARIADNE_RETURN_IF_ERROR(RowOf(observation, matrix_node_[j], it, &row));
+      double* out = matrix_.get() + size_t(j) * matrix_side_;
+      for (int x = 0; x <= m; ++x) {
+        const double d = row[matrix_node_[x]];
+        out[x] = d == internal::GraphSearch::kUnreachable ? kNoPath : d;
+      }
+      matrix_[j] = search_->distance(matrix_node_[j]);
+    }
+    matrix_[0] = 0.0;
+    const double length = SolvePath(m);
+    if (length < best) {
+      best = length;
+      for (int p = 1; p <= m; ++p) best_tour_[p - 1] = matrix_node_[tour_[p]];
+      best_count_ = m;
+      best_length_ = length;
+    }
+  }
+
+  int target = best_count_ > 0 ? best_tour_[0] : -1;
+  if (target < 0) {
+    // No viewpoint adds min_new_frontiers: the nearest node with utility.
+    const auto utility = observation.utilities();
+    for (int i = 0; i < observation.node_count(); ++i) {
+      if (i == robot || utility[i] <= 0 || !search_->reachable(i)) continue;
+      if (target < 0 || search_->distance(i) < search_->distance(target)) target = i;
+    }
+    ARIADNE_ENSURE(target >= 0, kFailedPrecondition, "no reachable node has utility > 0");
+  }
+  last_target_ = target;
+  *next_node = search_->FirstStep(target);
+  return Status::Ok();
+}
+
+}  // namespace ariadne

@@ -1,0 +1,244 @@
+// Runs the ariadne-eval binary as a user would, on a folder of generated maps,
+// and checks its exit status, CSV, table and plot.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "ariadne/sim/map_generator.h"
+#include "ariadne/sim/map_png.h"
+#include "tests/test_paths.h"
+
+namespace ariadne::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream stream(text);
+  for (std::string line; std::getline(stream, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> Fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream stream(line);
+  for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
+  return fields;
+}
+
+// The CSV without the timing columns plan_ms_p50 and plan_ms_p99 (6 and 7),
+// which change from run to run.
+std::string WithoutTimes(const std::string& csv) {
+  std::string out;
+  for (const std::string& line : Lines(csv)) {
+    std::vector<std::string> fields = Fields(line);
+    if (fields.size() > 7) fields.erase(fields.begin() + 6, fields.begin() + 8);
+    for (size_t i = 0; i < fields.size(); ++i) out += (i ? "," : "") + fields[i];
+    out += "\n";
+  }
+  return out;
+}
+
+::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
+  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";
+}
+
+class EvalCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(::testing::TempDir()) / (std::string("eval_cli_") + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "maps");
+    // Written out of name order, so that the tool must sort them.
+    const struct {
+      const char* name;
+      sim::MapLevel level;
+      uint64_t seed;
+    } maps[] = {{"c_medium.png", sim::MapLevel::kMedium, 4},
+                {"a_easy.png", sim::MapLevel::kEasy, 2},
+                {"b_complex.png", sim::MapLevel::kComplex, 3}};
+    for (const auto& m : maps) {
+      const sim::GroundTruth truth = sim::GenerateDungeonMap({.level = m.level, .seed = m.seed});
+      std::string error;
+      ASSERT_TRUE(sim::SaveDungeonMap(truth, (dir_ / "maps" / m.name).string(), &error)) << error;
+    }
+    std::ofstream(dir_ / "maps" / "notes.txt") << "not a map\n";
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+
+  CliResult Run(const std::string& args) const {
+    const std::string binary = (testing::BinDir() / "ariadne-eval").string();
+    const std::string command = "cd '" + dir_.string() + "' && '" + binary + "' " + args + " >'" +
+                                Path("stdout.txt") + "' 2>'" + Path("stderr.txt") + "'";
+    const int status = std::system(command.c_str());
+    CliResult result;
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = ReadFile(Path("stdout.txt"));
+    result.err = ReadFile(Path("stderr.txt"));
+    return result;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(EvalCliTest, HelpPrintsUsage) {
+  const CliResult r = Run("--help");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "usage: ariadne-eval"));
+}
+
+TEST_F(EvalCliTest, UsageErrorsExitWithTwo) {
+  const struct {
+    const char* args;
+    const char* message;
+  } cases[] = {
+      {"--planner nearest", "--maps DIR is required"},
+      {"--maps maps", "--planner NAME[,NAME...] is required"},
+      {"--maps maps --planner greedy", "--planner: 'greedy' is not a planner"},
+      {"--maps maps --planner nearest,,nbvp", "--planner: empty name"},
+      {"--maps maps --planner nearest,nearest", "--planner: 'nearest' is given twice"},
+      {"--maps maps --planner nearest --threads 0", "--threads: must be at least 1"},
+      {"--maps maps --planner nearest --threads x", "--threads: 'x'"},
+      {"--maps maps --planner nearest --max-steps", "--max-steps needs a value"},
+      {"--maps maps --planner nearest --max-maps -2", "--max-maps: must be at least 1"},
+      {"--maps maps --planner nearest --seed -1", "--seed:"},
+      {"--maps maps --planner ariadne", "--planner ariadne needs --model"},
+      {"--maps maps --planner nearest --model m.ariadne", "--planner ariadne needs --model"},
+      {"--maps maps --planner nearest --bogus", "unknown argument '--bogus'"},
+      {"--maps maps --planner nearest --help=1", "--help takes no value"},
+  };
+  for (const auto& c : cases) {
+    const CliResult r = Run(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args;
+    EXPECT_TRUE(Contains(r.err, std::string("ariadne-eval: error: ") + c.message)) << c.args;
+    EXPECT_TRUE(Contains(r.err, "usage: ariadne-eval")) << c.args;
+  }
+}
+
+TEST_F(EvalCliTest, MissingOrEmptyFolderIsARuntimeError) {
+  const CliResult missing = Run("--maps no_such_dir --planner nearest");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_TRUE(Contains(missing.err, "ariadne-eval: error: --maps: 'no_such_dir' is not a folder"));
+  fs::create_directories(dir_ / "empty");
+  const CliResult empty = Run("--maps empty --planner nearest");
+  EXPECT_EQ(empty.exit_code, 1);
+  EXPECT_TRUE(Contains(empty.err, "no .png maps in 'empty'"));
+}
+
+TEST_F(EvalCliTest, WritesCsvTableAndPlotIndependentOfThreads) {
+  const std::string common = "--maps maps --planner nearest,nbvp,utility10 --max-steps 6 --seed 3";
+  const CliResult one = Run(common + " --threads 1 --csv one.csv --plot lengths.png");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const CliResult two = Run(common + " --threads 2 --csv two.csv");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_TRUE(Contains(one.err, "3 / 3 maps"));
+
+  const std::string csv = ReadFile(Path("one.csv"));
+  const std::vector<std::string> lines = Lines(csv);
+  ASSERT_EQ(lines.size(), 10u) << csv;  // Header + 3 maps x 3 planners.
+  EXPECT_EQ(lines[0], "map,planner,length,steps,explored,done,plan_ms_p50,plan_ms_p99,stop");
+  const char* maps[] = {"a_easy.png", "b_complex.png", "c_medium.png"};
+  const char* planners[] = {"nearest", "nbvp", "utility10"};
+  for (int m = 0; m < 3; ++m) {
+    for (int p = 0; p < 3; ++p) {
+      const std::vector<std::string> f = Fields(lines[1 + m * 3 + p]);
+      ASSERT_EQ(f.size(), 9u) << lines[1 + m * 3 + p];
+      EXPECT_EQ(f[0], maps[m]);
+      EXPECT_EQ(f[1], planners[p]);
+      EXPECT_GT(std::stod(f[2]), 0.0);
+      const int steps = std::stoi(f[3]);
+      EXPECT_GE(steps, 1);
+      EXPECT_LE(steps, 6);
+      EXPECT_GT(std::stod(f[4]), 0.0);
+      EXPECT_TRUE(f[5] == "0" || f[5] == "1");
+      EXPECT_GE(std::stod(f[7]), std::stod(f[6]));
+      EXPECT_TRUE(f[8] == "done" || f[8] == "step_limit" || f[8] == "no_target") << f[8];
+    }
+  }
+  EXPECT_EQ(WithoutTimes(ReadFile(Path("two.csv"))), WithoutTimes(csv));
+
+  EXPECT_TRUE(
+      Contains(one.out, "| planner | length mean (std) | done | success | plan ms p50 / p99 |"));
+  for (const char* p : planners) EXPECT_TRUE(Contains(one.out, std::string("| ") + p + " | "));
+  const cv::Mat plot = cv::imread(Path("lengths.png"), cv::IMREAD_COLOR);
+  ASSERT_FALSE(plot.empty());
+  EXPECT_GT(plot.cols, 3 * 100);
+
+  // --max-maps keeps the first maps in name order.
+  const CliResult first =
+      Run("--maps maps --planner nearest --max-steps 3 --max-maps 1 --csv f.csv");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const std::vector<std::string> rows = Lines(ReadFile(Path("f.csv")));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(Fields(rows[1])[0], "a_easy.png");
+}
+
+TEST_F(EvalCliTest, RunsEveryPlanner) {
+  const std::string model_tool = (testing::BinDir() / "ariadne-model").string();
+  ASSERT_EQ(std::system(
+                ("'" + model_tool + "' init --seed 1 --out '" + Path("m.ariadne") + "' >/dev/null")
+                    .c_str()),
+            0);
+  const CliResult r =
+      Run("--maps maps --max-maps 2 --max-steps 4 --model m.ariadne --csv all.csv --planner "
+          "nearest,utility1,utility10,utility25,nbvp,tare_local,ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> lines = Lines(ReadFile(Path("all.csv")));
+  ASSERT_EQ(lines.size(), 1u + 2 * 7);
+  EXPECT_EQ(Fields(lines[7])[1], "ariadne");
+  EXPECT_EQ(Fields(lines[14])[1], "ariadne");
+  for (size_t i = 1; i < lines.size(); ++i) EXPECT_NE(Fields(lines[i])[8], "error") << lines[i];
+}
+
+TEST_F(EvalCliTest, SeedChangesOnlyTheRandomisedPlanners) {
+  const std::string common = "--maps maps --planner nearest,nbvp --max-steps 8 --threads 2";
+  ASSERT_EQ(Run(common + " --seed 1 --csv s1.csv").exit_code, 0);
+  ASSERT_EQ(Run(common + " --seed 1 --csv s1b.csv").exit_code, 0);
+  ASSERT_EQ(Run(common + " --seed 2 --csv s2.csv").exit_code, 0);
+  const std::vector<std::string> s1 = Lines(WithoutTimes(ReadFile(Path("s1.csv"))));
+  const std::vector<std::string> s2 = Lines(WithoutTimes(ReadFile(Path("s2.csv"))));
+  EXPECT_EQ(WithoutTimes(ReadFile(Path("s1b.csv"))), WithoutTimes(ReadFile(Path("s1.csv"))));
+  ASSERT_EQ(s1.size(), s2.size());
+  bool nbvp_differs = false;
+  for (size_t i = 1; i < s1.size(); ++i) {
+    const std::string planner = Fields(s1[i])[1];
+    if (planner == "nearest") {
+      EXPECT_EQ(s1[i], s2[i]);
+    } else if (s1[i] != s2[i]) {
+      nbvp_differs = true;
+    }
+  }
+  EXPECT_TRUE(nbvp_differs);
+}
+
+}  // namespace
+}  // namespace ariadne::tools

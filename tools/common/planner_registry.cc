@@ -1,0 +1,68 @@
+#include "tools/common/planner_registry.h"
+
+#include "ariadne/nbvp_planner.h"
+#include "ariadne/nearest_frontier_planner.h"
+#include "ariadne/tare_local_planner.h"
+#include "ariadne/utility_planner.h"
+
+namespace ariadne::tools {
+
+Status PolicyExplorationPlanner::Plan(const GridView& /*belief*/,
+                                      const ObservationBuilder& observation, int* next_node) {
+  ARIADNE_ENSURE(next_node != nullptr, kInvalidArgument, "next_node must not be null");
+  PlanResult result;
+  ARIADNE_RETURN_IF_ERROR(policy_.Plan(observation, &result));
+  *next_node = result.node;
+  return Status::Ok();
+}
+
+std::vector<std::string> AllPlannerNames() {
+  return {"nearest", "utility1", "utility10", "utility25", "nbvp", "tare_local", "ariadne"};
+}
+
+std::unique_ptr<ExplorationPlanner> MakePlanner(const std::string& name, const Model* model,
+                                                int max_nodes, int k, uint64_t seed,
+                                                std::string* error) {
+  std::unique_ptr<ExplorationPlanner> planner;
+  Status status;
+  if (name == "nearest") {
+    auto p = std::make_unique<NearestFrontierPlanner>();
+    status = p->Init(max_nodes, k);
+    planner = std::move(p);
+  } else if (name == "utility1" || name == "utility10" || name == "utility25") {
+    // The string literals give the planner names of static lifetime.
+    auto p = name == "utility1"    ? std::make_unique<UtilityPlanner>(1.0, "utility1")
+             : name == "utility10" ? std::make_unique<UtilityPlanner>(10.0, "utility10")
+                                   : std::make_unique<UtilityPlanner>(25.0, "utility25");
+    status = p->Init(max_nodes, k);
+    planner = std::move(p);
+  } else if (name == "nbvp") {
+    auto p = std::make_unique<NbvpPlanner>();
+    status = p->Init(max_nodes, seed);
+    planner = std::move(p);
+  } else if (name == "tare_local") {
+    auto p = std::make_unique<TareLocalPlanner>();
+    status = p->Init(max_nodes, k, seed);
+    planner = std::move(p);
+  } else if (name == "ariadne") {
+    if (model == nullptr || !model->loaded()) {
+      *error = "planner ariadne needs a model file (--model)";
+      return nullptr;
+    }
+    auto p = std::make_unique<PolicyExplorationPlanner>();
+    status = p->Init(*model, max_nodes, /*greedy=*/true, seed);
+    planner = std::move(p);
+  } else {
+    std::string names;
+    for (const std::string& known : AllPlannerNames()) names += (names.empty() ? "" : ", ") + known;
+    *error = "unknown planner '" + name + "' (one of " + names + ")";
+    return nullptr;
+  }
+  if (!status.ok()) {
+    *error = "cannot set up planner " + name + ": " + status.message();
+    return nullptr;
+  }
+  return planner;
+}
+
+}  // namespace ariadne::tools

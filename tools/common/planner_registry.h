@@ -1,0 +1,56 @@
+// Every exploration planner by the name the tools accept, so that
+// ariadne-explore, ariadne-eval and the trainer build them the same way.
+// Tools-side: allocates freely; failures are nullptr plus a one-line message.
+#ifndef ARIADNE_TOOLS_COMMON_PLANNER_REGISTRY_H_
+#define ARIADNE_TOOLS_COMMON_PLANNER_REGISTRY_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ariadne/exploration_planner.h"
+#include "ariadne/grid_view.h"
+#include "ariadne/model.h"
+#include "ariadne/observation_builder.h"
+#include "ariadne/policy_planner.h"
+#include "ariadne/status.h"
+
+namespace ariadne::tools {
+
+// The learned ARiADNE policy (PolicyPlanner) behind the ExplorationPlanner
+// interface, named "ariadne". The belief is not read: the policy sees only
+// the observation.
+class PolicyExplorationPlanner final : public ExplorationPlanner {
+ public:
+  // `model` must be loaded and outlive the planner; greedy (argmax, the
+  // paper's tests) or sampled from a generator seeded by `seed`.
+  Status Init(const Model& model, int max_nodes, bool greedy, uint64_t seed) {
+    return policy_.Init(model, max_nodes, greedy, seed);
+  }
+
+  const char* name() const override { return "ariadne"; }
+  void Reset() override { policy_.Reset(); }
+  Status Plan(const GridView& belief, const ObservationBuilder& observation,
+              int* next_node) override;
+
+ private:
+  PolicyPlanner policy_;
+};
+
+// The names MakePlanner() takes, in the column order of the paper's Table 1:
+// nearest, utility1, utility10, utility25, nbvp, tare_local, ariadne.
+std::vector<std::string> AllPlannerNames();
+
+// A planner ready for graphs of up to `max_nodes` nodes with `k` neighbours
+// (the episode's ObservationConfig). `seed` seeds the randomised planners
+// (nbvp, tare_local) and is ignored by the others. "ariadne" needs `model`
+// (loaded, outliving the planner) and runs it greedily; the others ignore it.
+// nullptr with a message for an unknown name, a missing model or a failed Init().
+std::unique_ptr<ExplorationPlanner> MakePlanner(const std::string& name, const Model* model,
+                                                int max_nodes, int k, uint64_t seed,
+                                                std::string* error);
+
+}  // namespace ariadne::tools
+
+#endif  // ARIADNE_TOOLS_COMMON_PLANNER_REGISTRY_H_

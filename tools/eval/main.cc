@@ -1,0 +1,557 @@
+// ariadne-eval: runs exploration planners on every DungeonMaps PNG of a folder
+// in the published test setting (reference-setting.md, "Episode, reward,
+// done": the test-time done rule, at most 128 decisions) and reports the
+// comparison of the ARiADNE paper's Table 1 (Cao et al., ICRA 2023): the
+// trajectory length per planner, the success rate and the planning time per
+// decision.
+//
+// Maps run in parallel, one map per worker at a time; every (map, planner)
+// episode has its own planner, seeded from --seed and the map's index, so the
+// results do not depend on --threads or on scheduling (only the timing
+// columns change from run to run).
+//
+// Exit status: 0 on success, 2 for a bad command line, 1 for a failure while
+// running (unreadable folder or map, model, planner error, output error).
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "ariadne/exploration_planner.h"
+#include "ariadne/model.h"
+#include "ariadne/sim/episode.h"
+#include "ariadne/sim/ground_truth.h"
+#include "ariadne/sim/map_png.h"
+#include "tools/common/cli_parse.h"
+#include "tools/common/model_writer.h"
+#include "tools/common/planner_registry.h"
+#include "tools/common/render.h"
+
+namespace ariadne::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr char kUsage[] =
+    "usage: ariadne-eval --maps DIR --planner NAME[,NAME...] [--model M.ariadne]\n"
+    "                    [--threads N] [--seed S] [--csv FILE] [--plot FILE.png]\n"
+    "                    [--max-maps N] [--max-steps N]\n"
+    "\n"
+    "  --maps DIR         every *.png of DIR (640 x 480 DungeonMaps), in name order\n"
+    "  --planner LIST     comma-separated, from: nearest, utility1, utility10, utility25,\n"
+    "                     nbvp, tare_local, ariadne\n"
+    "  --model FILE       the model file of planner ariadne (run greedily)\n"
+    "  --threads N        maps run in parallel (default: the hardware's thread count)\n"
+    "  --seed S           seeds the randomised planners, with each map's index (default 1)\n"
+    "  --csv FILE         one row per episode: map,planner,length,steps,explored,done,\n"
+    "                     plan_ms_p50,plan_ms_p99,stop\n"
+    "  --plot FILE.png    box plot of the trajectory length per planner\n"
+    "  --max-maps N       only the first N maps\n"
+    "  --max-steps N      decision steps per episode at most (default 128)\n"
+    "\n"
+    "Prints a markdown table: per planner the mean (std) trajectory length over all\n"
+    "episodes, how many were done (test-time rule), and the planning time per decision.\n";
+
+// A bad command line; main() prints it with the usage and exits with 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Options {
+  std::string maps_dir;
+  std::vector<std::string> planners;
+  std::string model_path;
+  int threads = 0;
+  uint64_t seed = 1;
+  std::string csv_path;
+  std::string plot_path;
+  std::optional<int> max_maps;
+  std::optional<int> max_steps;
+  bool help = false;
+};
+
+std::vector<std::string> SplitPlanners(const std::string& text) {
+  const std::vector<std::string> known = AllPlannerNames();
+  std::vector<std::string> names;
+  size_t begin = 0;
+  while (true) {
+    const size_t comma = text.find(',', begin);
+    const std::string name = text.substr(begin, comma - begin);
+    if (name.empty()) throw UsageError("--planner: empty name in '" + text + "'");
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw UsageError("--planner: '" + name + "' is not a planner (" + list + ")");
+    }
+    if (std::find(names.begin(), names.end(), name) != names.end()) {
+      throw UsageError("--planner: '" + name + "' is given twice");
+    }
+    names.push_back(name);
+    if (comma == std::string::npos) return names;
+    begin = comma + 1;
+  }
+}
+
+int PositiveInt(const std::string& option, const std::string& text) {
+  int value = 0;
+  std::string error;
+  if (!ParseInt(text, &value, &error)) throw UsageError(option + ": " + error);
+  if (value < 1) throw UsageError(option + ": must be at least 1");
+  return value;
+}
+
+Options ParseArgs(int argc, char** argv) {
+  Options options;
+  bool threads_given = false;
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    std::optional<std::string> inline_value;
+    if (const size_t eq = arg.find('='); arg.starts_with("--") && eq != std::string::npos) {
+      inline_value = arg.substr(eq + 1);
+      arg.resize(eq);
+    }
+    const auto value = [&]() -> std::string {
+      if (inline_value) return *inline_value;
+      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
+      return argv[++i];
+    };
+    std::string error;
+    if (arg == "--help" || arg == "-h") {
+      if (inline_value) throw UsageError(arg + " takes no value");
+      options.help = true;
+    } else if (arg == "--maps") {
+      options.maps_dir = value();
+    } else if (arg == "--planner") {
+      options.planners = SplitPlanners(value());
+    } else if (arg == "--model") {
+      options.model_path = value();
+    } else if (arg == "--threads") {
+      options.threads = PositiveInt(arg, value());
+      threads_given = true;
+    } else if (arg == "--seed") {
+      if (!ParseUint64(value(), &options.seed, &error)) throw UsageError("--seed: " + error);
+    } else if (arg == "--csv") {
+      options.csv_path = value();
+      if (options.csv_path.empty()) throw UsageError("--csv needs a file name");
+    } else if (arg == "--plot") {
+      options.plot_path = value();
+      if (options.plot_path.empty()) throw UsageError("--plot needs a file name");
+    } else if (arg == "--max-maps") {
+      options.max_maps = PositiveInt(arg, value());
+    } else if (arg == "--max-steps") {
+      options.max_steps = PositiveInt(arg, value());
+    } else {
+      throw UsageError("unknown argument '" + std::string(argv[i]) + "'");
+    }
+  }
+  if (options.help) return options;
+  if (options.maps_dir.empty()) throw UsageError("--maps DIR is required");
+  if (options.planners.empty()) throw UsageError("--planner NAME[,NAME...] is required");
+  const bool uses_model = std::find(options.planners.begin(), options.planners.end(), "ariadne") !=
+                          options.planners.end();
+  if (uses_model == options.model_path.empty()) {
+    throw UsageError("--planner ariadne needs --model, and --model needs --planner ariadne");
+  }
+  if (!threads_given) options.threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  return options;
+}
+
+int Fail(const std::string& message) {
+  std::fprintf(stderr, "ariadne-eval: error: %s\n", message.c_str());
+  return 1;
+}
+
+// The seed of every planner on map `index`: SplitMix64 of the run's seed and
+// the index, so that maps draw unrelated sequences.
+uint64_t MapSeed(uint64_t seed, size_t index) {
+  uint64_t z = seed + 0x9e3779b97f4a7c15ull * (uint64_t(index) + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+// The value of nearest rank ceil(q n) of `sorted` (ascending, not empty).
+double NearestRank(const std::vector<double>& sorted, double q) {
+  const size_t rank = size_t(std::ceil(q * double(sorted.size())));
+  return sorted[std::clamp<size_t>(rank, 1, sorted.size()) - 1];
+}
+
+struct EpisodeRecord {
+  double length = 0.0;
+  int steps = 0;
+  double explored = 0.0;
+  bool done = false;
+  std::string stop;  // done, step_limit, no_target or error.
+  std::string error;
+  std::vector<double> plan_ms;  // One per decision.
+};
+
+// One episode of `planner_name` on `truth` in the test setting.
+EpisodeRecord RunEpisode(const sim::GroundTruth& truth, const std::string& planner_name,
+                         const Model* model, const Options& options, uint64_t seed) {
+  EpisodeRecord record;
+  sim::EpisodeConfig config;
+  if (planner_name == "ariadne") config.observation = model->observation();
+  if (options.max_steps) config.max_steps = *options.max_steps;
+  std::unique_ptr<ExplorationPlanner> planner = MakePlanner(
+      planner_name, model, config.observation.max_nodes, config.observation.k, seed, &record.error);
+  sim::Episode episode;
+  if (planner == nullptr) {
+    record.stop = "error";
+    return record;
+  }
+  if (const Status s = episode.Reset(truth, config); !s.ok()) {
+    record.stop = "error";
+    record.error = std::string("cannot start the episode: ") + s.message();
+    return record;
+  }
+  planner->Reset();
+  const sim::MoveRule rule =
+      planner->MovesAlongGraph() ? sim::MoveRule::kAlongEdge : sim::MoveRule::kAlongClearLine;
+  record.plan_ms.reserve(config.max_steps);
+  while (!episode.finished()) {
+    int target = -1;
+    const auto start = std::chrono::steady_clock::now();
+    const Status s = planner->Plan(episode.belief(), episode.observation(), &target);
+    record.plan_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count());
+    if (s.code() == StatusCode::kFailedPrecondition) {
+      record.stop = "no_target";
+      break;
+    }
+    sim::StepResult result;
+    const Status moved = s.ok() ? episode.Step(target, &result, rule) : s;
+    if (!moved.ok()) {
+      record.stop = "error";
+      record.error = "step " + std::to_string(episode.steps() + 1) + ": " + moved.message();
+      break;
+    }
+  }
+  if (record.stop.empty()) record.stop = episode.done() ? "done" : "step_limit";
+  record.length = episode.travel_distance();
+  record.steps = episode.steps();
+  record.explored = episode.explored_ratio();
+  record.done = episode.done();
+  return record;
+}
+
+struct MapEntry {
+  std::string name;  // File name, e.g. img_10000.png.
+  sim::GroundTruth truth;
+};
+
+bool LoadMaps(const Options& options, std::vector<MapEntry>* maps, std::string* error) {
+  std::error_code ec;
+  if (!fs::is_directory(options.maps_dir, ec)) {
+    *error = "--maps: '" + options.maps_dir + "' is not a folder";
+    return false;
+  }
+  std::vector<fs::path> paths;
+  for (const fs::directory_entry& entry : fs::directory_iterator(options.maps_dir, ec)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".png") {
+      paths.push_back(entry.path());
+    }
+  }
+  if (ec) {
+    *error = "cannot list '" + options.maps_dir + "': " + ec.message();
+    return false;
+  }
+  std::sort(paths.begin(), paths.end(),
+            [](const fs::path& a, const fs::path& b) { return a.filename() < b.filename(); });
+  if (options.max_maps && size_t(*options.max_maps) < paths.size()) paths.resize(*options.max_maps);
+  if (paths.empty()) {
+    *error = "no .png maps in '" + options.maps_dir + "'";
+    return false;
+  }
+  const sim::EpisodeConfig config;
+  maps->resize(paths.size());
+  for (size_t i = 0; i < paths.size(); ++i) {
+    (*maps)[i].name = paths[i].filename().string();
+    if (!sim::LoadDungeonMap(paths[i].string(), &(*maps)[i].truth, error,
+                             config.observation.map_width, config.observation.map_height)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Runs every planner on every map with `threads` workers; records[m * P + p].
+std::vector<EpisodeRecord> RunAll(const Options& options, const std::vector<MapEntry>& maps,
+                                  const Model* model) {
+  const size_t planners = options.planners.size();
+  std::vector<EpisodeRecord> records(maps.size() * planners);
+  std::atomic<size_t> next{0};
+  std::mutex progress_mutex;
+  size_t finished = 0;
+  const bool tty = isatty(fileno(stderr)) != 0;
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::exception_ptr> failures(size_t(options.threads));
+  auto work = [&](size_t worker) {
+    try {
+      for (size_t m = next++; m < maps.size(); m = next++) {
+        for (size_t p = 0; p < planners; ++p) {
+          records[m * planners + p] = RunEpisode(maps[m].truth, options.planners[p], model, options,
+                                                 MapSeed(options.seed, m));
+        }
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        ++finished;
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::fprintf(stderr, "%sariadne-eval: %zu / %zu maps (%s) %.1f s%s", tty ? "\r" : "",
+                     finished, maps.size(), maps[m].name.c_str(), seconds, tty ? "" : "\n");
+      }
+    } catch (...) {
+      failures[worker] = std::current_exception();
+      next = maps.size();
+    }
+  };
+  std::vector<std::thread> workers;
+  const size_t count = std::min(size_t(options.threads), maps.size());
+  for (size_t w = 0; w < count; ++w) workers.emplace_back(work, w);
+  for (std::thread& t : workers) t.join();
+  if (tty) std::fputc('\n', stderr);
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
+  }
+  return records;
+}
+
+struct Percentiles {
+  double p50 = 0.0;
+  double p99 = 0.0;
+};
+
+Percentiles PlanTimes(std::vector<double> ms) {
+  if (ms.empty()) return {};
+  std::sort(ms.begin(), ms.end());
+  return {NearestRank(ms, 0.50), NearestRank(ms, 0.99)};
+}
+
+bool WriteCsv(const Options& options, const std::vector<MapEntry>& maps,
+              const std::vector<EpisodeRecord>& records, std::string* error) {
+  std::ofstream out(options.csv_path);
+  if (!out) {
+    *error = "cannot write '" + options.csv_path + "'";
+    return false;
+  }
+  out << "map,planner,length,steps,explored,done,plan_ms_p50,plan_ms_p99,stop\n";
+  const size_t planners = options.planners.size();
+  char line[512];
+  for (size_t m = 0; m < maps.size(); ++m) {
+    for (size_t p = 0; p < planners; ++p) {
+      const EpisodeRecord& r = records[m * planners + p];
+      const Percentiles t = PlanTimes(r.plan_ms);
+      std::snprintf(line, sizeof(line), "%s,%s,%.3f,%d,%.5f,%d,%.4f,%.4f,%s\n",
+                    maps[m].name.c_str(), options.planners[p].c_str(), r.length, r.steps,
+                    r.explored, r.done ? 1 : 0, t.p50, t.p99, r.stop.c_str());
+      out << line;
+    }
+  }
+  out.close();
+  if (!out) {
+    *error = "cannot write '" + options.csv_path + "'";
+    return false;
+  }
+  return true;
+}
+
+struct PlannerSummary {
+  double mean = 0.0;
+  double std = 0.0;  // Population standard deviation (numpy's default).
+  int done = 0;
+  int episodes = 0;
+  Percentiles time;
+  std::vector<double> lengths;
+};
+
+std::vector<PlannerSummary> Summarise(const Options& options,
+                                      const std::vector<EpisodeRecord>& records) {
+  const size_t planners = options.planners.size();
+  std::vector<PlannerSummary> out(planners);
+  for (size_t p = 0; p < planners; ++p) {
+    PlannerSummary& s = out[p];
+    std::vector<double> ms;
+    for (size_t i = p; i < records.size(); i += planners) {
+      s.lengths.push_back(records[i].length);
+      s.done += records[i].done ? 1 : 0;
+      ms.insert(ms.end(), records[i].plan_ms.begin(), records[i].plan_ms.end());
+    }
+    s.episodes = int(s.lengths.size());
+    for (const double l : s.lengths) s.mean += l / s.episodes;
+    for (const double l : s.lengths) s.std += (l - s.mean) * (l - s.mean) / s.episodes;
+    s.std = std::sqrt(s.std);
+    s.time = PlanTimes(std::move(ms));
+  }
+  return out;
+}
+
+void PrintTable(const Options& options, size_t map_count,
+                const std::vector<PlannerSummary>& summaries) {
+  const sim::EpisodeConfig defaults;
+  std::printf("%zu maps of %s, seed %llu, test-time done rule, at most %d steps\n\n", map_count,
+              options.maps_dir.c_str(), static_cast<unsigned long long>(options.seed),
+              options.max_steps.value_or(defaults.max_steps));
+  std::printf("| planner | length mean (std) | done | success | plan ms p50 / p99 |\n");
+  std::printf("|---|---|---|---|---|\n");
+  for (size_t p = 0; p < summaries.size(); ++p) {
+    const PlannerSummary& s = summaries[p];
+    std::printf("| %s | %.1f (%.1f) | %d / %d | %.0f %% | %.3f / %.3f |\n",
+                options.planners[p].c_str(), s.mean, s.std, s.done, s.episodes,
+                100.0 * s.done / s.episodes, s.time.p50, s.time.p99);
+  }
+}
+
+// Quantile `q` of `sorted` with linear interpolation between order statistics.
+double Quantile(const std::vector<double>& sorted, double q) {
+  const double pos = q * double(sorted.size() - 1);
+  const size_t lo = size_t(pos);
+  const size_t hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (pos - double(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+// A box plot: box from the first to the third quartile, median line, mean
+// dot, whiskers to the furthest lengths within 1.5 IQR, outliers as circles.
+cv::Mat DrawBoxPlot(const Options& options, const std::vector<PlannerSummary>& summaries) {
+  constexpr int kLeft = 80, kRight = 30, kTop = 50, kBottom = 70, kColumn = 110, kPlotH = 380;
+  // Wide enough for the caption whatever the planner count.
+  const int width = std::max(600, kLeft + kRight + kColumn * int(summaries.size()));
+  const int height = kTop + kPlotH + kBottom;
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  double top = 0.0;
+  for (const PlannerSummary& s : summaries) {
+    for (const double l : s.lengths) top = std::max(top, l);
+  }
+  // A round tick step giving 4 to 10 ticks.
+  double step = std::pow(10.0, std::floor(std::log10(std::max(top, 1.0))));
+  while (top / step < 4.0) step /= 2.0;
+  const double y_max = std::ceil(std::max(top, 1.0) / step) * step;
+  const auto y_of = [&](double v) { return kTop + int(std::lround(kPlotH * (1.0 - v / y_max))); };
+  const cv::Scalar black(0, 0, 0), grey(200, 200, 200), blue(180, 110, 40), red(40, 40, 200);
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  for (double v = 0.0; v <= y_max + 1e-9; v += step) {
+    const int y = y_of(v);
+    cv::line(image, {kLeft, y}, {width - kRight, y}, grey, 1);
+    char label[32];
+    std::snprintf(label, sizeof(label), "%.0f", v);
+    cv::putText(image, label, {8, y + 5}, font, 0.45, black, 1, cv::LINE_AA);
+  }
+  cv::line(image, {kLeft, kTop}, {kLeft, kTop + kPlotH}, black, 1);
+  cv::line(image, {kLeft, kTop + kPlotH}, {width - kRight, kTop + kPlotH}, black, 1);
+  cv::putText(image, "trajectory length per planner (pixels)", {kLeft, 30}, font, 0.6, black, 1,
+              cv::LINE_AA);
+  cv::putText(image, "box: quartiles, bar: median, dot: mean (below the name), whiskers: 1.5 IQR",
+              {kLeft, height - 10}, font, 0.4, black, 1, cv::LINE_AA);
+  for (size_t p = 0; p < summaries.size(); ++p) {
+    std::vector<double> sorted = summaries[p].lengths;
+    std::sort(sorted.begin(), sorted.end());
+    const int cx = kLeft + kColumn * int(p) + kColumn / 2;
+    const int half = kColumn / 4;
+    const double q1 = Quantile(sorted, 0.25), q2 = Quantile(sorted, 0.5),
+                 q3 = Quantile(sorted, 0.75);
+    const double reach = 1.5 * (q3 - q1);
+    double lo = q1, hi = q3;
+    for (const double l : sorted) {
+      if (l >= q1 - reach) lo = std::min(lo, l);
+      if (l <= q3 + reach) hi = std::max(hi, l);
+      if (l < q1 - reach || l > q3 + reach)
+        cv::circle(image, {cx, y_of(l)}, 3, red, 1, cv::LINE_AA);
+    }
+    cv::line(image, {cx, y_of(lo)}, {cx, y_of(q1)}, black, 1);
+    cv::line(image, {cx, y_of(q3)}, {cx, y_of(hi)}, black, 1);
+    cv::line(image, {cx - half / 2, y_of(lo)}, {cx + half / 2, y_of(lo)}, black, 1);
+    cv::line(image, {cx - half / 2, y_of(hi)}, {cx + half / 2, y_of(hi)}, black, 1);
+    cv::rectangle(image, cv::Point(cx - half, y_of(q3)), cv::Point(cx + half, y_of(q1)), blue, 2);
+    cv::line(image, {cx - half, y_of(q2)}, {cx + half, y_of(q2)}, black, 2);
+    cv::circle(image, {cx, y_of(summaries[p].mean)}, 4, red, cv::FILLED, cv::LINE_AA);
+    const std::string& name = options.planners[p];
+    const cv::Size text = cv::getTextSize(name, font, 0.5, 1, nullptr);
+    cv::putText(image, name, {cx - text.width / 2, kTop + kPlotH + 22}, font, 0.5, black, 1,
+                cv::LINE_AA);
+    char mean[32];
+    std::snprintf(mean, sizeof(mean), "%.0f", summaries[p].mean);
+    const cv::Size mean_size = cv::getTextSize(mean, font, 0.45, 1, nullptr);
+    cv::putText(image, mean, {cx - mean_size.width / 2, kTop + kPlotH + 42}, font, 0.45, red, 1,
+                cv::LINE_AA);
+  }
+  return image;
+}
+
+int Run(const Options& options) {
+  std::string error;
+  std::vector<uint8_t> model_bytes;
+  Model model;
+  const Model* model_ptr = nullptr;
+  if (!options.model_path.empty()) {
+    if (!ReadFileBytes(options.model_path, &model_bytes, &error)) return Fail(error);
+    if (const Status s = model.Load(model_bytes); !s.ok()) {
+      return Fail(options.model_path + ": " + s.message());
+    }
+    model_ptr = &model;
+  }
+  std::vector<MapEntry> maps;
+  if (!LoadMaps(options, &maps, &error)) return Fail(error);
+
+  const std::vector<EpisodeRecord> records = RunAll(options, maps, model_ptr);
+  int errors = 0;
+  for (size_t i = 0; i < records.size(); ++i) {
+    if (records[i].stop != "error") continue;
+    ++errors;
+    const size_t planners = options.planners.size();
+    std::fprintf(stderr, "ariadne-eval: error: %s, %s: %s\n", maps[i / planners].name.c_str(),
+                 options.planners[i % planners].c_str(), records[i].error.c_str());
+  }
+  if (!options.csv_path.empty() && !WriteCsv(options, maps, records, &error)) return Fail(error);
+  const std::vector<PlannerSummary> summaries = Summarise(options, records);
+  PrintTable(options, maps.size(), summaries);
+  if (!options.plot_path.empty() &&
+      !WritePng(DrawBoxPlot(options, summaries), options.plot_path, &error)) {
+    return Fail(error);
+  }
+  if (errors > 0) return Fail(std::to_string(errors) + " episode(s) failed");
+  return 0;
+}
+
+}  // namespace
+}  // namespace ariadne::tools
+
+int main(int argc, char** argv) {
+  try {
+    ariadne::tools::Options options;
+    try {
+      options = ariadne::tools::ParseArgs(argc, argv);
+    } catch (const ariadne::tools::UsageError& e) {
+      std::fprintf(stderr, "ariadne-eval: error: %s\n\n%s", e.what(), ariadne::tools::kUsage);
+      return 2;
+    }
+    if (options.help) {
+      std::fputs(ariadne::tools::kUsage, stdout);
+      return 0;
+    }
+    return ariadne::tools::Run(options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ariadne-eval: error: %s\n", e.what());
+    return 1;
+  } catch (...) {
+    std::fprintf(stderr, "ariadne-eval: error: unknown internal error\n");
+    return 1;
+  }
+}

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <new>
 
+#include "arena.h"
 #include "dense_kernels.h"
 
 
@@ -23,9 +24,6 @@ using internal::Transpose;
 constexpr int kMaxEncoderLayers = 16;
 constexpr int kMaxDecoderLayers = 4;
 constexpr float kMasked = -1e8f;  // The published masked_fill value.
-constexpr size_t kAlign = 64;
-
-size_t AlignUp(size_t n) { return (n + kAlign - 1) / kAlign * kAlign; }
 
 // Activation sizes, in floats, for `config` and `max_nodes`.
 struct Sizes {
@@ -68,6 +66,7 @@ AttentionNetwork::~AttentionNetwork() = default;
 size_t AttentionNetwork::RequiredArenaBytes(const NetworkConfig& config, int max_nodes) {
   if (!config.Validate().ok() || max_nodes < 1) return 0;
   const Sizes s = MakeSizes(config, max_nodes);
+  using internal::AlignUp;
   size_t bytes = 0;
   bytes += 10 * AlignUp(s.node_matrix * sizeof(float));
   bytes += AlignUp(s.hidden * sizeof(float));
@@ -75,7 +74,7 @@ size_t AttentionNetwork::RequiredArenaBytes(const NetworkConfig& config, int max
   bytes += AlignUp(size_t(config.k) * sizeof(float));    // outputs
   bytes += AlignUp(size_t(config.k));                    // mask
   bytes += AlignUp(size_t(config.k) * sizeof(int32_t));  // action nodes
-  return bytes + kAlign;
+  return internal::ArenaBytesFor(bytes);
 }
 
 Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_nodes,
@@ -139,25 +138,13 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   ARIADNE_ENSURE(!missing, kDataLoss, "model lacks a tensor the network needs");
 
   const size_t need = RequiredArenaBytes(config, max_nodes);
-  if (arena.empty()) {
-    owned_arena_.reset(new (std::nothrow) std::byte[need]);
-    ARIADNE_ENSURE(owned_arena_ != nullptr, kCapacityExceeded,
-                   "could not allocate the network arena");
-    arena = {owned_arena_.get(), need};
-  }
-  ARIADNE_ENSURE(arena.size() >= need, kCapacityExceeded,
-                 "arena smaller than AttentionNetwork::RequiredArenaBytes()");
-  const auto base = reinterpret_cast<uintptr_t>(arena.data());
-  std::byte* cursor = arena.data() + (AlignUp(base) - base);
-  std::memset(cursor, 0, need - kAlign);
-  auto take = [&](size_t bytes) {
-    std::byte* p = cursor;
-    cursor += AlignUp(bytes);
-    return p;
-  };
+  internal::ArenaCursor cursor;
+  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
+      need, arena, &owned_arena_, "arena smaller than AttentionNetwork::RequiredArenaBytes()",
+      &cursor));
   const Sizes s = MakeSizes(config, max_nodes);
   float* matrices[10];
-  for (float*& m : matrices) m = reinterpret_cast<float*>(take(s.node_matrix * sizeof(float)));
+  for (float*& m : matrices) m = cursor.Take<float>(s.node_matrix);
   h_ = matrices[0];
   norm_ = matrices[1];
   q_ = matrices[2];
@@ -168,12 +155,14 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   v_nodes_ = matrices[7];
   heads_nodes_ = matrices[8];
   heads_ = matrices[9];
-  hidden_ = reinterpret_cast<float*>(take(s.hidden * sizeof(float)));
-  small_ = reinterpret_cast<float*>(take(s.small * sizeof(float)));
-  outputs_ = reinterpret_cast<float*>(take(size_t(config.k) * sizeof(float)));
-  mask_ = reinterpret_cast<uint8_t*>(take(size_t(config.k)));
-  action_nodes_ = reinterpret_cast<int32_t*>(take(size_t(config.k) * sizeof(int32_t)));
-  arena_used_ = size_t(cursor - arena.data());
+  hidden_ = cursor.Take<float>(s.hidden);
+  small_ = cursor.Take<float>(s.small);
+  outputs_ = cursor.Take<float>(size_t(config.k));
+  mask_ = cursor.Take<uint8_t>(size_t(config.k));
+  action_nodes_ = cursor.Take<int32_t>(size_t(config.k));
+  // Padding columns must hold finite values from the start (see Forward).
+  std::memset(h_, 0, cursor.used());
+  arena_used_ = cursor.used();
 
   config_ = config;
   role_ = role;

@@ -4,33 +4,12 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <new>
 
+#include "arena.h"
 #include "line_walk.h"
 
 namespace ariadne {
 namespace {
-
-constexpr size_t kAlign = 64;
-
-size_t AlignUp(size_t n) { return (n + kAlign - 1) / kAlign * kAlign; }
-
-// Carves typed blocks out of one byte range; with `base` null it only counts.
-class Carver {
- public:
-  explicit Carver(std::byte* base) : base_(base) {}
-  template <typename T>
-  T* Take(size_t count) {
-    T* p = base_ ? reinterpret_cast<T*>(base_ + used_) : nullptr;
-    used_ += AlignUp(count * sizeof(T));
-    return p;
-  }
-  size_t used() const { return used_; }
-
- private:
-  std::byte* base_;
-  size_t used_ = 0;
-};
 
 // Sizes derived from a validated config.
 struct Layout {
@@ -87,9 +66,9 @@ ObservationBuilder::~ObservationBuilder() = default;
 size_t ObservationBuilder::RequiredArenaBytes(const ObservationConfig& config) {
   if (!config.Validate().ok()) return 0;
   const Layout layout = MakeLayout(config);
-  Carver counter(nullptr);
+  internal::ArenaCursor counter;
   ForEachBuffer(config, layout, [&]<typename T>(const char*, size_t n) { counter.Take<T>(n); });
-  return counter.used() + kAlign;  // Room to align the caller's base.
+  return internal::ArenaBytesFor(counter.used());
 }
 
 Status ObservationBuilder::Init(const ObservationConfig& config, std::span<std::byte> arena) {
@@ -97,15 +76,10 @@ Status ObservationBuilder::Init(const ObservationConfig& config, std::span<std::
   ARIADNE_RETURN_IF_ERROR(config.Validate());
   // Node indices share a 24-bit field with the distance in NeighborKey.
   ARIADNE_ENSURE(config.max_nodes < (1 << 24), kInvalidArgument, "max_nodes must be < 2^24");
-  const size_t need = RequiredArenaBytes(config);
-  if (arena.empty()) {
-    owned_arena_.reset(new (std::nothrow) std::byte[need]);
-    ARIADNE_ENSURE(owned_arena_ != nullptr, kCapacityExceeded,
-                   "could not allocate the observation arena");
-    arena = {owned_arena_.get(), need};
-  }
-  ARIADNE_ENSURE(arena.size() >= need, kCapacityExceeded,
-                 "arena smaller than ObservationBuilder::RequiredArenaBytes()");
+  internal::ArenaCursor carver;
+  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
+      RequiredArenaBytes(config), arena, &owned_arena_,
+      "arena smaller than ObservationBuilder::RequiredArenaBytes()", &carver));
 
   config_ = config;
   const Layout layout = MakeLayout(config);
@@ -115,9 +89,6 @@ Status ObservationBuilder::Init(const ObservationConfig& config, std::span<std::
   bitset_side_ = layout.bitset_side;
   bitset_words_ = layout.bitset_words;
 
-  auto base = reinterpret_cast<uintptr_t>(arena.data());
-  std::byte* aligned = arena.data() + (AlignUp(base) - base);
-  Carver carver(aligned);
   void* slots[] = {&down_,      &is_frontier_, &frontiers_,      &removed_, &added_,
                    &lattice_x_, &lattice_y_,   &lattice_node_,   &coords_,  &utility_,
                    &frozen_,    &guidepost_,   &neighbors_,      &neighbor_count_,
@@ -126,7 +97,7 @@ Status ObservationBuilder::Init(const ObservationConfig& config, std::span<std::
   ForEachBuffer(config, layout, [&]<typename T>(const char*, size_t n) {
     *static_cast<T**>(slots[slot++]) = carver.Take<T>(n);
   });
-  arena_used_ = carver.used() + size_t(aligned - arena.data());
+  arena_used_ = carver.used();
 
   const double step_x = double(config.map_width - 1) / (config.lattice_cols - 1);
   const double step_y = double(config.map_height - 1) / (config.lattice_rows - 1);

@@ -1,13 +1,9 @@
 #include "ariadne/planner.h"
 
-#include <new>
+#include "arena.h"
 
 namespace ariadne {
 namespace {
-
-constexpr size_t kAlign = 64;
-
-size_t AlignUp(size_t n) { return (n + kAlign - 1) / kAlign * kAlign; }
 
 ObservationConfig PlannerObservation(const Model& model, const PlannerConfig& config) {
   ObservationConfig observation = model.observation();
@@ -26,7 +22,7 @@ size_t Planner::RequiredArenaBytes(const Model& model, const PlannerConfig& conf
   const size_t builder = ObservationBuilder::RequiredArenaBytes(observation);
   const size_t policy = PolicyPlanner::RequiredArenaBytes(model, observation.max_nodes);
   if (builder == 0 || policy == 0) return 0;
-  return AlignUp(builder) + AlignUp(policy) + kAlign;
+  return internal::ArenaBytesFor(internal::AlignUp(builder) + internal::AlignUp(policy));
 }
 
 Status Planner::Init(const Model& model, const PlannerConfig& config, std::span<std::byte> arena) {
@@ -38,24 +34,15 @@ Status Planner::Init(const Model& model, const PlannerConfig& config, std::span<
                  "model's observation k differs from its network k");
   const size_t need = RequiredArenaBytes(model, config);
   ARIADNE_ENSURE(need > 0, kInvalidArgument, "model or planner config is invalid");
-  if (arena.empty()) {
-    owned_arena_.reset(new (std::nothrow) std::byte[need]);
-    ARIADNE_ENSURE(owned_arena_ != nullptr, kCapacityExceeded,
-                   "could not allocate the planner arena");
-    arena = {owned_arena_.get(), need};
-  }
-  ARIADNE_ENSURE(arena.size() >= need, kCapacityExceeded,
-                 "arena smaller than Planner::RequiredArenaBytes()");
-  const auto base = reinterpret_cast<uintptr_t>(arena.data());
-  std::byte* cursor = arena.data() + (AlignUp(base) - base);
+  internal::ArenaCursor cursor;
+  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
+      need, arena, &owned_arena_, "arena smaller than Planner::RequiredArenaBytes()", &cursor));
   const size_t builder_bytes = ObservationBuilder::RequiredArenaBytes(observation);
   const size_t policy_bytes = PolicyPlanner::RequiredArenaBytes(model, observation.max_nodes);
-  ARIADNE_RETURN_IF_ERROR(builder_.Init(observation, {cursor, builder_bytes}));
-  cursor += AlignUp(builder_bytes);
+  ARIADNE_RETURN_IF_ERROR(builder_.Init(observation, {cursor.Take(builder_bytes), builder_bytes}));
   ARIADNE_RETURN_IF_ERROR(policy_.Init(model, observation.max_nodes, config.greedy, config.seed,
-                                       {cursor, policy_bytes}));
-  cursor += AlignUp(policy_bytes);
-  arena_used_ = size_t(cursor - arena.data());
+                                       {cursor.Take(policy_bytes), policy_bytes}));
+  arena_used_ = cursor.used();
   initialized_ = true;
   return Status::Ok();
 }

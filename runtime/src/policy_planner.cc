@@ -1,15 +1,10 @@
 #include "ariadne/policy_planner.h"
 
-#include <new>
-
+#include "arena.h"
 #include "split_mix64.h"
 
 namespace ariadne {
 namespace {
-
-constexpr size_t kAlign = 64;
-
-size_t AlignUp(size_t n) { return (n + kAlign - 1) / kAlign * kAlign; }
 
 }  // namespace
 
@@ -20,7 +15,8 @@ size_t PolicyPlanner::RequiredArenaBytes(const Model& model, int max_nodes) {
   if (!model.loaded()) return 0;
   const size_t network = AttentionNetwork::RequiredArenaBytes(model.network(), max_nodes);
   if (network == 0) return 0;
-  return AlignUp(network) + AlignUp(size_t(max_nodes) * kNodeFeatureDim * sizeof(float)) + kAlign;
+  return internal::ArenaBytesFor(internal::AlignUp(network) +
+                                 internal::AlignUp(size_t(max_nodes) * kNodeFeatureDim * sizeof(float)));
 }
 
 Status PolicyPlanner::Init(const Model& model, int max_nodes, bool greedy, uint64_t seed,
@@ -29,22 +25,15 @@ Status PolicyPlanner::Init(const Model& model, int max_nodes, bool greedy, uint6
   ARIADNE_ENSURE(model.loaded(), kFailedPrecondition, "model is not loaded");
   const size_t need = RequiredArenaBytes(model, max_nodes);
   ARIADNE_ENSURE(need > 0, kInvalidArgument, "model or max_nodes is invalid");
-  if (arena.empty()) {
-    owned_arena_.reset(new (std::nothrow) std::byte[need]);
-    ARIADNE_ENSURE(owned_arena_ != nullptr, kCapacityExceeded,
-                   "could not allocate the planner arena");
-    arena = {owned_arena_.get(), need};
-  }
-  ARIADNE_ENSURE(arena.size() >= need, kCapacityExceeded,
-                 "arena smaller than PolicyPlanner::RequiredArenaBytes()");
-  const auto base = reinterpret_cast<uintptr_t>(arena.data());
-  std::byte* cursor = arena.data() + (AlignUp(base) - base);
+  internal::ArenaCursor cursor;
+  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
+      need, arena, &owned_arena_, "arena smaller than PolicyPlanner::RequiredArenaBytes()",
+      &cursor));
   const size_t network = AttentionNetwork::RequiredArenaBytes(model.network(), max_nodes);
-  ARIADNE_RETURN_IF_ERROR(policy_.Init(model, NetworkRole::kPolicy, max_nodes, {cursor, network}));
-  cursor += AlignUp(network);
-  features_ = reinterpret_cast<float*>(cursor);
-  cursor += AlignUp(size_t(max_nodes) * kNodeFeatureDim * sizeof(float));
-  arena_used_ = size_t(cursor - arena.data());
+  ARIADNE_RETURN_IF_ERROR(
+      policy_.Init(model, NetworkRole::kPolicy, max_nodes, {cursor.Take(network), network}));
+  features_ = cursor.Take<float>(size_t(max_nodes) * kNodeFeatureDim);
+  arena_used_ = cursor.used();
   max_nodes_ = max_nodes;
   greedy_ = greedy;
   seed_ = rng_state_ = seed;

@@ -15,25 +15,16 @@
 
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/sim/map_png.h"
-#include "tests/test_paths.h"
+#include "tests/cli_test_support.h"
 
 namespace ariadne::tools {
 namespace {
 
+using testing::CliResult;
+using testing::Contains;
+using testing::ReadText;
+
 namespace fs = std::filesystem;
-
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -62,17 +53,12 @@ std::string WithoutTimes(const std::string& csv) {
   return out;
 }
 
-::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";
-}
-
-class EvalCliTest : public ::testing::Test {
+class EvalCliTest : public testing::CliTest {
  protected:
+  EvalCliTest() : CliTest("ariadne-eval") {}
+
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) / (std::string("eval_cli_") + info->name());
-    fs::remove_all(dir_);
+    CliTest::SetUp();
     fs::create_directories(dir_ / "maps");
     // Written out of name order, so that the tool must sort them.
     const struct {
@@ -89,25 +75,6 @@ class EvalCliTest : public ::testing::Test {
     }
     std::ofstream(dir_ / "maps" / "notes.txt") << "not a map\n";
   }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  CliResult Run(const std::string& args) const {
-    const std::string binary = (testing::BinDir() / "ariadne-eval").string();
-    const std::string command = "cd '" + dir_.string() + "' && '" + binary + "' " + args + " >'" +
-                                Path("stdout.txt") + "' 2>'" + Path("stderr.txt") + "'";
-    const int status = std::system(command.c_str());
-    CliResult result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = ReadFile(Path("stdout.txt"));
-    result.err = ReadFile(Path("stderr.txt"));
-    return result;
-  }
-
-  fs::path dir_;
 };
 
 TEST_F(EvalCliTest, HelpPrintsUsage) {
@@ -162,7 +129,7 @@ TEST_F(EvalCliTest, WritesCsvTableAndPlotIndependentOfThreads) {
   ASSERT_EQ(two.exit_code, 0) << two.err;
   EXPECT_TRUE(Contains(one.err, "3 / 3 maps"));
 
-  const std::string csv = ReadFile(Path("one.csv"));
+  const std::string csv = ReadText(Path("one.csv"));
   const std::vector<std::string> lines = Lines(csv);
   ASSERT_EQ(lines.size(), 10u) << csv;  // Header + 3 maps x 3 planners.
   EXPECT_EQ(lines[0], "map,planner,length,steps,explored,done,plan_ms_p50,plan_ms_p99,stop");
@@ -184,7 +151,7 @@ TEST_F(EvalCliTest, WritesCsvTableAndPlotIndependentOfThreads) {
       EXPECT_TRUE(f[8] == "done" || f[8] == "step_limit" || f[8] == "no_target") << f[8];
     }
   }
-  EXPECT_EQ(WithoutTimes(ReadFile(Path("two.csv"))), WithoutTimes(csv));
+  EXPECT_EQ(WithoutTimes(ReadText(Path("two.csv"))), WithoutTimes(csv));
 
   EXPECT_TRUE(
       Contains(one.out, "| planner | length mean (std) | done | success | plan ms p50 / p99 |"));
@@ -197,7 +164,7 @@ TEST_F(EvalCliTest, WritesCsvTableAndPlotIndependentOfThreads) {
   const CliResult first =
       Run("--maps maps --planner nearest --max-steps 3 --max-maps 1 --csv f.csv");
   ASSERT_EQ(first.exit_code, 0) << first.err;
-  const std::vector<std::string> rows = Lines(ReadFile(Path("f.csv")));
+  const std::vector<std::string> rows = Lines(ReadText(Path("f.csv")));
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(Fields(rows[1])[0], "a_easy.png");
 }
@@ -212,7 +179,7 @@ TEST_F(EvalCliTest, RunsEveryPlanner) {
       Run("--maps maps --max-maps 2 --max-steps 4 --model m.ariadne --csv all.csv --planner "
           "nearest,utility1,utility10,utility25,nbvp,tare_local,ariadne");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::vector<std::string> lines = Lines(ReadFile(Path("all.csv")));
+  const std::vector<std::string> lines = Lines(ReadText(Path("all.csv")));
   ASSERT_EQ(lines.size(), 1u + 2 * 7);
   EXPECT_EQ(Fields(lines[7])[1], "ariadne");
   EXPECT_EQ(Fields(lines[14])[1], "ariadne");
@@ -224,9 +191,9 @@ TEST_F(EvalCliTest, SeedChangesOnlyTheRandomisedPlanners) {
   ASSERT_EQ(Run(common + " --seed 1 --csv s1.csv").exit_code, 0);
   ASSERT_EQ(Run(common + " --seed 1 --csv s1b.csv").exit_code, 0);
   ASSERT_EQ(Run(common + " --seed 2 --csv s2.csv").exit_code, 0);
-  const std::vector<std::string> s1 = Lines(WithoutTimes(ReadFile(Path("s1.csv"))));
-  const std::vector<std::string> s2 = Lines(WithoutTimes(ReadFile(Path("s2.csv"))));
-  EXPECT_EQ(WithoutTimes(ReadFile(Path("s1b.csv"))), WithoutTimes(ReadFile(Path("s1.csv"))));
+  const std::vector<std::string> s1 = Lines(WithoutTimes(ReadText(Path("s1.csv"))));
+  const std::vector<std::string> s2 = Lines(WithoutTimes(ReadText(Path("s2.csv"))));
+  EXPECT_EQ(WithoutTimes(ReadText(Path("s1b.csv"))), WithoutTimes(ReadText(Path("s1.csv"))));
   ASSERT_EQ(s1.size(), s2.size());
   bool nbvp_differs = false;
   for (size_t i = 1; i < s1.size(); ++i) {

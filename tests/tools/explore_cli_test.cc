@@ -17,8 +17,14 @@
 #include "tools/common/render.h"
 #include "tools/common/trace_json.h"
 
+#include "tests/cli_test_support.h"
+
 namespace ariadne::tools {
 namespace {
+
+using testing::CliResult;
+using testing::Contains;
+using testing::ReadText;
 
 namespace fs = std::filesystem;
 
@@ -27,53 +33,9 @@ const cv::Scalar kFreeBgr(194, 195, 195);
 const cv::Scalar kWallBgr(127, 127, 127);
 const cv::Scalar kStartBgr(0, 216, 255);
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";
-}
-
-class ExploreCliTest : public ::testing::Test {
+class ExploreCliTest : public testing::CliTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) / (std::string("explore_cli_") + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  // Runs the binary with `args` (already shell-quoted where needed) in the
-  // test's directory, so that the default --out lands there too.
-  CliResult Run(const std::string& args) const {
-    const std::string binary = std::string(ARIADNE_BIN_DIR) + "/ariadne-explore";
-    const std::string command = "cd '" + dir_.string() + "' && '" + binary + "' " + args + " >'" +
-                                Path("stdout.txt") + "' 2>'" + Path("stderr.txt") + "'";
-    const int status = std::system(command.c_str());
-    CliResult result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = ReadFile(Path("stdout.txt"));
-    result.err = ReadFile(Path("stderr.txt"));
-    return result;
-  }
-
-  fs::path dir_;
+  ExploreCliTest() : CliTest("ariadne-explore") {}
 };
 
 TEST_F(ExploreCliTest, HelpPrintsUsage) {
@@ -173,7 +135,7 @@ TEST_F(ExploreCliTest, ShortRunWritesPictureAndTrace) {
   EXPECT_EQ(picture.cols, 640 * defaults.scale);
   EXPECT_EQ(picture.rows, 480 * defaults.scale + kRenderBannerHeight);
 
-  const auto json = nlohmann::json::parse(ReadFile(Path("trace.json")));
+  const auto json = nlohmann::json::parse(ReadText(Path("trace.json")));
   for (const char* key : {"map", "start", "ground_truth_free_cells", "steps"}) {
     EXPECT_TRUE(json.contains(key)) << key;
   }

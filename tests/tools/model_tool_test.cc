@@ -15,31 +15,17 @@
 
 #include "ariadne/model.h"
 #include "ariadne/schema/model_generated.h"
-#include "tests/test_paths.h"
+#include "tests/cli_test_support.h"
 #include "tools/common/model_writer.h"
 
 namespace ariadne::tools {
 namespace {
 
+using testing::CliResult;
+using testing::Contains;
+using testing::ReadText;
+
 namespace fs = std::filesystem;
-
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";
-}
 
 // The last non-empty line of `text`.
 std::string LastLine(const std::string& text) {
@@ -61,34 +47,9 @@ uint64_t FileChecksum(const std::string& path) {
   return model.loaded() ? model.flatbuffer()->checksum() : 0;
 }
 
-class ModelToolTest : public ::testing::Test {
+class ModelToolTest : public testing::CliTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) / (std::string("model_tool_") + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  // Runs the binary with `args` (already shell-quoted where needed).
-  CliResult Run(const std::string& args) const {
-    const std::string binary = (testing::BinDir() / "ariadne-model").string();
-    const std::string command = "cd '" + dir_.string() + "' && '" + binary + "' " + args + " >'" +
-                                Path("stdout.txt") + "' 2>'" + Path("stderr.txt") + "'";
-    const int status = std::system(command.c_str());
-    CliResult result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = ReadText(Path("stdout.txt"));
-    result.err = ReadText(Path("stderr.txt"));
-    return result;
-  }
-
-  fs::path dir_;
+  ModelToolTest() : CliTest("ariadne-model") {}
 };
 
 TEST_F(ModelToolTest, InitInspectValidate) {

@@ -40,6 +40,7 @@
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_png.h"
 #include "tools/common/cli_parse.h"
+#include "tools/common/tool_main.h"
 #include "tools/common/model_writer.h"
 #include "tools/common/planner_registry.h"
 #include "tools/common/render.h"
@@ -68,12 +69,6 @@ constexpr char kUsage[] =
     "\n"
     "Prints a markdown table: per planner the mean (std) trajectory length over all\n"
     "episodes, how many were done (test-time rule), and the planning time per decision.\n";
-
-// A bad command line; main() prints it with the usage and exits with 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct Options {
   std::string maps_dir;
@@ -534,24 +529,13 @@ int Run(const Options& options) {
 }  // namespace ariadne::tools
 
 int main(int argc, char** argv) {
-  try {
-    ariadne::tools::Options options;
-    try {
-      options = ariadne::tools::ParseArgs(argc, argv);
-    } catch (const ariadne::tools::UsageError& e) {
-      std::fprintf(stderr, "ariadne-eval: error: %s\n\n%s", e.what(), ariadne::tools::kUsage);
-      return 2;
-    }
+  using namespace ariadne::tools;
+  return ToolMain("ariadne-eval", kUsage, [&] {
+    const Options options = ParseArgs(argc, argv);
     if (options.help) {
-      std::fputs(ariadne::tools::kUsage, stdout);
+      std::fputs(kUsage, stdout);
       return 0;
     }
-    return ariadne::tools::Run(options);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ariadne-eval: error: %s\n", e.what());
-    return 1;
-  } catch (...) {
-    std::fprintf(stderr, "ariadne-eval: error: unknown internal error\n");
-    return 1;
-  }
+    return Run(options);
+  });
 }

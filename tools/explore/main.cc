@@ -23,6 +23,7 @@
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/sim/map_png.h"
 #include "tools/common/cli_parse.h"
+#include "tools/common/tool_main.h"
 #include "tools/common/model_writer.h"
 #include "tools/common/planner_registry.h"
 #include "tools/common/render.h"
@@ -58,12 +59,6 @@ constexpr char kUsage[] =
     "                     train: no utility left\n"
     "  --full-rebuild     recompute the whole observation each step (reference path)\n"
     "  --quiet            no per-step lines\n";
-
-// A bad command line; main() prints it with the usage and exits with 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct Options {
   std::string map_path;
@@ -394,24 +389,13 @@ int Run(const Options& options) {
 }  // namespace ariadne::tools
 
 int main(int argc, char** argv) {
-  try {
-    ariadne::tools::Options options;
-    try {
-      options = ariadne::tools::ParseArgs(argc, argv);
-    } catch (const ariadne::tools::UsageError& e) {
-      std::fprintf(stderr, "ariadne-explore: error: %s\n\n%s", e.what(), ariadne::tools::kUsage);
-      return 2;
-    }
+  using namespace ariadne::tools;
+  return ToolMain("ariadne-explore", kUsage, [&] {
+    const Options options = ParseArgs(argc, argv);
     if (options.help) {
-      std::fputs(ariadne::tools::kUsage, stdout);
+      std::fputs(kUsage, stdout);
       return 0;
     }
-    return ariadne::tools::Run(options);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ariadne-explore: error: %s\n", e.what());
-    return 1;
-  } catch (...) {
-    std::fprintf(stderr, "ariadne-explore: error: unknown internal error\n");
-    return 1;
-  }
+    return Run(options);
+  });
 }

@@ -27,6 +27,7 @@
 #include "ariadne/schema/model_generated.h"
 #include "ariadne/sim/lidar.h"
 #include "tools/common/cli_parse.h"
+#include "tools/common/tool_main.h"
 #include "tools/common/model_writer.h"
 #include "tools/common/pth_reader.h"
 
@@ -55,12 +56,6 @@ constexpr char kUsage[] =
     "\n"
     "Networks are sized from the weights; k, max_nodes, tanh_clip and the\n"
     "observation settings are the published ones.\n";
-
-// A bad command line; main() prints it with the usage and exits with 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // A command's options (--name value) and positional arguments.
 struct Args {
@@ -634,16 +629,6 @@ int Main(int argc, char** argv) {
 }  // namespace ariadne::tools
 
 int main(int argc, char** argv) {
-  try {
-    return ariadne::tools::Main(argc, argv);
-  } catch (const ariadne::tools::UsageError& e) {
-    std::fprintf(stderr, "ariadne-model: error: %s\n\n%s", e.what(), ariadne::tools::kUsage);
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ariadne-model: error: %s\n", e.what());
-    return 1;
-  } catch (...) {
-    std::fprintf(stderr, "ariadne-model: error: unknown internal error\n");
-    return 1;
-  }
+  using namespace ariadne::tools;
+  return ToolMain("ariadne-model", kUsage, [&] { return Main(argc, argv); });
 }

@@ -68,4 +68,13 @@ Status PolicyPlanner::Plan(const ObservationBuilder& observation, PlanResult* re
   return Status::Ok();
 }
 
+Status PolicyPlanner::Plan(const GridView& /*belief*/, const ObservationBuilder& observation,
+                           int* next_node) {
+  ARIADNE_ENSURE(next_node != nullptr, kInvalidArgument, "next_node must not be null");
+  PlanResult result;
+  ARIADNE_RETURN_IF_ERROR(Plan(observation, &result));
+  *next_node = result.node;
+  return Status::Ok();
+}
+
 }  // namespace ariadne

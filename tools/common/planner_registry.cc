@@ -2,19 +2,11 @@
 
 #include "ariadne/nbvp_planner.h"
 #include "ariadne/nearest_frontier_planner.h"
+#include "ariadne/policy_planner.h"
 #include "ariadne/tare_local_planner.h"
 #include "ariadne/utility_planner.h"
 
 namespace ariadne::tools {
-
-Status PolicyExplorationPlanner::Plan(const GridView& /*belief*/,
-                                      const ObservationBuilder& observation, int* next_node) {
-  ARIADNE_ENSURE(next_node != nullptr, kInvalidArgument, "next_node must not be null");
-  PlanResult result;
-  ARIADNE_RETURN_IF_ERROR(policy_.Plan(observation, &result));
-  *next_node = result.node;
-  return Status::Ok();
-}
 
 std::vector<std::string> AllPlannerNames() {
   return {"nearest", "utility1", "utility10", "utility25", "nbvp", "tare_local", "ariadne"};
@@ -49,7 +41,7 @@ std::unique_ptr<ExplorationPlanner> MakePlanner(const std::string& name, const M
       *error = "planner ariadne needs a model file (--model)";
       return nullptr;
     }
-    auto p = std::make_unique<PolicyExplorationPlanner>();
+    auto p = std::make_unique<PolicyPlanner>();
     status = p->Init(*model, max_nodes, /*greedy=*/true, seed);
     planner = std::move(p);
   } else {

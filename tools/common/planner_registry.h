@@ -10,33 +10,9 @@
 #include <vector>
 
 #include "ariadne/exploration_planner.h"
-#include "ariadne/grid_view.h"
 #include "ariadne/model.h"
-#include "ariadne/observation_builder.h"
-#include "ariadne/policy_planner.h"
-#include "ariadne/status.h"
 
 namespace ariadne::tools {
-
-// The learned ARiADNE policy (PolicyPlanner) behind the ExplorationPlanner
-// interface, named "ariadne". The belief is not read: the policy sees only
-// the observation.
-class PolicyExplorationPlanner final : public ExplorationPlanner {
- public:
-  // `model` must be loaded and outlive the planner; greedy (argmax, the
-  // paper's tests) or sampled from a generator seeded by `seed`.
-  Status Init(const Model& model, int max_nodes, bool greedy, uint64_t seed) {
-    return policy_.Init(model, max_nodes, greedy, seed);
-  }
-
-  const char* name() const override { return "ariadne"; }
-  void Reset() override { policy_.Reset(); }
-  Status Plan(const GridView& belief, const ObservationBuilder& observation,
-              int* next_node) override;
-
- private:
-  PolicyPlanner policy_;
-};
 
 // The names MakePlanner() takes, in the column order of the paper's Table 1:
 // nearest, utility1, utility10, utility25, nbvp, tare_local, ariadne.

@@ -18,6 +18,7 @@
 
 #include "ariadne/exploration_planner.h"
 #include "ariadne/model.h"
+#include "ariadne/policy_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_generator.h"
@@ -276,7 +277,7 @@ int Run(const Options& options) {
   }
   std::unique_ptr<ExplorationPlanner> planner;
   if (options.sample) {
-    auto policy = std::make_unique<PolicyExplorationPlanner>();
+    auto policy = std::make_unique<PolicyPlanner>();
     if (const Status s = policy->Init(model, config.observation.max_nodes, /*greedy=*/false,
                                       options.planner_seed);
         !s.ok()) {

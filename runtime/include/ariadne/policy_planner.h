@@ -1,7 +1,8 @@
 // Picks the next viewpoint with the learned ARiADNE policy (Cao et al., ICRA
-// 2023) from an observation someone else keeps: the same shape of call as
-// NearestFrontierPlanner::Plan(), so the simulator and the tools can swap
-// planners. Robots use Planner (planner.h), which owns the observation too.
+// 2023) from an observation someone else keeps, behind the ExplorationPlanner
+// interface as "ariadne", so the simulator and the tools swap it with the
+// classical planners. Robots use Planner (planner.h), which owns the
+// observation too.
 #ifndef ARIADNE_POLICY_PLANNER_H_
 #define ARIADNE_POLICY_PLANNER_H_
 
@@ -11,6 +12,7 @@
 #include <span>
 
 #include "ariadne/attention_network.h"
+#include "ariadne/exploration_planner.h"
 #include "ariadne/geometry.h"
 #include "ariadne/model.h"
 #include "ariadne/observation_builder.h"
@@ -27,10 +29,10 @@ struct PlanResult {
   std::span<const float> log_probs;
 };
 
-class PolicyPlanner {
+class PolicyPlanner final : public ExplorationPlanner {
  public:
   PolicyPlanner();
-  ~PolicyPlanner();
+  ~PolicyPlanner() override;
   PolicyPlanner(const PolicyPlanner&) = delete;
   PolicyPlanner& operator=(const PolicyPlanner&) = delete;
 
@@ -41,11 +43,17 @@ class PolicyPlanner {
   // `seed`. `model` must outlive the planner.
   Status Init(const Model& model, int max_nodes, bool greedy, uint64_t seed,
               std::span<std::byte> arena = {});
+  const char* name() const override { return "ariadne"; }
   // Restarts the sampling sequence from the seed.
-  void Reset() { rng_state_ = seed_; }
+  void Reset() override { rng_state_ = seed_; }
 
-  // kFailedPrecondition when every action is masked.
+  // The next viewpoint with its distribution. kFailedPrecondition when every
+  // action is masked.
   Status Plan(const ObservationBuilder& observation, PlanResult* result);
+  // ExplorationPlanner: the node of Plan(); the belief is not read (the
+  // policy sees only the observation).
+  Status Plan(const GridView& belief, const ObservationBuilder& observation,
+              int* next_node) override;
 
   const AttentionNetwork& policy() const { return policy_; }
   size_t arena_used_bytes() const { return arena_used_; }

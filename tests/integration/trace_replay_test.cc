@@ -9,7 +9,7 @@
 #include <set>
 #include <string>
 
-#include "tests/test_paths.h"
+#include "tests/cli_test_support.h"
 #include "tools/common/trace_json.h"
 
 namespace ariadne {
@@ -38,18 +38,10 @@ bool SameUpToTies(const std::vector<int>& reference, const std::vector<int>& our
   return a == b;
 }
 
-std::string RunAndCapture(const std::string& command, int* exit_code) {
-  std::string output;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return output;
-  char buffer[4096];
-  while (fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
-  const int status = pclose(pipe);
-  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return output;
-}
-
-class TraceReplayTest : public ::testing::TestWithParam<std::string> {};
+class TraceReplayTest : public testing::CliTest, public ::testing::WithParamInterface<std::string> {
+ protected:
+  TraceReplayTest() : CliTest("ariadne-explore") {}
+};
 
 TEST_P(TraceReplayTest, ExploreReplayReproducesEveryStep) {
   const auto path = ariadne::testing::ReferenceDir() / GetParam();
@@ -64,16 +56,13 @@ TEST_P(TraceReplayTest, ExploreReplayReproducesEveryStep) {
     actions += (actions.empty() ? "" : ",") + std::to_string(*step.action);
   }
   const auto map = ariadne::testing::SharedDir() / "maps" / "dungeon-dev" / reference.map;
-  const auto dump = std::filesystem::path(::testing::TempDir()) / ("replay_" + GetParam());
-  int exit_code = -1;
-  const std::string output = RunAndCapture(
-      (ariadne::testing::BinDir() / "ariadne-explore").string() + " --quiet --map " +
-          map.string() + " --actions " + actions + " --dump " + dump.string() +
-          " --out " + (std::filesystem::path(::testing::TempDir()) / "replay.png").string(),
-      &exit_code);
-  ASSERT_EQ(exit_code, 0) << output;
+  const std::string dump = Path("replay.json");
+  const testing::CliResult run =
+      Run("--quiet --map '" + map.string() + "' --actions " + actions + " --dump " + dump);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string output = run.out + run.err;
   Trace ours;
-  ASSERT_TRUE(tools::ReadTrace(dump.string(), &ours, &error)) << error;
+  ASSERT_TRUE(tools::ReadTrace(dump, &ours, &error)) << error;
 
   EXPECT_EQ(ours.start, reference.start);
   EXPECT_EQ(ours.ground_truth_free_cells, reference.ground_truth_free_cells);

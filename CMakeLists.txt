@@ -28,6 +28,7 @@ set(ARIADNE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Shared data
 add_subdirectory(schema)
 add_subdirectory(runtime)
 if(ARIADNE_BUILD_TOOLS)
+  add_subdirectory(model_io)
   add_subdirectory(sim)
   add_subdirectory(tools)
 endif()

@@ -9,7 +9,7 @@
 
 #include "ariadne/attention_network.h"
 #include "dense_kernels.h"
-#include "tools/common/model_writer.h"
+#include "model_io/model_writer.h"
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -34,9 +34,9 @@ const std::vector<uint8_t>& InitModelBytes() {
     std::vector<uint8_t> out;
     std::string error;
     const NetworkConfig config;
-    tools::BuildModelFile(config, ObservationConfig{}, 80,
-                          tools::InitTensors(config, NetworkRole::kPolicy, 1),
-                          tools::InitTensors(config, NetworkRole::kCritic, 1), tools::Provenance{},
+    model_io::BuildModelFile(config, ObservationConfig{}, 80,
+                          model_io::InitTensors(config, NetworkRole::kPolicy, 1),
+                          model_io::InitTensors(config, NetworkRole::kCritic, 1), model_io::Provenance{},
                           &out, &error);
     return out;
   }();

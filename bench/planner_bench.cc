@@ -11,7 +11,7 @@
 #include "ariadne/planner.h"
 #include "ariadne/sim/lidar.h"
 #include "bench/recorded_episode.h"
-#include "tools/common/model_writer.h"
+#include "model_io/model_writer.h"
 
 namespace ariadne {
 namespace {
@@ -23,9 +23,9 @@ void BM_PlannerStep(benchmark::State& state) {
   const NetworkConfig network;
   ObservationConfig observation;
   if (r.positions.empty() ||
-      !tools::BuildModelFile(network, observation, 80,
-                             tools::InitTensors(network, NetworkRole::kPolicy, 1), {},
-                             tools::Provenance{}, &bytes, &error)) {
+      !model_io::BuildModelFile(network, observation, 80,
+                             model_io::InitTensors(network, NetworkRole::kPolicy, 1), {},
+                             model_io::Provenance{}, &bytes, &error)) {
     state.SkipWithError("could not record an episode or build the model");
     return;
   }

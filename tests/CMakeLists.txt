@@ -20,8 +20,8 @@ add_executable(ariadne_tests
   tools/eval_cli_test.cc
   tools/explore_cli_test.cc
   tools/model_tool_test.cc
-  tools/model_writer_test.cc
-  tools/pth_reader_test.cc
+  model_io/model_writer_test.cc
+  model_io/pth_reader_test.cc
   integration/incremental_vs_full_test.cc
   integration/published_baselines_test.cc
   integration/trace_replay_test.cc

@@ -1,12 +1,9 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(ZLIB REQUIRED)
 
 add_library(ariadne_tools_common
   common/cli_parse.cc
-  common/model_writer.cc
   common/planner_registry.cc
-  common/pth_reader.cc
   common/render.cc
   common/trace_json.cc
 )
@@ -14,8 +11,7 @@ add_library(ariadne::tools_common ALIAS ariadne_tools_common)
 target_include_directories(ariadne_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(ariadne_tools_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(ariadne_tools_common
-  PUBLIC ariadne::sim ariadne::runtime nlohmann_json::nlohmann_json ${OpenCV_LIBS}
-  PRIVATE ZLIB::ZLIB)
+  PUBLIC ariadne::sim ariadne::runtime ariadne::model_io nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_compile_options(ariadne_tools_common PRIVATE -Wall -Wextra)
 
 add_executable(ariadne-eval eval/main.cc)

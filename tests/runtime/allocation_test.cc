@@ -20,7 +20,7 @@
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/tare_local_planner.h"
 #include "ariadne/utility_planner.h"
-#include "tools/common/model_writer.h"
+#include "model_io/model_writer.h"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -123,9 +123,9 @@ TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
   std::vector<uint8_t> bytes;
   std::string error;
   const NetworkConfig network;
-  ASSERT_TRUE(tools::BuildModelFile(network, ObservationConfig{}, 80,
-                                    tools::InitTensors(network, NetworkRole::kPolicy, 2), {},
-                                    tools::Provenance{}, &bytes, &error))
+  ASSERT_TRUE(model_io::BuildModelFile(network, ObservationConfig{}, 80,
+                                    model_io::InitTensors(network, NetworkRole::kPolicy, 2), {},
+                                    model_io::Provenance{}, &bytes, &error))
       << error;
   Model model;
   ASSERT_TRUE(model.Load(bytes).ok());

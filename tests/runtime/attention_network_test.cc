@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/test_paths.h"
-#include "tools/common/model_writer.h"
+#include "model_io/model_writer.h"
 
 namespace ariadne {
 namespace {
@@ -55,11 +55,11 @@ std::vector<uint8_t> InitModelBytes(uint64_t seed) {
   std::vector<uint8_t> bytes;
   std::string error;
   const NetworkConfig config;
-  tools::Provenance provenance;
+  model_io::Provenance provenance;
   provenance.source = "test init";
-  EXPECT_TRUE(tools::BuildModelFile(config, ObservationConfig{}, 80,
-                                    tools::InitTensors(config, NetworkRole::kPolicy, seed),
-                                    tools::InitTensors(config, NetworkRole::kCritic, seed),
+  EXPECT_TRUE(model_io::BuildModelFile(config, ObservationConfig{}, 80,
+                                    model_io::InitTensors(config, NetworkRole::kPolicy, seed),
+                                    model_io::InitTensors(config, NetworkRole::kCritic, seed),
                                     provenance, &bytes, &error))
       << error;
   return bytes;
@@ -141,19 +141,19 @@ TEST(AttentionNetworkParityTest, MatchesThePublishedNetwork) {
   if (!std::filesystem::exists(dir / "network_cases.json")) {
     GTEST_SKIP() << "shared fixtures not found: " << dir;
   }
-  std::vector<tools::NamedTensor> policy_tensors;
-  std::vector<tools::NamedTensor> critic_tensors;
+  std::vector<model_io::NamedTensor> policy_tensors;
+  std::vector<model_io::NamedTensor> critic_tensors;
   std::string error;
-  ASSERT_TRUE(tools::ReadWeightsManifest((dir / "policy_weights.json").string(), &policy_tensors,
+  ASSERT_TRUE(model_io::ReadWeightsManifest((dir / "policy_weights.json").string(), &policy_tensors,
                                          &error))
       << error;
   std::printf("read %zu policy tensors\n", policy_tensors.size());
-  ASSERT_TRUE(tools::ReadWeightsManifest((dir / "critic_weights.json").string(), &critic_tensors,
+  ASSERT_TRUE(model_io::ReadWeightsManifest((dir / "critic_weights.json").string(), &critic_tensors,
                                          &error))
       << error;
   std::vector<uint8_t> bytes;
-  ASSERT_TRUE(tools::BuildModelFile(NetworkConfig{}, ObservationConfig{}, 80, policy_tensors,
-                                    critic_tensors, tools::Provenance{}, &bytes, &error))
+  ASSERT_TRUE(model_io::BuildModelFile(NetworkConfig{}, ObservationConfig{}, 80, policy_tensors,
+                                    critic_tensors, model_io::Provenance{}, &bytes, &error))
       << error;
   Model model;
   ASSERT_TRUE(model.Load(bytes).ok());

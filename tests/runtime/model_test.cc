@@ -18,12 +18,12 @@
 
 #include "ariadne/schema/model_generated.h"
 #include "tests/test_paths.h"
-#include "tools/common/model_writer.h"
+#include "model_io/model_writer.h"
 
 namespace ariadne {
 namespace {
 
-using tools::NamedTensor;
+using model_io::NamedTensor;
 
 // Small sizes keep the files a few tens of kilobytes; the rules are the same.
 NetworkConfig SmallConfig() {
@@ -37,16 +37,16 @@ NetworkConfig SmallConfig() {
 }
 
 std::vector<uint8_t> BuildModel(const NetworkConfig& config, bool with_critic = true) {
-  tools::Provenance provenance;
+  model_io::Provenance provenance;
   provenance.source = "init seed 7";
   provenance.seed = 7;
   std::vector<uint8_t> bytes;
   std::string error;
   const std::vector<NamedTensor> critic = with_critic
-                                              ? tools::InitTensors(config, NetworkRole::kCritic, 7)
+                                              ? model_io::InitTensors(config, NetworkRole::kCritic, 7)
                                               : std::vector<NamedTensor>{};
-  EXPECT_TRUE(tools::BuildModelFile(config, ObservationConfig{}, 80,
-                                    tools::InitTensors(config, NetworkRole::kPolicy, 7), critic,
+  EXPECT_TRUE(model_io::BuildModelFile(config, ObservationConfig{}, 80,
+                                    model_io::InitTensors(config, NetworkRole::kPolicy, 7), critic,
                                     provenance, &bytes, &error))
       << error;
   return bytes;
@@ -116,7 +116,7 @@ TEST(ModelTest, LoadsThePublishedSizesAndReadsWeightsInPlace) {
   EXPECT_GE(reinterpret_cast<const uint8_t*>(w.data), bytes.data());
   EXPECT_LT(reinterpret_cast<const uint8_t*>(w.data), bytes.data() + bytes.size());
 
-  const std::vector<NamedTensor> init = tools::InitTensors(config, NetworkRole::kCritic, 7);
+  const std::vector<NamedTensor> init = model_io::InitTensors(config, NetworkRole::kCritic, 7);
   const TensorView q = model.tensor(NetworkRole::kCritic, "q_values_layer.weight");
   ASSERT_EQ(q.size(), init[init.size() - 2].data.size());
   EXPECT_EQ(std::memcmp(q.data, init[init.size() - 2].data.data(), q.size() * sizeof(float)), 0);

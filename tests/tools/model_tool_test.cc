@@ -16,9 +16,10 @@
 #include "ariadne/model.h"
 #include "ariadne/schema/model_generated.h"
 #include "tests/cli_test_support.h"
-#include "tools/common/model_writer.h"
+#include "model_io/model_writer.h"
 
 namespace ariadne::tools {
+using namespace model_io;  // The model file reader, writer and initialisation.
 namespace {
 
 using testing::CliResult;

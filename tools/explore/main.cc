@@ -25,12 +25,13 @@
 #include "ariadne/sim/map_png.h"
 #include "tools/common/cli_parse.h"
 #include "tools/common/tool_main.h"
-#include "tools/common/model_writer.h"
+#include "model_io/model_writer.h"
 #include "tools/common/planner_registry.h"
 #include "tools/common/render.h"
 #include "tools/common/trace_json.h"
 
 namespace ariadne::tools {
+using namespace model_io;  // The model file reader, writer and initialisation.
 namespace {
 
 constexpr char kUsage[] =

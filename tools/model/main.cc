@@ -28,10 +28,11 @@
 #include "ariadne/sim/lidar.h"
 #include "tools/common/cli_parse.h"
 #include "tools/common/tool_main.h"
-#include "tools/common/model_writer.h"
-#include "tools/common/pth_reader.h"
+#include "model_io/model_writer.h"
+#include "model_io/pth_reader.h"
 
 namespace ariadne::tools {
+using namespace model_io;  // The model file reader, writer and initialisation.
 namespace {
 
 constexpr char kUsage[] =

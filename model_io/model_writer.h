@@ -1,8 +1,8 @@
 // Writing model files (schema/model.fbs) and reading the weight formats they
 // are made from, for ariadne-model and the tests. Tools-side: allocates
 // freely; every function reports failure as false plus a one-line message.
-#ifndef ARIADNE_TOOLS_COMMON_MODEL_WRITER_H_
-#define ARIADNE_TOOLS_COMMON_MODEL_WRITER_H_
+#ifndef ARIADNE_MODEL_IO_MODEL_WRITER_H_
+#define ARIADNE_MODEL_IO_MODEL_WRITER_H_
 
 #include <cstdint>
 #include <span>
@@ -11,9 +11,9 @@
 
 #include "ariadne/model.h"
 #include "ariadne/observation_config.h"
-#include "tools/common/named_tensor.h"
+#include "model_io/named_tensor.h"
 
-namespace ariadne::tools {
+namespace ariadne::model_io {
 
 // Where a model's weights come from (the schema's Provenance table).
 struct Provenance {
@@ -80,6 +80,6 @@ bool ReadFileBytes(const std::string& path, std::vector<uint8_t>* out, std::stri
 // Writes `bytes` to `path`, replacing the file.
 bool WriteFileBytes(const std::string& path, std::span<const uint8_t> bytes, std::string* error);
 
-}  // namespace ariadne::tools
+}  // namespace ariadne::model_io
 
-#endif  // ARIADNE_TOOLS_COMMON_MODEL_WRITER_H_
+#endif  // ARIADNE_MODEL_IO_MODEL_WRITER_H_

@@ -1,5 +1,5 @@
-#ifndef ARIADNE_TOOLS_COMMON_NAMED_TENSOR_H_
-#define ARIADNE_TOOLS_COMMON_NAMED_TENSOR_H_
+#ifndef ARIADNE_MODEL_IO_NAMED_TENSOR_H_
+#define ARIADNE_MODEL_IO_NAMED_TENSOR_H_
 
 // A float32 tensor held by the tools while reading and writing weights (PyTorch
 // checkpoints, weight manifests, model files). Tools-only: the runtime reads weights
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace ariadne::tools {
+namespace ariadne::model_io {
 
 struct NamedTensor {
   // PyTorch state_dict name, e.g. "encoder.layers.0.multiHeadAttention.w_query".
@@ -20,6 +20,6 @@ struct NamedTensor {
   std::vector<float> data;
 };
 
-}  // namespace ariadne::tools
+}  // namespace ariadne::model_io
 
-#endif  // ARIADNE_TOOLS_COMMON_NAMED_TENSOR_H_
+#endif  // ARIADNE_MODEL_IO_NAMED_TENSOR_H_

@@ -27,17 +27,17 @@
 // torch.HalfStorage are converted to float (doubles rounded to nearest); other
 // storage types fail. Legacy (pre-1.6) files, TorchScript archives
 // (torch.jit.save) and big-endian checkpoints are not read.
-#ifndef ARIADNE_TOOLS_COMMON_PTH_READER_H_
-#define ARIADNE_TOOLS_COMMON_PTH_READER_H_
+#ifndef ARIADNE_MODEL_IO_PTH_READER_H_
+#define ARIADNE_MODEL_IO_PTH_READER_H_
 
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
 
-#include "tools/common/named_tensor.h"
+#include "model_io/named_tensor.h"
 
-namespace ariadne::tools {
+namespace ariadne::model_io {
 
 // Reads the state_dict of the checkpoint at `path` into `out`, one NamedTensor
 // per entry in the pickle's order, each gathered row-major from its storage
@@ -66,6 +66,6 @@ bool ReadPthStateDict(const std::string& path, std::vector<NamedTensor>* out, st
 bool ReadPthStateDictFromBytes(std::span<const uint8_t> bytes, std::vector<NamedTensor>* out,
                                std::string* error, const std::string& key = "");
 
-}  // namespace ariadne::tools
+}  // namespace ariadne::model_io
 
-#endif  // ARIADNE_TOOLS_COMMON_PTH_READER_H_
+#endif  // ARIADNE_MODEL_IO_PTH_READER_H_

@@ -1,4 +1,4 @@
-#include "tools/common/pth_reader.h"
+#include "model_io/pth_reader.h"
 
 #include <algorithm>
 #include <bit>
@@ -20,7 +20,7 @@
 
 #include "tests/test_paths.h"
 
-namespace ariadne::tools {
+namespace ariadne::model_io {
 namespace {
 
 ::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
@@ -676,4 +676,4 @@ TEST(PthReaderTest, SurvivesTruncationAndCorruptionOfReferenceFile) {
 }
 
 }  // namespace
-}  // namespace ariadne::tools
+}  // namespace ariadne::model_io

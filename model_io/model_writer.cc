@@ -1,4 +1,4 @@
-#include "tools/common/model_writer.h"
+#include "model_io/model_writer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +17,7 @@
 #include "ariadne/cell_values.h"
 #include "ariadne/schema/model_generated.h"
 
-namespace ariadne::tools {
+namespace ariadne::model_io {
 namespace {
 
 static_assert(alignof(std::max_align_t) >= 16,
@@ -395,4 +395,4 @@ bool WriteFileBytes(const std::string& path, std::span<const uint8_t> bytes, std
   return true;
 }
 
-}  // namespace ariadne::tools
+}  // namespace ariadne::model_io

@@ -1,6 +1,6 @@
 // BuildModelFile's checks, the weight manifest reader, the published
 // initialisation and the size inference.
-#include "tools/common/model_writer.h"
+#include "model_io/model_writer.h"
 
 #include <cmath>
 #include <filesystem>
@@ -13,7 +13,7 @@
 #include "ariadne/schema/model_generated.h"
 #include "tests/test_paths.h"
 
-namespace ariadne::tools {
+namespace ariadne::model_io {
 namespace {
 
 NetworkConfig SmallConfig() {
@@ -195,4 +195,4 @@ TEST(ModelWriterTest, ReadsTheFixtureManifests) {
 }
 
 }  // namespace
-}  // namespace ariadne::tools
+}  // namespace ariadne::model_io

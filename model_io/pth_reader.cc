@@ -1,4 +1,4 @@
-#include "tools/common/pth_reader.h"
+#include "model_io/pth_reader.h"
 
 #include <zlib.h>
 
@@ -14,7 +14,7 @@
 #include <unordered_set>
 #include <utility>
 
-namespace ariadne::tools {
+namespace ariadne::model_io {
 namespace {
 
 bool Fail(std::string* error, std::string message) {
@@ -1006,4 +1006,4 @@ bool ReadPthStateDict(const std::string& path, std::vector<NamedTensor>* out, st
   return true;
 }
 
-}  // namespace ariadne::tools
+}  // namespace ariadne::model_io

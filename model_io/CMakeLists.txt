@@ -1,0 +1,16 @@
+# Reading and writing weights and model files: the model writer, the published
+# initialisation, weight manifests and PyTorch checkpoints. Shared by the tools
+# and the trainer; no OpenCV.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
+
+add_library(ariadne_model_io
+  model_writer.cc
+  pth_reader.cc
+)
+add_library(ariadne::model_io ALIAS ariadne_model_io)
+target_include_directories(ariadne_model_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ariadne_model_io
+  PUBLIC ariadne::runtime
+  PRIVATE ariadne::schema nlohmann_json::nlohmann_json ZLIB::ZLIB)
+target_compile_options(ariadne_model_io PRIVATE -Wall -Wextra)

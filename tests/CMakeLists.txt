@@ -17,6 +17,8 @@ add_executable(ariadne_tests
   sim/map_generator_test.cc
   sim/map_png_test.cc
   tools/cli_parse_test.cc
+  trainer/layers_test.cc
+  trainer/trainable_network_test.cc
   tools/eval_cli_test.cc
   tools/explore_cli_test.cc
   tools/model_tool_test.cc
@@ -28,7 +30,7 @@ add_executable(ariadne_tests
 )
 # runtime/src for the private kernel headers that tests check directly.
 target_include_directories(ariadne_tests PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/runtime/src)
-target_link_libraries(ariadne_tests PRIVATE ariadne::tools_common GTest::gtest GTest::gtest_main)
+target_link_libraries(ariadne_tests PRIVATE ariadne::tools_common ariadne::trainer GTest::gtest GTest::gtest_main)
 target_compile_definitions(ariadne_tests PRIVATE
   ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}"
   ARIADNE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

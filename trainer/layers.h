@@ -1,0 +1,299 @@
+// The layers of the ARiADNE networks with their gradients, for the trainer:
+// forward and backward of Linear, LayerNorm, the encoder's attention over each
+// node's neighbour list, the decoder's attention of one query over a graph's
+// nodes. Templated on the scalar so that the gradient checks run in double
+// (tests/trainer/layers_test.cc) and training runs in float.
+//
+// Activations are node-major: a matrix of n rows (nodes) by d features,
+// row-major. Weights keep the PyTorch layout of the model file
+// (reference-setting.md, "Network"), so a trained tensor is written as it is.
+// Every Backward *adds* to its gradient outputs; callers clear them first.
+#ifndef ARIADNE_TRAINER_LAYERS_H_
+#define ARIADNE_TRAINER_LAYERS_H_
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace ariadne::trainer {
+
+template <typename T>
+using RowMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+template <typename T>
+using MatrixView = Eigen::Map<RowMatrix<T>>;
+template <typename T>
+using ConstMatrixView = Eigen::Map<const RowMatrix<T>>;
+template <typename T>
+using ConstRowVector = Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>>;
+template <typename T>
+using RowVector = Eigen::Map<Eigen::Matrix<T, 1, Eigen::Dynamic>>;
+
+inline constexpr double kLayerNormEps = 1e-5;  // torch.nn.LayerNorm's default.
+
+// nn.Linear: y = x W^T + b, x n x in, W [out][in], y n x out; b may be null.
+template <typename T>
+void LinearForward(const T* x, int n, int in, const T* w, const T* b, int out, T* y) {
+  MatrixView<T> Y(y, n, out);
+  Y.noalias() = ConstMatrixView<T>(x, n, in) * ConstMatrixView<T>(w, out, in).transpose();
+  if (b != nullptr) Y.rowwise() += ConstRowVector<T>(b, out);
+}
+
+// dx += dy W, dW += dy^T x, db += the column sums of dy; dx and db may be null.
+template <typename T>
+void LinearBackward(const T* x, int n, int in, const T* w, int out, const T* dy, T* dx, T* dw,
+                    T* db) {
+  ConstMatrixView<T> dY(dy, n, out);
+  if (dx != nullptr) MatrixView<T>(dx, n, in).noalias() += dY * ConstMatrixView<T>(w, out, in);
+  MatrixView<T>(dw, out, in).noalias() += dY.transpose() * ConstMatrixView<T>(x, n, in);
+  if (db != nullptr) RowVector<T>(db, out) += dY.colwise().sum();
+}
+
+// A plain product with the weight stored [in][out] (the attention and
+// pointer projections): y = x W.
+template <typename T>
+void MatMulForward(const T* x, int n, int in, const T* w, int out, T* y) {
+  MatrixView<T>(y, n, out).noalias() =
+      ConstMatrixView<T>(x, n, in) * ConstMatrixView<T>(w, in, out);
+}
+
+// dx += dy W^T (dx may be null), dW += x^T dy.
+template <typename T>
+void MatMulBackward(const T* x, int n, int in, const T* w, int out, const T* dy, T* dx, T* dw) {
+  ConstMatrixView<T> dY(dy, n, out);
+  if (dx != nullptr) {
+    MatrixView<T>(dx, n, in).noalias() += dY * ConstMatrixView<T>(w, in, out).transpose();
+  }
+  MatrixView<T>(dw, in, out).noalias() += ConstMatrixView<T>(x, n, in).transpose() * dY;
+}
+
+// The published per-head projection weight [heads][d][head_dim] as one
+// d x d matrix [p][h * head_dim + t], so one product serves every head.
+template <typename T>
+void PackHeads(const T* w, int heads, int d, T* packed) {
+  const int dh = d / heads;
+  for (int h = 0; h < heads; ++h) {
+    for (int p = 0; p < d; ++p) {
+      for (int t = 0; t < dh; ++t) packed[size_t(p) * d + h * dh + t] = w[(size_t(h) * d + p) * dh + t];
+    }
+  }
+}
+
+// Adds a packed gradient back into the [heads][d][head_dim] layout.
+template <typename T>
+void UnpackHeadsAdd(const T* packed, int heads, int d, T* w) {
+  const int dh = d / heads;
+  for (int h = 0; h < heads; ++h) {
+    for (int p = 0; p < d; ++p) {
+      for (int t = 0; t < dh; ++t) w[(size_t(h) * d + p) * dh + t] += packed[size_t(p) * d + h * dh + t];
+    }
+  }
+}
+
+// LayerNorm of every row: xhat = (x - mean) / sqrt(var + eps) (biased
+// variance), y = xhat * gamma + beta. Keeps xhat and 1 / sqrt(var + eps) for
+// the backward pass.
+template <typename T>
+void LayerNormForward(const T* x, int n, int d, const T* gamma, const T* beta, T* xhat, T* rstd,
+                      T* y) {
+  for (int i = 0; i < n; ++i) {
+    const T* xi = x + size_t(i) * d;
+    double mean = 0.0;
+    for (int e = 0; e < d; ++e) mean += xi[e];
+    mean /= d;
+    double var = 0.0;
+    for (int e = 0; e < d; ++e) var += (xi[e] - mean) * (xi[e] - mean);
+    const double inv = 1.0 / std::sqrt(var / d + kLayerNormEps);
+    rstd[i] = T(inv);
+    T* hi = xhat + size_t(i) * d;
+    T* yi = y + size_t(i) * d;
+    for (int e = 0; e < d; ++e) {
+      hi[e] = T((xi[e] - mean) * inv);
+      yi[e] = hi[e] * gamma[e] + beta[e];
+    }
+  }
+}
+
+// dx += rstd (g - mean(g) - xhat mean(g xhat)) with g = dy gamma;
+// dgamma += sum dy xhat, dbeta += sum dy.
+template <typename T>
+void LayerNormBackward(const T* xhat, const T* rstd, int n, int d, const T* gamma, const T* dy,
+                       T* dx, T* dgamma, T* dbeta) {
+  for (int i = 0; i < n; ++i) {
+    const T* hi = xhat + size_t(i) * d;
+    const T* gi = dy + size_t(i) * d;
+    T mean_g = 0, mean_gh = 0;
+    for (int e = 0; e < d; ++e) {
+      const T g = gi[e] * gamma[e];
+      mean_g += g;
+      mean_gh += g * hi[e];
+      dgamma[e] += gi[e] * hi[e];
+      dbeta[e] += gi[e];
+    }
+    mean_g /= d;
+    mean_gh /= d;
+    T* xi = dx + size_t(i) * d;
+    for (int e = 0; e < d; ++e) xi[e] += rstd[i] * (gi[e] * gamma[e] - mean_g - hi[e] * mean_gh);
+  }
+}
+
+// Softmax of `count` scores in place.
+template <typename T>
+void SoftmaxInPlace(T* s, int count) {
+  T top = -std::numeric_limits<T>::infinity();
+  for (int j = 0; j < count; ++j) top = std::max(top, s[j]);
+  T sum = 0;
+  for (int j = 0; j < count; ++j) sum += (s[j] = std::exp(s[j] - top));
+  for (int j = 0; j < count; ++j) s[j] /= sum;
+}
+
+// Multi-head attention of nodes [begin, end) over their neighbour lists (the
+// published edge mask): for head h, a_j = softmax_j(scale q_i,h . k_j,h) over
+// the list, out_i,h = sum_j a_j v_j,h. q, k, v, out are node-major (d a row);
+// lists hold `stride` node indices a row, counts[i] of them used; probs keeps
+// heads x stride weights a node.
+template <typename T>
+void NeighbourAttentionForward(const T* q, const T* k, const T* v, int begin, int end, int d,
+                               int heads, const int32_t* lists, const uint8_t* counts, int stride,
+                               T scale, T* probs, T* out) {
+  const int dh = d / heads;
+  for (int i = begin; i < end; ++i) {
+    const int32_t* list = lists + size_t(i) * stride;
+    const int count = counts[i];
+    for (int h = 0; h < heads; ++h) {
+      const T* qi = q + size_t(i) * d + h * dh;
+      T* a = probs + (size_t(i) * heads + h) * stride;
+      for (int j = 0; j < count; ++j) {
+        const T* kj = k + size_t(list[j]) * d + h * dh;
+        T s = 0;
+        for (int t = 0; t < dh; ++t) s += qi[t] * kj[t];
+        a[j] = scale * s;
+      }
+      SoftmaxInPlace(a, count);
+      T* oi = out + size_t(i) * d + h * dh;
+      for (int t = 0; t < dh; ++t) oi[t] = 0;
+      for (int j = 0; j < count; ++j) {
+        const T* vj = v + size_t(list[j]) * d + h * dh;
+        for (int t = 0; t < dh; ++t) oi[t] += a[j] * vj[t];
+      }
+    }
+  }
+}
+
+// Adds the gradients of NeighbourAttentionForward to dq, dk and dv. The lists
+// of [begin, end) must reach only nodes that no other concurrent call touches
+// (one graph of a batch), since dk and dv are scattered.
+template <typename T>
+void NeighbourAttentionBackward(const T* q, const T* k, const T* v, int begin, int end, int d,
+                                int heads, const int32_t* lists, const uint8_t* counts,
+                                int stride, T scale, const T* probs, const T* dout, T* dq, T* dk,
+                                T* dv) {
+  const int dh = d / heads;
+  T da[256];
+  for (int i = begin; i < end; ++i) {
+    const int32_t* list = lists + size_t(i) * stride;
+    const int count = counts[i];
+    for (int h = 0; h < heads; ++h) {
+      const T* a = probs + (size_t(i) * heads + h) * stride;
+      const T* go = dout + size_t(i) * d + h * dh;
+      T weighted = 0;
+      for (int j = 0; j < count; ++j) {
+        const T* vj = v + size_t(list[j]) * d + h * dh;
+        T* dvj = dv + size_t(list[j]) * d + h * dh;
+        T s = 0;
+        for (int t = 0; t < dh; ++t) {
+          s += go[t] * vj[t];
+          dvj[t] += a[j] * go[t];
+        }
+        da[j] = s;
+        weighted += a[j] * s;
+      }
+      const T* qi = q + size_t(i) * d + h * dh;
+      T* dqi = dq + size_t(i) * d + h * dh;
+      for (int j = 0; j < count; ++j) {
+        const T ds = scale * a[j] * (da[j] - weighted);
+        const T* kj = k + size_t(list[j]) * d + h * dh;
+        T* dkj = dk + size_t(list[j]) * d + h * dh;
+        for (int t = 0; t < dh; ++t) {
+          dqi[t] += ds * kj[t];
+          dkj[t] += ds * qi[t];
+        }
+      }
+    }
+  }
+}
+
+// One query (d floats) attending to all n rows of k and v, per head; probs
+// keeps heads x n weights.
+template <typename T>
+void DenseAttentionForward(const T* q, const T* k, const T* v, int n, int d, int heads, T scale,
+                           T* probs, T* out) {
+  const int dh = d / heads;
+  for (int h = 0; h < heads; ++h) {
+    T* a = probs + size_t(h) * n;
+    for (int j = 0; j < n; ++j) {
+      const T* kj = k + size_t(j) * d + h * dh;
+      T s = 0;
+      for (int t = 0; t < dh; ++t) s += q[h * dh + t] * kj[t];
+      a[j] = scale * s;
+    }
+    SoftmaxInPlace(a, n);
+    for (int t = 0; t < dh; ++t) out[h * dh + t] = 0;
+    for (int j = 0; j < n; ++j) {
+      const T* vj = v + size_t(j) * d + h * dh;
+      for (int t = 0; t < dh; ++t) out[h * dh + t] += a[j] * vj[t];
+    }
+  }
+}
+
+// Adds the gradients of DenseAttentionForward to dq (d), dk and dv (n x d).
+template <typename T>
+void DenseAttentionBackward(const T* q, const T* k, const T* v, int n, int d, int heads, T scale,
+                            const T* probs, const T* dout, T* dq, T* dk, T* dv) {
+  const int dh = d / heads;
+  for (int h = 0; h < heads; ++h) {
+    const T* a = probs + size_t(h) * n;
+    const T* go = dout + h * dh;
+    T weighted = 0;
+    for (int j = 0; j < n; ++j) {
+      const T* vj = v + size_t(j) * d + h * dh;
+      T s = 0;
+      for (int t = 0; t < dh; ++t) s += go[t] * vj[t];
+      weighted += a[j] * s;
+    }
+    for (int j = 0; j < n; ++j) {
+      const T* vj = v + size_t(j) * d + h * dh;
+      const T* kj = k + size_t(j) * d + h * dh;
+      T* dvj = dv + size_t(j) * d + h * dh;
+      T* dkj = dk + size_t(j) * d + h * dh;
+      T s = 0;
+      for (int t = 0; t < dh; ++t) {
+        s += go[t] * vj[t];
+        dvj[t] += a[j] * go[t];
+      }
+      const T ds = scale * a[j] * (s - weighted);
+      for (int t = 0; t < dh; ++t) {
+        dq[h * dh + t] += ds * kj[t];
+        dkj[t] += ds * q[h * dh + t];
+      }
+    }
+  }
+}
+
+// ReLU in place; its backward masks the gradient where the output is 0.
+template <typename T>
+void ReluInPlace(T* x, size_t count) {
+  for (size_t i = 0; i < count; ++i) x[i] = x[i] > T(0) ? x[i] : T(0);
+}
+
+template <typename T>
+void ReluBackwardInPlace(const T* y, size_t count, T* dy) {
+  for (size_t i = 0; i < count; ++i) {
+    if (!(y[i] > T(0))) dy[i] = 0;
+  }
+}
+
+}  // namespace ariadne::trainer
+
+#endif  // ARIADNE_TRAINER_LAYERS_H_

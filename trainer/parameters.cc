@@ -1,0 +1,50 @@
+#include "trainer/parameters.h"
+
+#include <cstring>
+
+#include "model_io/model_writer.h"
+
+namespace ariadne::trainer {
+
+std::vector<model_io::NamedTensor> ToNamedTensors(const ParameterLayout& layout,
+                                                  std::span<const float> params) {
+  std::vector<model_io::NamedTensor> out(layout.tensor_count());
+  for (int i = 0; i < layout.tensor_count(); ++i) {
+    const TensorSpec& spec = layout.spec(i);
+    out[i].name = spec.name;
+    out[i].shape.assign(spec.shape, spec.shape + spec.rank);
+    const float* first = params.data() + layout.offset(i);
+    out[i].data.assign(first, first + layout.size(i));
+  }
+  return out;
+}
+
+bool FromNamedTensors(const ParameterLayout& layout,
+                      const std::vector<model_io::NamedTensor>& tensors,
+                      std::vector<float>* params, std::string* error) {
+  params->assign(layout.total(), 0.0f);
+  for (int i = 0; i < layout.tensor_count(); ++i) {
+    const model_io::NamedTensor* found = nullptr;
+    for (const auto& t : tensors) {
+      if (t.name == layout.spec(i).name) found = &t;
+    }
+    if (found == nullptr || found->data.size() != layout.size(i)) {
+      *error = std::string(found == nullptr ? "missing tensor " : "wrong size of tensor ") +
+               layout.spec(i).name;
+      return false;
+    }
+    std::memcpy(params->data() + layout.offset(i), found->data.data(),
+                sizeof(float) * layout.size(i));
+  }
+  return true;
+}
+
+std::vector<float> InitParameters(const NetworkConfig& config, NetworkRole role, uint64_t seed) {
+  std::vector<float> params;
+  std::string error;
+  FromNamedTensors(ParameterLayout(config, role), model_io::InitTensors(config, role, seed),
+                   &params, &error);
+  return params;
+}
+
+}  // namespace ariadne::trainer

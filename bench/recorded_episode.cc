@@ -2,13 +2,31 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "ariadne/nearest_frontier_planner.h"
 #include "ariadne/sim/episode.h"
+#include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/sim/map_png.h"
 
 namespace ariadne {
+namespace {
+
+// Keeps the robot's position after every step.
+class PositionRecorder : public sim::EpisodeObserver {
+ public:
+  explicit PositionRecorder(std::vector<Point>* positions) : positions_(positions) {}
+  bool OnStep(const sim::Episode& episode, const sim::Decision&, const sim::StepResult&) override {
+    positions_->push_back(episode.robot());
+    return true;
+  }
+
+ private:
+  std::vector<Point>* positions_;
+};
+
+}  // namespace
 
 const RecordedEpisode& Recorded(int map) {
   static RecordedEpisode episodes[2];
@@ -28,13 +46,9 @@ const RecordedEpisode& Recorded(int map) {
       !planner.Init(config.observation.max_nodes, config.observation.k).ok()) {
     return r;
   }
-  while (!episode.finished()) {
-    int next = -1;
-    sim::StepResult result;
-    if (!planner.Plan(episode.belief(), episode.observation(), &next).ok()) break;
-    if (!episode.Step(next, &result).ok()) break;
-    r.positions.push_back(episode.robot());
-  }
+  // A planner or step error ends the recording there, as the episode's end does.
+  PositionRecorder recorder(&r.positions);
+  (void)sim::RunEpisode(episode, planner, {}, &recorder);
   return r;
 }
 

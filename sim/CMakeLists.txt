@@ -2,6 +2,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_library(ariadne_sim
   src/episode.cc
+  src/episode_runner.cc
   src/ground_truth.cc
   src/lidar.cc
   src/map_generator.cc

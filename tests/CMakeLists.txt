@@ -12,6 +12,7 @@ add_executable(ariadne_tests
   runtime/observation_builder_test.cc
   runtime/tare_local_planner_test.cc
   runtime/utility_planner_test.cc
+  sim/episode_runner_test.cc
   sim/episode_test.cc
   sim/lidar_test.cc
   sim/map_generator_test.cc

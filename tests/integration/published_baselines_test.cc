@@ -18,6 +18,7 @@
 #include "ariadne/exploration_planner.h"
 #include "ariadne/nearest_frontier_planner.h"
 #include "ariadne/sim/episode.h"
+#include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_png.h"
 #include "ariadne/utility_planner.h"
 #include "tests/test_paths.h"
@@ -35,15 +36,10 @@ Outcome RunEpisode(const sim::GroundTruth& truth, ExplorationPlanner& planner) {
   const sim::EpisodeConfig config;
   sim::Episode episode;
   EXPECT_TRUE(episode.Reset(truth, config).ok());
-  planner.Reset();
-  while (!episode.finished()) {
-    int next = -1;
-    if (!planner.Plan(episode.belief(), episode.observation(), &next).ok()) break;
-    sim::StepResult result;
-    const Status s = episode.Step(next, &result);
-    EXPECT_TRUE(s.ok()) << truth.name << ": " << s.message();
-    if (!s.ok()) break;
-  }
+  sim::RunReport report;
+  const Status s = sim::RunEpisode(episode, planner, {}, nullptr, &report);
+  EXPECT_TRUE(s.ok() || report.stop == sim::RunStop::kPlannerError)
+      << truth.name << ": " << s.message();
   return {episode.travel_distance(), episode.steps(), episode.done()};
 }
 

@@ -7,6 +7,7 @@
 
 #include "ariadne/line_of_sight.h"
 #include "ariadne/sim/episode.h"
+#include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_generator.h"
 
 namespace ariadne {
@@ -78,6 +79,37 @@ struct EpisodeRecord {
   int longest_alternation = 0;  // Most consecutive moves back to the node of two moves before.
 };
 
+// Fills an EpisodeRecord from every decision and move of a run.
+class NbvpChecks : public sim::EpisodeObserver {
+ public:
+  NbvpChecks(const NbvpPlanner& planner, EpisodeRecord* record, int start_node)
+      : planner_(planner), record_(record), nodes_{start_node} {}
+
+  bool OnDecision(const sim::Episode& episode, const sim::Decision& d) override {
+    EXPECT_LE(planner_.tree_size(), planner_.config().max_iterations + 1);
+    const ObservationBuilder& obs = episode.observation();
+    if (d.target == d.from ||
+        !LineOfSightClear(episode.belief(), episode.robot(), obs.node_coords()[d.target])) {
+      record_->all_visible = false;
+    }
+    record_->targets.push_back(d.target);
+    return true;
+  }
+  bool OnStep(const sim::Episode&, const sim::Decision& d, const sim::StepResult&) override {
+    nodes_.push_back(d.target);
+    const size_t n = nodes_.size();
+    alternating_ = n >= 3 && nodes_[n - 1] == nodes_[n - 3] ? alternating_ + 1 : 0;
+    record_->longest_alternation = std::max(record_->longest_alternation, alternating_);
+    return true;
+  }
+
+ private:
+  const NbvpPlanner& planner_;
+  EpisodeRecord* record_;
+  std::vector<int> nodes_;
+  int alternating_ = 0;
+};
+
 // One episode in the test setting (at most `max_steps` decisions), moving
 // along clear lines as the simulator allows NBVP to.
 EpisodeRecord RunEpisode(NbvpPlanner& planner, const sim::GroundTruth& truth, int max_steps) {
@@ -86,31 +118,9 @@ EpisodeRecord RunEpisode(NbvpPlanner& planner, const sim::GroundTruth& truth, in
   config.max_steps = max_steps;
   EpisodeRecord record;
   EXPECT_TRUE(episode.Reset(truth, config).ok());
-  planner.Reset();
-  std::vector<int> nodes = {episode.observation().current_node()};
-  int alternating = 0;
-  while (!episode.finished()) {
-    const ObservationBuilder& obs = episode.observation();
-    int next = -1;
-    const Status s = planner.Plan(episode.belief(), obs, &next);
-    if (s.code() == StatusCode::kFailedPrecondition) break;
-    EXPECT_TRUE(s.ok()) << s.message();
-    if (!s.ok()) break;
-    EXPECT_LE(planner.tree_size(), planner.config().max_iterations + 1);
-    if (next == obs.current_node() ||
-        !LineOfSightClear(episode.belief(), episode.robot(), obs.node_coords()[next])) {
-      record.all_visible = false;
-    }
-    record.targets.push_back(next);
-    sim::StepResult result;
-    const Status moved = episode.Step(next, &result, sim::MoveRule::kAlongClearLine);
-    EXPECT_TRUE(moved.ok()) << moved.message();
-    if (!moved.ok()) break;
-    nodes.push_back(next);
-    const size_t n = nodes.size();
-    alternating = n >= 3 && nodes[n - 1] == nodes[n - 3] ? alternating + 1 : 0;
-    record.longest_alternation = std::max(record.longest_alternation, alternating);
-  }
+  NbvpChecks checks(planner, &record, episode.observation().current_node());
+  const Status s = sim::RunEpisode(episode, planner, {}, &checks);
+  EXPECT_TRUE(s.ok()) << s.message();
   record.done = episode.done();
   record.steps = episode.steps();
   return record;

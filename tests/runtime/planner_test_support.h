@@ -17,6 +17,7 @@
 #include "ariadne/line_of_sight.h"
 #include "ariadne/observation_builder.h"
 #include "ariadne/sim/episode.h"
+#include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_generator.h"
 
 namespace ariadne::testing {
@@ -101,6 +102,39 @@ struct EpisodeRecord {
   double length = 0.0;
 };
 
+// The checks of RunCheckedEpisode() on each decision, and the robot's nodes.
+class CheckingObserver : public sim::EpisodeObserver {
+ public:
+  CheckingObserver(const sim::GroundTruth& truth, const ExplorationPlanner& planner,
+                   std::vector<int>* nodes)
+      : truth_(truth), planner_(planner), nodes_(nodes) {}
+
+  bool OnDecision(const sim::Episode& episode, const sim::Decision& d) override {
+    if (planner_.MovesAlongGraph()) {
+      EXPECT_TRUE(IsCollisionFreeEdge(episode.belief(), episode.observation(), d.from, d.target))
+          << truth_.name << " step " << episode.steps() << ": " << d.from << " -> " << d.target;
+    }
+    return true;
+  }
+
+  bool OnStep(const sim::Episode& episode, const sim::Decision&, const sim::StepResult&) override {
+    std::vector<int>& nodes = *nodes_;
+    nodes.push_back(episode.observation().current_node());
+    const size_t n = nodes.size();
+    alternating_ = n >= 3 && nodes[n - 1] == nodes[n - 3] ? alternating_ + 1 : 0;
+    EXPECT_LT(alternating_, 6) << truth_.name << ": " << planner_.name()
+                               << " alternates between nodes " << nodes[n - 1] << " and "
+                               << nodes[n - 2] << " at step " << episode.steps();
+    return true;
+  }
+
+ private:
+  const sim::GroundTruth& truth_;
+  const ExplorationPlanner& planner_;
+  std::vector<int>* nodes_;
+  int alternating_ = 0;  // Consecutive positions equal to the one two moves before.
+};
+
 // Runs one episode with `planner` (EpisodeConfig defaults: test-time done rule,
 // 128 steps) and checks every decision: a planner that moves along the graph
 // returns a collision-free edge of the robot's node, the planner only fails
@@ -110,33 +144,14 @@ inline EpisodeRecord RunCheckedEpisode(const sim::GroundTruth& truth, Exploratio
   EpisodeRecord record;
   sim::Episode episode;
   EXPECT_TRUE(episode.Reset(truth, sim::EpisodeConfig{}).ok());
-  planner.Reset();
   record.nodes.push_back(episode.observation().current_node());
-  int alternating = 0;  // Consecutive positions equal to the one two moves before.
-  while (!episode.finished()) {
-    const ObservationBuilder& obs = episode.observation();
-    const int from = obs.current_node();
-    int next = -1;
-    const Status planned = planner.Plan(episode.belief(), obs, &next);
-    if (!planned.ok()) {
-      EXPECT_EQ(planned.code(), StatusCode::kFailedPrecondition) << planned.message();
-      EXPECT_EQ(obs.total_utility(), 0) << truth.name << ": " << planned.message();
-      break;
-    }
-    if (planner.MovesAlongGraph()) {
-      EXPECT_TRUE(IsCollisionFreeEdge(episode.belief(), obs, from, next))
-          << truth.name << " step " << episode.steps() << ": " << from << " -> " << next;
-    }
-    sim::StepResult result;
-    const Status stepped = episode.Step(next, &result);
-    EXPECT_TRUE(stepped.ok()) << truth.name << ": " << stepped.message();
-    if (!stepped.ok()) break;
-    record.nodes.push_back(episode.observation().current_node());
-    const size_t n = record.nodes.size();
-    alternating = n >= 3 && record.nodes[n - 1] == record.nodes[n - 3] ? alternating + 1 : 0;
-    EXPECT_LT(alternating, 6) << truth.name << ": " << planner.name()
-                              << " alternates between nodes " << record.nodes[n - 1] << " and "
-                              << record.nodes[n - 2] << " at step " << episode.steps();
+  CheckingObserver checks(truth, planner, &record.nodes);
+  sim::RunReport report;
+  const Status run = sim::RunEpisode(episode, planner, {}, &checks, &report);
+  EXPECT_TRUE(run.ok()) << truth.name << " step " << report.last.step << ": " << run.message();
+  if (report.stop == sim::RunStop::kNoTarget) {
+    EXPECT_EQ(episode.observation().total_utility(), 0)
+        << truth.name << ": " << report.status.message();
   }
   EXPECT_LE(episode.steps(), 128);
   record.steps = episode.steps();

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ariadne/nearest_frontier_planner.h"
+#include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_generator.h"
 
 namespace ariadne::sim {
@@ -110,12 +111,7 @@ TEST(EpisodeTest, TestingDoneRuleEndsBeforeTheTrainingRule) {
     EXPECT_TRUE(episode.Reset(truth, config).ok());
     NearestFrontierPlanner planner;
     EXPECT_TRUE(planner.Init(config.observation.max_nodes, config.observation.k).ok());
-    StepResult r;
-    int next = -1;
-    while (!episode.finished() &&
-           planner.Plan(episode.belief(), episode.observation(), &next).ok()) {
-      if (!episode.Step(next, &r).ok()) break;
-    }
+    EXPECT_TRUE(RunEpisode(episode, planner).ok());
     return std::pair(episode.steps(), episode.done());
   };
   const auto [test_steps, test_done] = run(DoneRule::kTesting);

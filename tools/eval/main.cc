@@ -37,13 +37,14 @@
 #include "ariadne/exploration_planner.h"
 #include "ariadne/model.h"
 #include "ariadne/sim/episode.h"
+#include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_png.h"
-#include "tools/common/cli_parse.h"
-#include "tools/common/tool_main.h"
 #include "model_io/model_writer.h"
+#include "tools/common/cli_parse.h"
 #include "tools/common/planner_registry.h"
 #include "tools/common/render.h"
+#include "tools/common/tool_main.h"
 
 namespace ariadne::tools {
 using namespace model_io;  // The model file reader, writer and initialisation.
@@ -200,9 +201,22 @@ struct EpisodeRecord {
   std::vector<double> plan_ms;  // One per decision.
 };
 
+// Appends the planning time of every decision that chose a target.
+class PlanTimeRecorder : public sim::EpisodeObserver {
+ public:
+  explicit PlanTimeRecorder(std::vector<double>* plan_ms) : plan_ms_(plan_ms) {}
+  bool OnDecision(const sim::Episode&, const sim::Decision& decision) override {
+    plan_ms_->push_back(decision.plan_ms);
+    return true;
+  }
+
+ private:
+  std::vector<double>* plan_ms_;
+};
+
 // One episode of `planner_name` on `truth` in the test setting.
-EpisodeRecord RunEpisode(const sim::GroundTruth& truth, const std::string& planner_name,
-                         const Model* model, const Options& options, uint64_t seed) {
+EpisodeRecord EvaluateEpisode(const sim::GroundTruth& truth, const std::string& planner_name,
+                              const Model* model, const Options& options, uint64_t seed) {
   EpisodeRecord record;
   sim::EpisodeConfig config;
   if (planner_name == "ariadne") config.observation = model->observation();
@@ -219,28 +233,19 @@ EpisodeRecord RunEpisode(const sim::GroundTruth& truth, const std::string& plann
     record.error = std::string("cannot start the episode: ") + s.message();
     return record;
   }
-  planner->Reset();
-  const sim::MoveRule rule =
-      planner->MovesAlongGraph() ? sim::MoveRule::kAlongEdge : sim::MoveRule::kAlongClearLine;
   record.plan_ms.reserve(config.max_steps);
-  while (!episode.finished()) {
-    int target = -1;
-    const auto start = std::chrono::steady_clock::now();
-    const Status s = planner->Plan(episode.belief(), episode.observation(), &target);
-    record.plan_ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-            .count());
-    if (s.code() == StatusCode::kFailedPrecondition) {
-      record.stop = "no_target";
-      break;
-    }
-    sim::StepResult result;
-    const Status moved = s.ok() ? episode.Step(target, &result, rule) : s;
-    if (!moved.ok()) {
-      record.stop = "error";
-      record.error = "step " + std::to_string(episode.steps() + 1) + ": " + moved.message();
-      break;
-    }
+  PlanTimeRecorder timer(&record.plan_ms);
+  sim::RunReport report;
+  const Status run = sim::RunEpisode(episode, *planner, {}, &timer, &report);
+  // A failed Plan() took its time too.
+  if (report.stop == sim::RunStop::kNoTarget || report.stop == sim::RunStop::kPlannerError) {
+    record.plan_ms.push_back(report.last.plan_ms);
+  }
+  if (report.stop == sim::RunStop::kNoTarget) {
+    record.stop = "no_target";
+  } else if (!run.ok()) {
+    record.stop = "error";
+    record.error = "step " + std::to_string(episode.steps() + 1) + ": " + run.message();
   }
   if (record.stop.empty()) record.stop = episode.done() ? "done" : "step_limit";
   record.length = episode.travel_distance();
@@ -305,8 +310,8 @@ std::vector<EpisodeRecord> RunAll(const Options& options, const std::vector<MapE
     try {
       for (size_t m = next++; m < maps.size(); m = next++) {
         for (size_t p = 0; p < planners; ++p) {
-          records[m * planners + p] = RunEpisode(maps[m].truth, options.planners[p], model, options,
-                                                 MapSeed(options.seed, m));
+          records[m * planners + p] = EvaluateEpisode(maps[m].truth, options.planners[p], model,
+                                                      options, MapSeed(options.seed, m));
         }
         const std::lock_guard<std::mutex> lock(progress_mutex);
         ++finished;

@@ -20,14 +20,15 @@
 #include "ariadne/model.h"
 #include "ariadne/policy_planner.h"
 #include "ariadne/sim/episode.h"
+#include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/sim/map_png.h"
-#include "tools/common/cli_parse.h"
-#include "tools/common/tool_main.h"
 #include "model_io/model_writer.h"
+#include "tools/common/cli_parse.h"
 #include "tools/common/planner_registry.h"
 #include "tools/common/render.h"
+#include "tools/common/tool_main.h"
 #include "tools/common/trace_json.h"
 
 namespace ariadne::tools {
@@ -239,6 +240,77 @@ class FrameSink {
   bool opened_ = false;
 };
 
+// Replays --actions: the next node of the list at every decision, accepted
+// along a clear line when it is not a neighbour; kFailedPrecondition at the end
+// of the list, kOutOfRange for a node the graph does not have.
+class ActionListPlanner : public ExplorationPlanner {
+ public:
+  explicit ActionListPlanner(std::vector<int> actions) : actions_(std::move(actions)) {}
+
+  const char* name() const override { return "actions"; }
+  void Reset() override { next_ = 0; }
+  Status Plan(const GridView&, const ObservationBuilder& observation, int* next_node) override {
+    ARIADNE_ENSURE(next_ < actions_.size(), kFailedPrecondition, "end of the action list");
+    last_action_ = actions_[next_++];
+    ARIADNE_ENSURE(last_action_ < observation.node_count(), kOutOfRange, "action names no node");
+    *next_node = last_action_;
+    return Status::Ok();
+  }
+  bool MovesAlongGraph() const override { return false; }
+
+  // The action the last Plan() took from the list.
+  int last_action() const { return last_action_; }
+
+ private:
+  std::vector<int> actions_;
+  size_t next_ = 0;
+  int last_action_ = -1;
+};
+
+// Records every step in the trace, renders it to --frames or --video, prints
+// its line and keeps its timings for the summary. Stops the run when a frame
+// cannot be written (error()).
+class StepLog : public sim::EpisodeObserver {
+ public:
+  StepLog(const Options& options, TraceRecorder* recorder, FrameSink* frames)
+      : options_(options), recorder_(recorder), frames_(frames) {}
+
+  bool OnStep(const sim::Episode& episode, const sim::Decision& decision,
+              const sim::StepResult& result) override {
+    recorder_->RecordAction(decision.target, result.reward, result.done);
+    recorder_->RecordState(episode);
+    if (!frames_->Add(episode, &error_)) return false;
+    sensor_ms_.push_back(result.sensor_ms);
+    observation_ms_.push_back(result.observation_ms);
+
+    if (result.off_graph && options_.actions) {
+      std::printf("step %d: node %d is not a neighbour of node %d; moved along a clear line\n",
+                  decision.step, decision.target, decision.from);
+    }
+    if (!options_.quiet) {
+      std::printf(
+          "step %3d  action %4d  reward %8.4f  nodes %4d  frontiers %4d  sensor %7.3f ms  "
+          "observation %7.3f ms\n",
+          decision.step, decision.target, result.reward, episode.observation().node_count(),
+          static_cast<int>(episode.observation().frontiers().size()), result.sensor_ms,
+          result.observation_ms);
+    }
+    return true;
+  }
+
+  const std::string& error() const { return error_; }
+  const std::vector<double>& sensor_ms() const { return sensor_ms_; }
+  const std::vector<double>& observation_ms() const { return observation_ms_; }
+
+ private:
+  const Options& options_;
+  TraceRecorder* recorder_;
+  FrameSink* frames_;
+  std::string error_;
+  std::vector<double> sensor_ms_;
+  std::vector<double> observation_ms_;
+};
+
 int Run(const Options& options) {
   sim::EpisodeConfig config;
   // The learned policy sees the observation it was trained with.
@@ -277,6 +349,7 @@ int Run(const Options& options) {
     return Fail(std::string("cannot start the episode on ") + truth.name + ": " + s.message());
   }
   std::unique_ptr<ExplorationPlanner> planner;
+  const ActionListPlanner* action_list = nullptr;
   if (options.sample) {
     auto policy = std::make_unique<PolicyPlanner>();
     if (const Status s = policy->Init(model, config.observation.max_nodes, /*greedy=*/false,
@@ -285,17 +358,17 @@ int Run(const Options& options) {
       return Fail(std::string("cannot set up the planner: ") + s.message());
     }
     planner = std::move(policy);
-  } else if (!options.actions) {
+  } else if (options.actions) {
+    auto list = std::make_unique<ActionListPlanner>(*options.actions);
+    action_list = list.get();
+    planner = std::move(list);
+  } else {
     std::string error;
     planner = MakePlanner(options.planner, options.model_path.empty() ? nullptr : &model,
                           config.observation.max_nodes, config.observation.k, options.planner_seed,
                           &error);
     if (planner == nullptr) return Fail(error);
   }
-  // Graph planners move along an edge; NBVP and replayed actions along a clear line.
-  const sim::MoveRule rule = planner != nullptr && planner->MovesAlongGraph()
-                                 ? sim::MoveRule::kAlongEdge
-                                 : sim::MoveRule::kAlongClearLine;
 
   TraceRecorder recorder;
   recorder.BeginEpisode(episode);
@@ -304,63 +377,35 @@ int Run(const Options& options) {
   std::string error;
   if (!frames.Add(episode, &error)) return Fail(error);
 
-  std::vector<double> sensor_ms;
-  std::vector<double> observation_ms;
+  StepLog log(options, &recorder, &frames);
+  sim::RunReport report;
+  // The report says how the run ended; its status is the one RunEpisode() returns.
+  (void)sim::RunEpisode(episode, *planner, {}, &log, &report);
+  const sim::Decision& last = report.last;
+  const std::string step = "step " + std::to_string(last.step);
   std::string stop_reason;
-  size_t next_action = 0;
-  while (!episode.finished()) {
-    const ObservationBuilder& obs = episode.observation();
-    const int from = obs.current_node();
-    const int step = episode.steps() + 1;
-    int target = 0;
-    if (options.actions) {
-      if (next_action == options.actions->size()) {
-        stop_reason = "end of the action list";
-        break;
+  switch (report.stop) {
+    case sim::RunStop::kFinished:
+    case sim::RunStop::kStepBudget:
+      stop_reason = episode.done() ? "done" : "step limit";
+      break;
+    case sim::RunStop::kNoTarget:
+      stop_reason = action_list != nullptr ? "end of the action list"
+                                           : std::string("the planner found nothing to explore (") +
+                                                 report.status.message() + ")";
+      break;
+    case sim::RunStop::kObserver:
+      return Fail(log.error());
+    case sim::RunStop::kPlannerError:
+      if (action_list != nullptr) {
+        return Fail(step + ": action " + std::to_string(action_list->last_action()) +
+                    " names no node (the graph has " +
+                    std::to_string(episode.observation().node_count()) + " nodes)");
       }
-      target = (*options.actions)[next_action++];
-      if (target >= obs.node_count()) {
-        return Fail("step " + std::to_string(step) + ": action " + std::to_string(target) +
-                    " names no node (the graph has " + std::to_string(obs.node_count()) +
-                    " nodes)");
-      }
-    } else {
-      const Status s = planner->Plan(episode.belief(), obs, &target);
-      if (s.code() == StatusCode::kFailedPrecondition) {
-        stop_reason = std::string("the planner found nothing to explore (") + s.message() + ")";
-        break;
-      }
-      if (!s.ok()) {
-        return Fail("step " + std::to_string(step) + ": planner failed: " + s.message());
-      }
-    }
-
-    sim::StepResult result;
-    if (const Status s = episode.Step(target, &result, rule); !s.ok()) {
-      return Fail("step " + std::to_string(step) + ": cannot move from node " +
-                  std::to_string(from) + " to node " + std::to_string(target) + ": " + s.message());
-    }
-    recorder.RecordAction(target, result.reward, result.done);
-    recorder.RecordState(episode);
-    if (!frames.Add(episode, &error)) return Fail(error);
-    sensor_ms.push_back(result.sensor_ms);
-    observation_ms.push_back(result.observation_ms);
-
-    if (result.off_graph && options.actions) {
-      std::printf("step %d: node %d is not a neighbour of node %d; moved along a clear line\n",
-                  step, target, from);
-    }
-    if (!options.quiet) {
-      std::printf(
-          "step %3d  action %4d  reward %8.4f  nodes %4d  frontiers %4d  sensor %7.3f ms  "
-          "observation %7.3f ms\n",
-          step, target, result.reward, episode.observation().node_count(),
-          static_cast<int>(episode.observation().frontiers().size()), result.sensor_ms,
-          result.observation_ms);
-    }
-  }
-  if (stop_reason.empty()) {
-    stop_reason = episode.done() ? "done" : "step limit";
+      return Fail(step + ": planner failed: " + report.status.message());
+    case sim::RunStop::kStepError:
+      return Fail(step + ": cannot move from node " + std::to_string(last.from) + " to node " +
+                  std::to_string(last.target) + ": " + report.status.message());
   }
 
   if (!options.dump_path.empty() && !recorder.WriteFile(options.dump_path, &error)) {
@@ -375,8 +420,8 @@ int Run(const Options& options) {
   std::printf("trajectory length: %.2f\n", episode.travel_distance());
   std::printf("explored: %.2f %% (%d of %d free cells known)\n", 100.0 * episode.explored_ratio(),
               episode.known_free_cells(), truth.free_cells);
-  std::printf("observation update: %s\n", TimingSummary(observation_ms).c_str());
-  std::printf("sensor: %s\n", TimingSummary(sensor_ms).c_str());
+  std::printf("observation update: %s\n", TimingSummary(log.observation_ms()).c_str());
+  std::printf("sensor: %s\n", TimingSummary(log.sensor_ms()).c_str());
   std::printf("picture: %s\n", options.out_path.c_str());
   if (!options.dump_path.empty()) std::printf("trace: %s\n", options.dump_path.c_str());
   if (frames.frames() > 0) {

@@ -66,6 +66,8 @@ class Episode {
   // the move (kCapacityExceeded), the episode is finished and failed().
   Status Step(int target, StepResult* result, MoveRule rule = MoveRule::kAlongEdge);
 
+  // True once Reset() has accepted a ground truth: observation() exists.
+  bool started() const { return truth_ != nullptr; }
   const EpisodeConfig& config() const { return config_; }
   const GroundTruth& truth() const { return *truth_; }
   const ObservationBuilder& observation() const { return *builder_; }

@@ -2,6 +2,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(ariadne-bench
   attention_network_bench.cc
+  episode_bench.cc
   observation_bench.cc
   planner_bench.cc
   recorded_episode.cc

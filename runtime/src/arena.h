@@ -35,6 +35,8 @@ class ArenaCursor {
     return reinterpret_cast<T*>(Take(count * sizeof(T)));
   }
   size_t used() const { return used_; }
+  // The first aligned byte: where the first part was (or will be) carved.
+  std::byte* base() const { return base_; }
 
  private:
   std::byte* base_ = nullptr;

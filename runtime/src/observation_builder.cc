@@ -94,6 +94,7 @@ Status ObservationBuilder::Init(const ObservationConfig& config, std::span<std::
                    &frozen_,    &guidepost_,   &neighbors_,      &neighbor_count_,
                    &reach2_,    &observed_,    &scratch_key_};
   int slot = 0;
+  arena_base_ = carver.base();
   ForEachBuffer(config, layout, [&]<typename T>(const char*, size_t n) {
     *static_cast<T**>(slots[slot++]) = carver.Take<T>(n);
   });
@@ -105,6 +106,27 @@ Status ObservationBuilder::Init(const ObservationConfig& config, std::span<std::
   for (int i = 0; i < config.lattice_cols; ++i) lattice_x_[i] = int16_t(std::nearbyint(i * step_x));
   for (int i = 0; i < config.lattice_rows; ++i) lattice_y_[i] = int16_t(std::nearbyint(i * step_y));
   initialized_ = true;
+  return Status::Ok();
+}
+
+Status ObservationBuilder::CopyFrom(const ObservationBuilder& other) {
+  ARIADNE_ENSURE(initialized_, kFailedPrecondition, "ObservationBuilder used before Init()");
+  ARIADNE_ENSURE(other.initialized_, kInvalidArgument,
+                 "ObservationBuilder::CopyFrom: the source builder is not initialised");
+  ARIADNE_ENSURE(other.config_ == config_, kInvalidArgument,
+                 "ObservationBuilder::CopyFrom: the builders' configs differ");
+  if (&other == this) return Status::Ok();
+  // The derived sizes and arena_used_ follow from the config, so they are
+  // equal already; every buffer sits at the same offset from each base.
+  std::memcpy(arena_base_, other.arena_base_, arena_used_);
+  has_episode_ = other.has_episode_;
+  node_count_ = other.node_count_;
+  current_node_ = other.current_node_;
+  frontier_count_ = other.frontier_count_;
+  removed_count_ = other.removed_count_;
+  added_count_ = other.added_count_;
+  frontiers_removed_ = other.frontiers_removed_;
+  robot_ = other.robot_;
   return Status::Ok();
 }
 

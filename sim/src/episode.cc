@@ -36,6 +36,8 @@ Status Episode::Reset(const GroundTruth& truth, const EpisodeConfig& config) {
   truth_ = &truth;
   belief_.assign(truth.cells.size(), kCellUnknown);
   robot_ = truth.start;
+  // Room for a whole episode, so that CopyFrom() into it need not allocate.
+  trajectory_.reserve(size_t(config.max_steps) + 1);
   trajectory_.assign(1, robot_);
   travel_distance_ = 0.0;
   steps_ = 0;
@@ -50,6 +52,33 @@ Status Episode::Reset(const GroundTruth& truth, const EpisodeConfig& config) {
   start = std::chrono::steady_clock::now();
   ARIADNE_RETURN_IF_ERROR(builder_->Reset(belief(), robot_));
   last_observation_ms_ = MillisecondsSince(start);
+  return Status::Ok();
+}
+
+Status Episode::CopyFrom(const Episode& other) {
+  ARIADNE_ENSURE(other.started(), kInvalidArgument,
+                 "Episode::CopyFrom: the source episode was not Reset");
+  if (&other == this) return Status::Ok();
+  if (!builder_ || !(builder_->config() == other.builder_->config())) {
+    auto builder = std::make_unique<ObservationBuilder>();
+    ARIADNE_RETURN_IF_ERROR(builder->Init(other.builder_->config()));
+    builder_ = std::move(builder);
+  }
+  ARIADNE_RETURN_IF_ERROR(builder_->CopyFrom(*other.builder_));
+  config_ = other.config_;
+  truth_ = other.truth_;
+  belief_.assign(other.belief_.begin(), other.belief_.end());
+  trajectory_.reserve(size_t(config_.max_steps) + 1);
+  trajectory_.assign(other.trajectory_.begin(), other.trajectory_.end());
+  robot_ = other.robot_;
+  travel_distance_ = other.travel_distance_;
+  steps_ = other.steps_;
+  done_ = other.done_;
+  failed_ = other.failed_;
+  known_free_ = other.known_free_;
+  known_occupied_ = other.known_occupied_;
+  last_sensor_ms_ = other.last_sensor_ms_;
+  last_observation_ms_ = other.last_observation_ms_;
   return Status::Ok();
 }
 

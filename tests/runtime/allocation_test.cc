@@ -16,6 +16,7 @@
 #include "ariadne/nearest_frontier_planner.h"
 #include "ariadne/observation_builder.h"
 #include "ariadne/planner.h"
+#include "ariadne/sim/episode.h"
 #include "ariadne/sim/lidar.h"
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/tare_local_planner.h"
@@ -192,6 +193,34 @@ TEST(AllocationTest, NbvpPlannerAllocatesNothingAfterInit) {
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_GT(steps, 20);
+}
+
+TEST(AllocationTest, EpisodeCopyBetweenEpisodesResetOnOneMapAllocatesNothing) {
+  const sim::GroundTruth truth =
+      sim::GenerateDungeonMap({.level = sim::MapLevel::kComplex, .seed = 4});
+  const sim::EpisodeConfig config;
+  sim::Episode source;
+  sim::Episode target;
+  ASSERT_TRUE(source.Reset(truth, config).ok());
+  ASSERT_TRUE(target.Reset(truth, config).ok());
+  NearestFrontierPlanner nearest;
+  ASSERT_TRUE(nearest.Init(config.observation.max_nodes, config.observation.k).ok());
+  sim::StepResult result;
+  long copied = 0;
+  const long before = g_allocations.load();
+  for (int step = 0; step < 60 && !source.finished(); ++step) {
+    int next = -1;
+    ASSERT_TRUE(nearest.Plan(source.belief(), source.observation(), &next).ok());
+    ASSERT_TRUE(source.Step(next, &result).ok());
+    ASSERT_TRUE(target.CopyFrom(source).ok());
+    ++copied;
+    // The copy goes one step further, so that the next copy also shortens its trajectory.
+    const ObservationBuilder& obs = target.observation();
+    ASSERT_TRUE(target.Step(obs.neighbors(obs.current_node()).back(), &result).ok());
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(target.steps(), source.steps() + 1);
+  EXPECT_GT(copied, 40);
 }
 
 TEST(AllocationTest, CounterSeesAllocations) {

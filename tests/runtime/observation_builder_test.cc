@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ariadne/line_of_sight.h"
+#include "tests/runtime/observation_test_support.h"
 #include "tests/runtime/planner_test_support.h"
 
 namespace ariadne {
@@ -270,6 +271,68 @@ TEST(ObservationBuilderTest, ObservedFrontiersListsWhatTheUtilityCounts) {
   for (int i = 0; i < builder.node_count(); ++i) {
     EXPECT_EQ(builder.ObservedFrontiers(i, list), 0) << "node " << i;
   }
+}
+
+TEST(ObservationBuilderTest, CopyIsIndistinguishableAndIndependent) {
+  const testing::StalePocket scene;
+  const ObservationConfig config = scene.Config();
+  ObservationBuilder original;
+  ASSERT_TRUE(original.Init(config).ok());
+  ASSERT_TRUE(original.Reset(scene.pocket.view(), scene.start).ok());
+  const Point first = original.node_coords()[original.neighbors(0)[1]];
+  ASSERT_TRUE(original.Step(scene.pocket.view(), first, Window::Full(320, 48)).ok());
+
+  // A caller's arena one byte off alignment: the copy's buffers start at
+  // another offset into its block than the original's, at the same offsets
+  // from the aligned base.
+  std::vector<std::byte> arena(ObservationBuilder::RequiredArenaBytes(config) + 1);
+  ObservationBuilder copy;
+  ASSERT_TRUE(copy.Init(config, {arena.data() + 1, arena.size() - 1}).ok());
+  ASSERT_TRUE(copy.CopyFrom(original).ok());
+  EXPECT_TRUE(testing::SameObservation(copy, original));
+  const auto* coords = reinterpret_cast<const std::byte*>(copy.node_coords().data());
+  EXPECT_GE(coords, arena.data());
+  EXPECT_LT(coords, arena.data() + arena.size());
+
+  // The same steps give the same observations.
+  ObservationBuilder snapshot;
+  ASSERT_TRUE(snapshot.Init(config).ok());
+  ASSERT_TRUE(snapshot.CopyFrom(original).ok());
+  const Point second = original.node_coords()[original.neighbors(original.current_node())[1]];
+  ASSERT_TRUE(original.Step(scene.revealed.view(), second, scene.changed).ok());
+  ASSERT_TRUE(copy.Step(scene.revealed.view(), second, scene.changed).ok());
+  EXPECT_TRUE(testing::SameObservation(copy, original));
+  // Stepping the original and the copy left the snapshot as it was.
+  EXPECT_FALSE(testing::SameObservation(snapshot, original));
+  ObservationBuilder replay;
+  ASSERT_TRUE(replay.Init(config).ok());
+  ASSERT_TRUE(replay.Reset(scene.pocket.view(), scene.start).ok());
+  ASSERT_TRUE(replay.Step(scene.pocket.view(), first, Window::Full(320, 48)).ok());
+  EXPECT_TRUE(testing::SameObservation(snapshot, replay));
+  // A copy of a fresh episode goes on like it.
+  ASSERT_TRUE(replay.Reset(scene.pocket.view(), scene.start).ok());
+  ASSERT_TRUE(copy.CopyFrom(replay).ok());
+  EXPECT_TRUE(testing::SameObservation(copy, replay));
+  ASSERT_TRUE(copy.CopyFrom(copy).ok());
+  EXPECT_TRUE(testing::SameObservation(copy, replay));
+}
+
+TEST(ObservationBuilderTest, CopyNeedsTwoBuildersOfOneConfig) {
+  const testing::StalePocket scene;
+  ObservationBuilder source;
+  ASSERT_TRUE(source.Init(scene.Config()).ok());
+  ASSERT_TRUE(source.Reset(scene.pocket.view(), scene.start).ok());
+  ObservationBuilder uninitialised;
+  EXPECT_EQ(uninitialised.CopyFrom(source).code(), StatusCode::kFailedPrecondition);
+  ObservationBuilder other;
+  ObservationConfig config = scene.Config();
+  config.coord_scale = 320.0f;  // The same arena layout, another config.
+  ASSERT_TRUE(other.Init(config).ok());
+  const Status s = other.CopyFrom(source);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_STREQ(s.message(), "ObservationBuilder::CopyFrom: the builders' configs differ");
+  EXPECT_EQ(other.node_count(), 0);
+  EXPECT_EQ(source.CopyFrom(uninitialised).code(), StatusCode::kInvalidArgument);
 }
 
 }  // namespace

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "ariadne/nearest_frontier_planner.h"
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_generator.h"
+#include "tests/runtime/observation_test_support.h"
 
 namespace ariadne::sim {
 namespace {
@@ -165,6 +167,105 @@ TEST(EpisodeTest, RejectsAMapOfTheWrongSizeAndABadStart) {
   EXPECT_STREQ(s.message(), "start position is not free in the ground truth");
   truth.start = {700, 10};
   EXPECT_EQ(episode.Reset(truth, EpisodeConfig{}).code(), StatusCode::kOutOfRange);
+}
+
+// A random neighbour of the robot's node (not itself), or -1 if it has none.
+int RandomNeighbor(const Episode& e, std::mt19937_64& rng) {
+  const auto list = e.observation().neighbors(e.observation().current_node());
+  if (list.size() < 2) return -1;
+  return list[std::uniform_int_distribution<size_t>(1, list.size() - 1)(rng)];
+}
+
+// Success when two episodes are in the same state, observation included.
+::testing::AssertionResult SameEpisode(const Episode& a, const Episode& b) {
+  if (const auto same = testing::SameObservation(a.observation(), b.observation()); !same) {
+    return same;
+  }
+  const GridView ga = a.belief();
+  const GridView gb = b.belief();
+  if (&a.truth() != &b.truth()) return ::testing::AssertionFailure() << "ground truths differ";
+  if (!std::equal(ga.cells, ga.cells + size_t(ga.width) * ga.height, gb.cells)) {
+    return ::testing::AssertionFailure() << "beliefs differ";
+  }
+  if (a.robot() != b.robot() || a.trajectory() != b.trajectory()) {
+    return ::testing::AssertionFailure() << "robots or trajectories differ";
+  }
+  if (a.steps() != b.steps() || a.travel_distance() != b.travel_distance() ||
+      a.done() != b.done() || a.failed() != b.failed() || a.finished() != b.finished() ||
+      a.known_free_cells() != b.known_free_cells() ||
+      a.known_occupied_cells() != b.known_occupied_cells()) {
+    return ::testing::AssertionFailure() << "counters or flags differ at step " << a.steps();
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(EpisodeTest, ACloneStepsLikeTheOriginalAndIndependently) {
+  const GroundTruth truth = GenerateDungeonMap({.level = MapLevel::kComplex, .seed = 7});
+  EpisodeConfig other_config;
+  other_config.observation.k = 10;
+  for (const int clone_at : {0, 6, 25}) {
+    for (const int target_kind : {0, 1, 2}) {  // Never Reset, Reset alike, Reset otherwise.
+      SCOPED_TRACE(::testing::Message() << "clone at " << clone_at << ", target " << target_kind);
+      std::mt19937_64 rng(1234 + clone_at);
+      Episode original;
+      ASSERT_TRUE(original.Reset(truth, EpisodeConfig{}).ok());
+      std::vector<int> actions;
+      StepResult r;
+      while (original.steps() < clone_at && !original.finished()) {
+        actions.push_back(RandomNeighbor(original, rng));
+        ASSERT_TRUE(original.Step(actions.back(), &r).ok());
+      }
+      Episode clone;
+      if (target_kind > 0) {
+        ASSERT_TRUE(clone.Reset(truth, target_kind == 1 ? EpisodeConfig{} : other_config).ok());
+      }
+      ASSERT_TRUE(clone.CopyFrom(original).ok());
+      EXPECT_TRUE(SameEpisode(clone, original));
+
+      // A second clone runs to the end; the original stays as a replay of its actions.
+      Episode scratch;
+      ASSERT_TRUE(scratch.CopyFrom(original).ok());
+      int scratch_steps = 0;
+      for (int a = RandomNeighbor(scratch, rng); a >= 0 && !scratch.finished();
+           a = RandomNeighbor(scratch, rng), ++scratch_steps) {
+        ASSERT_TRUE(scratch.Step(a, &r).ok());
+      }
+      ASSERT_GT(scratch_steps, 10);
+      Episode replay;
+      ASSERT_TRUE(replay.Reset(truth, EpisodeConfig{}).ok());
+      for (const int a : actions) ASSERT_TRUE(replay.Step(a, &r).ok());
+      EXPECT_TRUE(SameEpisode(original, replay));
+
+      // The original and the first clone with the same actions: the same
+      // observations, rewards and flags at every step, to the end.
+      int lockstep = 0;
+      while (!original.finished()) {
+        const int action = RandomNeighbor(original, rng);
+        ASSERT_GE(action, 0);
+        StepResult ro;
+        StepResult rc;
+        ASSERT_TRUE(original.Step(action, &ro).ok());
+        ASSERT_TRUE(clone.Step(action, &rc).ok());
+        ++lockstep;
+        ASSERT_TRUE(SameEpisode(clone, original)) << "step " << original.steps();
+        ASSERT_EQ(rc.reward, ro.reward) << "step " << original.steps();
+        ASSERT_EQ(rc.distance, ro.distance);
+        ASSERT_EQ(rc.done, ro.done);
+        ASSERT_EQ(rc.truncated, ro.truncated);
+        ASSERT_EQ(rc.frontiers_removed, ro.frontiers_removed);
+      }
+      EXPECT_GT(lockstep, 10);
+      EXPECT_TRUE(clone.finished());
+    }
+  }
+}
+
+TEST(EpisodeTest, CopyNeedsAStartedSource) {
+  Episode never_reset;
+  Episode target;
+  const Status s = target.CopyFrom(never_reset);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_FALSE(target.started());
 }
 
 }  // namespace

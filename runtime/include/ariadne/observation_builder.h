@@ -69,6 +69,15 @@ class ObservationBuilder {
   Status Step(const GridView& grid, Point robot, Window changed,
               UpdateMode mode = UpdateMode::kIncremental);
 
+  // Makes this builder a copy of `other`, indistinguishable from it: the next
+  // Reset() or Step() on either gives the same observation. Both must have
+  // been Init()ed with equal configs (kInvalidArgument otherwise;
+  // kFailedPrecondition when this one was not). Never allocates: equal configs
+  // carve equal layouts, so the used arena bytes are copied in one block and
+  // each builder keeps its own buffer pointers (and arena). Like Step(), it
+  // ends the validity of the views this builder returned before.
+  Status CopyFrom(const ObservationBuilder& other);
+
   const ObservationConfig& config() const { return config_; }
   bool initialized() const { return initialized_; }
   size_t arena_used_bytes() const { return arena_used_; }
@@ -136,6 +145,7 @@ class ObservationBuilder {
   bool initialized_ = false;
   bool has_episode_ = false;
   std::unique_ptr<std::byte[]> owned_arena_;
+  std::byte* arena_base_ = nullptr;  // First aligned byte of the arena in use; buffers follow.
   size_t arena_used_ = 0;
 
   // Derived sizes.

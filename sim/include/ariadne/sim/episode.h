@@ -61,6 +61,16 @@ class Episode {
   // first Reset and again only when the observation config changes.
   Status Reset(const GroundTruth& truth, const EpisodeConfig& config);
 
+  // Makes this episode a copy of `other`, which must have been Reset()
+  // (kInvalidArgument otherwise): the same ground truth (shared, not copied),
+  // config, belief, robot, trajectory, counters, done and failed flags and
+  // observation; stepping either afterwards leaves the other as it was. For
+  // rolling out many actions from one state. Allocates nothing when this
+  // episode was Reset() with the same observation config (hence map size)
+  // and a max_steps no smaller than other's; otherwise it sizes its buffers
+  // first (a builder of another config is made anew).
+  Status CopyFrom(const Episode& other);
+
   // Moves to node `target`, senses, updates the observation. A target that is
   // not allowed changes nothing; if the observation cannot be updated after
   // the move (kCapacityExceeded), the episode is finished and failed().

@@ -1,15 +1,41 @@
 # The offline trainer: the networks with gradients, discrete SAC, episode
-# collection and ariadne-train. Links the simulator; never linked by the runtime.
+# collection and ariadne-train. Links the simulator and the tools' planner
+# registry and plotting (OpenCV); never linked by the runtime.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 add_library(ariadne_trainer
+  adam.cc
+  checkpoint.cc
+  discrete_sac.cc
+  episode_collector.cc
+  episode_record.cc
   graph_batch.cc
+  learning_curve.cc
+  map_source.cc
   parameters.cc
+  replay_buffer.cc
+  rollout_labeler.cc
+  train_config.cc
   trainable_network.cc
+  training_run.cc
 )
 add_library(ariadne::trainer ALIAS ariadne_trainer)
 target_include_directories(ariadne_trainer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ariadne_trainer
-  PUBLIC ariadne::runtime ariadne::model_io ariadne::sim Eigen3::Eigen OpenMP::OpenMP_CXX)
-target_compile_options(ariadne_trainer PRIVATE -Wall -Wextra)
+  PUBLIC ariadne::runtime ariadne::model_io ariadne::sim ariadne::tools_common Eigen3::Eigen
+         OpenMP::OpenMP_CXX
+  PRIVATE nlohmann_json::nlohmann_json)
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE ARIADNE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+set_source_files_properties(training_run.cc PROPERTIES COMPILE_DEFINITIONS
+  "ARIADNE_VERSION=\"${PROJECT_VERSION}\";ARIADNE_GIT_COMMIT=\"${ARIADNE_GIT_COMMIT}\"")
+# GCC 12 warns inside Eigen's AVX-512 intrinsics (maybe-uninitialized), not in our code.
+target_compile_options(ariadne_trainer PRIVATE -Wall -Wextra -Wno-maybe-uninitialized)
+
+add_executable(ariadne-train main.cc)
+target_link_libraries(ariadne-train PRIVATE ariadne::trainer CLI11::CLI11)
+target_compile_definitions(ariadne-train PRIVATE ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}")
+target_compile_options(ariadne-train PRIVATE -Wall -Wextra)

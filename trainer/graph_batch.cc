@@ -15,17 +15,28 @@ void GraphBatch::Clear(int input_dim, int stride) {
 }
 
 void GraphBatch::Add(const GraphInput& graph) {
+  AddGraph(graph.node_count, graph.features, graph.neighbors, graph.neighbor_counts,
+           graph.neighbor_stride, graph.current);
+}
+
+void GraphBatch::Add(int node_count, const float* features, const int16_t* neighbors,
+                     const uint8_t* counts, int neighbor_stride, int current) {
+  AddGraph(node_count, features, neighbors, counts, neighbor_stride, current);
+}
+
+template <typename Index>
+void GraphBatch::AddGraph(int node_count, const float* features, const Index* neighbors,
+                          const uint8_t* counts, int neighbor_stride, int current) {
   const int base = total_nodes();
-  features_.insert(features_.end(), graph.features,
-                   graph.features + size_t(graph.node_count) * input_dim_);
-  for (int i = 0; i < graph.node_count; ++i) {
-    const int32_t* list = graph.neighbors + size_t(i) * graph.neighbor_stride;
-    const int count = std::min<int>(graph.neighbor_counts[i], stride_);
+  features_.insert(features_.end(), features, features + size_t(node_count) * input_dim_);
+  for (int i = 0; i < node_count; ++i) {
+    const Index* list = neighbors + size_t(i) * neighbor_stride;
+    const int count = std::min<int>(counts[i], stride_);
     for (int j = 0; j < stride_; ++j) neighbors_.push_back(base + (j < count ? list[j] : list[0]));
     neighbor_counts_.push_back(uint8_t(count));
   }
-  current_.push_back(base + graph.current);
-  node_offset_.push_back(base + graph.node_count);
+  current_.push_back(base + current);
+  node_offset_.push_back(base + node_count);
 }
 
 }  // namespace ariadne::trainer

@@ -18,6 +18,9 @@ class GraphBatch {
   void Clear(int input_dim, int stride);
   // Appends one graph; its neighbour lists are cut to `stride` entries.
   void Add(const GraphInput& graph);
+  // The same from compact storage (node indices as int16, as the replay buffer keeps them).
+  void Add(int node_count, const float* features, const int16_t* neighbors,
+           const uint8_t* counts, int neighbor_stride, int current);
 
   int graphs() const { return int(current_.size()); }
   int total_nodes() const { return node_offset_.back(); }
@@ -35,6 +38,10 @@ class GraphBatch {
   const std::vector<int32_t>& current() const { return current_; }
 
  private:
+  template <typename Index>
+  void AddGraph(int node_count, const float* features, const Index* neighbors,
+                const uint8_t* counts, int neighbor_stride, int current);
+
   int input_dim_ = 4;
   int stride_ = 20;
   std::vector<int32_t> node_offset_{0};

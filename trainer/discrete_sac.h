@@ -1,0 +1,97 @@
+// Discrete soft actor-critic as the published ARiADNE trainer runs it
+// (reference-setting.md, "Training"; Christodoulou, "Soft Actor-Critic for
+// Discrete Action Settings", 2019): a policy, two critics with target copies
+// refreshed every `target_update_interval` iterations, an auto-tuned
+// temperature, Adam and gradient clipping by norm. One Update() is one
+// gradient iteration on one sampled batch, in the published order: policy,
+// critics, temperature.
+//
+// Rollout-labelled transitions (trainer/rollout_labeler.h) replace the
+// bootstrapped target: the critics regress onto the labelled cost-to-go of
+// every labelled action, and the policy follows the critics as in SAC.
+#ifndef ARIADNE_TRAINER_DISCRETE_SAC_H_
+#define ARIADNE_TRAINER_DISCRETE_SAC_H_
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "ariadne/model.h"
+#include "trainer/adam.h"
+#include "trainer/replay_buffer.h"
+#include "trainer/trainable_network.h"
+
+namespace ariadne::trainer {
+
+struct SacConfig {
+  int batch_size = 128;  // 256 in the paper's text, 128 in its code.
+  double policy_learning_rate = 1e-5;
+  double critic_learning_rate = 1e-5;
+  double alpha_learning_rate = 1e-4;
+  double initial_log_alpha = -2.0;
+  // Target entropy = target_entropy_scale * log(k): 0.05 in the code, 0.01 in the text.
+  double target_entropy_scale = 0.05;
+  double gamma = 1.0;
+  int target_update_interval = 64;
+  double policy_clip_norm = 100.0;
+  double critic_clip_norm = 20000.0;
+  // Behaviour cloning (not published): its own Adam, faster than the SAC policy's.
+  double clone_learning_rate = 1e-4;
+};
+
+struct SacStats {
+  double policy_loss = 0.0;
+  double critic_loss = 0.0;  // Mean of the two critics'.
+  double alpha = 0.0;
+  double entropy = 0.0;      // Mean policy entropy over the batch (nats).
+  double mean_q = 0.0;       // Mean Q of the taken actions (first critic).
+  double policy_grad_norm = 0.0;
+  double critic_grad_norm = 0.0;
+  double flops = 0.0;        // Multiply-adds x 2 of the iteration, forward and backward.
+};
+
+class DiscreteSac {
+ public:
+  DiscreteSac(const NetworkConfig& network, const SacConfig& config, uint64_t seed);
+
+  // With update_policy false only the critics learn (the warm start fits them
+  // to the expert's returns while the policy clones the expert).
+  SacStats Update(const TransitionBatch& batch, bool update_policy = true);
+  // Behaviour cloning: one Adam step of the policy on -log pi(expert action).
+  // Returns the loss.
+  double CloneStep(const GraphBatch& states, std::span<const int32_t> expert_actions);
+
+  const NetworkConfig& network() const { return network_; }
+  const SacConfig& config() const { return config_; }
+  int64_t iterations() const { return iterations_; }
+  double alpha() const;
+
+  // The learnt state, for model files and checkpoints.
+  struct State {
+    std::vector<float> policy, critic1, critic2, target1, target2;
+    Adam policy_adam, critic1_adam, critic2_adam, alpha_adam, clone_adam;
+    std::vector<float> log_alpha{0.0f};
+  };
+  State& state() { return state_; }
+  const State& state() const { return state_; }
+  void set_iterations(int64_t iterations) { iterations_ = iterations; }
+
+ private:
+  void CriticStep(TrainableNetwork<float>& net, std::vector<float>& params, Adam& adam,
+                  std::span<const float> q, std::span<const float> target,
+                  std::span<const uint8_t> use, const GraphBatch& states, SacStats* stats);
+
+  NetworkConfig network_;
+  SacConfig config_;
+  State state_;
+  int64_t iterations_ = 0;
+  TrainableNetwork<float> policy_net_, critic1_net_, critic2_net_, target_net_;
+  // Per-iteration scratch, reused.
+  std::vector<float> logp_, q1_, q2_, q_min_, next_logp_, next_q1_, next_q2_, grad_, d_out_,
+      target_;
+  std::vector<uint8_t> use_;
+};
+
+}  // namespace ariadne::trainer
+
+#endif  // ARIADNE_TRAINER_DISCRETE_SAC_H_

@@ -1,0 +1,121 @@
+#include "trainer/episode_collector.h"
+
+#include <random>
+
+#include "ariadne/sim/episode_runner.h"
+
+#include "model_io/model_writer.h"
+#include "trainer/parameters.h"
+#include "trainer/rollout_labeler.h"
+
+namespace ariadne::trainer {
+
+bool PolicySnapshot::Build(const NetworkConfig& network, const ObservationConfig& observation,
+                           int sensor_range, std::span<const float> policy, uint64_t version,
+                           std::string* error) {
+  model_io::Provenance provenance;
+  provenance.source = "ariadne-train snapshot";
+  if (!model_io::BuildModelFile(
+          network, observation, sensor_range,
+          ToNamedTensors(ParameterLayout(network, NetworkRole::kPolicy), policy), {}, provenance,
+          &bytes_, error)) {
+    return false;
+  }
+  model_ = Model();
+  if (const Status s = model_.Load(bytes_); !s.ok()) {
+    *error = std::string("snapshot does not load: ") + s.message();
+    return false;
+  }
+  version_ = version;
+  return true;
+}
+
+std::unique_ptr<PolicyPlanner> PolicySnapshot::MakePlanner(bool greedy, uint64_t seed,
+                                                           std::string* error) const {
+  auto planner = std::make_unique<PolicyPlanner>();
+  if (const Status s = planner->Init(model_, model_.observation().max_nodes, greedy, seed);
+      !s.ok()) {
+    *error = std::string("cannot set up the policy: ") + s.message();
+    return nullptr;
+  }
+  return planner;
+}
+
+int ActionIndex(const ObservationBuilder& observation, int node) {
+  if (node == 0) return -1;
+  const auto list = observation.neighbors(observation.current_node());
+  const int k = observation.config().k;
+  for (int a = 1; a < int(list.size()) && a < k; ++a) {
+    if (list[a] == node) return a;
+  }
+  return -1;
+}
+
+namespace {
+
+// Records each decision's action (and labels) and each step's reward and new state.
+class RecordingObserver final : public sim::EpisodeObserver {
+ public:
+  RecordingObserver(const CollectOptions& options, RolloutLabeler* labeler, uint64_t seed,
+                    EpisodeRecord* out)
+      : options_(options), labeler_(labeler), rng_(seed), out_(out) {}
+
+  bool OnDecision(const sim::Episode& episode, const sim::Decision& decision) override {
+    StepRecord step;
+    step.action = ActionIndex(episode.observation(), decision.target);
+    if (labeler_ != nullptr && step.action > 0 && uniform_(rng_) < options_.label_fraction) {
+      if (!labeler_->Label(episode, &step.q_label, &error)) return false;
+    }
+    out_->steps.push_back(std::move(step));
+    return true;
+  }
+  bool OnStep(const sim::Episode& episode, const sim::Decision&,
+              const sim::StepResult& result) override {
+    out_->steps.back().reward = float(result.reward);
+    out_->steps.back().done = result.done;
+    out_->episode_return += result.reward;
+    out_->states.push_back(GraphRecord::FromObservation(episode.observation()));
+    return true;
+  }
+  std::string error;
+
+ private:
+  const CollectOptions& options_;
+  RolloutLabeler* labeler_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  EpisodeRecord* out_;
+};
+
+}  // namespace
+
+bool CollectEpisode(const sim::GroundTruth& truth, ExplorationPlanner& actor,
+                    const CollectOptions& options, RolloutLabeler* labeler, uint64_t seed,
+                    EpisodeRecord* out, std::string* error) {
+  sim::Episode episode;
+  if (const Status s = episode.Reset(truth, options.episode); !s.ok()) {
+    *error = std::string("episode on ") + truth.name + ": " + s.message();
+    return false;
+  }
+  *out = EpisodeRecord{};
+  out->map = truth.name;
+  out->states.push_back(GraphRecord::FromObservation(episode.observation()));
+  RecordingObserver observer(options, labeler, seed, out);
+  sim::RunReport report;
+  const Status s = sim::RunEpisode(episode, actor, {}, &observer, &report);
+  if (!observer.error.empty()) {
+    *error = observer.error;
+    return false;
+  }
+  if (!s.ok()) {
+    *error = std::string(actor.name()) + " on " + truth.name + ": " + s.message();
+    return false;
+  }
+  // A decision whose step was not made (the planner found nothing) has no transition.
+  out->steps.resize(out->states.size() - 1);
+  out->length = episode.travel_distance();
+  out->done = episode.done();
+  return true;
+}
+
+}  // namespace ariadne::trainer

@@ -1,0 +1,63 @@
+// Collection: runs exploration episodes with a planner acting (the current
+// policy, sampled, or a classical expert) and records what the learner needs,
+// optionally with rollout-labelled Q values (trainer/rollout_labeler.h).
+#ifndef ARIADNE_TRAINER_EPISODE_COLLECTOR_H_
+#define ARIADNE_TRAINER_EPISODE_COLLECTOR_H_
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ariadne/exploration_planner.h"
+#include "ariadne/model.h"
+#include "ariadne/policy_planner.h"
+#include "ariadne/sim/episode.h"
+#include "trainer/episode_record.h"
+
+namespace ariadne::trainer {
+
+class RolloutLabeler;
+
+// Policy weights as a runtime model file, so that episodes run the exact
+// inference code a robot runs. Immutable once built; shared by workers.
+class PolicySnapshot {
+ public:
+  // False with a message if the weights do not make a valid model.
+  bool Build(const NetworkConfig& network, const ObservationConfig& observation, int sensor_range,
+             std::span<const float> policy, uint64_t version, std::string* error);
+  // A planner on this snapshot (which must outlive it): greedy, or sampling
+  // from the policy with a generator seeded by `seed`.
+  std::unique_ptr<PolicyPlanner> MakePlanner(bool greedy, uint64_t seed, std::string* error) const;
+  uint64_t version() const { return version_; }
+  const std::vector<uint8_t>& bytes() const { return bytes_; }
+  const Model& model() const { return model_; }
+
+ private:
+  std::vector<uint8_t> bytes_;
+  Model model_;
+  uint64_t version_ = 0;
+};
+
+// The index of `node` in `observation`'s list for the current node that the
+// networks would act with, or -1 when the networks cannot take it (not in
+// the first k entries, the node itself, or node 0: the published mask).
+int ActionIndex(const ObservationBuilder& observation, int node);
+
+struct CollectOptions {
+  sim::EpisodeConfig episode;
+  // Share of decisions whose actions are all rollout-labelled (needs a labeler).
+  double label_fraction = 0.0;
+};
+
+// Runs one episode on `truth` with `actor` and records it. `labeler` may be
+// null. `seed` drives the labelling draws. False with a message if the
+// episode could not start or a planner failed.
+bool CollectEpisode(const sim::GroundTruth& truth, ExplorationPlanner& actor,
+                    const CollectOptions& options, RolloutLabeler* labeler, uint64_t seed,
+                    EpisodeRecord* out, std::string* error);
+
+}  // namespace ariadne::trainer
+
+#endif  // ARIADNE_TRAINER_EPISODE_COLLECTOR_H_

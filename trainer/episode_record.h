@@ -1,0 +1,50 @@
+// What collection hands to learning: finished episodes, each state a compact
+// copy of the observation the policy saw. The narrow boundary between the two
+// (episodes in, weights out), so that collection can run elsewhere.
+#ifndef ARIADNE_TRAINER_EPISODE_RECORD_H_
+#define ARIADNE_TRAINER_EPISODE_RECORD_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ariadne/observation_builder.h"
+
+namespace ariadne::trainer {
+
+// One observation: node features, neighbour lists (k-strided, int16 node
+// indices) and the robot's node.
+struct GraphRecord {
+  int node_count = 0;
+  int current = 0;
+  std::vector<float> features;     // node_count x kNodeFeatureDim.
+  std::vector<int16_t> neighbors;  // node_count x k.
+  std::vector<uint8_t> counts;     // node_count.
+
+  // Copies the observation's graph (k = its config's k). Graphs are at most
+  // 32767 nodes, far above any observation's capacity.
+  static GraphRecord FromObservation(const ObservationBuilder& observation);
+};
+
+struct StepRecord {
+  int action = 0;      // Index in the current node's neighbour list, in [1, k).
+  float reward = 0.0f;
+  bool done = false;   // Terminal: the done rule fired (not a step-limit cut).
+  // Rollout-labelled Q of every action (k values, NaN where not labelled);
+  // empty when the step was not labelled.
+  std::vector<float> q_label;
+};
+
+struct EpisodeRecord {
+  std::string map;
+  std::vector<GraphRecord> states;  // steps.size() + 1.
+  std::vector<StepRecord> steps;
+  double length = 0.0;              // Trajectory length in cells.
+  double episode_return = 0.0;
+  bool done = false;
+  uint64_t weights_version = 0;     // The policy weights that acted.
+};
+
+}  // namespace ariadne::trainer
+
+#endif  // ARIADNE_TRAINER_EPISODE_RECORD_H_

@@ -1,0 +1,96 @@
+#include "trainer/replay_buffer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "ariadne/observation_builder.h"
+
+namespace ariadne::trainer {
+
+ReplayBuffer::ReplayBuffer(int capacity, int max_nodes, int k)
+    : capacity_(capacity), max_nodes_(max_nodes), k_(k) {
+  const size_t slots = size_t(capacity) * 2;
+  features_.assign(slots * max_nodes * kNodeFeatureDim, 0.0f);
+  neighbors_.assign(slots * max_nodes * k, 0);
+  counts_.assign(slots * max_nodes, 0);
+  node_count_.assign(slots, 0);
+  current_.assign(slots, 0);
+  action_.assign(capacity, 0);
+  reward_.assign(capacity, 0.0f);
+  done_.assign(capacity, 0);
+  q_label_.assign(size_t(capacity) * k, 0.0f);
+  labelled_.assign(capacity, 0);
+}
+
+size_t ReplayBuffer::memory_bytes() const {
+  return features_.size() * sizeof(float) + neighbors_.size() * sizeof(int16_t) + counts_.size() +
+         q_label_.size() * sizeof(float) + size_t(capacity_) * 32;
+}
+
+void ReplayBuffer::Store(int slot, const GraphRecord& graph) {
+  const int n = graph.node_count;
+  std::copy_n(graph.features.data(), size_t(n) * kNodeFeatureDim,
+              features_.data() + size_t(slot) * max_nodes_ * kNodeFeatureDim);
+  std::copy_n(graph.neighbors.data(), size_t(n) * k_,
+              neighbors_.data() + size_t(slot) * max_nodes_ * k_);
+  std::copy_n(graph.counts.data(), n, counts_.data() + size_t(slot) * max_nodes_);
+  node_count_[slot] = n;
+  current_[slot] = graph.current;
+}
+
+int ReplayBuffer::Add(const EpisodeRecord& episode) {
+  int added = 0;
+  for (size_t t = 0; t < episode.steps.size(); ++t) {
+    const GraphRecord& s = episode.states[t];
+    const GraphRecord& next = episode.states[t + 1];
+    const StepRecord& step = episode.steps[t];
+    // An action the networks cannot take (trainer/episode_collector.h) teaches nothing.
+    if (step.action <= 0 || step.action >= k_) continue;
+    if (s.node_count > max_nodes_ || next.node_count > max_nodes_) continue;
+    Store(2 * next_, s);
+    Store(2 * next_ + 1, next);
+    action_[next_] = step.action;
+    reward_[next_] = step.reward;
+    done_[next_] = step.done;
+    labelled_[next_] = !step.q_label.empty();
+    float* label = q_label_.data() + size_t(next_) * k_;
+    for (int a = 0; a < k_; ++a) {
+      label[a] = step.q_label.empty() ? std::numeric_limits<float>::quiet_NaN() : step.q_label[a];
+    }
+    next_ = (next_ + 1) % capacity_;
+    size_ = std::min(size_ + 1, capacity_);
+    ++added;
+  }
+  return added;
+}
+
+void ReplayBuffer::AppendGraph(int slot, GraphBatch* batch) const {
+  batch->Add(node_count_[slot], features_.data() + size_t(slot) * max_nodes_ * kNodeFeatureDim,
+             neighbors_.data() + size_t(slot) * max_nodes_ * k_,
+             counts_.data() + size_t(slot) * max_nodes_, k_, current_[slot]);
+}
+
+void ReplayBuffer::Sample(int count, std::mt19937_64& rng, TransitionBatch* out) const {
+  out->state.Clear(kNodeFeatureDim, k_);
+  out->next_state.Clear(kNodeFeatureDim, k_);
+  out->action.clear();
+  out->reward.clear();
+  out->done.clear();
+  out->q_label.clear();
+  out->any_labelled = false;
+  std::uniform_int_distribution<int> pick(0, size_ - 1);
+  for (int i = 0; i < count; ++i) {
+    const int t = pick(rng);
+    AppendGraph(2 * t, &out->state);
+    AppendGraph(2 * t + 1, &out->next_state);
+    out->action.push_back(action_[t]);
+    out->reward.push_back(reward_[t]);
+    out->done.push_back(done_[t]);
+    const float* label = q_label_.data() + size_t(t) * k_;
+    out->q_label.insert(out->q_label.end(), label, label + k_);
+    out->any_labelled |= labelled_[t] != 0;
+  }
+}
+
+}  // namespace ariadne::trainer

@@ -1,0 +1,63 @@
+// The replay buffer of transitions (s, a, r, done, s') in fixed memory:
+// capacity x 2 graph slots of max_nodes nodes each, taken once at
+// construction, oldest transitions overwritten first.
+#ifndef ARIADNE_TRAINER_REPLAY_BUFFER_H_
+#define ARIADNE_TRAINER_REPLAY_BUFFER_H_
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "trainer/episode_record.h"
+#include "trainer/graph_batch.h"
+
+namespace ariadne::trainer {
+
+// A sampled batch, as the learner takes it.
+struct TransitionBatch {
+  GraphBatch state;
+  GraphBatch next_state;
+  std::vector<int32_t> action;
+  std::vector<float> reward;
+  std::vector<uint8_t> done;
+  // graphs x k rollout-labelled Q (NaN where not labelled); all NaN when no
+  // transition of the batch was labelled.
+  std::vector<float> q_label;
+  bool any_labelled = false;
+};
+
+class ReplayBuffer {
+ public:
+  ReplayBuffer(int capacity, int max_nodes, int k);
+
+  // Adds every transition of `episode` whose action the networks can take and
+  // whose graphs fit max_nodes; returns how many.
+  int Add(const EpisodeRecord& episode);
+  int size() const { return size_; }
+  int capacity() const { return capacity_; }
+  size_t memory_bytes() const;
+  // `count` transitions drawn uniformly with replacement.
+  void Sample(int count, std::mt19937_64& rng, TransitionBatch* out) const;
+
+ private:
+  void Store(int slot, const GraphRecord& graph);
+  void AppendGraph(int slot, GraphBatch* batch) const;
+
+  int capacity_, max_nodes_, k_;
+  int size_ = 0;
+  int next_ = 0;
+  // Graph slot 2 t holds transition t's state, 2 t + 1 its next state.
+  std::vector<float> features_;
+  std::vector<int16_t> neighbors_;
+  std::vector<uint8_t> counts_;
+  std::vector<int32_t> node_count_, current_;
+  std::vector<int32_t> action_;
+  std::vector<float> reward_;
+  std::vector<uint8_t> done_;
+  std::vector<float> q_label_;  // capacity x k.
+  std::vector<uint8_t> labelled_;
+};
+
+}  // namespace ariadne::trainer
+
+#endif  // ARIADNE_TRAINER_REPLAY_BUFFER_H_

@@ -1,0 +1,104 @@
+#include "trainer/train_config.h"
+
+#include <nlohmann/json.hpp>
+
+namespace ariadne::trainer {
+
+std::string TrainConfig::ToJson() const {
+  nlohmann::json levels_json = nlohmann::json::array();
+  for (const sim::MapLevel level : levels) levels_json.push_back(sim::MapLevelName(level));
+  const nlohmann::json j = {
+      {"name", name},
+      {"network",
+       {{"input_dim", network.input_dim},
+        {"embedding_dim", network.embedding_dim},
+        {"heads", network.heads},
+        {"encoder_layers", network.encoder_layers},
+        {"decoder_layers", network.decoder_layers},
+        {"feed_forward_dim", network.feed_forward_dim},
+        {"k", network.k},
+        {"max_nodes", network.max_nodes},
+        {"tanh_clip", network.tanh_clip}}},
+      {"sac",
+       {{"batch_size", sac.batch_size},
+        {"policy_learning_rate", sac.policy_learning_rate},
+        {"critic_learning_rate", sac.critic_learning_rate},
+        {"alpha_learning_rate", sac.alpha_learning_rate},
+        {"initial_log_alpha", sac.initial_log_alpha},
+        {"target_entropy_scale", sac.target_entropy_scale},
+        {"gamma", sac.gamma},
+        {"target_update_interval", sac.target_update_interval},
+        {"policy_clip_norm", sac.policy_clip_norm},
+        {"critic_clip_norm", sac.critic_clip_norm},
+        {"clone_learning_rate", sac.clone_learning_rate}}},
+      {"replay_capacity", replay_capacity},
+      {"warmup_steps", warmup_steps},
+      {"updates_per_episode", updates_per_episode},
+      {"levels", levels_json},
+      {"generated_fraction", generated_fraction},
+      {"expert", expert},
+      {"clone_episodes", clone_episodes},
+      {"clone_iterations", clone_iterations},
+      {"label_fraction", label_fraction},
+      {"base_planner", base_planner},
+      {"eval_interval_episodes", eval_interval_episodes},
+      {"eval_maps", eval_maps},
+      {"checkpoint_interval_seconds", checkpoint_interval_seconds},
+      {"max_episodes", max_episodes}};
+  return j.dump();
+}
+
+std::vector<std::string> TrainConfigNames() { return {"paper", "fast", "smoke"}; }
+
+bool TrainConfigByName(const std::string& name, TrainConfig* out) {
+  TrainConfig c;
+  c.name = name;
+  if (name == "paper") {
+    // Everything as published; the levers off.
+  } else if (name == "fast") {
+    c.network.embedding_dim = 64;
+    c.network.heads = 4;  // Head dim 16, the runtime's fast attention path.
+    c.network.encoder_layers = 3;
+    c.network.feed_forward_dim = 256;
+    c.sac.batch_size = 64;
+    c.sac.policy_learning_rate = 1e-4;
+    c.sac.critic_learning_rate = 1e-4;
+    c.sac.clone_learning_rate = 3e-4;
+    c.warmup_steps = 500;
+    c.updates_per_episode = 8;
+    c.generated_fraction = 0.3;
+    c.clone_episodes = 300;
+    c.clone_iterations = 3000;
+    c.label_fraction = 0.2;
+    c.eval_interval_episodes = 50;
+    c.eval_maps = 20;
+    c.default_hours = 4.0;
+  } else if (name == "smoke") {
+    c.network.embedding_dim = 16;
+    c.network.heads = 2;
+    c.network.encoder_layers = 1;
+    c.network.feed_forward_dim = 32;
+    c.sac.batch_size = 16;
+    c.sac.policy_learning_rate = 1e-4;
+    c.sac.critic_learning_rate = 1e-4;
+    c.replay_capacity = 2000;
+    c.warmup_steps = 64;
+    c.updates_per_episode = 2;
+    c.levels = {sim::MapLevel::kEasy, sim::MapLevel::kMedium};
+    c.generated_fraction = 0.5;
+    c.clone_episodes = 4;
+    c.clone_iterations = 20;
+    c.label_fraction = 0.05;
+    c.eval_interval_episodes = 10;
+    c.eval_maps = 3;
+    c.checkpoint_interval_seconds = 20;
+    c.default_hours = 4.0 / 60.0;
+    c.max_episodes = 24;
+  } else {
+    return false;
+  }
+  *out = c;
+  return true;
+}
+
+}  // namespace ariadne::trainer

@@ -1,0 +1,563 @@
+#include "trainer/training_run.h"
+
+#include <Eigen/Core>
+#include <omp.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "ariadne/sim/episode_runner.h"
+#include "model_io/model_writer.h"
+#include "tools/common/planner_registry.h"
+#include "trainer/checkpoint.h"
+#include "trainer/episode_collector.h"
+#include "trainer/learning_curve.h"
+#include "trainer/map_source.h"
+#include "trainer/parameters.h"
+#include "trainer/replay_buffer.h"
+#include "trainer/rollout_labeler.h"
+
+#ifndef ARIADNE_VERSION
+#define ARIADNE_VERSION "unknown"
+#endif
+#ifndef ARIADNE_GIT_COMMIT
+#define ARIADNE_GIT_COMMIT "unknown"
+#endif
+
+namespace ariadne::trainer {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr int kSensorRange = 80;  // reference-setting.md, "Belief".
+constexpr char kCsvHeader[] =
+    "kind,episodes,decisions,iterations,hours,return,length,done,alpha,entropy,policy_loss,"
+    "critic_loss,mean_q,decisions_per_s,iterations_per_s,clone_loss";
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string WithExtension(const std::string& path, const char* extension) {
+  return std::filesystem::path(path).replace_extension(extension).string();
+}
+
+std::string FormatDuration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = long(seconds);
+  char text[32];
+  std::snprintf(text, sizeof text, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  return text;
+}
+
+// The expert's return-to-go as the label of each taken action (the warm start's critic targets).
+void LabelReturnsToGo(EpisodeRecord* episode, int k) {
+  double to_go = 0.0;
+  for (int t = int(episode->steps.size()) - 1; t >= 0; --t) {
+    StepRecord& step = episode->steps[t];
+    to_go += step.reward;
+    if (step.action <= 0) continue;
+    step.q_label.assign(k, std::numeric_limits<float>::quiet_NaN());
+    step.q_label[step.action] = float(to_go);
+  }
+}
+
+// Running means for the progress line and the log.
+struct Window {
+  double episodes = 0, returns = 0, lengths = 0, done = 0, decisions = 0;
+  double collect_seconds = 0, iterations = 0, learn_seconds = 0;
+  SacStats stats;  // The last iteration's.
+  void Reset() { *this = Window{}; }
+};
+
+class Trainer {
+ public:
+  explicit Trainer(const TrainOptions& options)
+      : options_(options),
+        config_(options.config),
+        sac_(config_.network, config_.sac, options.seed),
+        replay_(config_.replay_capacity, config_.network.max_nodes, config_.network.k),
+        rng_(options.seed) {}
+
+  TrainOutcome Run(std::string* error);
+
+ private:
+  TrainOutcome Setup(std::string* error);
+  bool WarmStart(std::string* error);
+  bool TrainLoop(std::string* error);
+  bool CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, EpisodeRecord* out,
+                  std::string* error) const;
+  bool PublishSnapshot(std::string* error);
+  std::shared_ptr<const PolicySnapshot> snapshot() const;
+  void Learn(const EpisodeRecord& episode);
+  bool Evaluate(std::string* error);
+  bool SaveCheckpoint(std::string* error);
+  bool WriteModel(std::string* error);
+  void LogRow(const char* kind, double ret, double length, double done, double clone_loss);
+  void PrintProgress();
+  bool TimeLeft() const;
+
+  TrainOptions options_;
+  TrainConfig config_;
+  DiscreteSac sac_;
+  ReplayBuffer replay_;
+  std::mt19937_64 rng_;
+  MapSource maps_;
+  std::vector<std::shared_ptr<const sim::GroundTruth>> eval_maps_;
+  sim::EpisodeConfig train_episode_, eval_episode_;
+  TrainingProgress progress_;
+  Clock::time_point start_;
+  double seconds_before_ = 0.0;  // Training time of earlier runs (from the checkpoint).
+  Clock::time_point last_checkpoint_, last_progress_;
+  std::ofstream csv_;
+  std::vector<CurveRow> curve_;
+  Window window_;
+  std::string last_eval_;
+  mutable std::mutex snapshot_mutex_;
+  std::shared_ptr<const PolicySnapshot> snapshot_;
+  uint64_t snapshot_version_ = 0;
+  TransitionBatch batch_;
+};
+
+TrainOutcome Trainer::Setup(std::string* error) {
+  if (!maps_.Load(options_.train_maps, 0, config_.levels,
+                  options_.train_maps.empty() ? 1.0 : config_.generated_fraction, error)) {
+    return TrainOutcome::kBadInput;
+  }
+  if (!options_.eval_maps.empty() &&
+      !LoadMapFolder(options_.eval_maps, config_.eval_maps, &eval_maps_, error)) {
+    return TrainOutcome::kBadInput;
+  }
+  train_episode_.done_rule = sim::DoneRule::kTraining;
+  eval_episode_.done_rule = sim::DoneRule::kTesting;
+  if (!options_.resume.empty()) {
+    Checkpoint checkpoint;
+    if (!ReadCheckpoint(options_.resume, &checkpoint, &sac_, error)) return TrainOutcome::kBadInput;
+    if (checkpoint.config_name != config_.name) {
+      *error = "checkpoint " + options_.resume + " was made with config '" +
+               checkpoint.config_name + "', not '" + config_.name + "'";
+      return TrainOutcome::kBadInput;
+    }
+    std::istringstream(checkpoint.rng) >> rng_;
+    progress_ = checkpoint.progress;
+    seconds_before_ = progress_.seconds;
+  }
+  // The log goes on where the checkpoint left it; rows after the checkpoint
+  // (work that was lost) are dropped so that the curve does not double back.
+  std::vector<std::string> kept;
+  if (!options_.resume.empty()) {
+    std::ifstream in(options_.log_csv);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      CurveRow row;
+      std::istringstream fields(line);
+      std::string cell;
+      std::vector<std::string> cells;
+      while (std::getline(fields, cell, ',')) cells.push_back(cell);
+      if (cells.size() < 10 || std::stod(cells[1]) > double(progress_.episodes)) continue;
+      row.kind = cells[0];
+      row.episodes = std::stod(cells[1]);
+      row.length = std::stod(cells[6]);
+      row.alpha = std::stod(cells[8]);
+      row.entropy = std::stod(cells[9]);
+      curve_.push_back(row);
+      kept.push_back(line);
+    }
+  }
+  csv_.open(options_.log_csv, std::ios::trunc);
+  if (!csv_) {
+    *error = "cannot write the log " + options_.log_csv;
+    return TrainOutcome::kBadInput;
+  }
+  csv_ << kCsvHeader << "\n";
+  for (const std::string& line : kept) csv_ << line << "\n";
+  csv_.flush();
+  return TrainOutcome::kOk;
+}
+
+bool Trainer::TimeLeft() const {
+  const int max_episodes = options_.max_episodes >= 0 ? options_.max_episodes : config_.max_episodes;
+  const double hours = options_.hours > 0 ? options_.hours : config_.default_hours;
+  if (max_episodes > 0 && progress_.episodes >= max_episodes) return false;
+  return SecondsSince(start_) < hours * 3600.0;
+}
+
+std::shared_ptr<const PolicySnapshot> Trainer::snapshot() const {
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  return snapshot_;
+}
+
+bool Trainer::PublishSnapshot(std::string* error) {
+  auto next = std::make_shared<PolicySnapshot>();
+  if (!next->Build(config_.network, train_episode_.observation, kSensorRange, sac_.state().policy,
+                   ++snapshot_version_, error)) {
+    return false;
+  }
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  snapshot_ = std::move(next);
+  return true;
+}
+
+bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, EpisodeRecord* out,
+                         std::string* error) const {
+  const auto truth = maps_.Draw(rng);
+  auto actor = snapshot.MakePlanner(/*greedy=*/false, rng(), error);
+  if (actor == nullptr) return false;
+  std::unique_ptr<ExplorationPlanner> base;
+  std::unique_ptr<RolloutLabeler> labeler;
+  if (config_.label_fraction > 0.0) {
+    const ObservationConfig& obs = train_episode_.observation;
+    base = config_.base_planner == "policy"
+               ? std::unique_ptr<ExplorationPlanner>(snapshot.MakePlanner(true, 0, error))
+               : tools::MakePlanner(config_.base_planner, nullptr, obs.max_nodes, obs.k, rng(),
+                                    error);
+    if (base == nullptr) return false;
+    labeler = std::make_unique<RolloutLabeler>(base.get(), config_.network.k);
+  }
+  CollectOptions collect;
+  collect.episode = train_episode_;
+  collect.label_fraction = config_.label_fraction;
+  if (!CollectEpisode(*truth, *actor, collect, labeler.get(), rng(), out, error)) return false;
+  out->weights_version = snapshot.version();
+  return true;
+}
+
+void Trainer::Learn(const EpisodeRecord& episode) {
+  replay_.Add(episode);
+  ++progress_.episodes;
+  progress_.decisions += int64_t(episode.steps.size());
+  window_.episodes += 1;
+  window_.returns += episode.episode_return;
+  window_.lengths += episode.length;
+  window_.done += episode.done ? 1 : 0;
+  window_.decisions += double(episode.steps.size());
+  if (replay_.size() < config_.warmup_steps) return;
+  const Clock::time_point start = Clock::now();
+  for (int i = 0; i < config_.updates_per_episode; ++i) {
+    replay_.Sample(config_.sac.batch_size, rng_, &batch_);
+    window_.stats = sac_.Update(batch_);
+    ++progress_.iterations;
+  }
+  window_.iterations += config_.updates_per_episode;
+  window_.learn_seconds += SecondsSince(start);
+}
+
+void Trainer::LogRow(const char* kind, double ret, double length, double done, double clone_loss) {
+  const SacStats& s = window_.stats;
+  const double hours = (seconds_before_ + SecondsSince(start_)) / 3600.0;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%s,%lld,%lld,%lld,%.4f,%.4f,%.2f,%.3f,%.5f,%.4f,%.5f,%.5f,%.4f,%.2f,%.3f,%.5f",
+                kind, (long long)progress_.episodes, (long long)progress_.decisions,
+                (long long)progress_.iterations, hours, ret, length, done, sac_.alpha(), s.entropy,
+                s.policy_loss, s.critic_loss, s.mean_q,
+                window_.collect_seconds > 0 ? window_.decisions / window_.collect_seconds : 0.0,
+                window_.learn_seconds > 0 ? window_.iterations / window_.learn_seconds : 0.0,
+                clone_loss);
+  csv_ << line << "\n";
+  csv_.flush();
+  curve_.push_back({kind, double(progress_.episodes), length, sac_.alpha(), s.entropy});
+}
+
+void Trainer::PrintProgress() {
+  if (options_.quiet || window_.episodes == 0) return;
+  const double elapsed = SecondsSince(start_);
+  const double hours = options_.hours > 0 ? options_.hours : config_.default_hours;
+  const int max_episodes = options_.max_episodes >= 0 ? options_.max_episodes : config_.max_episodes;
+  double eta = hours * 3600.0 - elapsed;
+  if (max_episodes > 0 && progress_.episodes > 0) {
+    const double per_episode = elapsed / double(std::max<int64_t>(1, progress_.episodes));
+    eta = std::min(eta, per_episode * double(max_episodes - progress_.episodes));
+  }
+  std::printf(
+      "[%s] ep %lld | %.0f dec/s | %.2f it/s | return %.2f | length %.0f | done %.0f%% | "
+      "alpha %.4f | entropy %.3f | %s| ETA %s\n",
+      FormatDuration(elapsed).c_str(), (long long)progress_.episodes,
+      window_.collect_seconds > 0 ? window_.decisions / window_.collect_seconds : 0.0,
+      window_.learn_seconds > 0 ? window_.iterations / window_.learn_seconds : 0.0,
+      window_.returns / window_.episodes, window_.lengths / window_.episodes,
+      100.0 * window_.done / window_.episodes, sac_.alpha(), window_.stats.entropy,
+      last_eval_.c_str(), FormatDuration(eta).c_str());
+  std::fflush(stdout);
+}
+
+bool Trainer::Evaluate(std::string* error) {
+  if (eval_maps_.empty()) return true;
+  const auto snap = snapshot();
+  auto planner = snap->MakePlanner(/*greedy=*/true, 0, error);
+  if (planner == nullptr) return false;
+  double length = 0.0, done = 0.0;
+  for (const auto& truth : eval_maps_) {
+    sim::Episode episode;
+    Status s = episode.Reset(*truth, eval_episode_);
+    if (s.ok()) s = sim::RunEpisode(episode, *planner);
+    if (!s.ok()) {
+      *error = "evaluation on " + truth->name + ": " + s.message();
+      return false;
+    }
+    length += episode.travel_distance();
+    done += episode.done() ? 1.0 : 0.0;
+  }
+  length /= double(eval_maps_.size());
+  done /= double(eval_maps_.size());
+  char text[96];
+  std::snprintf(text, sizeof text, "dev %.1f (%.0f%% done) ", length, 100.0 * done);
+  last_eval_ = text;
+  LogRow("eval", 0.0, length, done, 0.0);
+  return true;
+}
+
+bool Trainer::SaveCheckpoint(std::string* error) {
+  Checkpoint checkpoint;
+  checkpoint.config_name = config_.name;
+  checkpoint.config_json = config_.ToJson();
+  checkpoint.seed = options_.seed;
+  checkpoint.progress = progress_;
+  checkpoint.progress.seconds = seconds_before_ + SecondsSince(start_);
+  std::ostringstream rng;
+  rng << rng_;
+  checkpoint.rng = rng.str();
+  last_checkpoint_ = Clock::now();
+  return WriteCheckpoint(options_.checkpoint, checkpoint, sac_, error);
+}
+
+bool Trainer::WarmStart(std::string* error) {
+  if (config_.clone_episodes <= 0 || progress_.clone_done) return true;
+  const ObservationConfig& obs = train_episode_.observation;
+  CollectOptions collect;
+  collect.episode = train_episode_;
+  double lengths = 0.0;
+  const Clock::time_point start = Clock::now();
+  for (int e = 0; e < config_.clone_episodes; ++e) {
+    auto expert = tools::MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng_(), error);
+    if (expert == nullptr) return false;
+    EpisodeRecord episode;
+    if (!CollectEpisode(*maps_.Draw(rng_), *expert, collect, nullptr, rng_(), &episode, error)) {
+      return false;
+    }
+    LabelReturnsToGo(&episode, config_.network.k);
+    replay_.Add(episode);
+    lengths += episode.length;
+  }
+  if (!options_.quiet) {
+    std::printf("warm start: %d %s episodes (mean length %.1f) in %.1f s, %d transitions\n",
+                config_.clone_episodes, config_.expert.c_str(), lengths / config_.clone_episodes,
+                SecondsSince(start), replay_.size());
+  }
+  double clone_loss = 0.0;
+  for (int i = 1; i <= config_.clone_iterations; ++i) {
+    replay_.Sample(config_.sac.batch_size, rng_, &batch_);
+    clone_loss = sac_.CloneStep(batch_.state, batch_.action);
+    window_.stats = sac_.Update(batch_, /*update_policy=*/false);
+    if (i % 100 == 0 || i == config_.clone_iterations) {
+      LogRow("clone", 0.0, lengths / config_.clone_episodes, 0.0, clone_loss);
+      if (!options_.quiet) {
+        std::printf("[%s] clone %d/%d | -log pi(expert) %.4f | critic loss %.4f\n",
+                    FormatDuration(SecondsSince(start_)).c_str(), i, config_.clone_iterations,
+                    clone_loss, window_.stats.critic_loss);
+        std::fflush(stdout);
+      }
+    }
+  }
+  progress_.clone_done = true;
+  window_.Reset();
+  if (!PublishSnapshot(error) || !Evaluate(error)) return false;
+  return SaveCheckpoint(error);
+}
+
+// Collection in worker threads: each draws maps and seeds from its own
+// generator and runs the latest snapshot; finished episodes queue up for the learner.
+class WorkerPool {
+ public:
+  using Collect = std::function<bool(std::mt19937_64&, EpisodeRecord*, std::string*)>;
+  WorkerPool(int workers, uint64_t seed, Collect collect) : collect_(std::move(collect)) {
+    for (int w = 0; w < workers; ++w) {
+      threads_.emplace_back([this, w, seed] { Work(seed + 7919 * uint64_t(w + 1)); });
+    }
+  }
+  ~WorkerPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+  // The next finished episode; false (with the message) if a worker failed.
+  bool Next(EpisodeRecord* out, double* seconds, std::string* error) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return !queue_.empty() || !error_.empty(); });
+    if (!error_.empty()) {
+      *error = error_;
+      return false;
+    }
+    *out = std::move(queue_.front().first);
+    *seconds = queue_.front().second;
+    queue_.pop_front();
+    changed_.notify_all();
+    return true;
+  }
+
+ private:
+  void Work(uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    for (;;) {
+      EpisodeRecord episode;
+      std::string error;
+      const Clock::time_point start = Clock::now();
+      const bool ok = collect_(rng, &episode, &error);
+      const double seconds = SecondsSince(start);
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (!ok) {
+        error_ = error;
+        changed_.notify_all();
+        return;
+      }
+      changed_.wait(lock, [this] { return stop_ || queue_.size() < 2 * threads_.size(); });
+      if (stop_) return;
+      queue_.emplace_back(std::move(episode), seconds);
+      changed_.notify_all();
+    }
+  }
+
+  Collect collect_;
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::pair<EpisodeRecord, double>> queue_;
+  std::string error_;
+  bool stop_ = false;
+};
+
+bool Trainer::TrainLoop(std::string* error) {
+  std::unique_ptr<WorkerPool> pool;
+  if (options_.threads > 1) {
+    pool = std::make_unique<WorkerPool>(
+        options_.threads - 1, rng_(),
+        [this](std::mt19937_64& rng, EpisodeRecord* out, std::string* e) {
+          return CollectOne(*snapshot(), rng, out, e);
+        });
+  }
+  while (TimeLeft()) {
+    EpisodeRecord episode;
+    double seconds = 0.0;
+    if (pool != nullptr) {
+      if (!pool->Next(&episode, &seconds, error)) return false;
+    } else {
+      const Clock::time_point start = Clock::now();
+      if (!CollectOne(*snapshot(), rng_, &episode, error)) return false;
+      seconds = SecondsSince(start);
+    }
+    window_.collect_seconds += seconds;
+    Learn(episode);
+    LogRow("train", episode.episode_return, episode.length, episode.done ? 1.0 : 0.0, 0.0);
+    if (!PublishSnapshot(error)) return false;
+    if (config_.eval_interval_episodes > 0 &&
+        progress_.episodes % config_.eval_interval_episodes == 0 && !Evaluate(error)) {
+      return false;
+    }
+    if (SecondsSince(last_progress_) >= 10.0) {
+      PrintProgress();
+      window_.Reset();
+      last_progress_ = Clock::now();
+    }
+    if (SecondsSince(last_checkpoint_) >= config_.checkpoint_interval_seconds &&
+        !SaveCheckpoint(error)) {
+      return false;
+    }
+  }
+  PrintProgress();
+  return true;
+}
+
+bool Trainer::WriteModel(std::string* error) {
+  model_io::Provenance provenance;
+  provenance.trainer_version = std::string("ariadne-train ") + ARIADNE_VERSION + " (" +
+                               ARIADNE_GIT_COMMIT + ")";
+  provenance.config = config_.ToJson();
+  provenance.seed = options_.seed;
+  provenance.steps = uint64_t(progress_.iterations);
+  provenance.created = model_io::IsoTimestampNow();
+  char data[256];
+  std::snprintf(data, sizeof data, "%s; generated %s maps (fraction %.2f); %lld episodes; %.3f h",
+                options_.train_maps.empty() ? "no map folder" : options_.train_maps.c_str(),
+                "easy/medium/complex", config_.generated_fraction, (long long)progress_.episodes,
+                (seconds_before_ + SecondsSince(start_)) / 3600.0);
+  provenance.data = data;
+  provenance.evaluation = last_eval_;
+  provenance.source = "ariadne-train --config " + config_.name;
+  const NetworkConfig& n = config_.network;
+  std::vector<uint8_t> bytes;
+  if (!model_io::BuildModelFile(
+          n, train_episode_.observation, kSensorRange,
+          ToNamedTensors(ParameterLayout(n, NetworkRole::kPolicy), sac_.state().policy),
+          ToNamedTensors(ParameterLayout(n, NetworkRole::kCritic), sac_.state().critic1),
+          provenance, &bytes, error)) {
+    return false;
+  }
+  return model_io::WriteFileBytes(options_.out_model, bytes, error);
+}
+
+TrainOutcome Trainer::Run(std::string* error) {
+  start_ = last_checkpoint_ = last_progress_ = Clock::now();
+  if (const TrainOutcome o = Setup(error); o != TrainOutcome::kOk) return o;
+  // One learner thread when workers collect beside it; else all of them.
+  const int learner_threads = options_.threads > 1 ? 1 : options_.threads;
+  omp_set_num_threads(learner_threads);
+  Eigen::setNbThreads(learner_threads);
+  if (!options_.quiet) {
+    std::printf("ariadne-train: config %s, seed %llu, %d thread(s), %d training maps%s, "
+                "%d dev maps; %zu policy + 2 x %zu critic parameters%s\n",
+                config_.name.c_str(), (unsigned long long)options_.seed, options_.threads,
+                maps_.loaded_count(), config_.generated_fraction > 0 ? " + generated" : "",
+                int(eval_maps_.size()), sac_.state().policy.size(), sac_.state().critic1.size(),
+                options_.resume.empty() ? "" : ", resumed");
+  }
+  if (!PublishSnapshot(error) || !WarmStart(error) || !TrainLoop(error) || !Evaluate(error) ||
+      !SaveCheckpoint(error) || !WriteModel(error)) {
+    return TrainOutcome::kFailed;
+  }
+  std::vector<std::pair<std::string, double>> reference;
+  if (!WriteLearningCurves(options_.curve_png, "ariadne-train --config " + config_.name, curve_,
+                           reference, error)) {
+    return TrainOutcome::kFailed;
+  }
+  if (!options_.quiet) {
+    std::printf("wrote %s (%lld episodes, %lld iterations, %.3f h in all), %s, %s, %s\n",
+                options_.out_model.c_str(), (long long)progress_.episodes,
+                (long long)progress_.iterations, (seconds_before_ + SecondsSince(start_)) / 3600.0,
+                options_.checkpoint.c_str(), options_.log_csv.c_str(),
+                options_.curve_png.c_str());
+  }
+  return TrainOutcome::kOk;
+}
+
+}  // namespace
+
+TrainOutcome RunTraining(const TrainOptions& options, std::string* error) {
+  TrainOptions resolved = options;
+  if (resolved.checkpoint.empty()) resolved.checkpoint = resolved.out_model + ".ckpt";
+  if (resolved.log_csv.empty()) resolved.log_csv = WithExtension(resolved.out_model, ".csv");
+  if (resolved.curve_png.empty()) resolved.curve_png = WithExtension(resolved.out_model, ".png");
+  if (resolved.threads < 1) {
+    *error = "threads must be at least 1";
+    return TrainOutcome::kBadInput;
+  }
+  Trainer trainer(resolved);
+  return trainer.Run(error);
+}
+
+}  // namespace ariadne::trainer

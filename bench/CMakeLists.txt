@@ -6,10 +6,11 @@ add_executable(ariadne-bench
   observation_bench.cc
   planner_bench.cc
   recorded_episode.cc
+  trainer_bench.cc
 )
 # runtime/src for the private kernel header the GEMM benchmark calls.
 target_include_directories(ariadne-bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/runtime/src)
-target_link_libraries(ariadne-bench PRIVATE ariadne::tools_common benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(ariadne-bench PRIVATE ariadne::tools_common ariadne::trainer benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(ariadne-bench PRIVATE ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}")
 target_compile_options(ariadne-bench PRIVATE -Wall -Wextra)
 

@@ -56,7 +56,8 @@ SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
   critic1_net_.Forward(state_.critic1, batch.state, q1_);
   critic2_net_.Forward(state_.critic2, batch.state, q2_);
   const std::vector<uint8_t>& mask = policy_net_.mask();
-  stats.flops = 2.0 * 3.0 * (policy_net_.forward_flops() + 2.0 * critic1_net_.forward_flops());
+  // Backward costs about twice the forward pass: 3x for each trained network.
+  stats.flops = 3.0 * (policy_net_.forward_flops() + 2.0 * critic1_net_.forward_flops());
 
   // Policy: follow min(Q1, Q2).
   q_min_.resize(outputs);
@@ -84,7 +85,7 @@ SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
   policy_net_.Forward(state_.policy, batch.next_state, next_logp_);
   target_net_.Forward(state_.target1, batch.next_state, next_q1_);
   target_net_.Forward(state_.target2, batch.next_state, next_q2_);
-  stats.flops += 2.0 * (policy_net_.forward_flops() + 2.0 * target_net_.forward_flops());
+  stats.flops += policy_net_.forward_flops() + 2.0 * target_net_.forward_flops();
   const std::vector<uint8_t>& next_mask = policy_net_.mask();
   std::vector<float>& target = target_;
   target.assign(outputs, 0.0f);

@@ -47,7 +47,7 @@ struct SacStats {
   double mean_q = 0.0;       // Mean Q of the taken actions (first critic).
   double policy_grad_norm = 0.0;
   double critic_grad_norm = 0.0;
-  double flops = 0.0;        // Multiply-adds x 2 of the iteration, forward and backward.
+  double flops = 0.0;        // Floating-point operations of the iteration (2 per multiply-add).
 };
 
 class DiscreteSac {

@@ -15,10 +15,15 @@ namespace {
 // threads' start costs more than the work.
 constexpr int kParallelNodes = 2048;
 
-// Grows `v` to at least `n` values (never shrinks its memory) and returns its data.
+// Grows `v` to at least `n` values and returns its data. The old values are
+// not kept, and it grows with headroom, so that batches of varying size stop
+// reallocating soon (fresh memory page-faults expensively).
 template <typename T>
 T* Grow(std::vector<T>& v, size_t n) {
-  if (v.size() < n) v.resize(n);
+  if (v.size() < n) {
+    v.clear();
+    v.resize(n + n / 4);
+  }
   return v.data();
 }
 

@@ -68,7 +68,8 @@ class TrainableNetwork {
   // published quirk), and the batch-wide node of each action.
   const std::vector<uint8_t>& mask() const { return mask_; }
   const std::vector<int32_t>& action_nodes() const { return action_nodes_; }
-  // Multiply-adds of the last Forward() (Backward() is about twice that).
+  // Floating-point operations (2 per multiply-add) of the last Forward();
+  // Backward() is about twice that.
   double forward_flops() const { return forward_flops_; }
 
  private:

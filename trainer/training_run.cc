@@ -23,6 +23,7 @@
 #include "tools/common/planner_registry.h"
 #include "trainer/checkpoint.h"
 #include "trainer/episode_collector.h"
+#include "trainer/heap_settings.h"
 #include "trainer/learning_curve.h"
 #include "trainer/map_source.h"
 #include "trainer/parameters.h"
@@ -548,6 +549,7 @@ TrainOutcome Trainer::Run(std::string* error) {
 }  // namespace
 
 TrainOutcome RunTraining(const TrainOptions& options, std::string* error) {
+  KeepFreedMemory();
   TrainOptions resolved = options;
   if (resolved.checkpoint.empty()) resolved.checkpoint = resolved.out_model + ".ckpt";
   if (resolved.log_csv.empty()) resolved.log_csv = WithExtension(resolved.out_model, ".csv");

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libflatbuffers-dev flatbuffers-compiler
   libopencv-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev
 )
 missing=()
 for p in "${packages[@]}"; do

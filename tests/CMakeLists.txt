@@ -17,9 +17,10 @@ add_executable(ariadne_tests
   sim/lidar_test.cc
   sim/map_generator_test.cc
   sim/map_png_test.cc
-  tools/cli_parse_test.cc
+  tools/cli_test.cc
   tools/eval_cli_test.cc
   tools/explore_cli_test.cc
+  tools/mapgen_cli_test.cc
   tools/model_tool_test.cc
   model_io/model_writer_test.cc
   model_io/pth_reader_test.cc

@@ -1,8 +1,9 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
 
 add_library(ariadne_tools_common
-  common/cli_parse.cc
+  common/cli.cc
   common/planner_registry.cc
   common/render.cc
   common/trace_json.cc
@@ -11,7 +12,8 @@ add_library(ariadne::tools_common ALIAS ariadne_tools_common)
 target_include_directories(ariadne_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(ariadne_tools_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(ariadne_tools_common
-  PUBLIC ariadne::sim ariadne::runtime ariadne::model_io nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  PUBLIC ariadne::sim ariadne::runtime ariadne::model_io nlohmann_json::nlohmann_json CLI11::CLI11
+         ${OpenCV_LIBS})
 target_compile_options(ariadne_tools_common PRIVATE -Wall -Wextra)
 
 add_executable(ariadne-eval eval/main.cc)
@@ -23,7 +25,7 @@ target_link_libraries(ariadne-explore PRIVATE ariadne::tools_common)
 target_compile_options(ariadne-explore PRIVATE -Wall -Wextra)
 
 add_executable(ariadne-mapgen mapgen/main.cc)
-target_link_libraries(ariadne-mapgen PRIVATE ariadne::sim)
+target_link_libraries(ariadne-mapgen PRIVATE ariadne::tools_common)
 target_compile_options(ariadne-mapgen PRIVATE -Wall -Wextra)
 
 add_executable(ariadne-model model/main.cc)

@@ -54,9 +54,10 @@ TEST_F(ExploreCliTest, UsageErrorsExitWithTwo) {
       {"--generate hard", "--generate: 'hard'"},
       {"--map a.png --seed 3", "--seed needs --generate"},
       {"--generate easy --seed -1", "--seed:"},
-      {"--generate easy --bogus", "unknown argument '--bogus'"},
-      {"--generate easy --max-steps", "--max-steps needs a value"},
-      {"--generate easy --max-steps 0", "--max-steps: must be at least 1"},
+      {"--generate easy --bogus", "The following argument was not expected: --bogus"},
+      {"--generate easy --max-steps", "--max-steps: 1 required"},
+      {"--generate easy --max-steps 0", "--max-steps: Value 0 not in range 1 to 100000"},
+      {"--generate easy --max-steps 100001", "--max-steps: Value 100001 not in range 1 to 100000"},
       {"--generate easy --max-steps 5x", "--max-steps: '5x'"},
       {"--generate easy --planner greedy", "--planner: 'greedy' is not a planner (nearest, "},
       {"--generate easy --planner nbvp --model m.ariadne", "--planner ariadne needs --model"},
@@ -67,7 +68,7 @@ TEST_F(ExploreCliTest, UsageErrorsExitWithTwo) {
       {"--generate easy --frames d --video v.mp4", "--frames and --video exclude each other"},
       {"--generate easy --video v.mkv", "--video: 'v.mkv' is not .mp4 or .avi"},
       {"--generate easy --done-rule never", "--done-rule: 'never'"},
-      {"--generate easy --quiet=1", "--quiet takes no value"},
+      {"--generate easy --quiet=1", "quiet was given a disallowed flag override"},
   };
   for (const auto& c : cases) {
     const CliResult r = Run(c.args);

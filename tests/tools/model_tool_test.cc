@@ -115,7 +115,14 @@ TEST_F(ModelToolTest, BadCommandLinesExitWith2) {
   EXPECT_EQ(Run("import --pth a.pth --policy-weights b.json --out m.ariadne").exit_code, 2);
   const CliResult r = Run("validate --fast m.ariadne");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(Contains(r.err, "unknown option '--fast'"));
+  EXPECT_TRUE(Contains(r.err, "The following argument was not expected: --fast"));
+  // Range- and type-checked values.
+  EXPECT_EQ(Run("init --seed -1 --out m.ariadne").exit_code, 2);
+  EXPECT_EQ(Run("init --seed 3 --out ''").exit_code, 2);
+  EXPECT_EQ(Run("init --seed 3 --seed 4 --out m.ariadne").exit_code, 2);
+  EXPECT_EQ(Run("inspect a.ariadne b.ariadne").exit_code, 2);
+  EXPECT_EQ(Run("init --help").exit_code, 0);
+  EXPECT_EQ(Run("help").exit_code, 0);
   EXPECT_EQ(Run("--help").exit_code, 0);
 }
 

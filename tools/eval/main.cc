@@ -23,6 +23,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -41,7 +42,7 @@
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_png.h"
 #include "model_io/model_writer.h"
-#include "tools/common/cli_parse.h"
+#include "tools/common/cli.h"
 #include "tools/common/planner_registry.h"
 #include "tools/common/render.h"
 #include "tools/common/tool_main.h"
@@ -75,13 +76,12 @@ constexpr char kUsage[] =
 struct Options {
   std::string maps_dir;
   std::vector<std::string> planners;
-  std::string model_path;
+  EpisodeOptions episode;  // --model, --max-steps.
   int threads = 0;
   uint64_t seed = 1;
   std::string csv_path;
   std::string plot_path;
   std::optional<int> max_maps;
-  std::optional<int> max_steps;
   bool help = false;
 };
 
@@ -94,9 +94,7 @@ std::vector<std::string> SplitPlanners(const std::string& text) {
     const std::string name = text.substr(begin, comma - begin);
     if (name.empty()) throw UsageError("--planner: empty name in '" + text + "'");
     if (std::find(known.begin(), known.end(), name) == known.end()) {
-      std::string list;
-      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw UsageError("--planner: '" + name + "' is not a planner (" + list + ")");
+      throw UsageError("--planner: " + NotAPlanner(name));
     }
     if (std::find(names.begin(), names.end(), name) != names.end()) {
       throw UsageError("--planner: '" + name + "' is given twice");
@@ -107,67 +105,40 @@ std::vector<std::string> SplitPlanners(const std::string& text) {
   }
 }
 
-int PositiveInt(const std::string& option, const std::string& text) {
-  int value = 0;
-  std::string error;
-  if (!ParseInt(text, &value, &error)) throw UsageError(option + ": " + error);
-  if (value < 1) throw UsageError(option + ": must be at least 1");
-  return value;
-}
+constexpr int kMaxThreads = 256;
 
 Options ParseArgs(int argc, char** argv) {
   Options options;
-  bool threads_given = false;
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    std::optional<std::string> inline_value;
-    if (const size_t eq = arg.find('='); arg.starts_with("--") && eq != std::string::npos) {
-      inline_value = arg.substr(eq + 1);
-      arg.resize(eq);
-    }
-    const auto value = [&]() -> std::string {
-      if (inline_value) return *inline_value;
-      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
-      return argv[++i];
-    };
-    std::string error;
-    if (arg == "--help" || arg == "-h") {
-      if (inline_value) throw UsageError(arg + " takes no value");
-      options.help = true;
-    } else if (arg == "--maps") {
-      options.maps_dir = value();
-    } else if (arg == "--planner") {
-      options.planners = SplitPlanners(value());
-    } else if (arg == "--model") {
-      options.model_path = value();
-    } else if (arg == "--threads") {
-      options.threads = PositiveInt(arg, value());
-      threads_given = true;
-    } else if (arg == "--seed") {
-      if (!ParseUint64(value(), &options.seed, &error)) throw UsageError("--seed: " + error);
-    } else if (arg == "--csv") {
-      options.csv_path = value();
-      if (options.csv_path.empty()) throw UsageError("--csv needs a file name");
-    } else if (arg == "--plot") {
-      options.plot_path = value();
-      if (options.plot_path.empty()) throw UsageError("--plot needs a file name");
-    } else if (arg == "--max-maps") {
-      options.max_maps = PositiveInt(arg, value());
-    } else if (arg == "--max-steps") {
-      options.max_steps = PositiveInt(arg, value());
-    } else {
-      throw UsageError("unknown argument '" + std::string(argv[i]) + "'");
-    }
+  CLI::App app;
+  SetUpApp(app, RepeatedOption::kLastWins);
+  app.add_option("--maps", options.maps_dir);
+  std::string planners;
+  app.add_option("--planner", planners);
+  AddEpisodeOptions(app, &options.episode);
+  AddIntOption(app, "--threads", &options.threads, 1, kMaxThreads);
+  AddSeedOption(app, "--seed", &options.seed);
+  app.add_option("--csv", options.csv_path);
+  app.add_option("--plot", options.plot_path);
+  AddIntOption(app, "--max-maps", &options.max_maps, 1, std::numeric_limits<int>::max());
+  if (!ParseCommandLine(app, argc, argv)) {
+    options.help = true;
+    return options;
   }
-  if (options.help) return options;
+  if (app.count("--planner") > 0) options.planners = SplitPlanners(planners);
+  if (app.count("--csv") > 0 && options.csv_path.empty()) {
+    throw UsageError("--csv needs a file name");
+  }
+  if (app.count("--plot") > 0 && options.plot_path.empty()) {
+    throw UsageError("--plot needs a file name");
+  }
   if (options.maps_dir.empty()) throw UsageError("--maps DIR is required");
   if (options.planners.empty()) throw UsageError("--planner NAME[,NAME...] is required");
   const bool uses_model = std::find(options.planners.begin(), options.planners.end(), "ariadne") !=
                           options.planners.end();
-  if (uses_model == options.model_path.empty()) {
-    throw UsageError("--planner ariadne needs --model, and --model needs --planner ariadne");
+  CheckModelMatchesPlanner(uses_model, options.episode);
+  if (app.count("--threads") == 0) {
+    options.threads = std::clamp(int(std::thread::hardware_concurrency()), 1, kMaxThreads);
   }
-  if (!threads_given) options.threads = int(std::max(1u, std::thread::hardware_concurrency()));
   return options;
 }
 
@@ -220,7 +191,7 @@ EpisodeRecord EvaluateEpisode(const sim::GroundTruth& truth, const std::string& 
   EpisodeRecord record;
   sim::EpisodeConfig config;
   if (planner_name == "ariadne") config.observation = model->observation();
-  if (options.max_steps) config.max_steps = *options.max_steps;
+  if (options.episode.max_steps) config.max_steps = *options.episode.max_steps;
   std::unique_ptr<ExplorationPlanner> planner = MakePlanner(
       planner_name, model, config.observation.max_nodes, config.observation.k, seed, &record.error);
   sim::Episode episode;
@@ -410,7 +381,7 @@ void PrintTable(const Options& options, size_t map_count,
   const sim::EpisodeConfig defaults;
   std::printf("%zu maps of %s, seed %llu, test-time done rule, at most %d steps\n\n", map_count,
               options.maps_dir.c_str(), static_cast<unsigned long long>(options.seed),
-              options.max_steps.value_or(defaults.max_steps));
+              options.episode.max_steps.value_or(defaults.max_steps));
   std::printf("| planner | length mean (std) | done | success | plan ms p50 / p99 |\n");
   std::printf("|---|---|---|---|---|\n");
   for (size_t p = 0; p < summaries.size(); ++p) {
@@ -501,10 +472,10 @@ int Run(const Options& options) {
   std::vector<uint8_t> model_bytes;
   Model model;
   const Model* model_ptr = nullptr;
-  if (!options.model_path.empty()) {
-    if (!ReadFileBytes(options.model_path, &model_bytes, &error)) return Fail(error);
+  if (!options.episode.model_path.empty()) {
+    if (!ReadFileBytes(options.episode.model_path, &model_bytes, &error)) return Fail(error);
     if (const Status s = model.Load(model_bytes); !s.ok()) {
-      return Fail(options.model_path + ": " + s.message());
+      return Fail(options.episode.model_path + ": " + s.message());
     }
     model_ptr = &model;
   }

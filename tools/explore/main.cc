@@ -25,7 +25,7 @@
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/sim/map_png.h"
 #include "model_io/model_writer.h"
-#include "tools/common/cli_parse.h"
+#include "tools/common/cli.h"
 #include "tools/common/planner_registry.h"
 #include "tools/common/render.h"
 #include "tools/common/tool_main.h"
@@ -70,14 +70,13 @@ struct Options {
   bool seed_given = false;
   std::optional<std::vector<int>> actions;
   std::string planner = "nearest";
-  std::string model_path;
+  EpisodeOptions episode;  // --model, --max-steps.
   bool sample = false;
   uint64_t planner_seed = 1;
   std::string dump_path;
   std::string out_path = "run.png";
   std::string frames_dir;
   std::string video_path;
-  std::optional<int> max_steps;
   sim::DoneRule done_rule = sim::DoneRule::kTesting;
   bool full_rebuild = false;
   bool quiet = false;
@@ -86,107 +85,59 @@ struct Options {
 
 Options ParseArgs(int argc, char** argv) {
   Options options;
-  bool planner_given = false;
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    std::optional<std::string> inline_value;
-    if (const size_t eq = arg.find('='); arg.starts_with("--") && eq != std::string::npos) {
-      inline_value = arg.substr(eq + 1);
-      arg.resize(eq);
-    }
-    const auto value = [&]() -> std::string {
-      if (inline_value) return *inline_value;
-      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
-      return argv[++i];
-    };
-    const auto no_value = [&] {
-      if (inline_value) throw UsageError(arg + " takes no value");
-    };
-    std::string error;
-    if (arg == "--help" || arg == "-h") {
-      no_value();
-      options.help = true;
-    } else if (arg == "--map") {
-      options.map_path = value();
-    } else if (arg == "--generate") {
-      const std::string text = value();
-      sim::MapLevel level;
-      if (!sim::ParseMapLevel(text, &level)) {
-        throw UsageError("--generate: '" + text + "' is not easy, medium or complex");
-      }
-      options.level = level;
-    } else if (arg == "--seed") {
-      if (!ParseUint64(value(), &options.seed, &error)) throw UsageError("--seed: " + error);
-      options.seed_given = true;
-    } else if (arg == "--planner") {
-      options.planner = value();
-      const std::vector<std::string> names = AllPlannerNames();
-      if (std::find(names.begin(), names.end(), options.planner) == names.end()) {
-        std::string list;
-        for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
-        throw UsageError("--planner: '" + options.planner + "' is not a planner (" + list + ")");
-      }
-      planner_given = true;
-    } else if (arg == "--model") {
-      options.model_path = value();
-    } else if (arg == "--sample") {
-      no_value();
-      options.sample = true;
-    } else if (arg == "--planner-seed") {
-      if (!ParseUint64(value(), &options.planner_seed, &error)) {
-        throw UsageError("--planner-seed: " + error);
-      }
-    } else if (arg == "--actions") {
-      std::vector<int> actions;
-      if (!ParseActionList(value(), &actions, &error)) throw UsageError("--actions: " + error);
-      options.actions = std::move(actions);
-    } else if (arg == "--dump") {
-      options.dump_path = value();
-    } else if (arg == "--out") {
-      options.out_path = value();
-    } else if (arg == "--frames") {
-      options.frames_dir = value();
-    } else if (arg == "--video") {
-      options.video_path = value();
-      if (!options.video_path.ends_with(".mp4") && !options.video_path.ends_with(".avi")) {
-        throw UsageError("--video: '" + options.video_path + "' is not .mp4 or .avi");
-      }
-    } else if (arg == "--max-steps") {
-      int steps = 0;
-      if (!ParseInt(value(), &steps, &error)) throw UsageError("--max-steps: " + error);
-      if (steps < 1) throw UsageError("--max-steps: must be at least 1");
-      options.max_steps = steps;
-    } else if (arg == "--done-rule") {
-      const std::string text = value();
-      if (text == "test") {
-        options.done_rule = sim::DoneRule::kTesting;
-      } else if (text == "train") {
-        options.done_rule = sim::DoneRule::kTraining;
-      } else {
-        throw UsageError("--done-rule: '" + text + "' is not test or train");
-      }
-    } else if (arg == "--full-rebuild") {
-      no_value();
-      options.full_rebuild = true;
-    } else if (arg == "--quiet") {
-      no_value();
-      options.quiet = true;
-    } else {
-      throw UsageError("unknown argument '" + std::string(argv[i]) + "'");
-    }
+  CLI::App app;
+  SetUpApp(app, RepeatedOption::kLastWins);
+  app.add_option("--map", options.map_path);
+  std::string level;
+  app.add_option("--generate", level)->check(MapLevelName());
+  AddSeedOption(app, "--seed", &options.seed);
+  app.add_option("--planner", options.planner)->check(PlannerName());
+  AddEpisodeOptions(app, &options.episode);
+  app.add_flag("--sample", options.sample)->disable_flag_override();
+  AddSeedOption(app, "--planner-seed", &options.planner_seed);
+  AddIndexListOption(app, "--actions", &options.actions);
+  app.add_option("--dump", options.dump_path);
+  app.add_option("--out", options.out_path);
+  app.add_option("--frames", options.frames_dir);
+  app.add_option("--video", options.video_path)
+      ->check(CLI::Validator(
+          [](std::string& path) {
+            return path.ends_with(".mp4") || path.ends_with(".avi")
+                       ? std::string()
+                       : "'" + path + "' is not .mp4 or .avi";
+          },
+          "", "VIDEO"));
+  std::string done_rule = "test";
+  app.add_option("--done-rule", done_rule)
+      ->check(CLI::Validator(
+          [](std::string& rule) {
+            return rule == "test" || rule == "train" ? std::string()
+                                                     : "'" + rule + "' is not test or train";
+          },
+          "", "RULE"));
+  app.add_flag("--full-rebuild", options.full_rebuild)->disable_flag_override();
+  app.add_flag("--quiet", options.quiet)->disable_flag_override();
+  if (!ParseCommandLine(app, argc, argv)) {
+    options.help = true;
+    return options;
   }
-  if (options.help) return options;
+  if (app.count("--generate") > 0) {
+    sim::MapLevel parsed;
+    sim::ParseMapLevel(level, &parsed);  // Checked by MapLevelName().
+    options.level = parsed;
+  }
+  options.seed_given = app.count("--seed") > 0;
+  options.done_rule = done_rule == "train" ? sim::DoneRule::kTraining : sim::DoneRule::kTesting;
+
   if (options.map_path.empty() == !options.level.has_value()) {
     throw UsageError("give exactly one of --map FILE.png and --generate LEVEL");
   }
   if (options.seed_given && !options.level) throw UsageError("--seed needs --generate");
-  if (planner_given && options.actions) {
+  if (app.count("--planner") > 0 && options.actions) {
     throw UsageError("--planner and --actions exclude each other");
   }
   const bool use_policy = options.planner == "ariadne";
-  if (use_policy == options.model_path.empty()) {
-    throw UsageError("--planner ariadne needs --model, and --model needs --planner ariadne");
-  }
+  CheckModelMatchesPlanner(use_policy, options.episode);
   if (options.sample && !use_policy) throw UsageError("--sample needs --planner ariadne");
   if (!options.frames_dir.empty() && !options.video_path.empty()) {
     throw UsageError("--frames and --video exclude each other");
@@ -316,16 +267,16 @@ int Run(const Options& options) {
   // The learned policy sees the observation it was trained with.
   std::vector<uint8_t> model_bytes;
   Model model;
-  if (!options.model_path.empty()) {
+  if (!options.episode.model_path.empty()) {
     std::string error;
-    if (!ReadFileBytes(options.model_path, &model_bytes, &error)) return Fail(error);
+    if (!ReadFileBytes(options.episode.model_path, &model_bytes, &error)) return Fail(error);
     if (const Status s = model.Load(model_bytes); !s.ok()) {
-      return Fail(options.model_path + ": " + s.message());
+      return Fail(options.episode.model_path + ": " + s.message());
     }
     config.observation = model.observation();
   }
   config.done_rule = options.done_rule;
-  if (options.max_steps) config.max_steps = *options.max_steps;
+  if (options.episode.max_steps) config.max_steps = *options.episode.max_steps;
   if (options.full_rebuild) config.update_mode = UpdateMode::kFullRebuild;
 
   sim::GroundTruth truth;
@@ -364,7 +315,7 @@ int Run(const Options& options) {
     planner = std::move(list);
   } else {
     std::string error;
-    planner = MakePlanner(options.planner, options.model_path.empty() ? nullptr : &model,
+    planner = MakePlanner(options.planner, options.episode.model_path.empty() ? nullptr : &model,
                           config.observation.max_nodes, config.observation.k, options.planner_seed,
                           &error);
     if (planner == nullptr) return Fail(error);

@@ -4,7 +4,6 @@
 //
 // Exit status: 0 when every map was written, 1 when one could not be written,
 // 2 for a bad command line.
-#include <charconv>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -16,11 +15,13 @@
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/sim/map_png.h"
+#include "tools/common/cli.h"
+#include "tools/common/tool_main.h"
 
+namespace ariadne::tools {
 namespace {
 
 constexpr int kExitWriteFailed = 1;
-constexpr int kExitUsage = 2;
 constexpr int kMaxCount = 100000;
 
 constexpr char kUsage[] =
@@ -35,118 +36,43 @@ constexpr char kUsage[] =
     "           that receives <level>_<seed>.png\n";
 
 struct Options {
-  ariadne::sim::MapLevel level = ariadne::sim::MapLevel::kMedium;
+  sim::MapLevel level = sim::MapLevel::kMedium;
   uint64_t seed = 0;
   int count = 1;
   std::string out;
+  bool help = false;
 };
-
-enum class ParseOutcome { kRun, kHelp, kError };
-
-template <typename Int>
-bool ParseInt(std::string_view text, Int* value) {
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, *value);
-  return ec == std::errc() && ptr == end && !text.empty();
-}
 
 bool EndsWithPng(std::string_view path) {
   return path.size() > 4 && (path.ends_with(".png") || path.ends_with(".PNG"));
 }
 
-// Accepts "--flag value" and "--flag=value"; every flag at most once.
-ParseOutcome ParseArgs(int argc, char** argv, Options* options, std::string* error) {
-  bool have_level = false;
-  bool have_seed = false;
-  bool have_count = false;
-  bool have_out = false;
-  for (int i = 1; i < argc; ++i) {
-    std::string_view arg = argv[i];
-    if (arg == "--help" || arg == "-h") return ParseOutcome::kHelp;
-    std::string_view value;
-    bool inline_value = false;
-    if (const size_t eq = arg.find('='); arg.starts_with("--") && eq != std::string_view::npos) {
-      value = arg.substr(eq + 1);
-      arg = arg.substr(0, eq);
-      inline_value = true;
-    }
-    bool* seen = arg == "--level"   ? &have_level
-                 : arg == "--seed"  ? &have_seed
-                 : arg == "--count" ? &have_count
-                 : arg == "--out"   ? &have_out
-                                    : nullptr;
-    if (seen == nullptr) {
-      *error = "unknown argument '" + std::string(argv[i]) + "'";
-      return ParseOutcome::kError;
-    }
-    if (*seen) {
-      *error = std::string(arg) + " given twice";
-      return ParseOutcome::kError;
-    }
-    *seen = true;
-    if (!inline_value) {
-      if (i + 1 >= argc) {
-        *error = std::string(arg) + " needs a value";
-        return ParseOutcome::kError;
-      }
-      value = argv[++i];
-    }
-    if (arg == "--level") {
-      if (!ariadne::sim::ParseMapLevel(std::string(value), &options->level)) {
-        *error = "--level must be easy, medium or complex, not '" + std::string(value) + "'";
-        return ParseOutcome::kError;
-      }
-    } else if (arg == "--seed") {
-      if (!ParseInt(value, &options->seed)) {
-        *error = "--seed must be an unsigned 64-bit integer, not '" + std::string(value) + "'";
-        return ParseOutcome::kError;
-      }
-    } else if (arg == "--count") {
-      if (!ParseInt(value, &options->count) || options->count < 1 || options->count > kMaxCount) {
-        *error = "--count must be an integer in [1, " + std::to_string(kMaxCount) + "], not '" +
-                 std::string(value) + "'";
-        return ParseOutcome::kError;
-      }
-    } else {
-      if (value.empty()) {
-        *error = "--out must not be empty";
-        return ParseOutcome::kError;
-      }
-      options->out = std::string(value);
-    }
+// "--flag value" and "--flag=value"; every flag at most once.
+Options ParseArgs(int argc, char** argv) {
+  Options options;
+  CLI::App app;
+  SetUpApp(app, RepeatedOption::kError);
+  std::string level;
+  app.add_option("--level", level)->required()->check(MapLevelName());
+  AddSeedOption(app, "--seed", &options.seed)->required();
+  AddIntOption(app, "--count", &options.count, 1, kMaxCount);
+  app.add_option("--out", options.out)->required()->check(NonEmpty());
+  if (!ParseCommandLine(app, argc, argv)) {
+    options.help = true;
+    return options;
   }
-  if (!have_level || !have_seed || !have_out) {
-    *error = std::string("missing ") + (!have_level ? "--level" : !have_seed ? "--seed" : "--out");
-    return ParseOutcome::kError;
+  sim::ParseMapLevel(level, &options.level);  // Checked by MapLevelName().
+  if (uint64_t(options.count - 1) > std::numeric_limits<uint64_t>::max() - options.seed) {
+    throw UsageError("--seed + --count - 1 exceeds the largest 64-bit seed");
   }
-  if (uint64_t(options->count - 1) > std::numeric_limits<uint64_t>::max() - options->seed) {
-    *error = "--seed + --count - 1 exceeds the largest 64-bit seed";
-    return ParseOutcome::kError;
+  if (EndsWithPng(options.out) && options.count != 1) {
+    throw UsageError("--out names one file but --count is " + std::to_string(options.count) +
+                     "; give a directory");
   }
-  if (EndsWithPng(options->out) && options->count != 1) {
-    *error = "--out names one file but --count is " + std::to_string(options->count) +
-             "; give a directory";
-    return ParseOutcome::kError;
-  }
-  return ParseOutcome::kRun;
+  return options;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options options;
-  std::string error;
-  switch (ParseArgs(argc, argv, &options, &error)) {
-    case ParseOutcome::kHelp:
-      std::fputs(kUsage, stdout);
-      return 0;
-    case ParseOutcome::kError:
-      std::fprintf(stderr, "ariadne-mapgen: %s\n%s", error.c_str(), kUsage);
-      return kExitUsage;
-    case ParseOutcome::kRun:
-      break;
-  }
-
+int Run(const Options& options) {
   const bool to_directory = !EndsWithPng(options.out);
   if (to_directory) {
     std::error_code ec;
@@ -157,15 +83,15 @@ int main(int argc, char** argv) {
       return kExitWriteFailed;
     }
   }
-  const char* level_name = ariadne::sim::MapLevelName(options.level);
+  const char* level_name = sim::MapLevelName(options.level);
+  std::string error;
   for (int i = 0; i < options.count; ++i) {
     const uint64_t seed = options.seed + uint64_t(i);
-    const ariadne::sim::GroundTruth truth =
-        ariadne::sim::GenerateDungeonMap({640, 480, options.level, seed});
+    const sim::GroundTruth truth = sim::GenerateDungeonMap({640, 480, options.level, seed});
     const std::string file_name = std::string(level_name) + "_" + std::to_string(seed) + ".png";
     const std::string path =
         to_directory ? (std::filesystem::path(options.out) / file_name).string() : options.out;
-    if (!ariadne::sim::SaveDungeonMap(truth, path, &error)) {
+    if (!sim::SaveDungeonMap(truth, path, &error)) {
       std::fprintf(stderr, "ariadne-mapgen: %s\n", error.c_str());
       return kExitWriteFailed;
     }
@@ -173,4 +99,19 @@ int main(int argc, char** argv) {
                 truth.free_cells, truth.start.x, truth.start.y);
   }
   return 0;
+}
+
+}  // namespace
+}  // namespace ariadne::tools
+
+int main(int argc, char** argv) {
+  using namespace ariadne::tools;
+  return ToolMain("ariadne-mapgen", kUsage, [&] {
+    const Options options = ParseArgs(argc, argv);
+    if (options.help) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    return Run(options);
+  });
 }

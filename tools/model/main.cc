@@ -13,7 +13,6 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,10 +25,10 @@
 #include "ariadne/planner.h"
 #include "ariadne/schema/model_generated.h"
 #include "ariadne/sim/lidar.h"
-#include "tools/common/cli_parse.h"
-#include "tools/common/tool_main.h"
 #include "model_io/model_writer.h"
 #include "model_io/pth_reader.h"
+#include "tools/common/cli.h"
+#include "tools/common/tool_main.h"
 
 namespace ariadne::tools {
 using namespace model_io;  // The model file reader, writer and initialisation.
@@ -58,51 +57,24 @@ constexpr char kUsage[] =
     "Networks are sized from the weights; k, max_nodes, tanh_clip and the\n"
     "observation settings are the published ones.\n";
 
-// A command's options (--name value) and positional arguments.
-struct Args {
-  std::string command;
-  std::map<std::string, std::string> options;
-  std::vector<std::string> positional;
-
-  bool has(const std::string& name) const { return options.contains(name); }
-  std::string get(const std::string& name) const {
-    const auto it = options.find(name);
-    return it == options.end() ? std::string() : it->second;
-  }
+// The options of `import`; empty when not given.
+struct ImportArgs {
+  std::string policy_weights;
+  std::string critic_weights;
+  std::string pth;
+  std::string critic_pth;
+  std::string out;
 };
 
-// Parses argv for `command`, which takes the options `allowed` (all with a
-// value) and `positional_count` positional arguments.
-Args ParseArgs(int argc, char** argv, const std::vector<std::string>& allowed,
-               size_t positional_count) {
-  Args args;
-  args.command = argv[1];
-  for (int i = 2; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (!arg.starts_with("--")) {
-      args.positional.push_back(arg);
-      continue;
-    }
-    std::string value;
-    if (const size_t eq = arg.find('='); eq != std::string::npos) {
-      value = arg.substr(eq + 1);
-      arg.resize(eq);
-    } else {
-      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
-      value = argv[++i];
-    }
-    if (std::find(allowed.begin(), allowed.end(), arg) == allowed.end()) {
-      throw UsageError(args.command + ": unknown option '" + arg + "'");
-    }
-    if (!args.options.emplace(arg, value).second) throw UsageError(arg + " given twice");
-    if (value.empty()) throw UsageError(arg + " needs a value");
-  }
-  if (args.positional.size() != positional_count) {
-    throw UsageError(args.command + " takes " + std::to_string(positional_count) +
-                     " file argument(s), got " + std::to_string(args.positional.size()));
-  }
-  return args;
-}
+struct InitArgs {
+  uint64_t seed = 0;
+  std::string out;
+};
+
+struct RunArgs {
+  std::string model;
+  std::string cases;
+};
 
 int Fail(const std::string& message) {
   std::fprintf(stderr, "ariadne-model: error: %s\n", message.c_str());
@@ -144,17 +116,16 @@ int WriteModel(const NetworkConfig& network, const std::vector<NamedTensor>& pol
   return 0;
 }
 
-int Import(const Args& args) {
-  const bool manifests = args.has("--policy-weights");
-  const bool pth = args.has("--pth");
+int Import(const ImportArgs& args) {
+  const bool manifests = !args.policy_weights.empty();
+  const bool pth = !args.pth.empty();
   if (manifests == pth) throw UsageError("import: give exactly one of --policy-weights and --pth");
-  if (manifests && args.has("--critic-pth")) {
+  if (manifests && !args.critic_pth.empty()) {
     throw UsageError("import: --critic-pth goes with --pth (use --critic-weights)");
   }
-  if (pth && args.has("--critic-weights")) {
+  if (pth && !args.critic_weights.empty()) {
     throw UsageError("import: --critic-weights goes with --policy-weights (use --critic-pth)");
   }
-  if (!args.has("--out")) throw UsageError("import needs --out M.ariadne");
 
   std::vector<NamedTensor> policy;
   std::vector<NamedTensor> critic;
@@ -162,20 +133,20 @@ int Import(const Args& args) {
   Provenance provenance;
   provenance.created = IsoTimestampNow();
   if (manifests) {
-    const std::string policy_path = args.get("--policy-weights");
+    const std::string& policy_path = args.policy_weights;
     if (!ReadWeightsManifest(policy_path, &policy, &error)) return Fail(error);
     provenance.source = "imported from " + FileName(policy_path);
-    if (args.has("--critic-weights")) {
-      const std::string critic_path = args.get("--critic-weights");
+    if (!args.critic_weights.empty()) {
+      const std::string& critic_path = args.critic_weights;
       if (!ReadWeightsManifest(critic_path, &critic, &error)) return Fail(error);
       provenance.source += " and " + FileName(critic_path);
     }
   } else {
-    const std::string policy_path = args.get("--pth");
+    const std::string& policy_path = args.pth;
     if (!ReadPthStateDict(policy_path, &policy, &error)) return Fail(policy_path + ": " + error);
     provenance.source = "imported from " + FileName(policy_path);
-    if (args.has("--critic-pth")) {
-      const std::string critic_path = args.get("--critic-pth");
+    if (!args.critic_pth.empty()) {
+      const std::string& critic_path = args.critic_pth;
       // A training checkpoint keeps its first critic under q_net1_model; else
       // the file is a QNet state_dict.
       if (!ReadPthStateDict(critic_path, &critic, &error, "q_net1_model") &&
@@ -187,16 +158,11 @@ int Import(const Args& args) {
   }
   NetworkConfig network;
   if (!InferNetworkConfig(policy, &network, &error)) return Fail("policy: " + error);
-  return WriteModel(network, policy, critic, provenance, args.get("--out"));
+  return WriteModel(network, policy, critic, provenance, args.out);
 }
 
-int Init(const Args& args) {
-  if (!args.has("--seed") || !args.has("--out")) {
-    throw UsageError("init needs --seed S and --out M.ariadne");
-  }
-  uint64_t seed = 0;
-  std::string error;
-  if (!ParseUint64(args.get("--seed"), &seed, &error)) throw UsageError("--seed: " + error);
+int Init(const InitArgs& args) {
+  const uint64_t seed = args.seed;
   const NetworkConfig network;
   Provenance provenance;
   provenance.trainer_version = "ariadne-model " ARIADNE_VERSION;
@@ -204,8 +170,7 @@ int Init(const Args& args) {
   provenance.created = IsoTimestampNow();
   provenance.source = "init seed " + std::to_string(seed);
   return WriteModel(network, InitTensors(network, NetworkRole::kPolicy, seed),
-                    InitTensors(network, NetworkRole::kCritic, seed), provenance,
-                    args.get("--out"));
+                    InitTensors(network, NetworkRole::kCritic, seed), provenance, args.out);
 }
 
 std::string ShapeText(const flatbuffers::Vector<int32_t>* shape) {
@@ -238,8 +203,7 @@ uint64_t PrintTensors(const char* role,
   return parameters;
 }
 
-int Inspect(const Args& args) {
-  const std::string path = args.positional[0];
+int Inspect(const std::string& path) {
   LoadedModel loaded;
   std::string error;
   if (!LoadModel(path, &loaded, &error)) return Fail(error);
@@ -392,8 +356,7 @@ std::string CheckForward(const Model& model, NetworkRole role, const Graph& grap
   return "";
 }
 
-int Validate(const Args& args) {
-  const std::string path = args.positional[0];
+int Validate(const std::string& path) {
   LoadedModel loaded;
   std::string error;
   if (!LoadModel(path, &loaded, &error)) return Fail(error);
@@ -509,17 +472,14 @@ bool ReadCases(const std::string& path, int k, std::vector<Case>* cases, std::st
   return true;
 }
 
-int RunCases(const Args& args) {
-  if (!args.has("--model") || !args.has("--cases")) {
-    throw UsageError("run needs --model M.ariadne and --cases CASES.json");
-  }
+int RunCases(const RunArgs& args) {
   LoadedModel loaded;
   std::string error;
-  if (!LoadModel(args.get("--model"), &loaded, &error)) return Fail(error);
+  if (!LoadModel(args.model, &loaded, &error)) return Fail(error);
   const Model& model = loaded.model;
   const int k = model.network().k;
   std::vector<Case> cases;
-  if (!ReadCases(args.get("--cases"), k, &cases, &error)) return Fail(error);
+  if (!ReadCases(args.cases, k, &cases, &error)) return Fail(error);
 
   int max_nodes = 1;
   for (const Case& c : cases) max_nodes = std::max(max_nodes, c.graph.node_count);
@@ -606,24 +566,50 @@ int RunCases(const Args& args) {
 }
 
 int Main(int argc, char** argv) {
-  if (argc < 2) throw UsageError("no command given");
-  const std::string command = argv[1];
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h" || (i == 1 && arg == "help")) {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
+  if (argc >= 2 && std::string(argv[1]) == "help") {
+    std::fputs(kUsage, stdout);
+    return 0;
   }
-  if (command == "import") {
-    return Import(ParseArgs(
-        argc, argv, {"--policy-weights", "--critic-weights", "--pth", "--critic-pth", "--out"}, 0));
+  CLI::App app;
+  SetUpApp(app, RepeatedOption::kError);
+  app.require_subcommand(0, 1);
+
+  ImportArgs import_args;
+  CLI::App* import_cmd = app.add_subcommand("import");
+  import_cmd->add_option("--policy-weights", import_args.policy_weights)->check(NonEmpty());
+  import_cmd->add_option("--critic-weights", import_args.critic_weights)->check(NonEmpty());
+  import_cmd->add_option("--pth", import_args.pth)->check(NonEmpty());
+  import_cmd->add_option("--critic-pth", import_args.critic_pth)->check(NonEmpty());
+  import_cmd->add_option("--out", import_args.out)->required()->check(NonEmpty());
+
+  std::string inspect_path;
+  CLI::App* inspect_cmd = app.add_subcommand("inspect");
+  inspect_cmd->add_option("M.ariadne", inspect_path)->required()->check(NonEmpty());
+
+  std::string validate_path;
+  CLI::App* validate_cmd = app.add_subcommand("validate");
+  validate_cmd->add_option("M.ariadne", validate_path)->required()->check(NonEmpty());
+
+  RunArgs run_args;
+  CLI::App* run_cmd = app.add_subcommand("run");
+  run_cmd->add_option("--model", run_args.model)->required()->check(NonEmpty());
+  run_cmd->add_option("--cases", run_args.cases)->required()->check(NonEmpty());
+
+  InitArgs init_args;
+  CLI::App* init_cmd = app.add_subcommand("init");
+  AddSeedOption(*init_cmd, "--seed", &init_args.seed)->required();
+  init_cmd->add_option("--out", init_args.out)->required()->check(NonEmpty());
+
+  if (!ParseCommandLine(app, argc, argv)) {
+    std::fputs(kUsage, stdout);
+    return 0;
   }
-  if (command == "inspect") return Inspect(ParseArgs(argc, argv, {}, 1));
-  if (command == "validate") return Validate(ParseArgs(argc, argv, {}, 1));
-  if (command == "run") return RunCases(ParseArgs(argc, argv, {"--model", "--cases"}, 0));
-  if (command == "init") return Init(ParseArgs(argc, argv, {"--seed", "--out"}, 0));
-  throw UsageError("unknown command '" + command + "'");
+  if (import_cmd->parsed()) return Import(import_args);
+  if (inspect_cmd->parsed()) return Inspect(inspect_path);
+  if (validate_cmd->parsed()) return Validate(validate_path);
+  if (run_cmd->parsed()) return RunCases(run_args);
+  if (init_cmd->parsed()) return Init(init_args);
+  throw UsageError("no command given");
 }
 
 }  // namespace

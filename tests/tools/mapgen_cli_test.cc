@@ -1,0 +1,76 @@
+// Runs the ariadne-mapgen binary as a user would and checks its exit status,
+// error messages and the maps it writes.
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "ariadne/sim/map_png.h"
+#include "tests/cli_test_support.h"
+
+namespace ariadne::tools {
+namespace {
+
+using testing::CliResult;
+using testing::Contains;
+
+namespace fs = std::filesystem;
+
+class MapgenCliTest : public testing::CliTest {
+ protected:
+  MapgenCliTest() : CliTest("ariadne-mapgen") {}
+};
+
+TEST_F(MapgenCliTest, HelpPrintsUsage) {
+  const CliResult r = Run("--help");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "usage: ariadne-mapgen"));
+}
+
+TEST_F(MapgenCliTest, UsageErrorsExitWithTwo) {
+  const struct {
+    const char* args;
+    const char* message;
+  } cases[] = {
+      {"--seed 1 --out m.png", "--level is required"},
+      {"--level easy --out m.png", "--seed is required"},
+      {"--level easy --seed 1", "--out is required"},
+      {"--level hard --seed 1 --out m.png", "--level: 'hard' is not easy, medium or complex"},
+      {"--level easy --seed -1 --out m.png", "--seed: '-1' is not a non-negative integer"},
+      // --count is range-checked.
+      {"--level easy --seed 1 --count 0 --out d", "--count: Value 0 not in range 1 to 100000"},
+      {"--level easy --seed 1 --count 100001 --out d", "--count: Value 100001 not in range"},
+      {"--level easy --seed 1 --count 2 --out m.png", "--out names one file but --count is 2"},
+      {"--level easy --seed 18446744073709551615 --count 2 --out d",
+       "--seed + --count - 1 exceeds the largest 64-bit seed"},
+      {"--level easy --seed 1 --out ''", "--out: needs a value"},
+      {"--level easy --seed 1 --seed 2 --out m.png", "--seed: At Most 1 required but received 2"},
+      {"--level easy --seed 1 --out m.png --bogus",
+       "The following argument was not expected: --bogus"},
+  };
+  for (const auto& c : cases) {
+    const CliResult r = Run(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args;
+    EXPECT_TRUE(Contains(r.err, std::string("ariadne-mapgen: error: ") + c.message)) << c.args;
+    EXPECT_TRUE(Contains(r.err, "usage: ariadne-mapgen")) << c.args;
+    EXPECT_FALSE(fs::exists(Path("m.png"))) << c.args;
+  }
+}
+
+TEST_F(MapgenCliTest, WritesOneFileOrAFolderOfMaps) {
+  CliResult r = Run("--level easy --seed 4 --out one.png");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  sim::GroundTruth truth;
+  std::string error;
+  EXPECT_TRUE(sim::LoadDungeonMap(Path("one.png"), &truth, &error)) << error;
+
+  r = Run("--level=medium --seed=7 --count=2 --out maps");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(Path("maps/medium_7.png")));
+  EXPECT_TRUE(fs::exists(Path("maps/medium_8.png")));
+  EXPECT_FALSE(fs::exists(Path("maps/medium_9.png")));
+  EXPECT_TRUE(Contains(r.out, "medium_8.png: "));
+}
+
+}  // namespace
+}  // namespace ariadne::tools

@@ -17,12 +17,17 @@ add_executable(ariadne_tests
   sim/lidar_test.cc
   sim/map_generator_test.cc
   sim/map_png_test.cc
-  tools/cli_parse_test.cc
-  trainer/layers_test.cc
-  trainer/trainable_network_test.cc
+  tools/cli_test.cc
   tools/eval_cli_test.cc
   tools/explore_cli_test.cc
+  tools/mapgen_cli_test.cc
   tools/model_tool_test.cc
+  trainer/checkpoint_test.cc
+  trainer/discrete_sac_test.cc
+  trainer/layers_test.cc
+  trainer/replay_buffer_test.cc
+  trainer/train_cli_test.cc
+  trainer/trainable_network_test.cc
   model_io/model_writer_test.cc
   model_io/pth_reader_test.cc
   integration/incremental_vs_full_test.cc
@@ -36,7 +41,7 @@ target_compile_definitions(ariadne_tests PRIVATE
   ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}"
   ARIADNE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 target_compile_options(ariadne_tests PRIVATE -Wall -Wextra)
-add_dependencies(ariadne_tests ariadne-eval ariadne-explore ariadne-mapgen ariadne-model)
+add_dependencies(ariadne_tests ariadne-eval ariadne-explore ariadne-mapgen ariadne-model ariadne-train)
 gtest_discover_tests(ariadne_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 # Replaces the global operator new to count allocations, so it is a binary of its own.

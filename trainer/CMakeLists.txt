@@ -36,6 +36,6 @@ set_source_files_properties(training_run.cc PROPERTIES COMPILE_DEFINITIONS
 target_compile_options(ariadne_trainer PRIVATE -Wall -Wextra -Wno-maybe-uninitialized)
 
 add_executable(ariadne-train main.cc)
-target_link_libraries(ariadne-train PRIVATE ariadne::trainer CLI11::CLI11)
+target_link_libraries(ariadne-train PRIVATE ariadne::trainer)
 target_compile_definitions(ariadne-train PRIVATE ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}")
 target_compile_options(ariadne-train PRIVATE -Wall -Wextra)

@@ -131,8 +131,8 @@ bool WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint, cons
   return true;
 }
 
-bool ReadCheckpoint(const std::string& path, Checkpoint* checkpoint, DiscreteSac* sac,
-                    std::string* error) {
+bool ReadCheckpoint(const std::string& path, const std::string& config_name,
+                    Checkpoint* checkpoint, DiscreteSac* sac, std::string* error) {
   std::vector<uint8_t> bytes;
   if (!model_io::ReadFileBytes(path, &bytes, error)) return false;
   Reader r(bytes);
@@ -143,6 +143,11 @@ bool ReadCheckpoint(const std::string& path, Checkpoint* checkpoint, DiscreteSac
   }
   Checkpoint c;
   c.config_name = r.String();
+  if (r.ok() && c.config_name != config_name) {
+    *error = "checkpoint " + path + " was made with config '" + c.config_name + "', not '" +
+             config_name + "'";
+    return false;
+  }
   c.config_json = r.String();
   c.seed = r.U64();
   c.progress.episodes = int64_t(r.U64());

@@ -34,11 +34,12 @@ struct Checkpoint {
 bool WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint, const DiscreteSac& sac,
                      std::string* error);
 
-// Reads a checkpoint into `checkpoint` and `sac`, whose network must have the
-// checkpoint's sizes. False with a message for an unreadable, truncated or
-// foreign file, or one whose sizes do not match `sac`.
-bool ReadCheckpoint(const std::string& path, Checkpoint* checkpoint, DiscreteSac* sac,
-                    std::string* error);
+// Reads a checkpoint of the configuration called `config_name` into
+// `checkpoint` and `sac`, whose network must have the checkpoint's sizes.
+// False with a message for an unreadable, truncated or foreign file, one of
+// another configuration, or one whose sizes do not match `sac`.
+bool ReadCheckpoint(const std::string& path, const std::string& config_name,
+                    Checkpoint* checkpoint, DiscreteSac* sac, std::string* error);
 
 }  // namespace ariadne::trainer
 

@@ -1,17 +1,37 @@
 // ariadne-train: learns the ARiADNE policy and critic with discrete soft
 // actor-critic in the simulator of the published setting and writes a model
 // file (schema/model.fbs). See trainer/README.md.
-#include <CLI/CLI.hpp>
-
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
+#include "tools/common/cli.h"
+#include "tools/common/tool_main.h"
 #include "trainer/training_run.h"
 
 namespace {
 
-// ../shared beside the checkout, or $ARIADNE_SHARED_DIR.
+constexpr char kUsage[] =
+    "usage: ariadne-train --config paper|fast|smoke --out MODEL.ariadne [options]\n"
+    "  --resume CKPT        go on from a checkpoint (written to OUT.ckpt by default)\n"
+    "  --hours H            wall-time budget of this run (default: the config's)\n"
+    "  --max-episodes N     stop after N episodes in all (0: no limit; default: the config's)\n"
+    "  --seed S             seed of every random choice (default 1)\n"
+    "  --threads N          1: everything in order, reproducible (default); N > 1: N - 1\n"
+    "                       workers collect episodes beside the learner\n"
+    "  --train-maps DIR     DungeonMaps training folder (default ../shared/maps/dungeon-train;\n"
+    "                       '' for generated maps only)\n"
+    "  --eval-maps DIR      dev maps of the greedy evaluation (default\n"
+    "                       ../shared/maps/dungeon-dev; '' for none)\n"
+    "  --checkpoint PATH    checkpoint file (default OUT.ckpt)\n"
+    "  --checkpoint-every S seconds between checkpoints (default: the config's)\n"
+    "  --log PATH           CSV log (default OUT with .csv)\n"
+    "  --curve PATH         learning curves PNG (default OUT with .png)\n"
+    "  --quiet              no progress lines\n"
+    "exit status: 0 done, 1 training failed, 2 bad command line or input\n";
+
+// ../shared beside the checkout (or $ARIADNE_SHARED_DIR)/maps/`set`, if it exists.
 std::string SharedMaps(const char* set) {
   const char* env = std::getenv("ARIADNE_SHARED_DIR");
   const std::filesystem::path shared = env != nullptr ? env : ARIADNE_SHARED_DIR;
@@ -22,53 +42,40 @@ std::string SharedMaps(const char* set) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace ariadne::trainer;
-  CLI::App app{"ariadne-train: learn the ARiADNE policy (discrete SAC) and write a model file"};
-  std::string config_name, train_maps = SharedMaps("dungeon-train"),
-                           eval_maps = SharedMaps("dungeon-dev");
-  TrainOptions options;
-  app.add_option("--config", config_name, "training configuration")
-      ->required()
-      ->check(CLI::IsMember(TrainConfigNames()));
-  app.add_option("--out", options.out_model, "model file to write")->required();
-  app.add_option("--resume", options.resume, "checkpoint to go on from")
-      ->check(CLI::ExistingFile);
-  app.add_option("--hours", options.hours, "wall-time budget of this run (default: the config's)")
-      ->check(CLI::Range(0.0, 10000.0));
-  app.add_option("--seed", options.seed, "seed of every random choice")->capture_default_str();
-  app.add_option("--threads", options.threads,
-                 "threads: 1 runs everything in order (reproducible); N > 1 collects in N - 1 "
-                 "workers beside the learner")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
-  app.add_option("--max-episodes", options.max_episodes,
-                 "stop after this many episodes (0: no limit; default: the config's)")
-      ->check(CLI::Range(0, 100000000));
-  app.add_option("--train-maps", train_maps,
-                 "DungeonMaps training folder (default ../shared/maps/dungeon-train; '' for "
-                 "generated maps only)")
-      ->capture_default_str();
-  app.add_option("--eval-maps", eval_maps,
-                 "dev maps for the greedy evaluation (default ../shared/maps/dungeon-dev; '' "
-                 "for none)")
-      ->capture_default_str();
-  app.add_option("--checkpoint", options.checkpoint, "checkpoint file (default: OUT.ckpt)");
-  app.add_option("--log", options.log_csv, "CSV log (default: OUT with .csv)");
-  app.add_option("--curve", options.curve_png, "learning curves PNG (default: OUT with .png)");
-  app.add_flag("--quiet", options.quiet, "no progress lines");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "ariadne-train: error: %s\n", e.what());
-    return 2;
-  }
-  TrainConfigByName(config_name, &options.config);
-  options.train_maps = train_maps;
-  options.eval_maps = eval_maps;
-  std::string error;
-  const TrainOutcome outcome = RunTraining(options, &error);
-  if (outcome != TrainOutcome::kOk) std::fprintf(stderr, "ariadne-train: error: %s\n", error.c_str());
-  return int(outcome);
+  using namespace ariadne;
+  return tools::ToolMain("ariadne-train", kUsage, [&] {
+    CLI::App app{"ariadne-train"};
+    tools::SetUpApp(app, tools::RepeatedOption::kLastWins);  // A resume line may repeat options.
+    trainer::TrainOptions options;
+    std::string config_name;
+    options.train_maps = SharedMaps("dungeon-train");
+    options.eval_maps = SharedMaps("dungeon-dev");
+    app.add_option("--config", config_name)
+        ->required()
+        ->check(CLI::IsMember(trainer::TrainConfigNames()));
+    app.add_option("--out", options.out_model)->required()->check(tools::NonEmpty());
+    app.add_option("--resume", options.resume)->check(CLI::ExistingFile);
+    app.add_option("--hours", options.hours)->check(CLI::Range(0.0, 10000.0));
+    tools::AddIntOption(app, "--max-episodes", &options.max_episodes, 0, 100000000);
+    tools::AddSeedOption(app, "--seed", &options.seed);
+    tools::AddIntOption(app, "--threads", &options.threads, 1, 64);
+    app.add_option("--train-maps", options.train_maps);
+    app.add_option("--eval-maps", options.eval_maps);
+    app.add_option("--checkpoint", options.checkpoint);
+    tools::AddIntOption(app, "--checkpoint-every", &options.checkpoint_seconds, 1, 1000000);
+    app.add_option("--log", options.log_csv);
+    app.add_option("--curve", options.curve_png);
+    app.add_flag("--quiet", options.quiet);
+    if (!tools::ParseCommandLine(app, argc, argv)) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    trainer::TrainConfigByName(config_name, &options.config);
+    std::string error;
+    const trainer::TrainOutcome outcome = trainer::RunTraining(options, &error);
+    if (outcome != trainer::TrainOutcome::kOk) {
+      std::fprintf(stderr, "ariadne-train: error: %s\n", error.c_str());
+    }
+    return int(outcome);
+  });
 }

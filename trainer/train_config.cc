@@ -68,7 +68,7 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
     c.updates_per_episode = 8;
     c.generated_fraction = 0.3;
     c.clone_episodes = 300;
-    c.clone_iterations = 3000;
+    c.clone_iterations = 1200;
     c.label_fraction = 0.2;
     c.eval_interval_episodes = 50;
     c.eval_maps = 20;

@@ -145,10 +145,7 @@ TrainOutcome Trainer::Setup(std::string* error) {
   eval_episode_.done_rule = sim::DoneRule::kTesting;
   if (!options_.resume.empty()) {
     Checkpoint checkpoint;
-    if (!ReadCheckpoint(options_.resume, &checkpoint, &sac_, error)) return TrainOutcome::kBadInput;
-    if (checkpoint.config_name != config_.name) {
-      *error = "checkpoint " + options_.resume + " was made with config '" +
-               checkpoint.config_name + "', not '" + config_.name + "'";
+    if (!ReadCheckpoint(options_.resume, config_.name, &checkpoint, &sac_, error)) {
       return TrainOutcome::kBadInput;
     }
     std::istringstream(checkpoint.rng) >> rng_;
@@ -475,7 +472,9 @@ bool Trainer::TrainLoop(std::string* error) {
       window_.Reset();
       last_progress_ = Clock::now();
     }
-    if (SecondsSince(last_checkpoint_) >= config_.checkpoint_interval_seconds &&
+    const int interval = options_.checkpoint_seconds > 0 ? options_.checkpoint_seconds
+                                                         : config_.checkpoint_interval_seconds;
+    if (SecondsSince(last_checkpoint_) >= interval &&
         !SaveCheckpoint(error)) {
       return false;
     }

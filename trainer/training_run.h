@@ -28,6 +28,7 @@ struct TrainOptions {
   std::string eval_maps;   // Dev maps for the greedy evaluation; empty: none.
   double hours = 0.0;      // Wall-time budget of this run; 0: the config's.
   int max_episodes = -1;   // -1: the config's; 0: no limit.
+  int checkpoint_seconds = 0;  // Between checkpoints; 0: the config's.
   uint64_t seed = 1;
   int threads = 1;
   bool quiet = false;      // No progress lines.

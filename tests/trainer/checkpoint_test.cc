@@ -1,0 +1,101 @@
+#include "trainer/checkpoint.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "model_io/model_writer.h"
+
+namespace ariadne::trainer {
+namespace {
+
+NetworkConfig Small() {
+  NetworkConfig c;
+  c.embedding_dim = 16;
+  c.heads = 2;
+  c.encoder_layers = 1;
+  c.feed_forward_dim = 32;
+  return c;
+}
+
+std::string TempPath(const char* name) {
+  return (std::filesystem::path(::testing::TempDir()) / name).string();
+}
+
+TEST(CheckpointTest, RoundTripsTheWholeLearntState) {
+  DiscreteSac sac(Small(), SacConfig{}, 3);
+  sac.state().policy[5] = 0.25f;
+  sac.state().critic2_adam.first_moment()[7] = -1.5f;
+  sac.state().critic2_adam.set_steps(41);
+  sac.state().log_alpha[0] = -1.25f;
+  Checkpoint written;
+  written.config_name = "smoke";
+  written.config_json = "{}";
+  written.seed = 17;
+  written.progress = {120, 4000, 960, 33.5, true};
+  written.rng = "123 456";
+  const std::string path = TempPath("round_trip.ckpt");
+  std::string error;
+  ASSERT_TRUE(WriteCheckpoint(path, written, sac, &error)) << error;
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+
+  DiscreteSac restored(Small(), SacConfig{}, 99);  // Other weights until read.
+  Checkpoint read;
+  ASSERT_TRUE(ReadCheckpoint(path, "smoke", &read, &restored, &error)) << error;
+  EXPECT_EQ(read.config_name, "smoke");
+  EXPECT_EQ(read.seed, 17u);
+  EXPECT_EQ(read.progress.episodes, 120);
+  EXPECT_EQ(read.progress.iterations, 960);
+  EXPECT_TRUE(read.progress.clone_done);
+  EXPECT_EQ(read.rng, "123 456");
+  EXPECT_EQ(restored.state().policy, sac.state().policy);
+  EXPECT_EQ(restored.state().critic1, sac.state().critic1);
+  EXPECT_EQ(restored.state().target2, sac.state().target2);
+  EXPECT_EQ(restored.state().critic2_adam.first_moment(), sac.state().critic2_adam.first_moment());
+  EXPECT_EQ(restored.state().critic2_adam.steps(), 41);
+  EXPECT_EQ(restored.state().log_alpha[0], -1.25f);
+  EXPECT_EQ(restored.iterations(), 960);
+}
+
+TEST(CheckpointTest, RejectsForeignTruncatedAndMismatchedFiles) {
+  DiscreteSac sac(Small(), SacConfig{}, 3);
+  const std::string path = TempPath("bad.ckpt");
+  std::string error;
+  Checkpoint c;
+  c.config_name = "smoke";
+  ASSERT_TRUE(WriteCheckpoint(path, c, sac, &error)) << error;
+  std::vector<uint8_t> bytes;
+  ASSERT_TRUE(model_io::ReadFileBytes(path, &bytes, &error));
+
+  Checkpoint read;
+  // Truncated anywhere.
+  for (const size_t keep : {size_t(10), bytes.size() / 2, bytes.size() - 1}) {
+    const std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + keep);
+    ASSERT_TRUE(model_io::WriteFileBytes(path, cut, &error));
+    EXPECT_FALSE(ReadCheckpoint(path, "smoke", &read, &sac, &error)) << keep;
+  }
+  // Not a checkpoint.
+  ASSERT_TRUE(model_io::WriteFileBytes(path, std::vector<uint8_t>(200, 'x'), &error));
+  EXPECT_FALSE(ReadCheckpoint(path, "smoke", &read, &sac, &error));
+  EXPECT_NE(error.find("not an ariadne-train checkpoint"), std::string::npos) << error;
+  // Another network's sizes.
+  ASSERT_TRUE(model_io::WriteFileBytes(path, bytes, &error));
+  NetworkConfig other = Small();
+  other.feed_forward_dim = 48;
+  DiscreteSac different(other, SacConfig{}, 3);
+  EXPECT_FALSE(ReadCheckpoint(path, "smoke", &read, &different, &error));
+  EXPECT_NE(error.find("network sizes"), std::string::npos) << error;
+  EXPECT_FALSE(ReadCheckpoint(path, "fast", &read, &sac, &error));
+  EXPECT_NE(error.find("was made with config 'smoke'"), std::string::npos) << error;
+  // A length field that claims more than the file holds.
+  std::vector<uint8_t> huge = bytes;
+  const size_t length_at = 21;  // Right after the magic line: the config name's length.
+  for (int i = 0; i < 8; ++i) huge[length_at + i] = 0xff;
+  ASSERT_TRUE(model_io::WriteFileBytes(path, huge, &error));
+  EXPECT_FALSE(ReadCheckpoint(path, "smoke", &read, &sac, &error));
+  EXPECT_FALSE(ReadCheckpoint(TempPath("missing.ckpt"), "smoke", &read, &sac, &error));
+}
+
+}  // namespace
+}  // namespace ariadne::trainer

@@ -1,0 +1,194 @@
+#include "trainer/discrete_sac.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "tests/trainer/gradient_check.h"
+#include "trainer/adam.h"
+#include "trainer/parameters.h"
+#include "trainer/sac_losses.h"
+
+namespace ariadne::trainer {
+namespace {
+
+NetworkConfig TinyConfig() {
+  NetworkConfig c;
+  c.embedding_dim = 8;
+  c.heads = 2;
+  c.encoder_layers = 1;
+  c.decoder_layers = 1;
+  c.feed_forward_dim = 12;
+  c.k = 5;
+  return c;
+}
+
+// A line of n nodes, each listing itself and up to k - 1 nodes around it.
+struct LineGraph {
+  int n, k, current;
+  std::vector<float> features;
+  std::vector<int32_t> neighbors;
+  std::vector<uint8_t> counts;
+  LineGraph(int n_, int k_, int current_, float shift) : n(n_), k(k_), current(current_) {
+    for (int i = 0; i < n; ++i) {
+      features.insert(features.end(), {0.1f * i + shift, 0.05f * i, float(i % 3) / 3, i < 2 ? 1.f : 0.f});
+      int c = 0;
+      neighbors.push_back(i);
+      ++c;
+      for (int j = 1; c < k && j < n; ++j) {
+        for (const int other : {i - j, i + j}) {
+          if (c < k && other >= 0 && other < n) neighbors.push_back(other), ++c;
+        }
+      }
+      while (int(neighbors.size()) < (i + 1) * k) neighbors.push_back(0);
+      counts.push_back(uint8_t(c));
+    }
+  }
+  GraphInput input() const { return {n, features.data(), neighbors.data(), counts.data(), k, current}; }
+};
+
+GraphBatch Batch(const NetworkConfig& c) {
+  GraphBatch batch;
+  batch.Clear(c.input_dim, c.k);
+  batch.Add(LineGraph(7, c.k, 3, 0.0f).input());
+  batch.Add(LineGraph(9, c.k, 5, 0.2f).input());
+  batch.Add(LineGraph(6, c.k, 2, 0.4f).input());
+  return batch;
+}
+
+// The published policy loss through the whole policy network, in double,
+// against central differences (its gradient reaches every parameter).
+TEST(SacLossesTest, PolicyLossGradientMatchesFiniteDifferences) {
+  const NetworkConfig config = TinyConfig();
+  TrainableNetwork<double> policy(config, NetworkRole::kPolicy);
+  const std::vector<float> init = InitParameters(config, NetworkRole::kPolicy, 4);
+  std::vector<double> params(init.begin(), init.end());
+  std::mt19937_64 rng(3);
+  for (double& p : params) p = 1.5 * p + std::uniform_real_distribution<double>(-0.3, 0.3)(rng);
+  const GraphBatch batch = Batch(config);
+  const auto q = testing::RandomVector(size_t(batch.graphs()) * config.k, rng, 5.0);
+  const double alpha = 0.3;
+  std::vector<double> logp(q.size()), d_logp(q.size());
+  auto loss = [&] {
+    policy.Forward(params, batch, logp);
+    return PolicyLoss<double>(logp, q, policy.mask(), config.k, alpha, d_logp);
+  };
+  loss();
+  std::vector<double> grad(params.size(), 0.0);
+  policy.Backward(params, batch, d_logp, grad);
+  double norm = 0.0;
+  for (const double g : grad) norm += std::abs(g);
+  EXPECT_GT(norm, 1e-3);
+  EXPECT_LT(testing::WorstGradientError(params, grad, loss), 1e-6);
+}
+
+TEST(SacLossesTest, CriticAndCloneLossGradientsMatchFiniteDifferences) {
+  const NetworkConfig config = TinyConfig();
+  TrainableNetwork<double> critic(config, NetworkRole::kCritic);
+  const std::vector<float> init = InitParameters(config, NetworkRole::kCritic, 5);
+  std::vector<double> params(init.begin(), init.end());
+  const GraphBatch batch = Batch(config);
+  std::mt19937_64 rng(4);
+  const size_t outputs = size_t(batch.graphs()) * config.k;
+  const auto target = testing::RandomVector(outputs, rng, 3.0);
+  std::vector<uint8_t> use(outputs, 0);
+  use[1] = use[config.k + 2] = use[config.k + 3] = use[2 * config.k + 1] = 1;  // Unmasked entries.
+  std::vector<double> q(outputs), d_q(outputs);
+  auto loss = [&] {
+    critic.Forward(params, batch, q);
+    return CriticLoss<double>(q, target, use, d_q);
+  };
+  loss();
+  std::vector<double> grad(params.size(), 0.0);
+  critic.Backward(params, batch, d_q, grad);
+  EXPECT_LT(testing::WorstGradientError(params, grad, loss), 1e-6);
+
+  TrainableNetwork<double> policy(config, NetworkRole::kPolicy);
+  const std::vector<float> policy_init = InitParameters(config, NetworkRole::kPolicy, 6);
+  std::vector<double> policy_params(policy_init.begin(), policy_init.end());
+  const std::vector<int32_t> expert{1, 3, 2};
+  std::vector<double> logp(outputs), d_logp(outputs);
+  auto clone_loss = [&] {
+    policy.Forward(policy_params, batch, logp);
+    return CloneLoss<double>(logp, expert, config.k, d_logp);
+  };
+  clone_loss();
+  std::vector<double> policy_grad(policy_params.size(), 0.0);
+  policy.Backward(policy_params, batch, d_logp, policy_grad);
+  EXPECT_LT(testing::WorstGradientError(policy_params, policy_grad, clone_loss), 1e-6);
+}
+
+TEST(AdamTest, FirstStepMovesEveryParameterByTheLearningRate) {
+  // With bias correction, Adam's first step is lr * g / (|g| + eps).
+  Adam adam(3, 0.01);
+  std::vector<float> p{1.0f, -2.0f, 0.5f};
+  const std::vector<float> g{0.3f, -4.0f, 1e-3f};
+  adam.Step(p, g);
+  EXPECT_NEAR(p[0], 0.99f, 1e-6f);
+  EXPECT_NEAR(p[1], -1.99f, 1e-6f);
+  EXPECT_NEAR(p[2], 0.49f, 1e-5f);
+  EXPECT_EQ(adam.steps(), 1);
+}
+
+TEST(AdamTest, ClipGradientNormScalesOnlyAboveTheLimit) {
+  std::vector<float> g{3.0f, 4.0f};
+  EXPECT_DOUBLE_EQ(ClipGradientNorm(g, 10.0), 5.0);
+  EXPECT_FLOAT_EQ(g[0], 3.0f);
+  EXPECT_NEAR(ClipGradientNorm(g, 1.0), 5.0, 1e-9);
+  EXPECT_NEAR(std::hypot(g[0], g[1]), 1.0, 1e-5);
+}
+
+// Replay transitions that share a fixed cost-to-go label: the critics must
+// learn it and the policy must come to prefer the cheapest action.
+TEST(DiscreteSacTest, LearnsRolloutLabelsAndThePolicyFollowsTheCritic) {
+  const NetworkConfig config = TinyConfig();
+  SacConfig sac_config;
+  sac_config.batch_size = 8;
+  sac_config.policy_learning_rate = 3e-3;
+  sac_config.critic_learning_rate = 3e-3;
+  DiscreteSac sac(config, sac_config, 9);
+  ReplayBuffer replay(32, 16, config.k);
+  EpisodeRecord episode;
+  const LineGraph graph(8, config.k, 4, 0.0f);
+  GraphRecord record;
+  record.node_count = graph.n;
+  record.current = graph.current;
+  record.features = graph.features;
+  record.counts = graph.counts;
+  for (const int32_t v : graph.neighbors) record.neighbors.push_back(int16_t(v));
+  for (int t = 0; t < 6; ++t) {
+    StepRecord step;
+    step.action = 1 + t % 4;
+    step.reward = -1.0f;
+    // Action 2 costs least.
+    step.q_label = {NAN, -3.0f, -1.0f, -4.0f, -5.0f};
+    episode.steps.push_back(step);
+  }
+  episode.states.assign(7, record);
+  ASSERT_EQ(replay.Add(episode), 6);
+  std::mt19937_64 rng(1);
+  TransitionBatch batch;
+  double first_loss = 0.0, last_loss = 0.0;
+  for (int i = 0; i < 300; ++i) {
+    replay.Sample(sac_config.batch_size, rng, &batch);
+    ASSERT_TRUE(batch.any_labelled);
+    const SacStats stats = sac.Update(batch);
+    if (i == 0) first_loss = stats.critic_loss;
+    last_loss = stats.critic_loss;
+    EXPECT_TRUE(std::isfinite(stats.policy_loss));
+  }
+  EXPECT_LT(last_loss, 0.05 * first_loss);
+  TrainableNetwork<float> policy(config, NetworkRole::kPolicy);
+  GraphBatch one;
+  one.Clear(config.input_dim, config.k);
+  one.Add(graph.input());
+  std::vector<float> logp(config.k);
+  policy.Forward(sac.state().policy, one, logp);
+  EXPECT_EQ(std::max_element(logp.begin() + 1, logp.end()) - logp.begin(), 2);
+  EXPECT_EQ(sac.iterations(), 300);
+}
+
+}  // namespace
+}  // namespace ariadne::trainer

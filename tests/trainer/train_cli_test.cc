@@ -1,0 +1,135 @@
+// ariadne-train end to end: the smoke configuration on generated maps, a run
+// killed with SIGKILL and resumed from its checkpoint, and bad input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ariadne/model.h"
+#include "ariadne/schema/model_generated.h"
+#include "model_io/model_writer.h"
+#include "tests/cli_test_support.h"
+
+namespace ariadne::trainer {
+namespace {
+
+using ariadne::testing::Contains;
+
+// Rows of a training CSV log after its header.
+std::vector<std::vector<std::string>> CsvRows(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream fields(line);
+    std::string cell;
+    while (std::getline(fields, cell, ',')) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+class TrainCliTest : public ariadne::testing::CliTest {
+ protected:
+  TrainCliTest() : CliTest("ariadne-train") {}
+  // Generated maps only, no evaluation: the test needs nothing from ../shared.
+  static constexpr const char* kQuick = "--config smoke --train-maps '' --eval-maps '' ";
+};
+
+TEST_F(TrainCliTest, SmokeRunWritesAModelTheRuntimeAccepts) {
+  const auto r = Run(std::string(kQuick) + "--max-episodes 6 --out m.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "warm start: 4 tare_local episodes"));
+  EXPECT_TRUE(Contains(r.out, "] ep 6 |"));
+  EXPECT_TRUE(Contains(r.out, "dec/s"));
+  for (const char* file : {"m.ariadne", "m.ariadne.ckpt", "m.csv", "m.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(Path(file))) << file;
+  }
+  std::vector<uint8_t> bytes;
+  std::string error;
+  ASSERT_TRUE(model_io::ReadFileBytes(Path("m.ariadne"), &bytes, &error)) << error;
+  Model model;
+  ASSERT_TRUE(model.Load(bytes).ok());
+  EXPECT_TRUE(model.has_critic());
+  EXPECT_EQ(model.network().embedding_dim, 16);
+  const auto* provenance = model.flatbuffer()->provenance();
+  ASSERT_NE(provenance, nullptr);
+  EXPECT_TRUE(Contains(provenance->source()->str(), "--config smoke"));
+  EXPECT_TRUE(Contains(provenance->config()->str(), "\"name\":\"smoke\""));
+  EXPECT_EQ(provenance->seed(), 1u);
+  const auto validate = std::system(("'" + (ariadne::testing::BinDir() / "ariadne-model").string() +
+                                     "' validate '" + Path("m.ariadne") + "' > /dev/null")
+                                        .c_str());
+  EXPECT_EQ(validate, 0);
+  const auto rows = CsvRows(Path("m.csv"));
+  int train_rows = 0;
+  for (const auto& row : rows) train_rows += row[0] == "train";
+  EXPECT_EQ(train_rows, 6);
+}
+
+TEST_F(TrainCliTest, AKilledRunResumesFromItsLastCheckpoint) {
+  // Kill the run some seconds in, longer each try until a checkpoint exists
+  // (the warm start ends with one; then one every second).
+  const std::string args = std::string(kQuick) + "--max-episodes 400 --checkpoint-every 1 --out k.ariadne";
+  int seconds = 6;
+  while (!std::filesystem::exists(Path("k.ariadne.ckpt")) && seconds <= 96) {
+    const auto killed = Run("--quiet " + args + " & pid=$!; sleep " + std::to_string(seconds) +
+                            "; kill -9 $pid; wait $pid");
+    (void)killed;
+    seconds *= 2;
+  }
+  ASSERT_TRUE(std::filesystem::exists(Path("k.ariadne.ckpt")));
+  EXPECT_FALSE(std::filesystem::exists(Path("k.ariadne")));  // Killed before the end.
+  const auto before = CsvRows(Path("k.csv"));
+  const auto r = Run(args + " --resume k.ariadne.ckpt --max-episodes 0 --hours 0.002");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "resumed"));
+  EXPECT_TRUE(std::filesystem::exists(Path("k.ariadne")));
+  const auto after = CsvRows(Path("k.csv"));
+  // The resumed log keeps the rows up to the checkpoint and goes on from
+  // there: training episodes count up without a repeat, past the kill.
+  ASSERT_FALSE(before.empty());
+  EXPECT_EQ(after.front(), before.front());
+  long last = -1;
+  for (const auto& row : after) {
+    if (row[0] != "train") continue;
+    EXPECT_GT(std::stol(row[1]), last);
+    last = std::stol(row[1]);
+  }
+  EXPECT_GT(last, 0);
+}
+
+TEST_F(TrainCliTest, BadInputGetsAMessageAndExitTwo) {
+  auto r = Run("--config huge --out m.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--config"));
+  r = Run(std::string(kQuick) + "--out m.ariadne --threads 0");
+  EXPECT_EQ(r.exit_code, 2);
+  std::filesystem::create_directories(Path("empty"));
+  r = Run("--config smoke --train-maps empty --eval-maps '' --out m.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "has no .png maps")) << r.err;
+  r = Run("--config smoke --train-maps missing --out m.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "not a directory")) << r.err;
+  std::ofstream(Path("junk.ckpt")) << "not a checkpoint";
+  r = Run(std::string(kQuick) + "--out m.ariadne --resume junk.ckpt");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "not an ariadne-train checkpoint")) << r.err;
+  r = Run(std::string(kQuick) + "--out m.ariadne --resume nowhere.ckpt");
+  EXPECT_EQ(r.exit_code, 2);
+  // A checkpoint of another configuration.
+  r = Run(std::string(kQuick) + "--max-episodes 1 --out s.ariadne --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = Run("--config fast --train-maps '' --eval-maps '' --out f.ariadne --resume s.ariadne.ckpt");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "was made with config 'smoke'")) << r.err;
+}
+
+}  // namespace
+}  // namespace ariadne::trainer

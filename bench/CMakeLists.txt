@@ -16,6 +16,9 @@ target_compile_options(ariadne-bench PRIVATE -Wall -Wextra)
 
 if(ARIADNE_BUILD_TESTS)
   # Every benchmark also runs in ctest with a tiny time budget so it cannot rot.
-  add_test(NAME bench_smoke COMMAND ariadne-bench --benchmark_min_time=0.001)
-  set_tests_properties(bench_smoke PROPERTIES LABELS "bench")
+  # The SAC iterations run a fixed count (seconds each); ctest takes the fast network's only.
+  add_test(NAME bench_smoke COMMAND ariadne-bench --benchmark_min_time=0.001
+                                    --benchmark_filter=-BM_SacIteration)
+  add_test(NAME bench_sac_smoke COMMAND ariadne-bench --benchmark_filter=BM_SacIteration/0/1)
+  set_tests_properties(bench_smoke bench_sac_smoke PROPERTIES LABELS "bench")
 endif()

@@ -100,15 +100,15 @@ BENCHMARK(BM_CollectPolicy)
     ->Arg(1)  // paper
     ->Unit(benchmark::kMillisecond);
 
-// Rollout labels with utility10 as the base planner: every action of every
-// decision of a utility10 episode labelled. Labelled states per second.
+// Rollout labels with utility10 as the base planner: every action of a third
+// of the decisions of a utility10 episode labelled. Labelled states per second.
 void BM_RolloutLabels(benchmark::State& state) {
   std::string error;
   auto actor = tools::MakePlanner("utility10", nullptr, 901, 20, 1, &error);
   auto base = tools::MakePlanner("utility10", nullptr, 901, 20, 2, &error);
   RolloutLabeler labeler(base.get(), 20);
   CollectOptions options = TrainingEpisodes();
-  options.label_fraction = 1.0;
+  options.label_fraction = 0.3;
   int64_t labelled = 0;
   int map = 0;
   for (auto _ : state) {
@@ -123,7 +123,7 @@ void BM_RolloutLabels(benchmark::State& state) {
   state.counters["rollout_steps/s"] =
       benchmark::Counter(double(labeler.rollout_steps()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RolloutLabels)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RolloutLabels)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // One SAC iteration at batch 128 on transitions of utility10 episodes.
 // Args: network (0 fast, 1 paper), learner threads.
@@ -175,7 +175,7 @@ BENCHMARK(BM_SacIteration)
     ->Args({1, 1})  // paper, one
     ->Args({1, 2})  // paper, two
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(4)
+    ->Iterations(3)
     ->UseRealTime();
 
 }  // namespace

@@ -111,6 +111,7 @@ bool WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint, cons
   w.U64(uint64_t(p.iterations));
   w.F64(p.seconds);
   w.U64(p.clone_done ? 1 : 0);
+  w.U64(uint64_t(sac.iterations()));  // The warm start's critic fits count too (target copies).
   w.String(checkpoint.rng);
   const DiscreteSac::State& s = sac.state();
   for (const auto* v : {&s.policy, &s.critic1, &s.critic2, &s.target1, &s.target2, &s.log_alpha}) {
@@ -155,6 +156,7 @@ bool ReadCheckpoint(const std::string& path, const std::string& config_name,
   c.progress.iterations = int64_t(r.U64());
   c.progress.seconds = r.F64();
   c.progress.clone_done = r.U64() != 0;
+  const int64_t sac_iterations = int64_t(r.U64());
   c.rng = r.String();
   DiscreteSac::State& s = sac->state();
   for (auto* v : {&s.policy, &s.critic1, &s.critic2, &s.target1, &s.target2, &s.log_alpha}) {
@@ -168,7 +170,7 @@ bool ReadCheckpoint(const std::string& path, const std::string& config_name,
     *error = path + " is truncated or does not match this configuration's network sizes";
     return false;
   }
-  sac->set_iterations(c.progress.iterations);
+  sac->set_iterations(sac_iterations);
   *checkpoint = c;
   return true;
 }

@@ -55,7 +55,9 @@ SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
   policy_net_.Forward(state_.policy, batch.state, logp_);
   critic1_net_.Forward(state_.critic1, batch.state, q1_);
   critic2_net_.Forward(state_.critic2, batch.state, q2_);
-  const std::vector<uint8_t>& mask = policy_net_.mask();
+  // The state's mask: the critics run on the state alone (the policy's own
+  // mask is overwritten by its next-state pass below).
+  const std::vector<uint8_t>& mask = critic1_net_.mask();
   // Backward costs about twice the forward pass: 3x for each trained network.
   stats.flops = 3.0 * (policy_net_.forward_flops() + 2.0 * critic1_net_.forward_flops());
 

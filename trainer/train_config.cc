@@ -69,8 +69,8 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
     c.generated_fraction = 0.3;
     c.clone_episodes = 300;
     c.clone_iterations = 1200;
-    c.label_fraction = 0.2;
-    c.eval_interval_episodes = 50;
+    c.label_fraction = 0.5;
+    c.eval_interval_episodes = 25;
     c.eval_maps = 20;
     c.default_hours = 4.0;
   } else if (name == "smoke") {

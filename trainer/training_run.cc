@@ -8,6 +8,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -130,6 +131,9 @@ class Trainer {
   std::shared_ptr<const PolicySnapshot> snapshot_;
   uint64_t snapshot_version_ = 0;
   TransitionBatch batch_;
+  // Decisions the replay buffer could not take: an action the networks mask
+  // (an expert's move to node 0) or a graph above the network's max_nodes.
+  int64_t dropped_ = 0;
 };
 
 TrainOutcome Trainer::Setup(std::string* error) {
@@ -165,12 +169,18 @@ TrainOutcome Trainer::Setup(std::string* error) {
       std::string cell;
       std::vector<std::string> cells;
       while (std::getline(fields, cell, ',')) cells.push_back(cell);
-      if (cells.size() < 10 || std::stod(cells[1]) > double(progress_.episodes)) continue;
-      row.kind = cells[0];
-      row.episodes = std::stod(cells[1]);
-      row.length = std::stod(cells[6]);
-      row.alpha = std::stod(cells[8]);
-      row.entropy = std::stod(cells[9]);
+      // A torn last line (the run was killed mid-write) is skipped.
+      auto number = [&](int i, double* v) {
+        char* end = nullptr;
+        *v = std::strtod(cells[i].c_str(), &end);
+        return end != cells[i].c_str() && *end == '\0';
+      };
+      row.kind = cells.empty() ? "" : cells[0];
+      if (cells.size() != 16 || !number(1, &row.episodes) || !number(6, &row.length) ||
+          !number(8, &row.alpha) || !number(9, &row.entropy) ||
+          row.episodes > double(progress_.episodes)) {
+        continue;
+      }
       curve_.push_back(row);
       kept.push_back(line);
     }
@@ -234,7 +244,7 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
 }
 
 void Trainer::Learn(const EpisodeRecord& episode) {
-  replay_.Add(episode);
+  dropped_ += int64_t(episode.steps.size()) - replay_.Add(episode);
   ++progress_.episodes;
   progress_.decisions += int64_t(episode.steps.size());
   window_.episodes += 1;
@@ -242,7 +252,7 @@ void Trainer::Learn(const EpisodeRecord& episode) {
   window_.lengths += episode.length;
   window_.done += episode.done ? 1 : 0;
   window_.decisions += double(episode.steps.size());
-  if (replay_.size() < config_.warmup_steps) return;
+  if (replay_.size() == 0 || replay_.size() < config_.warmup_steps) return;
   const Clock::time_point start = Clock::now();
   for (int i = 0; i < config_.updates_per_episode; ++i) {
     replay_.Sample(config_.sac.batch_size, rng_, &batch_);
@@ -347,13 +357,19 @@ bool Trainer::WarmStart(std::string* error) {
       return false;
     }
     LabelReturnsToGo(&episode, config_.network.k);
-    replay_.Add(episode);
+    dropped_ += int64_t(episode.steps.size()) - replay_.Add(episode);
     lengths += episode.length;
   }
+  if (replay_.size() == 0) {
+    *error = "the " + config_.expert + " episodes gave no transition the networks can take";
+    return false;
+  }
   if (!options_.quiet) {
-    std::printf("warm start: %d %s episodes (mean length %.1f) in %.1f s, %d transitions\n",
+    std::printf("warm start: %d %s episodes (mean length %.1f) in %.1f s, %d transitions "
+                "kept, %lld dropped\n",
                 config_.clone_episodes, config_.expert.c_str(), lengths / config_.clone_episodes,
-                SecondsSince(start), replay_.size());
+                SecondsSince(start), replay_.size(), (long long)dropped_);
+    std::fflush(stdout);
   }
   double clone_loss = 0.0;
   for (int i = 1; i <= config_.clone_iterations; ++i) {
@@ -381,7 +397,8 @@ bool Trainer::WarmStart(std::string* error) {
 class WorkerPool {
  public:
   using Collect = std::function<bool(std::mt19937_64&, EpisodeRecord*, std::string*)>;
-  WorkerPool(int workers, uint64_t seed, Collect collect) : collect_(std::move(collect)) {
+  WorkerPool(int workers, uint64_t seed, Collect collect)
+      : collect_(std::move(collect)), max_queue_(2 * size_t(workers)) {
     for (int w = 0; w < workers; ++w) {
       threads_.emplace_back([this, w, seed] { Work(seed + 7919 * uint64_t(w + 1)); });
     }
@@ -424,7 +441,7 @@ class WorkerPool {
         changed_.notify_all();
         return;
       }
-      changed_.wait(lock, [this] { return stop_ || queue_.size() < 2 * threads_.size(); });
+      changed_.wait(lock, [this] { return stop_ || queue_.size() < max_queue_; });
       if (stop_) return;
       queue_.emplace_back(std::move(episode), seconds);
       changed_.notify_all();
@@ -432,6 +449,7 @@ class WorkerPool {
   }
 
   Collect collect_;
+  const size_t max_queue_;  // Finished episodes waiting for the learner, at most.
   std::vector<std::thread> threads_;
   std::mutex mutex_;
   std::condition_variable changed_;
@@ -443,6 +461,8 @@ class WorkerPool {
 bool Trainer::TrainLoop(std::string* error) {
   std::unique_ptr<WorkerPool> pool;
   if (options_.threads > 1) {
+    omp_set_num_threads(1);
+    Eigen::setNbThreads(1);
     pool = std::make_unique<WorkerPool>(
         options_.threads - 1, rng_(),
         [this](std::mt19937_64& rng, EpisodeRecord* out, std::string* e) {
@@ -514,10 +534,9 @@ bool Trainer::WriteModel(std::string* error) {
 TrainOutcome Trainer::Run(std::string* error) {
   start_ = last_checkpoint_ = last_progress_ = Clock::now();
   if (const TrainOutcome o = Setup(error); o != TrainOutcome::kOk) return o;
-  // One learner thread when workers collect beside it; else all of them.
-  const int learner_threads = options_.threads > 1 ? 1 : options_.threads;
-  omp_set_num_threads(learner_threads);
-  Eigen::setNbThreads(learner_threads);
+  // The warm start learns on every thread; SAC with workers beside it on one.
+  omp_set_num_threads(options_.threads);
+  Eigen::setNbThreads(options_.threads);
   if (!options_.quiet) {
     std::printf("ariadne-train: config %s, seed %llu, %d thread(s), %d training maps%s, "
                 "%d dev maps; %zu policy + 2 x %zu critic parameters%s\n",
@@ -536,9 +555,11 @@ TrainOutcome Trainer::Run(std::string* error) {
     return TrainOutcome::kFailed;
   }
   if (!options_.quiet) {
-    std::printf("wrote %s (%lld episodes, %lld iterations, %.3f h in all), %s, %s, %s\n",
+    std::printf("wrote %s (%lld episodes, %lld iterations, %.3f h in all; %lld decisions not "
+                "replayable), %s, %s, %s\n",
                 options_.out_model.c_str(), (long long)progress_.episodes,
                 (long long)progress_.iterations, (seconds_before_ + SecondsSince(start_)) / 3600.0,
+                (long long)dropped_,
                 options_.checkpoint.c_str(), options_.log_csv.c_str(),
                 options_.curve_png.c_str());
   }

@@ -29,6 +29,7 @@ TEST(CheckpointTest, RoundTripsTheWholeLearntState) {
   sac.state().critic2_adam.first_moment()[7] = -1.5f;
   sac.state().critic2_adam.set_steps(41);
   sac.state().log_alpha[0] = -1.25f;
+  sac.set_iterations(1060);  // SAC's 960 and the warm start's 100 critic fits.
   Checkpoint written;
   written.config_name = "smoke";
   written.config_json = "{}";
@@ -55,7 +56,7 @@ TEST(CheckpointTest, RoundTripsTheWholeLearntState) {
   EXPECT_EQ(restored.state().critic2_adam.first_moment(), sac.state().critic2_adam.first_moment());
   EXPECT_EQ(restored.state().critic2_adam.steps(), 41);
   EXPECT_EQ(restored.state().log_alpha[0], -1.25f);
-  EXPECT_EQ(restored.iterations(), 960);
+  EXPECT_EQ(restored.iterations(), 1060);
 }
 
 TEST(CheckpointTest, RejectsForeignTruncatedAndMismatchedFiles) {

@@ -166,8 +166,21 @@ TEST(DiscreteSacTest, LearnsRolloutLabelsAndThePolicyFollowsTheCritic) {
     step.q_label = {NAN, -3.0f, -1.0f, -4.0f, -5.0f};
     episode.steps.push_back(step);
   }
-  episode.states.assign(7, record);
-  ASSERT_EQ(replay.Add(episode), 6);
+  // Next states with a shorter list at the robot's node than the state's:
+  // the labels belong to the state's actions, whatever the next state's mask.
+  const LineGraph next(3, config.k, 0, 0.1f);
+  GraphRecord next_record;
+  next_record.node_count = next.n;
+  next_record.current = next.current;
+  next_record.features = next.features;
+  next_record.counts = next.counts;
+  for (const int32_t v : next.neighbors) next_record.neighbors.push_back(int16_t(v));
+  for (int t = 0; t < 6; ++t) {
+    EpisodeRecord pair;
+    pair.states = {record, next_record};
+    pair.steps = {episode.steps[t]};
+    ASSERT_EQ(replay.Add(pair), 1);
+  }
   std::mt19937_64 rng(1);
   TransitionBatch batch;
   double first_loss = 0.0, last_loss = 0.0;
@@ -187,6 +200,14 @@ TEST(DiscreteSacTest, LearnsRolloutLabelsAndThePolicyFollowsTheCritic) {
   std::vector<float> logp(config.k);
   policy.Forward(sac.state().policy, one, logp);
   EXPECT_EQ(std::max_element(logp.begin() + 1, logp.end()) - logp.begin(), 2);
+  // Both critics learnt every label.
+  TrainableNetwork<float> critic(config, NetworkRole::kCritic);
+  std::vector<float> q(config.k);
+  const float labels[] = {0.0f, -3.0f, -1.0f, -4.0f, -5.0f};
+  for (const auto* params : {&sac.state().critic1, &sac.state().critic2}) {
+    critic.Forward(*params, one, q);
+    for (int a = 1; a < config.k; ++a) EXPECT_NEAR(q[a], labels[a], 0.3) << a;
+  }
   EXPECT_EQ(sac.iterations(), 300);
 }
 

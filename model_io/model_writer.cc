@@ -16,6 +16,7 @@
 
 #include "ariadne/cell_values.h"
 #include "ariadne/schema/model_generated.h"
+#include "schema/config_fields.h"
 
 namespace ariadne::model_io {
 namespace {
@@ -164,34 +165,16 @@ bool BuildModelFile(const NetworkConfig& network, const ObservationConfig& obser
   model.checksum = checksum;
 
   auto a = std::make_unique<schema::ArchitectureT>();
-  a->input_dim = network.input_dim;
-  a->embedding_dim = network.embedding_dim;
-  a->heads = network.heads;
-  a->encoder_layers = network.encoder_layers;
-  a->decoder_layers = network.decoder_layers;
-  a->feed_forward_dim = network.feed_forward_dim;
-  a->k = network.k;
-  a->max_nodes = network.max_nodes;
-  a->tanh_clip = network.tanh_clip;
+#define ARIADNE_WRITE_FIELD(field) a->field = network.field;
+  ARIADNE_ARCHITECTURE_FIELDS(ARIADNE_WRITE_FIELD)
+#undef ARIADNE_WRITE_FIELD
   model.architecture = std::move(a);
 
   auto o = std::make_unique<schema::ObservationT>();
-  o->map_width = observation.map_width;
-  o->map_height = observation.map_height;
-  o->frontier_downsample = observation.frontier_downsample;
-  o->frontier_min_unknown = observation.frontier_min_unknown;
-  o->frontier_max_unknown = observation.frontier_max_unknown;
-  o->lattice_cols = observation.lattice_cols;
-  o->lattice_rows = observation.lattice_rows;
-  o->k = observation.k;
-  o->max_nodes = observation.max_nodes;
-  o->utility_range = observation.utility_range;
+#define ARIADNE_WRITE_FIELD(field) o->field = observation.field;
+  ARIADNE_OBSERVATION_FIELDS(ARIADNE_WRITE_FIELD)
+#undef ARIADNE_WRITE_FIELD
   o->utility_rule = static_cast<schema::UtilityRule>(observation.utility_rule);
-  o->utility_update_radius = observation.utility_update_radius;
-  o->utility_update_range = observation.utility_update_range;
-  o->utility_zero_threshold = observation.utility_zero_threshold;
-  o->coord_scale = observation.coord_scale;
-  o->utility_scale = observation.utility_scale;
   o->sensor_range = sensor_range;
   o->cell_free = kCellFree;
   o->cell_unknown = kCellUnknown;
@@ -374,6 +357,17 @@ bool ReadFileBytes(const std::string& path, std::vector<uint8_t>* out, std::stri
   file.seekg(0);
   if (!file.read(reinterpret_cast<char*>(out->data()), size)) {
     *error = "cannot read " + path;
+    return false;
+  }
+  return true;
+}
+
+bool LoadModelFile(const std::string& path, std::vector<uint8_t>* bytes, Model* model,
+                   std::string* error) {
+  if (!ReadFileBytes(path, bytes, error)) return false;
+  if (const Status s = model->Load(*bytes); !s.ok()) {
+    *error = path + ": " + s.message();
+    if (model->failed_tensor()[0] != '\0') *error += std::string(" (") + model->failed_tensor() + ")";
     return false;
   }
   return true;

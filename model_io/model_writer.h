@@ -77,6 +77,12 @@ std::string IsoTimestampNow();
 // tensor data of the schema.
 bool ReadFileBytes(const std::string& path, std::vector<uint8_t>* out, std::string* error);
 
+// Reads the model file at `path` into `bytes` and loads `model` from them
+// (which then reads `bytes` in place: keep them alive). The message says the
+// path, what is wrong and, for a bad tensor, its name.
+bool LoadModelFile(const std::string& path, std::vector<uint8_t>* bytes, Model* model,
+                   std::string* error);
+
 // Writes `bytes` to `path`, replacing the file.
 bool WriteFileBytes(const std::string& path, std::span<const uint8_t> bytes, std::string* error);
 

@@ -26,5 +26,6 @@ add_custom_target(ariadne_schema_generate DEPENDS ${ARIADNE_SCHEMA_HEADER})
 add_library(ariadne_schema INTERFACE)
 add_library(ariadne::schema ALIAS ariadne_schema)
 add_dependencies(ariadne_schema ariadne_schema_generate)
-target_include_directories(ariadne_schema INTERFACE ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(ariadne_schema INTERFACE ${CMAKE_BINARY_DIR}/generated
+                                                   ${PROJECT_SOURCE_DIR})
 target_include_directories(ariadne_schema SYSTEM INTERFACE ${ARIADNE_FLATBUFFERS_INCLUDE_DIRS})

@@ -8,6 +8,7 @@
 #include "ariadne/cell_values.h"
 #include "ariadne/observation_builder.h"
 #include "ariadne/schema/model_generated.h"
+#include "schema/config_fields.h"
 
 namespace ariadne {
 namespace {
@@ -96,15 +97,17 @@ const schema::Tensor* FindTensor(const TensorVector& tensors, const char* name, 
 
 // Checks that `tensors` holds exactly the tensors of `role`, each float32 with
 // the expected shape, data size and finite values, and chains their data into
-// `checksum` in file order.
+// `checksum` in file order. On failure `culprit` names the tensor.
 Status CheckTensors(const NetworkConfig& config, NetworkRole role, const TensorVector& tensors,
-                    uint64_t* checksum) {
+                    uint64_t* checksum, char (&culprit)[kMaxTensorName]) {
+  auto name = [&](const char* text) { std::snprintf(culprit, sizeof culprit, "%s", text); };
   const bool policy = role == NetworkRole::kPolicy;
   const int count = ExpectedTensorCount(config, role);
   for (int i = 0; i < count; ++i) {
     TensorSpec spec;
     ARIADNE_RETURN_IF_ERROR(ExpectedTensor(config, role, i, &spec));
     const schema::Tensor* t = FindTensor(tensors, spec.name, i);
+    name(spec.name);
     if (t == nullptr) {
       return policy ? Status(StatusCode::kDataLoss, "model is missing a policy tensor")
                     : Status(StatusCode::kDataLoss,
@@ -131,12 +134,26 @@ Status CheckTensors(const NetworkConfig& config, NetworkRole role, const TensorV
   // Every expected name was found and the names are distinct, so an equal
   // count means the file holds nothing else.
   if (static_cast<int>(tensors.size()) != count) {
+    // Name the first tensor that is not expected, or the first repeated one.
+    culprit[0] = '\0';
+    for (int i = 0; i < static_cast<int>(tensors.size()) && culprit[0] == '\0'; ++i) {
+      const char* text = tensors.Get(i)->name()->c_str();
+      bool known = false;
+      for (int e = 0; e < count && !known; ++e) {
+        TensorSpec spec;
+        known = ExpectedTensor(config, role, e, &spec).ok() && std::strcmp(spec.name, text) == 0;
+      }
+      for (int j = 0; j < i && known; ++j) known = std::strcmp(tensors.Get(j)->name()->c_str(), text) != 0;
+      if (!known) name(text);
+    }
     return policy
                ? Status(StatusCode::kDataLoss, "model has an unexpected or duplicate policy tensor")
                : Status(StatusCode::kDataLoss,
                         "model has an unexpected or duplicate critic tensor");
   }
+  culprit[0] = '\0';
   for (const schema::Tensor* t : tensors) {
+    name(t->name()->c_str());
     const flatbuffers::Vector<uint8_t>& data = *t->data();
     for (size_t offset = 0; offset < data.size(); offset += sizeof(float)) {
       ARIADNE_ENSURE(IsFinite(data.data() + offset), kDataLoss,
@@ -144,6 +161,7 @@ Status CheckTensors(const NetworkConfig& config, NetworkRole role, const TensorV
     }
     *checksum = WeightsChecksum({data.data(), data.size()}, *checksum);
   }
+  culprit[0] = '\0';
   return Status::Ok();
 }
 
@@ -266,37 +284,19 @@ Status Model::Load(std::span<const uint8_t> bytes) {
   // The verifier checked that the required tables are present.
   const schema::Architecture& a = *model->architecture();
   NetworkConfig network;
-  network.input_dim = a.input_dim();
-  network.embedding_dim = a.embedding_dim();
-  network.heads = a.heads();
-  network.encoder_layers = a.encoder_layers();
-  network.decoder_layers = a.decoder_layers();
-  network.feed_forward_dim = a.feed_forward_dim();
-  network.k = a.k();
-  network.max_nodes = a.max_nodes();
-  network.tanh_clip = a.tanh_clip();
+#define ARIADNE_READ_FIELD(field) network.field = a.field();
+  ARIADNE_ARCHITECTURE_FIELDS(ARIADNE_READ_FIELD)
+#undef ARIADNE_READ_FIELD
   ARIADNE_RETURN_IF_ERROR(network.Validate());
   ARIADNE_ENSURE(network.input_dim == kNodeFeatureDim, kInvalidArgument,
                  "model input_dim differs from the node features the observation builder makes");
 
   const schema::Observation& o = *model->observation();
   ObservationConfig observation;
-  observation.map_width = o.map_width();
-  observation.map_height = o.map_height();
-  observation.frontier_downsample = o.frontier_downsample();
-  observation.frontier_min_unknown = o.frontier_min_unknown();
-  observation.frontier_max_unknown = o.frontier_max_unknown();
-  observation.lattice_cols = o.lattice_cols();
-  observation.lattice_rows = o.lattice_rows();
-  observation.k = o.k();
-  observation.max_nodes = o.max_nodes();
-  observation.utility_range = o.utility_range();
+#define ARIADNE_READ_FIELD(field) observation.field = o.field();
+  ARIADNE_OBSERVATION_FIELDS(ARIADNE_READ_FIELD)
+#undef ARIADNE_READ_FIELD
   observation.utility_rule = static_cast<UtilityRule>(o.utility_rule());
-  observation.utility_update_radius = o.utility_update_radius();
-  observation.utility_update_range = o.utility_update_range();
-  observation.utility_zero_threshold = o.utility_zero_threshold();
-  observation.coord_scale = o.coord_scale();
-  observation.utility_scale = o.utility_scale();
   ARIADNE_RETURN_IF_ERROR(observation.Validate());
   ARIADNE_ENSURE(observation.k == network.k, kInvalidArgument,
                  "model observation k differs from the architecture's k");
@@ -307,11 +307,13 @@ Status Model::Load(std::span<const uint8_t> bytes) {
                  "model cell encoding differs from the runtime's (cell_values.h)");
 
   uint64_t checksum = WeightsChecksum({});
-  ARIADNE_RETURN_IF_ERROR(CheckTensors(network, NetworkRole::kPolicy, *model->policy(), &checksum));
+  ARIADNE_RETURN_IF_ERROR(
+      CheckTensors(network, NetworkRole::kPolicy, *model->policy(), &checksum, failed_tensor_));
   const TensorVector* critic = model->critic();
   const bool has_critic = critic != nullptr && critic->size() > 0;
   if (has_critic) {
-    ARIADNE_RETURN_IF_ERROR(CheckTensors(network, NetworkRole::kCritic, *critic, &checksum));
+    ARIADNE_RETURN_IF_ERROR(
+        CheckTensors(network, NetworkRole::kCritic, *critic, &checksum, failed_tensor_));
   }
   ARIADNE_ENSURE(checksum == model->checksum(), kDataLoss, "model weights checksum mismatch");
 

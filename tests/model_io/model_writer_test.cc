@@ -69,6 +69,48 @@ TEST(ModelWriterTest, BuildsAFileThatLoadsWithTheProvenance) {
   EXPECT_EQ(fb->provenance()->source()->str(), "unit test");
 }
 
+// Every setting of both configs, each away from its default, reads back as
+// written (schema/config_fields.h is the one list both sides expand).
+TEST(ModelWriterTest, EverySettingSurvivesTheFile) {
+  NetworkConfig network;
+  network.embedding_dim = 24;
+  network.heads = 3;
+  network.encoder_layers = 2;
+  network.decoder_layers = 2;
+  network.feed_forward_dim = 40;
+  network.k = 12;
+  network.max_nodes = 200;
+  network.tanh_clip = 7.5f;
+  ObservationConfig observation;
+  observation.map_width = 320;
+  observation.map_height = 240;
+  observation.frontier_downsample = 2;
+  observation.frontier_min_unknown = 1;
+  observation.frontier_max_unknown = 6;
+  observation.lattice_cols = 20;
+  observation.lattice_rows = 15;
+  observation.k = 12;
+  observation.max_nodes = 301;
+  observation.utility_range = 50;
+  observation.utility_rule = UtilityRule::kExact;
+  observation.utility_update_radius = 120;
+  observation.utility_update_range = 40;
+  observation.utility_zero_threshold = 1;
+  observation.coord_scale = 320.0f;
+  observation.utility_scale = 25.0f;
+  std::vector<uint8_t> bytes;
+  std::string error;
+  ASSERT_TRUE(BuildModelFile(network, observation, 60,
+                             InitTensors(network, NetworkRole::kPolicy, 1), {}, Provenance{},
+                             &bytes, &error))
+      << error;
+  Model model;
+  ASSERT_TRUE(model.Load(bytes).ok());
+  EXPECT_EQ(model.network(), network);
+  EXPECT_EQ(model.observation(), observation);
+  EXPECT_EQ(model.flatbuffer()->observation()->sensor_range(), 60);
+}
+
 TEST(ModelWriterTest, NamesTheTensorThatIsWrong) {
   const NetworkConfig config = SmallConfig();
   const std::vector<NamedTensor> good = InitTensors(config, NetworkRole::kPolicy, 1);

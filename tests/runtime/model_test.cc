@@ -81,12 +81,21 @@ size_t PolicyDataOffset(const std::vector<uint8_t>& bytes, int index) {
 }
 
 // Expects Load() to fail with exactly `message`, leaving the model unloaded.
-void ExpectRejected(std::span<const uint8_t> bytes, const std::string& message) {
+void ExpectRejected(std::span<const uint8_t> bytes, const std::string& message,
+                    const std::string& tensor = "") {
   Model model;
   const Status s = model.Load(bytes);
   EXPECT_FALSE(s.ok());
   EXPECT_EQ(std::string(s.message()), message);
+  EXPECT_EQ(std::string(model.failed_tensor()), tensor);
   EXPECT_FALSE(model.loaded());
+}
+
+// The name of tensor `index` of `role` in a SmallConfig() model.
+std::string TensorName(NetworkRole role, int index) {
+  TensorSpec spec;
+  EXPECT_TRUE(ExpectedTensor(SmallConfig(), role, index, &spec).ok());
+  return spec.name;
 }
 
 TEST(ModelTest, LoadsThePublishedSizesAndReadsWeightsInPlace) {
@@ -259,11 +268,12 @@ TEST(ModelTest, RejectsFlippedHeaderBytes) {
 TEST(ModelTest, RejectsWrongShapes) {
   const std::vector<uint8_t> good = BuildModel(SmallConfig());
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->policy[4]->shape[2] = 4; }),
-                 "model tensor has the wrong shape");
+                 "model tensor has the wrong shape", TensorName(NetworkRole::kPolicy, 4));
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->policy[4]->shape.push_back(1); }),
-                 "model tensor has the wrong shape");
+                 "model tensor has the wrong shape", TensorName(NetworkRole::kPolicy, 4));
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->critic[1]->data.resize(4); }),
-                 "model tensor data size does not match its shape");
+                 "model tensor data size does not match its shape",
+                 TensorName(NetworkRole::kCritic, 1));
 }
 
 TEST(ModelTest, RejectsNaNAndInfiniteWeights) {
@@ -281,34 +291,37 @@ TEST(ModelTest, RejectsNaNAndInfiniteWeights) {
       checksum = WeightsChecksum({t->data()->data(), t->data()->size()}, checksum);
     }
     ASSERT_TRUE(model->mutate_checksum(checksum));
-    ExpectRejected(bytes, "model tensor holds a NaN or infinite value");
+    ExpectRejected(bytes, "model tensor holds a NaN or infinite value",
+                   TensorName(NetworkRole::kPolicy, 10));
   }
 }
 
 TEST(ModelTest, RejectsMissingAndUnknownTensors) {
   const std::vector<uint8_t> good = BuildModel(SmallConfig());
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->policy.erase(m->policy.begin() + 7); }),
-                 "model is missing a policy tensor");
+                 "model is missing a policy tensor", TensorName(NetworkRole::kPolicy, 7));
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->policy[3]->name = "pointer.w_value"; }),
-                 "model is missing a policy tensor");
+                 "model is missing a policy tensor", TensorName(NetworkRole::kPolicy, 3));
   ExpectRejected(Edit(good,
                       [](schema::ModelT* m) {
                         auto extra = std::make_unique<schema::TensorT>(*m->policy.back());
                         extra->name = "pointer.w_value";
                         m->policy.push_back(std::move(extra));
                       }),
-                 "model has an unexpected or duplicate policy tensor");
+                 "model has an unexpected or duplicate policy tensor", "pointer.w_value");
   ExpectRejected(Edit(good,
                       [](schema::ModelT* m) {
                         m->critic.push_back(std::make_unique<schema::TensorT>(*m->critic[0]));
                       }),
-                 "model has an unexpected or duplicate critic tensor");
+                 "model has an unexpected or duplicate critic tensor",
+                 TensorName(NetworkRole::kCritic, 0));
 }
 
 TEST(ModelTest, CriticIsCompleteOrAbsent) {
   const std::vector<uint8_t> good = BuildModel(SmallConfig());
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->critic.pop_back(); }),
-                 "model is missing a critic tensor (a critic must be complete or absent)");
+                 "model is missing a critic tensor (a critic must be complete or absent)",
+                 TensorName(NetworkRole::kCritic, ExpectedTensorCount(SmallConfig(), NetworkRole::kCritic) - 1));
   Model model;
   ASSERT_TRUE(model.Load(Edit(good, [](schema::ModelT* m) { m->critic.clear(); })).ok());
   EXPECT_FALSE(model.has_critic());
@@ -321,7 +334,8 @@ TEST(ModelTest, CriticIsCompleteOrAbsent) {
 TEST(ModelTest, RejectsOtherDtypes) {
   const std::vector<uint8_t> good = BuildModel(SmallConfig());
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->policy[0]->dtype = schema::DType::Int8; }),
-                 "model tensor dtype is not Float32, the only one supported");
+                 "model tensor dtype is not Float32, the only one supported",
+                 TensorName(NetworkRole::kPolicy, 0));
 }
 
 TEST(ModelTest, RejectsInconsistentSettings) {

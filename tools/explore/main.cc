@@ -269,9 +269,8 @@ int Run(const Options& options) {
   Model model;
   if (!options.episode.model_path.empty()) {
     std::string error;
-    if (!ReadFileBytes(options.episode.model_path, &model_bytes, &error)) return Fail(error);
-    if (const Status s = model.Load(model_bytes); !s.ok()) {
-      return Fail(options.episode.model_path + ": " + s.message());
+    if (!LoadModelFile(options.episode.model_path, &model_bytes, &model, &error)) {
+      return Fail(error);
     }
     config.observation = model.observation();
   }

@@ -88,12 +88,7 @@ struct LoadedModel {
 };
 
 bool LoadModel(const std::string& path, LoadedModel* out, std::string* error) {
-  if (!ReadFileBytes(path, &out->bytes, error)) return false;
-  if (const Status s = out->model.Load(out->bytes); !s.ok()) {
-    *error = path + ": " + s.message();
-    return false;
-  }
-  return true;
+  return LoadModelFile(path, &out->bytes, &out->model, error);
 }
 
 std::string FileName(const std::string& path) {

@@ -91,12 +91,16 @@ class Model {
   TensorView tensor(NetworkRole role, const char* name) const;
   // The generated flatbuffers accessor, for tools (provenance, listing).
   const schema::Model* flatbuffer() const { return model_; }
+  // After a Load() that failed on a tensor (missing, unexpected, repeated,
+  // wrong dtype, shape or size, not finite): its name; else "".
+  const char* failed_tensor() const { return failed_tensor_; }
 
  private:
   const schema::Model* model_ = nullptr;
   NetworkConfig network_;
   ObservationConfig observation_;
   bool has_critic_ = false;
+  char failed_tensor_[kMaxTensorName] = {};
 };
 
 }  // namespace ariadne

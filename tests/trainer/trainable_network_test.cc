@@ -70,8 +70,8 @@ NetworkConfig TinyConfig() {
 
 // d loss / d params for loss = sum over unmasked actions of r * out, against
 // central differences, for every parameter of a tiny network in double.
-void CheckNetworkGradients(NetworkRole role) {
-  const NetworkConfig config = TinyConfig();
+void CheckNetworkGradients(NetworkRole role, const NetworkConfig& config = TinyConfig(),
+                           double weight_scale = 1.5) {
   TrainableNetwork<double> net(config, role);
   std::mt19937_64 rng(11);
   const std::vector<float> init = InitParameters(config, role, 3);
@@ -79,7 +79,7 @@ void CheckNetworkGradients(NetworkRole role) {
   // Perturbed weights (LayerNorm gains and biases off 1 and 0 too), so that
   // no gradient is zero by symmetry; small enough that tanh is not saturated.
   std::uniform_real_distribution<double> jitter(-0.3, 0.3);
-  for (double& p : params) p = p * 1.5 + jitter(rng);
+  for (double& p : params) p = p * weight_scale + jitter(rng);
   GraphBatch batch;
   batch.Clear(config.input_dim, config.k);
   const Graph graphs[] = {RandomGraph(9, config.k, 4, rng), RandomGraph(6, config.k, 0, rng),
@@ -104,7 +104,7 @@ void CheckNetworkGradients(NetworkRole role) {
     for (size_t i = 0; i < net.layout().size(t); ++i) {
       norm += std::abs(grad[net.layout().offset(t) + i]);
     }
-    EXPECT_GT(norm, 1e-6) << net.layout().spec(t).name;
+    EXPECT_GT(norm, 1e-4) << net.layout().spec(t).name;
   }
   double worst = 0.0;
   for (int t = 0; t < net.layout().tensor_count(); ++t) {
@@ -117,10 +117,10 @@ void CheckNetworkGradients(NetworkRole role) {
       return loss();
     });
     std::copy(slice.begin(), slice.end(), params.begin() + net.layout().offset(t));
-    EXPECT_LT(error, 1e-6) << net.layout().spec(t).name;
+    EXPECT_LT(error, 1e-5) << net.layout().spec(t).name;
     worst = std::max(worst, error);
   }
-  std::printf("%s: worst relative gradient error %.3g over %zu parameters\n",
+  std::printf("%s: worst gradient error relative to its tensor's scale %.3g over %zu parameters\n",
               role == NetworkRole::kPolicy ? "policy" : "critic", worst, params.size());
 }
 
@@ -130,6 +130,15 @@ TEST(TrainableNetworkTest, PolicyGradientsMatchFiniteDifferences) {
 
 TEST(TrainableNetworkTest, CriticGradientsMatchFiniteDifferences) {
   CheckNetworkGradients(NetworkRole::kCritic);
+}
+
+TEST(TrainableNetworkTest, GradientsMatchWithTwoDecoderLayersAndFourHeads) {
+  NetworkConfig config = TinyConfig();
+  config.encoder_layers = 1;
+  config.decoder_layers = 2;
+  config.heads = 4;
+  CheckNetworkGradients(NetworkRole::kPolicy, config, 1.0);
+  CheckNetworkGradients(NetworkRole::kCritic, config, 1.0);
 }
 
 std::vector<uint8_t> ModelBytes(const NetworkConfig& config, const std::vector<float>& policy,

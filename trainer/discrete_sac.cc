@@ -66,6 +66,16 @@ SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
   for (size_t i = 0; i < outputs; ++i) q_min_[i] = std::min(q1_[i], q2_[i]);
   d_out_.resize(outputs);
   stats.policy_loss = PolicyLoss<float>(logp_, q_min_, mask, k, alpha, d_out_);
+  if (config_.label_imitation_temperature > 0.0 && batch.any_labelled) {
+    const float temperature = float(config_.label_imitation_temperature);
+    for (int b = 0; b < graphs; ++b) {
+      const size_t row = size_t(b) * k;
+      const float* label = batch.q_label.data() + row;
+      if (std::all_of(label, label + k, [](float v) { return std::isnan(v); })) continue;
+      LabelImitationLoss<float>(logp_.data() + row, label, k, temperature, size_t(graphs),
+                                d_out_.data() + row);
+    }
+  }
   if (update_policy) {
     grad_.assign(state_.policy.size(), 0.0f);
     policy_net_.Backward(state_.policy, batch.state, d_out_, grad_);

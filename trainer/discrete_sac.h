@@ -37,6 +37,11 @@ struct SacConfig {
   double critic_clip_norm = 20000.0;
   // Behaviour cloning (not published): its own Adam, faster than the SAC policy's.
   double clone_learning_rate = 1e-4;
+  // Label imitation (not published; 0: off): on rollout-labelled transitions
+  // the policy learns -sum_a p*_a log pi_a with p* = softmax(label / this
+  // temperature) over the labelled actions, in place of the SAC policy loss:
+  // approximate policy iteration with the rollouts as the improvement step.
+  double label_imitation_temperature = 0.0;
 };
 
 struct SacStats {

@@ -40,12 +40,21 @@ void LinearForward(const T* x, int n, int in, const T* w, const T* b, int out, T
   if (b != nullptr) Y.rowwise() += ConstRowVector<T>(b, out);
 }
 
-// dx += dy W, dW += dy^T x, db += the column sums of dy; dx and db may be null.
+// How a backward pass writes the input gradient: added to what is there, or
+// in place of it (saves clearing a buffer that is written whole).
+enum class InputGradient { kAdd, kOverwrite };
+
+// dx += dy W (or dx = dy W), dW += dy^T x, db += the column sums of dy; dx
+// and db may be null.
 template <typename T>
 void LinearBackward(const T* x, int n, int in, const T* w, int out, const T* dy, T* dx, T* dw,
-                    T* db) {
+                    T* db, InputGradient mode = InputGradient::kAdd) {
   ConstMatrixView<T> dY(dy, n, out);
-  if (dx != nullptr) MatrixView<T>(dx, n, in).noalias() += dY * ConstMatrixView<T>(w, out, in);
+  if (dx != nullptr && mode == InputGradient::kAdd) {
+    MatrixView<T>(dx, n, in).noalias() += dY * ConstMatrixView<T>(w, out, in);
+  } else if (dx != nullptr) {
+    MatrixView<T>(dx, n, in).noalias() = dY * ConstMatrixView<T>(w, out, in);
+  }
   MatrixView<T>(dw, out, in).noalias() += dY.transpose() * ConstMatrixView<T>(x, n, in);
   if (db != nullptr) RowVector<T>(db, out) += dY.colwise().sum();
 }
@@ -58,12 +67,15 @@ void MatMulForward(const T* x, int n, int in, const T* w, int out, T* y) {
       ConstMatrixView<T>(x, n, in) * ConstMatrixView<T>(w, in, out);
 }
 
-// dx += dy W^T (dx may be null), dW += x^T dy.
+// dx += dy W^T (or dx = dy W^T; dx may be null), dW += x^T dy.
 template <typename T>
-void MatMulBackward(const T* x, int n, int in, const T* w, int out, const T* dy, T* dx, T* dw) {
+void MatMulBackward(const T* x, int n, int in, const T* w, int out, const T* dy, T* dx, T* dw,
+                    InputGradient mode = InputGradient::kAdd) {
   ConstMatrixView<T> dY(dy, n, out);
-  if (dx != nullptr) {
+  if (dx != nullptr && mode == InputGradient::kAdd) {
     MatrixView<T>(dx, n, in).noalias() += dY * ConstMatrixView<T>(w, in, out).transpose();
+  } else if (dx != nullptr) {
+    MatrixView<T>(dx, n, in).noalias() = dY * ConstMatrixView<T>(w, in, out).transpose();
   }
   MatrixView<T>(dw, in, out).noalias() += ConstMatrixView<T>(x, n, in).transpose() * dY;
 }
@@ -153,11 +165,14 @@ void SoftmaxInPlace(T* s, int count) {
 // the list, out_i,h = sum_j a_j v_j,h. q, k, v, out are node-major (d a row);
 // lists hold `stride` node indices a row, counts[i] of them used; probs keeps
 // heads x stride weights a node.
-template <typename T>
-void NeighbourAttentionForward(const T* q, const T* k, const T* v, int begin, int end, int d,
-                               int heads, const int32_t* lists, const uint8_t* counts, int stride,
-                               T scale, T* probs, T* out) {
-  const int dh = d / heads;
+// The bodies take the head dimension as a template argument when it is
+// known (kHeadDim > 0): with 16, the published one, the compiler turns each
+// head's dot product and update into single vector operations.
+template <int kHeadDim, typename T>
+void NeighbourAttentionForwardImpl(const T* q, const T* k, const T* v, int begin, int end, int d,
+                                   int heads, const int32_t* lists, const uint8_t* counts,
+                                   int stride, T scale, T* probs, T* out) {
+  const int dh = kHeadDim > 0 ? kHeadDim : d / heads;
   for (int i = begin; i < end; ++i) {
     const int32_t* list = lists + size_t(i) * stride;
     const int count = counts[i];
@@ -181,15 +196,25 @@ void NeighbourAttentionForward(const T* q, const T* k, const T* v, int begin, in
   }
 }
 
-// Adds the gradients of NeighbourAttentionForward to dq, dk and dv. The lists
-// of [begin, end) must reach only nodes that no other concurrent call touches
-// (one graph of a batch), since dk and dv are scattered.
 template <typename T>
-void NeighbourAttentionBackward(const T* q, const T* k, const T* v, int begin, int end, int d,
-                                int heads, const int32_t* lists, const uint8_t* counts,
-                                int stride, T scale, const T* probs, const T* dout, T* dq, T* dk,
-                                T* dv) {
-  const int dh = d / heads;
+void NeighbourAttentionForward(const T* q, const T* k, const T* v, int begin, int end, int d,
+                               int heads, const int32_t* lists, const uint8_t* counts, int stride,
+                               T scale, T* probs, T* out) {
+  if (d == 16 * heads) {
+    NeighbourAttentionForwardImpl<16>(q, k, v, begin, end, d, heads, lists, counts, stride, scale,
+                                      probs, out);
+  } else {
+    NeighbourAttentionForwardImpl<0>(q, k, v, begin, end, d, heads, lists, counts, stride, scale,
+                                     probs, out);
+  }
+}
+
+template <int kHeadDim, typename T>
+void NeighbourAttentionBackwardImpl(const T* q, const T* k, const T* v, int begin, int end, int d,
+                                    int heads, const int32_t* lists, const uint8_t* counts,
+                                    int stride, T scale, const T* probs, const T* dout, T* dq,
+                                    T* dk, T* dv) {
+  const int dh = kHeadDim > 0 ? kHeadDim : d / heads;
   T da[256];
   for (int i = begin; i < end; ++i) {
     const int32_t* list = lists + size_t(i) * stride;
@@ -221,6 +246,23 @@ void NeighbourAttentionBackward(const T* q, const T* k, const T* v, int begin, i
         }
       }
     }
+  }
+}
+
+// Adds the gradients of NeighbourAttentionForward to dq, dk and dv. The lists
+// of [begin, end) must reach only nodes that no other concurrent call touches
+// (one graph of a batch), since dk and dv are scattered.
+template <typename T>
+void NeighbourAttentionBackward(const T* q, const T* k, const T* v, int begin, int end, int d,
+                                int heads, const int32_t* lists, const uint8_t* counts,
+                                int stride, T scale, const T* probs, const T* dout, T* dq, T* dk,
+                                T* dv) {
+  if (d == 16 * heads) {
+    NeighbourAttentionBackwardImpl<16>(q, k, v, begin, end, d, heads, lists, counts, stride, scale,
+                                       probs, dout, dq, dk, dv);
+  } else {
+    NeighbourAttentionBackwardImpl<0>(q, k, v, begin, end, d, heads, lists, counts, stride, scale,
+                                      probs, dout, dq, dk, dv);
   }
 }
 

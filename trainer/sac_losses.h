@@ -7,7 +7,9 @@
 #define ARIADNE_TRAINER_SAC_LOSSES_H_
 
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 namespace ariadne::trainer {
@@ -38,6 +40,31 @@ T CloneLoss(std::span<const T> logp, std::span<const int32_t> action, int k, std
   for (size_t b = 0; b < graphs; ++b) {
     loss -= logp[b * k + action[b]];
     d_logp[b * k + action[b]] = -T(1) / T(graphs);
+  }
+  return loss / T(graphs);
+}
+
+// Soft imitation of one graph's labels: -sum_a p*_a log pi_a with
+// p* = softmax(label / temperature) over the actions whose label is a number.
+// Writes d / d log pi (scaled by 1 / graphs) into d_logp and returns the loss.
+template <typename T>
+T LabelImitationLoss(const T* logp, const float* label, int k, T temperature, size_t graphs,
+                     T* d_logp) {
+  T top = -std::numeric_limits<T>::infinity();
+  for (int a = 0; a < k; ++a) {
+    if (!std::isnan(label[a])) top = std::max(top, T(label[a]) / temperature);
+  }
+  T sum = 0;
+  for (int a = 0; a < k; ++a) {
+    if (!std::isnan(label[a])) sum += std::exp(T(label[a]) / temperature - top);
+  }
+  T loss = 0;
+  for (int a = 0; a < k; ++a) {
+    d_logp[a] = 0;
+    if (std::isnan(label[a])) continue;
+    const T target = std::exp(T(label[a]) / temperature - top) / sum;
+    loss -= target * logp[a];
+    d_logp[a] = -target / T(graphs);
   }
   return loss / T(graphs);
 }

@@ -30,7 +30,8 @@ std::string TrainConfig::ToJson() const {
         {"target_update_interval", sac.target_update_interval},
         {"policy_clip_norm", sac.policy_clip_norm},
         {"critic_clip_norm", sac.critic_clip_norm},
-        {"clone_learning_rate", sac.clone_learning_rate}}},
+        {"clone_learning_rate", sac.clone_learning_rate},
+        {"label_imitation_temperature", sac.label_imitation_temperature}}},
       {"replay_capacity", replay_capacity},
       {"warmup_steps", warmup_steps},
       {"updates_per_episode", updates_per_episode},
@@ -64,6 +65,7 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
     c.sac.policy_learning_rate = 1e-4;
     c.sac.critic_learning_rate = 1e-4;
     c.sac.clone_learning_rate = 3e-4;
+    c.sac.label_imitation_temperature = 0.1;
     c.warmup_steps = 500;
     c.updates_per_episode = 8;
     c.generated_fraction = 0.3;

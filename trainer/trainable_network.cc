@@ -214,18 +214,19 @@ void TrainableNetwork<T>::EncoderBackward(const T* p, const GraphBatch& batch, T
     const Offsets& o = encoder_[l];
     typename Cache::Layer& L = c.encoder[l];
     // h3 = h2 + FF(LN2(h2)).
-    T* dhidden = Zeroed(c.dhidden, size_t(n) * ff);
+    T* dhidden = Grow(c.dhidden, size_t(n) * ff);
     LinearBackward(L.hidden.data(), n, ff, p + o.ff2_weight, d, dh, dhidden, g + o.ff2_weight,
-                   g + o.ff2_bias);
+                   g + o.ff2_bias, InputGradient::kOverwrite);
     ReluBackwardInPlace(L.hidden.data(), size_t(n) * ff, dhidden);
-    T* dx = Zeroed(c.dx, nd);
+    T* dx = Grow(c.dx, nd);
     LinearBackward(L.norm2.data(), n, d, p + o.ff0_weight, ff, dhidden, dx, g + o.ff0_weight,
-                   g + o.ff0_bias);
+                   g + o.ff0_bias, InputGradient::kOverwrite);
     LayerNormBackward(L.xhat2.data(), L.rstd2.data(), n, d, p + o.norm2_weight, dx, dh,
                       g + o.norm2_weight, g + o.norm2_bias);
     // h2 = h1 + MHA(LN1(h1)) Wo.
-    T* dattended = Zeroed(c.dx, nd);
-    MatMulBackward(L.heads.data(), n, d, p + o.w_out, d, dh, dattended, g + o.w_out);
+    T* dattended = Grow(c.dx, nd);
+    MatMulBackward(L.heads.data(), n, d, p + o.w_out, d, dh, dattended, g + o.w_out,
+                   InputGradient::kOverwrite);
     T* dq = Zeroed(c.dq, nd);
     T* dk = Zeroed(c.dk, nd);
     T* dv = Zeroed(c.dv, nd);
@@ -235,15 +236,17 @@ void TrainableNetwork<T>::EncoderBackward(const T* p, const GraphBatch& batch, T
                                  heads, batch.neighbors().data(), batch.neighbor_counts().data(),
                                  batch.stride(), scale, L.probs.data(), dattended, dq, dk, dv);
     }
-    T* dnorm = Zeroed(c.dt, nd);
+    T* dnorm = Grow(c.dt, nd);
     const std::pair<const T*, std::pair<const T*, size_t>> projections[] = {
         {dq, {L.packed_q.data(), o.w_query}},
         {dk, {L.packed_k.data(), o.w_key}},
         {dv, {L.packed_v.data(), o.w_value}}};
+    InputGradient mode = InputGradient::kOverwrite;  // The first projection writes dnorm whole.
     for (const auto& [dy, weight] : projections) {
       T* dpacked = Zeroed(c.dpacked, size_t(d) * d);
-      MatMulBackward(L.norm1.data(), n, d, weight.first, d, dy, dnorm, dpacked);
+      MatMulBackward(L.norm1.data(), n, d, weight.first, d, dy, dnorm, dpacked, mode);
       UnpackHeadsAdd(dpacked, heads, d, g + weight.second);
+      mode = InputGradient::kAdd;
     }
     LayerNormBackward(L.xhat1.data(), L.rstd1.data(), n, d, p + o.norm1_weight, dnorm, dh,
                       g + o.norm1_weight, g + o.norm1_bias);
@@ -342,9 +345,10 @@ void TrainableNetwork<T>::DecoderBackward(const T* p, const GraphBatch& batch, T
     T* dpacked = Zeroed(c.dpacked, size_t(d) * d);
     MatMulBackward(L.norm1.data(), graphs, d, L.packed_q.data(), d, dq, dquery, dpacked);
     UnpackHeadsAdd(dpacked, heads, d, g + o.w_query);
-    T* dmemory = Zeroed(c.dmem, nd);
+    T* dmemory = Grow(c.dmem, nd);
     dpacked = Zeroed(c.dpacked, size_t(d) * d);
-    MatMulBackward(L.norm_memory.data(), n, d, L.packed_k.data(), d, dk, dmemory, dpacked);
+    MatMulBackward(L.norm_memory.data(), n, d, L.packed_k.data(), d, dk, dmemory, dpacked,
+                   InputGradient::kOverwrite);
     UnpackHeadsAdd(dpacked, heads, d, g + o.w_key);
     dpacked = Zeroed(c.dpacked, size_t(d) * d);
     MatMulBackward(L.norm_memory.data(), n, d, L.packed_v.data(), d, dv, dmemory, dpacked);

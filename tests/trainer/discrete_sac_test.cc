@@ -120,6 +120,32 @@ TEST(SacLossesTest, CriticAndCloneLossGradientsMatchFiniteDifferences) {
   EXPECT_LT(testing::WorstGradientError(policy_params, policy_grad, clone_loss), 1e-6);
 }
 
+TEST(SacLossesTest, LabelImitationGradientMatchesFiniteDifferences) {
+  const NetworkConfig config = TinyConfig();
+  TrainableNetwork<double> policy(config, NetworkRole::kPolicy);
+  const std::vector<float> init = InitParameters(config, NetworkRole::kPolicy, 7);
+  std::vector<double> params(init.begin(), init.end());
+  const GraphBatch batch = Batch(config);
+  const size_t outputs = size_t(batch.graphs()) * config.k;
+  std::vector<float> labels(outputs, NAN);
+  labels[1] = -2.0f, labels[2] = -1.5f, labels[config.k + 3] = -4.0f, labels[config.k + 1] = -3.9f;
+  std::vector<double> logp(outputs), d_logp(outputs, 0.0);
+  auto loss = [&] {
+    policy.Forward(params, batch, logp);
+    double total = 0.0;
+    for (int b = 0; b < 2; ++b) {  // The third graph has no labels.
+      total += LabelImitationLoss<double>(logp.data() + b * config.k, labels.data() + b * config.k,
+                                          config.k, 0.5, size_t(batch.graphs()),
+                                          d_logp.data() + b * config.k);
+    }
+    return total;
+  };
+  loss();
+  std::vector<double> grad(params.size(), 0.0);
+  policy.Backward(params, batch, d_logp, grad);
+  EXPECT_LT(testing::WorstGradientError(params, grad, loss), 1e-6);
+}
+
 TEST(AdamTest, FirstStepMovesEveryParameterByTheLearningRate) {
   // With bias correction, Adam's first step is lr * g / (|g| + eps).
   Adam adam(3, 0.01);

@@ -77,9 +77,12 @@ TEST(LayersTest, LayerNormGradientsMatchFiniteDifferences) {
   EXPECT_LT(WorstGradientError(beta, dbeta, loss), kTolerance);
 }
 
-TEST(LayersTest, NeighbourAttentionGradientsMatchFiniteDifferences) {
+class TrainerNeighbourAttentionTest : public ::testing::TestWithParam<int> {};
+
+// Head dimensions 4 (the generic loop) and 16 (the published one, unrolled).
+TEST_P(TrainerNeighbourAttentionTest, GradientsMatchFiniteDifferences) {
   std::mt19937_64 rng(4);
-  const int n = 7, d = 8, heads = 2, stride = 4;
+  const int n = 7, heads = 2, d = heads * GetParam(), stride = 4;
   // Each node lists itself first, then up to 3 others (some lists shorter).
   std::vector<int32_t> lists(n * stride, 0);
   std::vector<uint8_t> counts(n);
@@ -106,6 +109,8 @@ TEST(LayersTest, NeighbourAttentionGradientsMatchFiniteDifferences) {
   EXPECT_LT(WorstGradientError(k, dk, loss), kTolerance);
   EXPECT_LT(WorstGradientError(v, dv, loss), kTolerance);
 }
+
+INSTANTIATE_TEST_SUITE_P(HeadDims, TrainerNeighbourAttentionTest, ::testing::Values(4, 16));
 
 TEST(LayersTest, DenseAttentionGradientsMatchFiniteDifferences) {
   std::mt19937_64 rng(5);

@@ -11,7 +11,7 @@
 namespace ariadne::trainer {
 namespace {
 
-constexpr char kMagic[] = "ARIADNE-CHECKPOINT 1\n";
+constexpr char kMagic[] = "ARIADNE-CHECKPOINT 2\n";
 
 class Writer {
  public:
@@ -112,6 +112,7 @@ bool WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint, cons
   w.F64(p.seconds);
   w.U64(p.clone_done ? 1 : 0);
   w.U64(uint64_t(sac.iterations()));  // The warm start's critic fits count too (target copies).
+  w.F64(p.best_eval_length);
   w.String(checkpoint.rng);
   const DiscreteSac::State& s = sac.state();
   for (const auto* v : {&s.policy, &s.critic1, &s.critic2, &s.target1, &s.target2, &s.log_alpha}) {
@@ -157,6 +158,7 @@ bool ReadCheckpoint(const std::string& path, const std::string& config_name,
   c.progress.seconds = r.F64();
   c.progress.clone_done = r.U64() != 0;
   const int64_t sac_iterations = int64_t(r.U64());
+  c.progress.best_eval_length = r.F64();
   c.rng = r.String();
   DiscreteSac::State& s = sac->state();
   for (auto* v : {&s.policy, &s.critic1, &s.critic2, &s.target1, &s.target2, &s.log_alpha}) {

@@ -20,6 +20,8 @@ struct TrainingProgress {
   int64_t iterations = 0;  // SAC gradient iterations.
   double seconds = 0.0;    // Wall time spent training, over all runs.
   bool clone_done = false; // The behaviour-cloning warm start is behind us.
+  // The lowest mean dev length of the greedy evaluations so far (OUT.best.ariadne).
+  double best_eval_length = 1e300;
 };
 
 struct Checkpoint {

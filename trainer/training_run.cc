@@ -106,7 +106,7 @@ class Trainer {
   void Learn(const EpisodeRecord& episode);
   bool Evaluate(std::string* error);
   bool SaveCheckpoint(std::string* error);
-  bool WriteModel(std::string* error);
+  bool WriteModel(const std::string& path, std::string* error);
   void LogRow(const char* kind, double ret, double length, double done, double clone_loss);
   void PrintProgress();
   bool TimeLeft() const;
@@ -325,6 +325,12 @@ bool Trainer::Evaluate(std::string* error) {
   std::snprintf(text, sizeof text, "dev %.1f (%.0f%% done) ", length, 100.0 * done);
   last_eval_ = text;
   LogRow("eval", 0.0, length, done, 0.0);
+  // Model selection on the dev maps: the lowest mean length so far (an
+  // unfinished episode counts with its whole length) is kept beside OUT.
+  if (length < progress_.best_eval_length) {
+    progress_.best_eval_length = length;
+    if (!WriteModel(WithExtension(options_.out_model, ".best.ariadne"), error)) return false;
+  }
   return true;
 }
 
@@ -503,7 +509,7 @@ bool Trainer::TrainLoop(std::string* error) {
   return true;
 }
 
-bool Trainer::WriteModel(std::string* error) {
+bool Trainer::WriteModel(const std::string& path, std::string* error) {
   model_io::Provenance provenance;
   provenance.trainer_version = std::string("ariadne-train ") + ARIADNE_VERSION + " (" +
                                ARIADNE_GIT_COMMIT + ")";
@@ -528,7 +534,7 @@ bool Trainer::WriteModel(std::string* error) {
           provenance, &bytes, error)) {
     return false;
   }
-  return model_io::WriteFileBytes(options_.out_model, bytes, error);
+  return model_io::WriteFileBytes(path, bytes, error);
 }
 
 TrainOutcome Trainer::Run(std::string* error) {
@@ -546,7 +552,7 @@ TrainOutcome Trainer::Run(std::string* error) {
                 options_.resume.empty() ? "" : ", resumed");
   }
   if (!PublishSnapshot(error) || !WarmStart(error) || !TrainLoop(error) || !Evaluate(error) ||
-      !SaveCheckpoint(error) || !WriteModel(error)) {
+      !SaveCheckpoint(error) || !WriteModel(options_.out_model, error)) {
     return TrainOutcome::kFailed;
   }
   std::vector<std::pair<std::string, double>> reference;

@@ -34,7 +34,7 @@ TEST(CheckpointTest, RoundTripsTheWholeLearntState) {
   written.config_name = "smoke";
   written.config_json = "{}";
   written.seed = 17;
-  written.progress = {120, 4000, 960, 33.5, true};
+  written.progress = {120, 4000, 960, 33.5, true, 1234.5};
   written.rng = "123 456";
   const std::string path = TempPath("round_trip.ckpt");
   std::string error;
@@ -49,6 +49,7 @@ TEST(CheckpointTest, RoundTripsTheWholeLearntState) {
   EXPECT_EQ(read.progress.episodes, 120);
   EXPECT_EQ(read.progress.iterations, 960);
   EXPECT_TRUE(read.progress.clone_done);
+  EXPECT_EQ(read.progress.best_eval_length, 1234.5);
   EXPECT_EQ(read.rng, "123 456");
   EXPECT_EQ(restored.state().policy, sac.state().policy);
   EXPECT_EQ(restored.state().critic1, sac.state().critic1);

@@ -11,7 +11,9 @@
 namespace ariadne::trainer {
 namespace {
 
+// Format 2 added best_eval_length; format 1 files are still read (older or equal).
 constexpr char kMagic[] = "ARIADNE-CHECKPOINT 2\n";
+constexpr char kMagicVersion1[] = "ARIADNE-CHECKPOINT 1\n";
 
 class Writer {
  public:
@@ -139,10 +141,12 @@ bool ReadCheckpoint(const std::string& path, const std::string& config_name,
   if (!model_io::ReadFileBytes(path, &bytes, error)) return false;
   Reader r(bytes);
   char magic[sizeof kMagic - 1];
-  if (!r.Bytes(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof magic) != 0) {
-    *error = path + " is not an ariadne-train checkpoint";
+  if (!r.Bytes(magic, sizeof magic) || (std::memcmp(magic, kMagic, sizeof magic) != 0 &&
+                                         std::memcmp(magic, kMagicVersion1, sizeof magic) != 0)) {
+    *error = path + " is not an ariadne-train checkpoint (or of a newer format)";
     return false;
   }
+  const bool version1 = std::memcmp(magic, kMagicVersion1, sizeof magic) == 0;
   Checkpoint c;
   c.config_name = r.String();
   if (r.ok() && c.config_name != config_name) {
@@ -158,7 +162,7 @@ bool ReadCheckpoint(const std::string& path, const std::string& config_name,
   c.progress.seconds = r.F64();
   c.progress.clone_done = r.U64() != 0;
   const int64_t sac_iterations = int64_t(r.U64());
-  c.progress.best_eval_length = r.F64();
+  if (!version1) c.progress.best_eval_length = r.F64();
   c.rng = r.String();
   DiscreteSac::State& s = sac->state();
   for (auto* v : {&s.policy, &s.critic1, &s.critic2, &s.target1, &s.target2, &s.log_alpha}) {

@@ -60,6 +60,33 @@ TEST(CheckpointTest, RoundTripsTheWholeLearntState) {
   EXPECT_EQ(restored.iterations(), 1060);
 }
 
+TEST(CheckpointTest, ReadsTheOlderFormat) {
+  DiscreteSac sac(Small(), SacConfig{}, 3);
+  Checkpoint c;
+  c.config_name = "smoke";
+  c.config_json = "{}";
+  c.progress.episodes = 7;
+  c.progress.best_eval_length = 900.0;
+  const std::string path = TempPath("v1.ckpt");
+  std::string error;
+  ASSERT_TRUE(WriteCheckpoint(path, c, sac, &error)) << error;
+  std::vector<uint8_t> bytes;
+  ASSERT_TRUE(model_io::ReadFileBytes(path, &bytes, &error));
+  // Format 1: its own magic line, no best_eval_length (after the name, the
+  // JSON, the seed, four counters, clone_done and SAC's iteration count).
+  bytes[19] = '1';
+  const size_t best_at = 21 + (8 + 5) + (8 + 2) + 8 * 7;
+  bytes.erase(bytes.begin() + best_at, bytes.begin() + best_at + 8);
+  ASSERT_TRUE(model_io::WriteFileBytes(path, bytes, &error));
+  Checkpoint read;
+  ASSERT_TRUE(ReadCheckpoint(path, "smoke", &read, &sac, &error)) << error;
+  EXPECT_EQ(read.progress.episodes, 7);
+  EXPECT_EQ(read.progress.best_eval_length, 1e300);  // Unknown: the default.
+  bytes[19] = '3';  // A newer format than this trainer knows.
+  ASSERT_TRUE(model_io::WriteFileBytes(path, bytes, &error));
+  EXPECT_FALSE(ReadCheckpoint(path, "smoke", &read, &sac, &error));
+}
+
 TEST(CheckpointTest, RejectsForeignTruncatedAndMismatchedFiles) {
   DiscreteSac sac(Small(), SacConfig{}, 3);
   const std::string path = TempPath("bad.ckpt");

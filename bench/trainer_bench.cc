@@ -51,15 +51,15 @@ NetworkConfig ConfigNetwork(const char* name) {
   return config.network;
 }
 
-// Whole training episodes with utility10 acting: decisions per second on one core.
-void BM_CollectClassical(benchmark::State& state) {
+// Runs a whole training episode with `actor` per iteration, map after map;
+// counts decisions per second.
+void CollectWhileTiming(benchmark::State& state, ExplorationPlanner& actor) {
   std::string error;
-  auto planner = tools::MakePlanner("utility10", nullptr, 901, 20, 1, &error);
   int64_t decisions = 0;
   int map = 0;
   for (auto _ : state) {
     EpisodeRecord episode;
-    if (!CollectEpisode(BenchMap(map++), *planner, TrainingEpisodes(), nullptr, 1, &episode,
+    if (!CollectEpisode(BenchMap(map++), actor, TrainingEpisodes(), nullptr, 1, &episode,
                         &error)) {
       state.SkipWithError(error.c_str());
       break;
@@ -67,6 +67,13 @@ void BM_CollectClassical(benchmark::State& state) {
     decisions += int64_t(episode.steps.size());
   }
   state.counters["decisions/s"] = benchmark::Counter(double(decisions), benchmark::Counter::kIsRate);
+}
+
+// Whole training episodes with utility10 acting: decisions per second on one core.
+void BM_CollectClassical(benchmark::State& state) {
+  std::string error;
+  auto planner = tools::MakePlanner("utility10", nullptr, 901, 20, 1, &error);
+  CollectWhileTiming(state, *planner);
 }
 BENCHMARK(BM_CollectClassical)->Unit(benchmark::kMillisecond);
 
@@ -82,18 +89,7 @@ void BM_CollectPolicy(benchmark::State& state) {
     return;
   }
   auto planner = snapshot.MakePlanner(false, 3, &error);
-  int64_t decisions = 0;
-  int map = 0;
-  for (auto _ : state) {
-    EpisodeRecord episode;
-    if (!CollectEpisode(BenchMap(map++), *planner, TrainingEpisodes(), nullptr, 1, &episode,
-                        &error)) {
-      state.SkipWithError(error.c_str());
-      break;
-    }
-    decisions += int64_t(episode.steps.size());
-  }
-  state.counters["decisions/s"] = benchmark::Counter(double(decisions), benchmark::Counter::kIsRate);
+  CollectWhileTiming(state, *planner);
 }
 BENCHMARK(BM_CollectPolicy)
     ->Arg(0)  // fast

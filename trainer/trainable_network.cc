@@ -69,15 +69,18 @@ struct TrainableNetwork<T>::Offsets {
 };
 
 template <typename T>
+struct TrainableNetwork<T>::LayerCache {
+  // Rows are nodes (encoder) or, for the decoder's query side, graphs.
+  std::vector<T> xhat1, rstd1, norm1, q, k, v, probs, heads;
+  std::vector<T> xhat2, rstd2, norm2, hidden;
+  std::vector<T> packed_q, packed_k, packed_v;
+  // Decoder only: the memory side's LayerNorm.
+  std::vector<T> xhat_memory, rstd_memory, norm_memory;
+};
+
+template <typename T>
 struct TrainableNetwork<T>::Cache {
-  struct Layer {
-    // Rows are nodes (encoder) or, for the decoder's query side, graphs.
-    std::vector<T> xhat1, rstd1, norm1, q, k, v, probs, heads;
-    std::vector<T> xhat2, rstd2, norm2, hidden;
-    std::vector<T> packed_q, packed_k, packed_v;
-    // Decoder only: the memory side's LayerNorm.
-    std::vector<T> xhat_memory, rstd_memory, norm_memory;
-  };
+  using Layer = LayerCache;
   std::vector<Layer> encoder, decoder;
   std::vector<T> features;   // N x input_dim, as T.
   std::vector<T> h;          // N x d: the encoder output after Forward().
@@ -152,6 +155,38 @@ void TrainableNetwork<T>::Backward(std::span<const T> params, const GraphBatch& 
 }
 
 template <typename T>
+void TrainableNetwork<T>::FeedForwardForward(const T* p, const Offsets& o,
+                                             LayerCache& L, int rows, T* x) {
+  const int d = config_.embedding_dim, ff = config_.feed_forward_dim;
+  const size_t rd = size_t(rows) * d;
+  LayerNormForward(x, rows, d, p + o.norm2_weight, p + o.norm2_bias, Grow(L.xhat2, rd),
+                   Grow(L.rstd2, rows), Grow(L.norm2, rd));
+  T* hidden = Grow(L.hidden, size_t(rows) * ff);
+  LinearForward(L.norm2.data(), rows, d, p + o.ff0_weight, p + o.ff0_bias, ff, hidden);
+  ReluInPlace(hidden, size_t(rows) * ff);
+  MatrixView<T> X(x, rows, d);
+  X.noalias() += ConstMatrixView<T>(hidden, rows, ff) *
+                 ConstMatrixView<T>(p + o.ff2_weight, d, ff).transpose();
+  X.rowwise() += ConstRowVector<T>(p + o.ff2_bias, d);
+}
+
+template <typename T>
+void TrainableNetwork<T>::FeedForwardBackward(const T* p, const Offsets& o,
+                                              LayerCache& L, int rows, T* dx, T* g) {
+  Cache& c = *cache_;
+  const int d = config_.embedding_dim, ff = config_.feed_forward_dim;
+  T* dhidden = Grow(c.dhidden, size_t(rows) * ff);
+  LinearBackward(L.hidden.data(), rows, ff, p + o.ff2_weight, d, dx, dhidden, g + o.ff2_weight,
+                 g + o.ff2_bias, InputGradient::kOverwrite);
+  ReluBackwardInPlace(L.hidden.data(), size_t(rows) * ff, dhidden);
+  T* dnorm = Grow(c.dx, size_t(rows) * d);
+  LinearBackward(L.norm2.data(), rows, d, p + o.ff0_weight, ff, dhidden, dnorm, g + o.ff0_weight,
+                 g + o.ff0_bias, InputGradient::kOverwrite);
+  LayerNormBackward(L.xhat2.data(), L.rstd2.data(), rows, d, p + o.norm2_weight, dnorm, dx,
+                    g + o.norm2_weight, g + o.norm2_bias);
+}
+
+template <typename T>
 void TrainableNetwork<T>::EncoderForward(const T* p, const GraphBatch& batch) {
   Cache& c = *cache_;
   const int n = batch.total_nodes(), d = config_.embedding_dim, heads = config_.heads;
@@ -185,14 +220,7 @@ void TrainableNetwork<T>::EncoderForward(const T* p, const GraphBatch& batch) {
                                 batch.stride(), scale, probs, attended);
     }
     H.noalias() += ConstMatrixView<T>(attended, n, d) * ConstMatrixView<T>(p + o.w_out, d, d);
-    LayerNormForward(h, n, d, p + o.norm2_weight, p + o.norm2_bias, Grow(L.xhat2, nd),
-                     Grow(L.rstd2, n), Grow(L.norm2, nd));
-    T* hidden = Grow(L.hidden, size_t(n) * ff);
-    LinearForward(L.norm2.data(), n, d, p + o.ff0_weight, p + o.ff0_bias, ff, hidden);
-    ReluInPlace(hidden, size_t(n) * ff);
-    H.noalias() += ConstMatrixView<T>(hidden, n, ff) *
-                   ConstMatrixView<T>(p + o.ff2_weight, d, ff).transpose();
-    H.rowwise() += ConstRowVector<T>(p + o.ff2_bias, d);
+    FeedForwardForward(p, o, L, n, h);
   }
   double attention = 0.0;
   for (int i = 0; i < n; ++i) attention += batch.neighbor_counts()[i];
@@ -204,7 +232,7 @@ template <typename T>
 void TrainableNetwork<T>::EncoderBackward(const T* p, const GraphBatch& batch, T* g) {
   Cache& c = *cache_;
   const int n = batch.total_nodes(), d = config_.embedding_dim, heads = config_.heads;
-  const int ff = config_.feed_forward_dim, in = config_.input_dim;
+  const int in = config_.input_dim;
   const size_t nd = size_t(n) * d;
   const T scale = T(1.0 / std::sqrt(double(d / heads)));
   const int graphs = batch.graphs();
@@ -213,16 +241,7 @@ void TrainableNetwork<T>::EncoderBackward(const T* p, const GraphBatch& batch, T
   for (int l = int(encoder_.size()) - 1; l >= 0; --l) {
     const Offsets& o = encoder_[l];
     typename Cache::Layer& L = c.encoder[l];
-    // h3 = h2 + FF(LN2(h2)).
-    T* dhidden = Grow(c.dhidden, size_t(n) * ff);
-    LinearBackward(L.hidden.data(), n, ff, p + o.ff2_weight, d, dh, dhidden, g + o.ff2_weight,
-                   g + o.ff2_bias, InputGradient::kOverwrite);
-    ReluBackwardInPlace(L.hidden.data(), size_t(n) * ff, dhidden);
-    T* dx = Grow(c.dx, nd);
-    LinearBackward(L.norm2.data(), n, d, p + o.ff0_weight, ff, dhidden, dx, g + o.ff0_weight,
-                   g + o.ff0_bias, InputGradient::kOverwrite);
-    LayerNormBackward(L.xhat2.data(), L.rstd2.data(), n, d, p + o.norm2_weight, dx, dh,
-                      g + o.norm2_weight, g + o.norm2_bias);
+    FeedForwardBackward(p, o, L, n, dh, g);  // h3 = h2 + FF(LN2(h2)).
     // h2 = h1 + MHA(LN1(h1)) Wo.
     T* dattended = Grow(c.dx, nd);
     MatMulBackward(L.heads.data(), n, d, p + o.w_out, d, dh, dattended, g + o.w_out,
@@ -259,7 +278,7 @@ template <typename T>
 void TrainableNetwork<T>::DecoderForward(const T* p, const GraphBatch& batch) {
   Cache& c = *cache_;
   const int n = batch.total_nodes(), d = config_.embedding_dim, heads = config_.heads;
-  const int ff = config_.feed_forward_dim, graphs = batch.graphs();
+  const int graphs = batch.graphs();
   const size_t nd = size_t(n) * d, bd = size_t(graphs) * d;
   const T scale = T(1.0 / std::sqrt(double(d / heads)));
   const int32_t* offset = batch.node_offset().data();
@@ -294,14 +313,7 @@ void TrainableNetwork<T>::DecoderForward(const T* p, const GraphBatch& batch) {
                             probs + first * heads, attended + size_t(b) * d);
     }
     Tm.noalias() += ConstMatrixView<T>(attended, graphs, d) * ConstMatrixView<T>(p + o.w_out, d, d);
-    LayerNormForward(t, graphs, d, p + o.norm2_weight, p + o.norm2_bias, Grow(L.xhat2, bd),
-                     Grow(L.rstd2, graphs), Grow(L.norm2, bd));
-    T* hidden = Grow(L.hidden, size_t(graphs) * ff);
-    LinearForward(L.norm2.data(), graphs, d, p + o.ff0_weight, p + o.ff0_bias, ff, hidden);
-    ReluInPlace(hidden, size_t(graphs) * ff);
-    Tm.noalias() += ConstMatrixView<T>(hidden, graphs, ff) *
-                    ConstMatrixView<T>(p + o.ff2_weight, d, ff).transpose();
-    Tm.rowwise() += ConstRowVector<T>(p + o.ff2_bias, d);
+    FeedForwardForward(p, o, L, graphs, t);
   }
   forward_flops_ += double(decoder_.size()) * (4.0 * n * d * d + 4.0 * n * d);
 }
@@ -310,7 +322,7 @@ template <typename T>
 void TrainableNetwork<T>::DecoderBackward(const T* p, const GraphBatch& batch, T* g) {
   Cache& c = *cache_;
   const int n = batch.total_nodes(), d = config_.embedding_dim, heads = config_.heads;
-  const int ff = config_.feed_forward_dim, graphs = batch.graphs();
+  const int graphs = batch.graphs();
   const size_t nd = size_t(n) * d, bd = size_t(graphs) * d;
   const T scale = T(1.0 / std::sqrt(double(d / heads)));
   const int32_t* offset = batch.node_offset().data();
@@ -319,15 +331,7 @@ void TrainableNetwork<T>::DecoderBackward(const T* p, const GraphBatch& batch, T
   for (int l = int(decoder_.size()) - 1; l >= 0; --l) {
     const Offsets& o = decoder_[l];
     typename Cache::Layer& L = c.decoder[l];
-    T* dhidden = Zeroed(c.dhidden, size_t(graphs) * ff);
-    LinearBackward(L.hidden.data(), graphs, ff, p + o.ff2_weight, d, dt, dhidden,
-                   g + o.ff2_weight, g + o.ff2_bias);
-    ReluBackwardInPlace(L.hidden.data(), size_t(graphs) * ff, dhidden);
-    T* dx = Zeroed(c.dx, bd);
-    LinearBackward(L.norm2.data(), graphs, d, p + o.ff0_weight, ff, dhidden, dx,
-                   g + o.ff0_weight, g + o.ff0_bias);
-    LayerNormBackward(L.xhat2.data(), L.rstd2.data(), graphs, d, p + o.norm2_weight, dx, dt,
-                      g + o.norm2_weight, g + o.norm2_bias);
+    FeedForwardBackward(p, o, L, graphs, dt, g);
     T* dattended = Zeroed(c.dx, bd);
     MatMulBackward(L.heads.data(), graphs, d, p + o.w_out, d, dt, dattended, g + o.w_out);
     T* dq = Zeroed(c.dq, bd);

@@ -74,7 +74,13 @@ class TrainableNetwork {
 
  private:
   struct Offsets;
+  struct LayerCache;
   struct Cache;
+  // x (rows x d) += FF(LN2(x)), the second half of every encoder and decoder layer.
+  void FeedForwardForward(const T* p, const Offsets& o, LayerCache& L, int rows, T* x);
+  // dx: d loss / d the block's output in, d loss / d its input out.
+  void FeedForwardBackward(const T* p, const Offsets& o, LayerCache& L, int rows, T* dx,
+                           T* g);
   void EncoderForward(const T* p, const GraphBatch& batch);
   void EncoderBackward(const T* p, const GraphBatch& batch, T* g);
   void DecoderForward(const T* p, const GraphBatch& batch);

@@ -155,6 +155,14 @@ void TrainableNetwork<T>::Backward(std::span<const T> params, const GraphBatch& 
 }
 
 template <typename T>
+void TrainableNetwork<T>::PackProjections(const T* p, const Offsets& o, LayerCache& L) {
+  const int d = config_.embedding_dim, heads = config_.heads;
+  PackHeads(p + o.w_query, heads, d, Grow(L.packed_q, size_t(d) * d));
+  PackHeads(p + o.w_key, heads, d, Grow(L.packed_k, size_t(d) * d));
+  PackHeads(p + o.w_value, heads, d, Grow(L.packed_v, size_t(d) * d));
+}
+
+template <typename T>
 void TrainableNetwork<T>::FeedForwardForward(const T* p, const Offsets& o,
                                              LayerCache& L, int rows, T* x) {
   const int d = config_.embedding_dim, ff = config_.feed_forward_dim;
@@ -205,9 +213,7 @@ void TrainableNetwork<T>::EncoderForward(const T* p, const GraphBatch& batch) {
     typename Cache::Layer& L = c.encoder[l];
     LayerNormForward(h, n, d, p + o.norm1_weight, p + o.norm1_bias, Grow(L.xhat1, nd),
                      Grow(L.rstd1, n), Grow(L.norm1, nd));
-    PackHeads(p + o.w_query, heads, d, Grow(L.packed_q, size_t(d) * d));
-    PackHeads(p + o.w_key, heads, d, Grow(L.packed_k, size_t(d) * d));
-    PackHeads(p + o.w_value, heads, d, Grow(L.packed_v, size_t(d) * d));
+    PackProjections(p, o, L);
     MatMulForward(L.norm1.data(), n, d, L.packed_q.data(), d, Grow(L.q, nd));
     MatMulForward(L.norm1.data(), n, d, L.packed_k.data(), d, Grow(L.k, nd));
     MatMulForward(L.norm1.data(), n, d, L.packed_v.data(), d, Grow(L.v, nd));
@@ -297,9 +303,7 @@ void TrainableNetwork<T>::DecoderForward(const T* p, const GraphBatch& batch) {
                      Grow(L.rstd_memory, n), Grow(L.norm_memory, nd));
     LayerNormForward(t, graphs, d, p + o.norm1_weight, p + o.norm1_bias, Grow(L.xhat1, bd),
                      Grow(L.rstd1, graphs), Grow(L.norm1, bd));
-    PackHeads(p + o.w_query, heads, d, Grow(L.packed_q, size_t(d) * d));
-    PackHeads(p + o.w_key, heads, d, Grow(L.packed_k, size_t(d) * d));
-    PackHeads(p + o.w_value, heads, d, Grow(L.packed_v, size_t(d) * d));
+    PackProjections(p, o, L);
     MatMulForward(L.norm1.data(), graphs, d, L.packed_q.data(), d, Grow(L.q, bd));
     MatMulForward(L.norm_memory.data(), n, d, L.packed_k.data(), d, Grow(L.k, nd));
     MatMulForward(L.norm_memory.data(), n, d, L.packed_v.data(), d, Grow(L.v, nd));

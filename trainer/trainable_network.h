@@ -76,6 +76,8 @@ class TrainableNetwork {
   struct Offsets;
   struct LayerCache;
   struct Cache;
+  // The layer's Q, K and V weights, each as one d x d matrix for every head.
+  void PackProjections(const T* p, const Offsets& o, LayerCache& L);
   // x (rows x d) += FF(LN2(x)), the second half of every encoder and decoder layer.
   void FeedForwardForward(const T* p, const Offsets& o, LayerCache& L, int rows, T* x);
   // dx: d loss / d the block's output in, d loss / d its input out.

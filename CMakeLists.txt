@@ -25,6 +25,8 @@ endif()
 # Where ../shared (maps, reference fixtures) lives; tests skip when it is absent.
 set(ARIADNE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Shared data folder")
 
+# Install destinations (lib/, include/) for the ariadne package (runtime/).
+include(GNUInstallDirs)
 add_subdirectory(schema)
 add_subdirectory(runtime)
 if(ARIADNE_BUILD_TOOLS)

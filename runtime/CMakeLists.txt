@@ -1,5 +1,6 @@
 add_library(ariadne_runtime
   src/attention_network.cc
+  src/c_api.cc
   src/dense_kernels.cc
   src/graph_search.cc
   src/grid_view.cc
@@ -9,6 +10,7 @@ add_library(ariadne_runtime
   src/nearest_frontier_planner.cc
   src/observation_builder.cc
   src/observation_config.cc
+  src/oscillation_guard.cc
   src/planner.cc
   src/policy_planner.cc
   src/status.cc
@@ -16,12 +18,55 @@ add_library(ariadne_runtime
   src/utility_planner.cc
 )
 add_library(ariadne::runtime ALIAS ariadne_runtime)
-target_include_directories(ariadne_runtime
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The public surface: installed as is, and on the include path of every user.
+target_sources(ariadne_runtime PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
+  include/ariadne/ariadne.h
+  include/ariadne/attention_network.h
+  include/ariadne/cell_values.h
+  include/ariadne/exploration_planner.h
+  include/ariadne/geometry.h
+  include/ariadne/grid_view.h
+  include/ariadne/line_of_sight.h
+  include/ariadne/model.h
+  include/ariadne/nbvp_planner.h
+  include/ariadne/nearest_frontier_planner.h
+  include/ariadne/observation_builder.h
+  include/ariadne/observation_config.h
+  include/ariadne/oscillation_guard.h
+  include/ariadne/planner.h
+  include/ariadne/policy_planner.h
+  include/ariadne/status.h
+  include/ariadne/tare_local_planner.h
+  include/ariadne/utility_planner.h
+)
+target_include_directories(ariadne_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ariadne_runtime PUBLIC ariadne::schema)
+# The public headers use std::span and defaulted comparisons.
+target_compile_features(ariadne_runtime PUBLIC cxx_std_20)
 # The runtime is firmware-side: no exceptions, no RTTI.
 target_compile_options(ariadne_runtime PRIVATE -Wall -Wextra -Wpedantic -fno-exceptions -fno-rtti)
 # GCC 12's AVX-512 intrinsic headers trip -Wmaybe-uninitialized on their own
 # _mm512_undefined_ps() (GCC bug 105593); silence it for the kernels only.
 set_source_files_properties(src/dense_kernels.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# Exported as ariadne::runtime, the name users link in and out of this tree.
+set_target_properties(ariadne_runtime PROPERTIES EXPORT_NAME runtime)
+
+# The package `find_package(ariadne)` finds: the runtime and the schema it
+# links (installed by schema/), component "runtime" of `cmake --install`.
+install(TARGETS ariadne_runtime EXPORT ariadneTargets
+  ARCHIVE COMPONENT runtime
+  LIBRARY COMPONENT runtime
+  FILE_SET HEADERS COMPONENT runtime)
+set(ARIADNE_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ariadne)
+install(EXPORT ariadneTargets NAMESPACE ariadne:: DESTINATION ${ARIADNE_PACKAGE_DIR}
+        COMPONENT runtime)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/ariadneConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ariadneConfig.cmake
+  INSTALL_DESTINATION ${ARIADNE_PACKAGE_DIR})
+# Before 1.0 a minor version may change the API.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ariadneConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ariadneConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/ariadneConfigVersion.cmake
+        DESTINATION ${ARIADNE_PACKAGE_DIR} COMPONENT runtime)

@@ -6,9 +6,10 @@
 # the accessors and the Verifier, which are header-only and need neither
 # exceptions nor RTTI.
 find_program(FLATC flatc REQUIRED)
-find_package(FlatBuffers CONFIG REQUIRED)
-get_target_property(ARIADNE_FLATBUFFERS_INCLUDE_DIRS flatbuffers::flatbuffers
-                    INTERFACE_INCLUDE_DIRECTORIES)
+# GLOBAL: ariadne::schema names flatbuffers::flatbuffers in every folder that links it.
+find_package(FlatBuffers CONFIG REQUIRED GLOBAL)
+# For the installed package, which must find this release again (runtime/).
+set(ARIADNE_FLATBUFFERS_VERSION ${FlatBuffers_VERSION} PARENT_SCOPE)
 
 set(ARIADNE_SCHEMA_OUT_DIR ${CMAKE_BINARY_DIR}/generated/ariadne/schema)
 set(ARIADNE_SCHEMA_HEADER ${ARIADNE_SCHEMA_OUT_DIR}/model_generated.h)
@@ -26,6 +27,13 @@ add_custom_target(ariadne_schema_generate DEPENDS ${ARIADNE_SCHEMA_HEADER})
 add_library(ariadne_schema INTERFACE)
 add_library(ariadne::schema ALIAS ariadne_schema)
 add_dependencies(ariadne_schema ariadne_schema_generate)
-target_include_directories(ariadne_schema INTERFACE ${CMAKE_BINARY_DIR}/generated
-                                                   ${PROJECT_SOURCE_DIR})
-target_include_directories(ariadne_schema SYSTEM INTERFACE ${ARIADNE_FLATBUFFERS_INCLUDE_DIRS})
+target_sources(ariadne_schema INTERFACE FILE_SET HEADERS BASE_DIRS ${CMAKE_BINARY_DIR}/generated
+               FILES ${ARIADNE_SCHEMA_HEADER})
+# config_fields.h is for the model writer and loader built here, not installed.
+target_include_directories(ariadne_schema INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+# Only flatbuffers' headers, not its library; in the installed package the
+# target comes from find_dependency(FlatBuffers) in ariadneConfig.cmake.
+target_include_directories(ariadne_schema SYSTEM INTERFACE
+  $<TARGET_PROPERTY:flatbuffers::flatbuffers,INTERFACE_INCLUDE_DIRECTORIES>)
+set_target_properties(ariadne_schema PROPERTIES EXPORT_NAME schema)
+install(TARGETS ariadne_schema EXPORT ariadneTargets FILE_SET HEADERS COMPONENT runtime)

@@ -10,6 +10,7 @@ add_executable(ariadne_tests
   runtime/nbvp_planner_test.cc
   runtime/nearest_frontier_planner_test.cc
   runtime/observation_builder_test.cc
+  runtime/oscillation_guard_test.cc
   runtime/tare_local_planner_test.cc
   runtime/utility_planner_test.cc
   sim/episode_runner_test.cc
@@ -50,3 +51,35 @@ target_include_directories(ariadne_allocation_tests PRIVATE ${PROJECT_SOURCE_DIR
 target_link_libraries(ariadne_allocation_tests PRIVATE ariadne::tools_common GTest::gtest GTest::gtest_main)
 target_compile_options(ariadne_allocation_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(ariadne_allocation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+
+# A model file for the tests that read one: the published initialisation
+# (untrained), written at test time.
+set(ARIADNE_TEST_MODEL ${CMAKE_CURRENT_BINARY_DIR}/init_model.ariadne)
+add_test(NAME init_test_model COMMAND ariadne-model init --seed 1 --out ${ARIADNE_TEST_MODEL})
+set_tests_properties(init_test_model PROPERTIES FIXTURES_SETUP test_model LABELS "unit")
+
+# The C API from C99; CMake links it with the C++ runtime's linker.
+enable_language(C)
+add_executable(ariadne_c_api_test c_api/c_api_test.c)
+set_target_properties(ariadne_c_api_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                    C_EXTENSIONS OFF)
+target_link_libraries(ariadne_c_api_test PRIVATE ariadne::runtime m)
+target_compile_options(ariadne_c_api_test PRIVATE -Wall -Wextra -Wpedantic)
+add_test(NAME c_api_test COMMAND ariadne_c_api_test ${ARIADNE_TEST_MODEL})
+set_tests_properties(c_api_test PROPERTIES FIXTURES_REQUIRED test_model LABELS "unit")
+
+# The installed package as a downstream project sees it (tests/consumer).
+add_test(NAME consumer_package
+  COMMAND ${CMAKE_COMMAND}
+          -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+          "-DGENERATOR=${CMAKE_GENERATOR}"
+          -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+          -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+          -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -DMODEL=${ARIADNE_TEST_MODEL}
+          -DRUNTIME_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/runtime/include
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(consumer_package PROPERTIES FIXTURES_REQUIRED test_model LABELS "unit"
+                                                 TIMEOUT 120)

@@ -74,6 +74,7 @@ size_t AttentionNetwork::RequiredArenaBytes(const NetworkConfig& config, int max
   bytes += AlignUp(size_t(config.k) * sizeof(float));    // outputs
   bytes += AlignUp(size_t(config.k));                    // mask
   bytes += AlignUp(size_t(config.k) * sizeof(int32_t));  // action nodes
+  bytes += AlignUp(sizeof(Weights));
   return internal::ArenaBytesFor(bytes);
 }
 
@@ -92,8 +93,34 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   ARIADNE_ENSURE(max_nodes >= 1 && max_nodes <= (1 << 20), kInvalidArgument,
                  "max_nodes must be in [1, 2^20]");
 
-  auto weights = std::unique_ptr<Weights>(new (std::nothrow) Weights{});
-  ARIADNE_ENSURE(weights != nullptr, kCapacityExceeded, "could not allocate the weight table");
+  const size_t need = RequiredArenaBytes(config, max_nodes);
+  internal::ArenaCursor cursor;
+  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
+      need, arena, &owned_arena_, "arena smaller than AttentionNetwork::RequiredArenaBytes()",
+      &cursor));
+  const Sizes s = MakeSizes(config, max_nodes);
+  float* matrices[10];
+  for (float*& m : matrices) m = cursor.Take<float>(s.node_matrix);
+  h_ = matrices[0];
+  norm_ = matrices[1];
+  q_ = matrices[2];
+  k_ = matrices[3];
+  v_ = matrices[4];
+  q_nodes_ = matrices[5];
+  k_nodes_ = matrices[6];
+  v_nodes_ = matrices[7];
+  heads_nodes_ = matrices[8];
+  heads_ = matrices[9];
+  hidden_ = cursor.Take<float>(s.hidden);
+  small_ = cursor.Take<float>(s.small);
+  outputs_ = cursor.Take<float>(size_t(config.k));
+  mask_ = cursor.Take<uint8_t>(size_t(config.k));
+  action_nodes_ = cursor.Take<int32_t>(size_t(config.k));
+  // Padding columns must hold finite values from the start (see Forward).
+  std::memset(h_, 0, cursor.used());
+  // The weight table (pointers into the model, bound by name once) is
+  // carved last, after the memset, and kept only once every tensor is found.
+  Weights* weights = new (cursor.Take(sizeof(Weights))) Weights{};
   bool missing = false;
   char name[kMaxTensorName];
   auto bind = [&](const char* text) {
@@ -137,37 +164,12 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   // Model::Load checked names and shapes; this guards a model that was not.
   ARIADNE_ENSURE(!missing, kDataLoss, "model lacks a tensor the network needs");
 
-  const size_t need = RequiredArenaBytes(config, max_nodes);
-  internal::ArenaCursor cursor;
-  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
-      need, arena, &owned_arena_, "arena smaller than AttentionNetwork::RequiredArenaBytes()",
-      &cursor));
-  const Sizes s = MakeSizes(config, max_nodes);
-  float* matrices[10];
-  for (float*& m : matrices) m = cursor.Take<float>(s.node_matrix);
-  h_ = matrices[0];
-  norm_ = matrices[1];
-  q_ = matrices[2];
-  k_ = matrices[3];
-  v_ = matrices[4];
-  q_nodes_ = matrices[5];
-  k_nodes_ = matrices[6];
-  v_nodes_ = matrices[7];
-  heads_nodes_ = matrices[8];
-  heads_ = matrices[9];
-  hidden_ = cursor.Take<float>(s.hidden);
-  small_ = cursor.Take<float>(s.small);
-  outputs_ = cursor.Take<float>(size_t(config.k));
-  mask_ = cursor.Take<uint8_t>(size_t(config.k));
-  action_nodes_ = cursor.Take<int32_t>(size_t(config.k));
-  // Padding columns must hold finite values from the start (see Forward).
-  std::memset(h_, 0, cursor.used());
   arena_used_ = cursor.used();
 
   config_ = config;
   role_ = role;
   max_nodes_ = max_nodes;
-  weights_ = std::move(weights);
+  weights_ = weights;
   return Status::Ok();
 }
 

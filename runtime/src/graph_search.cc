@@ -4,22 +4,47 @@
 #include <new>
 #include <utility>
 
+#include "arena.h"
+
 namespace ariadne::internal {
 
 GraphSearch::GraphSearch() = default;
 GraphSearch::~GraphSearch() = default;
 
-Status GraphSearch::Init(int max_nodes, int k) {
-  ARIADNE_ENSURE(max_nodes >= 1 && k >= 1, kInvalidArgument, "max_nodes and k must be >= 1");
+namespace {
+
+// The search's buffers, in the order Init() carves them.
+size_t CarveBuffers(ArenaCursor& cursor, int max_nodes, int k, double** dist, int32_t** parent,
+                    uint8_t** settled, int32_t** heap, double** heap_key) {
   const size_t heap_capacity = size_t(max_nodes) * k + 1;
-  dist_.reset(new (std::nothrow) double[max_nodes]);
-  parent_.reset(new (std::nothrow) int32_t[max_nodes]);
-  settled_.reset(new (std::nothrow) uint8_t[max_nodes]);
-  heap_.reset(new (std::nothrow) int32_t[heap_capacity]);
-  heap_key_.reset(new (std::nothrow) double[heap_capacity]);
+  *dist = cursor.Take<double>(size_t(max_nodes));
+  *parent = cursor.Take<int32_t>(size_t(max_nodes));
+  *settled = cursor.Take<uint8_t>(size_t(max_nodes));
+  *heap = cursor.Take<int32_t>(heap_capacity);
+  *heap_key = cursor.Take<double>(heap_capacity);
+  return cursor.used();
+}
+
+}  // namespace
+
+size_t GraphSearch::RequiredArenaBytes(int max_nodes, int k) {
+  if (max_nodes < 1 || k < 1) return 0;
+  ArenaCursor counter;
+  double* d;
+  int32_t* i;
+  uint8_t* u;
+  return ArenaBytesFor(CarveBuffers(counter, max_nodes, k, &d, &i, &u, &i, &d));
+}
+
+Status GraphSearch::Init(int max_nodes, int k, std::span<std::byte> arena) {
+  ARIADNE_ENSURE(max_nodes >= 1 && k >= 1, kInvalidArgument, "max_nodes and k must be >= 1");
   max_nodes_ = 0;
-  ARIADNE_ENSURE(dist_ && parent_ && settled_ && heap_ && heap_key_, kCapacityExceeded,
-                 "could not allocate the graph search buffers");
+  owned_arena_.reset();
+  ArenaCursor cursor;
+  ARIADNE_RETURN_IF_ERROR(AcquireArena(RequiredArenaBytes(max_nodes, k), arena, &owned_arena_,
+                                       "arena smaller than GraphSearch::RequiredArenaBytes()",
+                                       &cursor));
+  CarveBuffers(cursor, max_nodes, k, &dist_, &parent_, &settled_, &heap_, &heap_key_);
   max_nodes_ = max_nodes;
   k_ = k;
   source_ = -1;
@@ -101,6 +126,23 @@ int GraphSearch::FirstStep(int target) const {
   int step = target;
   while (parent_[step] != source_) step = parent_[step];
   return step;
+}
+
+Status NearestFrontierStep(GraphSearch& search, const ObservationBuilder& observation,
+                           int* next_node, int* target) {
+  const int source = observation.current_node();
+  ARIADNE_RETURN_IF_ERROR(search.Run(observation, source));
+  const auto utility = observation.utilities();
+  const auto dist = search.distances();
+  int best = -1;
+  for (int i = 0; i < observation.node_count(); ++i) {
+    if (i == source || utility[i] <= 0 || !search.reachable(i)) continue;
+    if (best < 0 || dist[i] < dist[best]) best = i;
+  }
+  ARIADNE_ENSURE(best >= 0, kFailedPrecondition, "no reachable node has utility > 0");
+  *target = best;
+  *next_node = search.FirstStep(best);
+  return Status::Ok();
 }
 
 }  // namespace ariadne::internal

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <cstddef>
 #include <span>
 
 #include "ariadne/observation_builder.h"
@@ -30,9 +31,12 @@ class GraphSearch {
   GraphSearch(const GraphSearch&) = delete;
   GraphSearch& operator=(const GraphSearch&) = delete;
 
+  static size_t RequiredArenaBytes(int max_nodes, int k);
   // Takes memory for graphs of up to `max_nodes` nodes with `k` neighbours per
-  // node; the only allocation the search makes. May be called again to resize.
-  Status Init(int max_nodes, int k);
+  // node: from `arena` (at least RequiredArenaBytes(), outliving the search),
+  // or else one allocation, the only one the search makes. May be called
+  // again to resize.
+  Status Init(int max_nodes, int k, std::span<std::byte> arena = {});
 
   // Shortest paths from `source` to every node of `observation`'s graph.
   // kFailedPrecondition before Init(), kCapacityExceeded for a larger graph,
@@ -43,7 +47,7 @@ class GraphSearch {
   int source() const { return source_; }
   int node_count() const { return node_count_; }
   // Path length in pixels from the source, kUnreachable when there is no path.
-  std::span<const double> distances() const { return {dist_.get(), size_t(node_count_)}; }
+  std::span<const double> distances() const { return {dist_, size_t(node_count_)}; }
   double distance(int node) const { return dist_[node]; }
   bool reachable(int node) const { return dist_[node] != kUnreachable; }
   // The node before `node` on its shortest path; -1 for the source and for
@@ -64,12 +68,21 @@ class GraphSearch {
   int source_ = -1;
   int node_count_ = 0;
   int heap_size_ = 0;
-  std::unique_ptr<double[]> dist_;
-  std::unique_ptr<int32_t[]> parent_;
-  std::unique_ptr<uint8_t[]> settled_;
-  std::unique_ptr<int32_t[]> heap_;  // max_nodes * k + 1 entries: one per relaxation.
-  std::unique_ptr<double[]> heap_key_;
+  std::unique_ptr<std::byte[]> owned_arena_;
+  double* dist_ = nullptr;
+  int32_t* parent_ = nullptr;
+  uint8_t* settled_ = nullptr;
+  int32_t* heap_ = nullptr;  // max_nodes * k + 1 entries: one per relaxation.
+  double* heap_key_ = nullptr;
 };
+
+// Nearest-frontier step (nearest_frontier_planner.h): runs `search` from the
+// robot's node, writes the node with utility > 0 nearest along the graph
+// (never the robot's own, ties to the lower index) to `target` and the
+// first node of the path to it to `next_node`. kFailedPrecondition when no
+// such node is reachable.
+Status NearestFrontierStep(GraphSearch& search, const ObservationBuilder& observation,
+                           int* next_node, int* target);
 
 }  // namespace ariadne::internal
 

@@ -21,19 +21,10 @@ Status NearestFrontierPlanner::Plan(const GridView& /*belief*/,
                  "NearestFrontierPlanner used before Init()");
   ARIADNE_ENSURE(next_node != nullptr, kInvalidArgument, "next_node must not be null");
   last_target_ = -1;
-  const int source = observation.current_node();
-  ARIADNE_RETURN_IF_ERROR(search_->Run(observation, source));
-  const auto utility = observation.utilities();
-  const auto dist = search_->distances();
   int target = -1;
-  for (int i = 0; i < observation.node_count(); ++i) {
-    if (i == source || utility[i] <= 0 || !search_->reachable(i)) continue;
-    if (target < 0 || dist[i] < dist[target]) target = i;
-  }
-  ARIADNE_ENSURE(target >= 0, kFailedPrecondition, "no reachable node has utility > 0");
+  ARIADNE_RETURN_IF_ERROR(internal::NearestFrontierStep(*search_, observation, next_node, &target));
   last_target_ = target;
-  last_target_distance_ = dist[target];
-  *next_node = search_->FirstStep(target);
+  last_target_distance_ = search_->distance(target);
   return Status::Ok();
 }
 

@@ -42,6 +42,7 @@ Status Planner::Init(const Model& model, const PlannerConfig& config, std::span<
   ARIADNE_RETURN_IF_ERROR(builder_.Init(observation, {cursor.Take(builder_bytes), builder_bytes}));
   ARIADNE_RETURN_IF_ERROR(policy_.Init(model, observation.max_nodes, config.greedy, config.seed,
                                        {cursor.Take(policy_bytes), policy_bytes}));
+  policy_.set_oscillation_guard(config.oscillation_guard);
   arena_used_ = cursor.used();
   initialized_ = true;
   return Status::Ok();

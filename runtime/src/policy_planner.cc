@@ -1,22 +1,28 @@
 #include "ariadne/policy_planner.h"
 
+#include <new>
+
 #include "arena.h"
+#include "graph_search.h"
 #include "split_mix64.h"
 
 namespace ariadne {
-namespace {
-
-}  // namespace
 
 PolicyPlanner::PolicyPlanner() = default;
-PolicyPlanner::~PolicyPlanner() = default;
+PolicyPlanner::~PolicyPlanner() {
+  if (fallback_ != nullptr) fallback_->~GraphSearch();
+}
 
 size_t PolicyPlanner::RequiredArenaBytes(const Model& model, int max_nodes) {
   if (!model.loaded()) return 0;
   const size_t network = AttentionNetwork::RequiredArenaBytes(model.network(), max_nodes);
   if (network == 0) return 0;
-  return internal::ArenaBytesFor(internal::AlignUp(network) +
-                                 internal::AlignUp(size_t(max_nodes) * kNodeFeatureDim * sizeof(float)));
+  const size_t search = internal::GraphSearch::RequiredArenaBytes(max_nodes, model.network().k);
+  if (search == 0) return 0;
+  return internal::ArenaBytesFor(
+      internal::AlignUp(network) +
+      internal::AlignUp(size_t(max_nodes) * kNodeFeatureDim * sizeof(float)) +
+      internal::AlignUp(sizeof(internal::GraphSearch)) + internal::AlignUp(search));
 }
 
 Status PolicyPlanner::Init(const Model& model, int max_nodes, bool greedy, uint64_t seed,
@@ -33,6 +39,10 @@ Status PolicyPlanner::Init(const Model& model, int max_nodes, bool greedy, uint6
   ARIADNE_RETURN_IF_ERROR(
       policy_.Init(model, NetworkRole::kPolicy, max_nodes, {cursor.Take(network), network}));
   features_ = cursor.Take<float>(size_t(max_nodes) * kNodeFeatureDim);
+  const size_t search = internal::GraphSearch::RequiredArenaBytes(max_nodes, model.network().k);
+  fallback_ = new (cursor.Take(sizeof(internal::GraphSearch))) internal::GraphSearch;
+  ARIADNE_RETURN_IF_ERROR(
+      fallback_->Init(max_nodes, model.network().k, {cursor.Take(search), search}));
   arena_used_ = cursor.used();
   max_nodes_ = max_nodes;
   greedy_ = greedy;
@@ -65,7 +75,32 @@ Status PolicyPlanner::Plan(const ObservationBuilder& observation, PlanResult* re
   result->node = policy_.action_nodes()[action];
   result->target = observation.node_coords()[result->node];
   result->log_probs = policy_.log_probs();
+  result->fallback = false;
+  if (guard_enabled_) ApplyOscillationGuard(observation, result);
   return Status::Ok();
+}
+
+void PolicyPlanner::ApplyOscillationGuard(const ObservationBuilder& observation,
+                                          PlanResult* result) {
+  const int current = observation.current_node();
+  guard_.Observe(observation.node_coords()[current], observation.total_utility());
+  if (!guard_.in_fallback() && guard_.ClosesEmptyCycle(result->target)) guard_.EnterFallback();
+  if (!guard_.in_fallback()) return;
+  int node = -1, target = -1;
+  // Nothing left to reach: the policy's choice stands.
+  if (!internal::NearestFrontierStep(*fallback_, observation, &node, &target).ok() || node < 0) {
+    return;
+  }
+  const int k = observation.config().k;
+  const int32_t* neighbors = observation.neighbor_table() + size_t(current) * k;
+  for (int a = 0; a < observation.neighbor_counts()[current]; ++a) {
+    if (neighbors[a] != node) continue;
+    result->action = a;
+    result->node = node;
+    result->target = observation.node_coords()[node];
+    result->fallback = true;
+    return;
+  }
 }
 
 Status PolicyPlanner::Plan(const GridView& /*belief*/, const ObservationBuilder& observation,

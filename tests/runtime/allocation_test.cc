@@ -11,6 +11,7 @@
 #include <new>
 #include <vector>
 
+#include "ariadne/ariadne.h"
 #include "ariadne/exploration_planner.h"
 #include "ariadne/nbvp_planner.h"
 #include "ariadne/nearest_frontier_planner.h"
@@ -163,6 +164,50 @@ TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_EQ(steps, 256);
+}
+
+TEST(AllocationTest, CApiAllocatesNothingFromArenaSizeToDestroy) {
+  const sim::GroundTruth truth =
+      sim::GenerateDungeonMap({.level = sim::MapLevel::kMedium, .seed = 9});
+  std::vector<uint8_t> bytes;
+  std::string error;
+  const NetworkConfig network;
+  ASSERT_TRUE(model_io::BuildModelFile(network, ObservationConfig{}, 80,
+                                       model_io::InitTensors(network, NetworkRole::kPolicy, 2), {},
+                                       model_io::Provenance{}, &bytes, &error))
+      << error;
+  std::vector<uint8_t> belief(truth.cells.size(), kCellUnknown);
+  const ariadne_grid grid{belief.data(), truth.width, truth.height, truth.width,
+                          ARIADNE_CELLS_PUBLISHED, 65};
+  // Bigger than needed: its size is only known once counting has begun.
+  std::vector<std::byte> arena(16 << 20);
+  const ariadne_config config = ariadne_default_config();
+
+  const long before = g_allocations.load();
+  size_t need = 0;
+  ASSERT_EQ(ariadne_planner_arena_size(bytes.data(), bytes.size(), &config, &need, nullptr),
+            ARIADNE_OK);
+  ASSERT_LE(need, arena.size());
+  ariadne_planner* planner = nullptr;
+  ASSERT_EQ(ariadne_planner_create(bytes.data(), bytes.size(), &config, arena.data(), need,
+                                   &planner, nullptr),
+            ARIADNE_OK);
+  sim::ApplyLidarScan(truth, truth.start, sim::LidarConfig{}, belief.data());
+  ASSERT_EQ(ariadne_planner_reset(planner, &grid, {truth.start.x, truth.start.y}), ARIADNE_OK);
+  int steps = 0;
+  for (; steps < 64; ++steps) {
+    ariadne_plan plan;
+    ASSERT_EQ(ariadne_planner_plan(planner, &plan), ARIADNE_OK);
+    const Point target{plan.target.x, plan.target.y};
+    const Window changed =
+        sim::ApplyLidarScan(truth, target, sim::LidarConfig{}, belief.data()).changed;
+    ASSERT_EQ(ariadne_planner_update(planner, &grid, plan.target,
+                                     {changed.x0, changed.y0, changed.x1, changed.y1}),
+              ARIADNE_OK);
+  }
+  ariadne_planner_destroy(planner);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(steps, 64);
 }
 
 TEST(AllocationTest, NbvpPlannerAllocatesNothingAfterInit) {

@@ -78,7 +78,7 @@ class AttentionNetwork {
 
  private:
   struct Weights;
-  std::unique_ptr<Weights> weights_;
+  Weights* weights_ = nullptr;  // In the arena; null until Init() succeeds.
   NetworkConfig config_;
   NetworkRole role_ = NetworkRole::kPolicy;
   int max_nodes_ = 0;

@@ -33,6 +33,8 @@ struct PlannerConfig {
   // Greedy (argmax, as in the paper's tests) or sampled from the policy.
   bool greedy = true;
   uint64_t seed = 1;  // Sampling only.
+  // The oscillation guard (policy_planner.h, oscillation_guard.h).
+  bool oscillation_guard = true;
 };
 
 class Planner {

@@ -16,9 +16,13 @@
 #include "ariadne/geometry.h"
 #include "ariadne/model.h"
 #include "ariadne/observation_builder.h"
+#include "ariadne/oscillation_guard.h"
 #include "ariadne/status.h"
 
 namespace ariadne {
+namespace internal {
+class GraphSearch;
+}  // namespace internal
 
 struct PlanResult {
   int node = -1;    // Node index of the next viewpoint.
@@ -27,6 +31,9 @@ struct PlanResult {
   // The policy's k log-probabilities (masked entries about -1e8); valid until
   // the next Plan().
   std::span<const float> log_probs;
+  // The oscillation guard overrode the policy: the target is the nearest
+  // frontier's next step (log_probs stay the policy's).
+  bool fallback = false;
 };
 
 class PolicyPlanner final : public ExplorationPlanner {
@@ -40,12 +47,23 @@ class PolicyPlanner final : public ExplorationPlanner {
 
   // Binds the model's policy for graphs of up to `max_nodes` nodes. Greedy
   // (argmax, as in the paper's tests) or sampled with a generator seeded by
-  // `seed`. `model` must outlive the planner.
+  // `seed`. `model` must outlive the planner. The arena (or the one block
+  // allocated here) holds the network, the features and the guard's
+  // nearest-frontier search.
   Status Init(const Model& model, int max_nodes, bool greedy, uint64_t seed,
               std::span<std::byte> arena = {});
   const char* name() const override { return "ariadne"; }
-  // Restarts the sampling sequence from the seed.
-  void Reset() override { rng_state_ = seed_; }
+  // Restarts the sampling sequence from the seed and the guard's history.
+  void Reset() override {
+    rng_state_ = seed_;
+    guard_.Reset();
+  }
+  // The oscillation guard (oscillation_guard.h), on by default: a move that
+  // closes a cycle with no new information is replaced by the nearest
+  // frontier's until the observation changes. Off: the policy's choice alone,
+  // as the trainer collects it.
+  void set_oscillation_guard(bool on) { guard_enabled_ = on; }
+  const OscillationGuard& oscillation_guard() const { return guard_; }
 
   // The next viewpoint with its distribution. kFailedPrecondition when every
   // action is masked.
@@ -59,7 +77,12 @@ class PolicyPlanner final : public ExplorationPlanner {
   size_t arena_used_bytes() const { return arena_used_; }
 
  private:
+  void ApplyOscillationGuard(const ObservationBuilder& observation, PlanResult* result);
+
   AttentionNetwork policy_;
+  OscillationGuard guard_;
+  internal::GraphSearch* fallback_ = nullptr;  // Constructed in the arena.
+  bool guard_enabled_ = true;
   std::unique_ptr<std::byte[]> owned_arena_;
   size_t arena_used_ = 0;
   float* features_ = nullptr;

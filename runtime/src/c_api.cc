@@ -1,0 +1,223 @@
+#include "ariadne/ariadne.h"
+
+#include <cstdint>
+#include <new>
+#include <span>
+
+#include "arena.h"
+#include "ariadne/cell_values.h"
+#include "ariadne/grid_view.h"
+#include "ariadne/model.h"
+#include "ariadne/planner.h"
+#include "ariadne/status.h"
+
+// The handle, at the caller's arena's first 64-byte aligned byte; the
+// Planner's own arena follows it (the picture in ariadne.h).
+struct ariadne_planner {
+  ariadne::Model model;
+  ariadne::Planner planner;
+  const char* last_error = "ok";
+};
+
+namespace ariadne {
+namespace {
+
+static_assert(ARIADNE_OK == int(StatusCode::kOk));
+static_assert(ARIADNE_INVALID_ARGUMENT == int(StatusCode::kInvalidArgument));
+static_assert(ARIADNE_CAPACITY_EXCEEDED == int(StatusCode::kCapacityExceeded));
+static_assert(ARIADNE_FAILED_PRECONDITION == int(StatusCode::kFailedPrecondition));
+static_assert(ARIADNE_OUT_OF_RANGE == int(StatusCode::kOutOfRange));
+static_assert(ARIADNE_DATA_LOSS == int(StatusCode::kDataLoss));
+static_assert(ARIADNE_CELL_OCCUPIED == kCellOccupied && ARIADNE_CELL_UNKNOWN == kCellUnknown &&
+              ARIADNE_CELL_FREE == kCellFree);
+static_assert(ARIADNE_CELLS_PUBLISHED == int(CellEncoding::kPublished) &&
+              ARIADNE_CELLS_ROS_OCCUPANCY == int(CellEncoding::kRosOccupancy));
+static_assert(alignof(ariadne_planner) <= internal::kArenaAlign);
+
+constexpr const char* kNullPlanner = "planner is null";
+constexpr const char* kArenaTooSmall = "arena smaller than ariadne_planner_arena_size()";
+
+ariadne_status Code(const Status& status) { return static_cast<ariadne_status>(status.code()); }
+
+ariadne_status Report(const Status& status, const char** error) {
+  if (error != nullptr) *error = status.message();
+  return Code(status);
+}
+
+ariadne_status Record(ariadne_planner* planner, const Status& status) {
+  planner->last_error = status.message();
+  return Code(status);
+}
+
+Status ToConfig(const ariadne_config* config, PlannerConfig* out) {
+  ARIADNE_ENSURE(config != nullptr, kInvalidArgument,
+                 "config is null (start from ariadne_default_config())");
+  ARIADNE_ENSURE(config->max_nodes >= 0, kInvalidArgument, "max_nodes must be >= 0");
+  *out = {.max_nodes = config->max_nodes,
+          .greedy = config->greedy != 0,
+          .seed = config->seed,
+          .oscillation_guard = config->oscillation_guard != 0};
+  return Status::Ok();
+}
+
+Status ToGridView(const ariadne_grid* grid, GridView* out) {
+  ARIADNE_ENSURE(grid != nullptr, kInvalidArgument, "grid is null");
+  // Checked before the cast: CellEncoding is 8 bits wide and would wrap.
+  ARIADNE_ENSURE(
+      grid->encoding == ARIADNE_CELLS_PUBLISHED || grid->encoding == ARIADNE_CELLS_ROS_OCCUPANCY,
+      kInvalidArgument, "grid cell encoding is not a known encoding");
+  *out = {grid->cells,
+          grid->width,
+          grid->height,
+          grid->stride,
+          CellEncoding(grid->encoding),
+          grid->occupied_threshold};
+  return Status::Ok();
+}
+
+Status LoadModel(const void* bytes, size_t size, Model* model) {
+  ARIADNE_ENSURE(bytes != nullptr, kInvalidArgument, "model bytes are null");
+  return model->Load({static_cast<const uint8_t*>(bytes), size});
+}
+
+size_t HandleBytes() { return internal::AlignUp(sizeof(ariadne_planner)); }
+
+// The arena the layout of ariadne.h needs; 0 for an invalid model or config.
+size_t ArenaBytes(const Model& model, const PlannerConfig& config) {
+  const size_t planner = Planner::RequiredArenaBytes(model, config);
+  return planner == 0 ? 0 : internal::ArenaBytesFor(HandleBytes() + planner);
+}
+
+// Loads the model into the handle and initialises its planner on the rest
+// of the arena, which starts HandleBytes() after the handle.
+Status Init(const void* model_bytes, size_t model_size, const PlannerConfig& config,
+            size_t arena_bytes, size_t padding, ariadne_planner* handle) {
+  ARIADNE_RETURN_IF_ERROR(LoadModel(model_bytes, model_size, &handle->model));
+  const size_t need = ArenaBytes(handle->model, config);
+  ARIADNE_ENSURE(need > 0, kInvalidArgument, "model or planner config is invalid");
+  ARIADNE_ENSURE(arena_bytes >= need, kCapacityExceeded, kArenaTooSmall);
+  std::byte* rest = reinterpret_cast<std::byte*>(handle) + HandleBytes();
+  return handle->planner.Init(handle->model, config, {rest, arena_bytes - padding - HandleBytes()});
+}
+
+Status ArenaSize(const void* model_bytes, size_t model_size, const ariadne_config* config,
+                 size_t* out_bytes) {
+  ARIADNE_ENSURE(out_bytes != nullptr, kInvalidArgument, "out_bytes is null");
+  PlannerConfig planner_config;
+  ARIADNE_RETURN_IF_ERROR(ToConfig(config, &planner_config));
+  Model model;
+  ARIADNE_RETURN_IF_ERROR(LoadModel(model_bytes, model_size, &model));
+  const size_t bytes = ArenaBytes(model, planner_config);
+  ARIADNE_ENSURE(bytes > 0, kInvalidArgument, "model or planner config is invalid");
+  *out_bytes = bytes;
+  return Status::Ok();
+}
+
+Status Create(const void* model_bytes, size_t model_size, const ariadne_config* config, void* arena,
+              size_t arena_bytes, ariadne_planner** out) {
+  ARIADNE_ENSURE(out != nullptr, kInvalidArgument, "out is null");
+  *out = nullptr;
+  ARIADNE_ENSURE(arena != nullptr, kInvalidArgument, "arena is null");
+  PlannerConfig planner_config;
+  ARIADNE_RETURN_IF_ERROR(ToConfig(config, &planner_config));
+  // The handle must fit before the model can be loaded into it.
+  ARIADNE_ENSURE(arena_bytes >= internal::ArenaBytesFor(HandleBytes()), kCapacityExceeded,
+                 kArenaTooSmall);
+  const auto base = reinterpret_cast<uintptr_t>(arena);
+  const size_t padding = internal::AlignUp(base) - base;
+  auto* handle = new (static_cast<std::byte*>(arena) + padding) ariadne_planner();
+  const Status status = Init(model_bytes, model_size, planner_config, arena_bytes, padding, handle);
+  if (!status.ok()) {
+    handle->~ariadne_planner();
+    return status;
+  }
+  *out = handle;
+  return Status::Ok();
+}
+
+}  // namespace
+}  // namespace ariadne
+
+extern "C" {
+
+ariadne_config ariadne_default_config(void) {
+  const ariadne::PlannerConfig defaults;
+  return {.max_nodes = defaults.max_nodes,
+          .greedy = defaults.greedy ? 1 : 0,
+          .seed = defaults.seed,
+          .oscillation_guard = defaults.oscillation_guard ? 1 : 0};
+}
+
+const char* ariadne_status_name(ariadne_status status) {
+  return ariadne::StatusCodeName(static_cast<ariadne::StatusCode>(status));
+}
+
+ariadne_status ariadne_planner_arena_size(const void* model_bytes, size_t model_size,
+                                          const ariadne_config* config, size_t* out_bytes,
+                                          const char** error) {
+  return ariadne::Report(ariadne::ArenaSize(model_bytes, model_size, config, out_bytes), error);
+}
+
+ariadne_status ariadne_planner_create(const void* model_bytes, size_t model_size,
+                                      const ariadne_config* config, void* arena, size_t arena_bytes,
+                                      ariadne_planner** out, const char** error) {
+  return ariadne::Report(ariadne::Create(model_bytes, model_size, config, arena, arena_bytes, out),
+                         error);
+}
+
+void ariadne_planner_destroy(ariadne_planner* planner) {
+  if (planner != nullptr) planner->~ariadne_planner();
+}
+
+ariadne_status ariadne_planner_map_size(const ariadne_planner* planner, int* width, int* height) {
+  if (planner == nullptr || width == nullptr || height == nullptr) return ARIADNE_INVALID_ARGUMENT;
+  *width = planner->model.observation().map_width;
+  *height = planner->model.observation().map_height;
+  return ARIADNE_OK;
+}
+
+ariadne_status ariadne_planner_reset(ariadne_planner* planner, const ariadne_grid* grid,
+                                     ariadne_point start) {
+  using namespace ariadne;
+  if (planner == nullptr) return ARIADNE_INVALID_ARGUMENT;
+  GridView view;
+  Status status = ToGridView(grid, &view);
+  if (status.ok()) status = planner->planner.Reset(view, {start.x, start.y});
+  return Record(planner, status);
+}
+
+ariadne_status ariadne_planner_update(ariadne_planner* planner, const ariadne_grid* grid,
+                                      ariadne_point robot, ariadne_window changed) {
+  using namespace ariadne;
+  if (planner == nullptr) return ARIADNE_INVALID_ARGUMENT;
+  GridView view;
+  Status status = ToGridView(grid, &view);
+  if (status.ok()) {
+    status = planner->planner.Update(view, {robot.x, robot.y},
+                                     {changed.x0, changed.y0, changed.x1, changed.y1});
+  }
+  return Record(planner, status);
+}
+
+ariadne_status ariadne_planner_plan(ariadne_planner* planner, ariadne_plan* out) {
+  using namespace ariadne;
+  if (planner == nullptr) return ARIADNE_INVALID_ARGUMENT;
+  if (out == nullptr) return Record(planner, Status(StatusCode::kInvalidArgument, "out is null"));
+  PlanResult result;
+  const Status status = planner->planner.Plan(&result);
+  if (status.ok()) {
+    *out = {.target = {result.target.x, result.target.y},
+            .node = result.node,
+            .action = result.action,
+            .log_probs = result.log_probs.data(),
+            .action_count = int(result.log_probs.size()),
+            .fallback = result.fallback ? 1 : 0};
+  }
+  return Record(planner, status);
+}
+
+const char* ariadne_planner_last_error(const ariadne_planner* planner) {
+  return planner != nullptr ? planner->last_error : ariadne::kNullPlanner;
+}
+
+}  // extern "C"

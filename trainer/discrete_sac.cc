@@ -158,4 +158,34 @@ double DiscreteSac::CloneStep(const GraphBatch& states, std::span<const int32_t>
   return loss;
 }
 
+SacStats DiscreteSac::ImitationStep(const TransitionBatch& batch) {
+  SacStats stats;
+  const int k = network_.k;
+  const int graphs = batch.state.graphs();
+  const size_t outputs = size_t(graphs) * k;
+  logp_.resize(outputs);
+  policy_net_.Forward(state_.policy, batch.state, logp_);
+  stats.flops = 3.0 * policy_net_.forward_flops();
+  const std::vector<uint8_t>& mask = policy_net_.mask();
+  d_out_.assign(outputs, 0.0f);
+  const float temperature = float(config_.label_imitation_temperature);
+  double negative_entropy = 0.0;
+  for (int b = 0; b < graphs; ++b) {
+    const size_t row = size_t(b) * k;
+    negative_entropy += NegativeEntropy(logp_.data() + row, mask.data() + row, k);
+    const float* label = batch.q_label.data() + row;
+    if (std::all_of(label, label + k, [](float v) { return std::isnan(v); })) continue;
+    stats.policy_loss += LabelImitationLoss<float>(logp_.data() + row, label, k, temperature,
+                                                   size_t(graphs), d_out_.data() + row);
+  }
+  stats.entropy = -negative_entropy / graphs;
+  grad_.assign(state_.policy.size(), 0.0f);
+  policy_net_.Backward(state_.policy, batch.state, d_out_, grad_);
+  stats.policy_grad_norm = ClipGradientNorm(grad_, config_.policy_clip_norm);
+  state_.policy_adam.Step(state_.policy, grad_);
+  stats.alpha = alpha();
+  ++iterations_;
+  return stats;
+}
+
 }  // namespace ariadne::trainer

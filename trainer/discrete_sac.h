@@ -65,6 +65,10 @@ class DiscreteSac {
   // Behaviour cloning: one Adam step of the policy on -log pi(expert action).
   // Returns the loss.
   double CloneStep(const GraphBatch& states, std::span<const int32_t> expert_actions);
+  // Label imitation alone: one Adam step of the policy (its SAC optimiser) on
+  // the label imitation loss of the batch's labelled transitions, the critics
+  // and the temperature untouched. Returns the loss and the entropy.
+  SacStats ImitationStep(const TransitionBatch& batch);
 
   const NetworkConfig& network() const { return network_; }
   const SacConfig& config() const { return config_; }

@@ -1,5 +1,6 @@
 #include "trainer/episode_collector.h"
 
+#include <limits>
 #include <random>
 
 #include "ariadne/sim/episode_runner.h"
@@ -66,6 +67,7 @@ class RecordingObserver final : public sim::EpisodeObserver {
     if (labeler_ != nullptr && step.action > 0 && uniform_(rng_) < options_.label_fraction) {
       if (!labeler_->Label(episode, &step.q_label, &error)) return false;
     }
+    if (options_.expert != nullptr && !LabelWithExpert(episode, &step)) return false;
     out_->steps.push_back(std::move(step));
     return true;
   }
@@ -80,6 +82,23 @@ class RecordingObserver final : public sim::EpisodeObserver {
   std::string error;
 
  private:
+  bool LabelWithExpert(const sim::Episode& episode, StepRecord* step) {
+    int node = -1;
+    const Status s = options_.expert->Plan(episode.belief(), episode.observation(), &node);
+    // An expert with nothing to explore, or a move the networks cannot take, labels nothing.
+    if (s.code() == StatusCode::kFailedPrecondition) return true;
+    if (!s.ok()) {
+      error = std::string("expert ") + options_.expert->name() + ": " + s.message();
+      return false;
+    }
+    const int action = ActionIndex(episode.observation(), node);
+    if (action <= 0) return true;
+    const int k = episode.observation().config().k;
+    step->q_label.assign(k, std::numeric_limits<float>::quiet_NaN());
+    step->q_label[action] = 0.0f;
+    return true;
+  }
+
   const CollectOptions& options_;
   RolloutLabeler* labeler_;
   std::mt19937_64 rng_;

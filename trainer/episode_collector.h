@@ -49,6 +49,11 @@ struct CollectOptions {
   sim::EpisodeConfig episode;
   // Share of decisions whose actions are all rollout-labelled (needs a labeler).
   double label_fraction = 0.0;
+  // DAgger (Ross et al., AISTATS 2011): at every decision of the actor's
+  // episode this planner (which must outlive the call) is asked too, and its
+  // choice becomes the label: 0 for its action, NaN for the others, which
+  // label imitation turns into cloning on the actor's own states. Null: off.
+  ExplorationPlanner* expert = nullptr;
 };
 
 // Runs one episode on `truth` with `actor` and records it. `labeler` may be

@@ -42,6 +42,9 @@ std::string TrainConfig::ToJson() const {
       {"clone_iterations", clone_iterations},
       {"label_fraction", label_fraction},
       {"base_planner", base_planner},
+      {"collect_greedy", collect_greedy},
+      {"dagger", dagger},
+      {"imitation_only", imitation_only},
       {"eval_interval_episodes", eval_interval_episodes},
       {"eval_maps", eval_maps},
       {"checkpoint_interval_seconds", checkpoint_interval_seconds},
@@ -49,14 +52,14 @@ std::string TrainConfig::ToJson() const {
   return j.dump();
 }
 
-std::vector<std::string> TrainConfigNames() { return {"paper", "fast", "smoke"}; }
+std::vector<std::string> TrainConfigNames() { return {"paper", "fast", "fast-pi", "fast-dagger", "smoke"}; }
 
 bool TrainConfigByName(const std::string& name, TrainConfig* out) {
   TrainConfig c;
   c.name = name;
   if (name == "paper") {
     // Everything as published; the levers off.
-  } else if (name == "fast") {
+  } else if (name == "fast" || name == "fast-pi" || name == "fast-dagger") {
     c.network.embedding_dim = 64;
     c.network.heads = 4;  // Head dim 16, the runtime's fast attention path.
     c.network.encoder_layers = 3;
@@ -75,6 +78,27 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
     c.eval_interval_episodes = 25;
     c.eval_maps = 20;
     c.default_hours = 4.0;
+    if (name == "fast-pi" || name == "fast-dagger") {
+      // The policy learns only by imitation: of the expert, then of the soft
+      // argmax of rollout labels over utility10 on the states it visits
+      // greedily. No critic is trained.
+      c.replay_capacity = 30000;
+      c.clone_episodes = 500;
+      c.clone_iterations = 4000;
+      c.label_fraction = 1.0;
+      c.collect_greedy = true;
+      c.imitation_only = true;
+      c.updates_per_episode = 16;
+      c.eval_interval_episodes = 20;
+    }
+    if (name == "fast-dagger") {
+      // The expert labels the policy's own states: cheap, so the learner
+      // sets the pace and takes more iterations per episode.
+      c.label_fraction = 0.0;
+      c.dagger = true;
+      c.updates_per_episode = 32;
+      c.eval_interval_episodes = 40;
+    }
   } else if (name == "smoke") {
     c.network.embedding_dim = 16;
     c.network.heads = 2;

@@ -1,6 +1,9 @@
 // Named training configurations: `paper` (the published sizes and values,
 // reference-setting.md "Training"), `fast` (a smaller network and faster
 // learning rates, with the levers on, sized to learn in hours on 2 cores) and
+// `fast-pi` (the `fast` network trained by approximate policy iteration:
+// a longer clone, every decision rollout-labelled, greedy collection),
+// `fast-dagger` (the same clone, then DAgger with the expert) and
 // `smoke` (a tiny run that exercises everything in under 5 minutes).
 #ifndef ARIADNE_TRAINER_TRAIN_CONFIG_H_
 #define ARIADNE_TRAINER_TRAIN_CONFIG_H_
@@ -39,6 +42,16 @@ struct TrainConfig {
   // classical planner by name.
   double label_fraction = 0.0;
   std::string base_planner = "utility10";
+  // Collection acts greedily (argmax) in place of sampling the policy: the
+  // labelled states are then the states the evaluated policy visits (DAgger).
+  bool collect_greedy = false;
+  // Lever DAgger: every collected decision is labelled with the expert's
+  // choice (episode_collector.h), in place of rollout labels.
+  bool dagger = false;
+  // The policy learns by label imitation alone (DiscreteSac::ImitationStep):
+  // no critic or temperature updates, in the warm start nor after it. Needs
+  // label_imitation_temperature > 0; the model file's critic stays untrained.
+  bool imitation_only = false;
   // Operations.
   int eval_interval_episodes = 100;  // Greedy evaluation on the dev maps.
   int eval_maps = 10;

@@ -222,8 +222,10 @@ bool Trainer::PublishSnapshot(std::string* error) {
 bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, EpisodeRecord* out,
                          std::string* error) const {
   const auto truth = maps_.Draw(rng);
-  auto actor = snapshot.MakePlanner(/*greedy=*/false, rng(), error);
+  auto actor = snapshot.MakePlanner(config_.collect_greedy, rng(), error);
   if (actor == nullptr) return false;
+  // The policy's own choices, loops included: those are the states to label.
+  actor->set_oscillation_guard(false);
   std::unique_ptr<ExplorationPlanner> base;
   std::unique_ptr<RolloutLabeler> labeler;
   if (config_.label_fraction > 0.0) {
@@ -235,9 +237,16 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
     if (base == nullptr) return false;
     labeler = std::make_unique<RolloutLabeler>(base.get(), config_.network.k);
   }
+  std::unique_ptr<ExplorationPlanner> expert;
+  if (config_.dagger) {
+    const ObservationConfig& obs = train_episode_.observation;
+    expert = tools::MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng(), error);
+    if (expert == nullptr) return false;
+  }
   CollectOptions collect;
   collect.episode = train_episode_;
   collect.label_fraction = config_.label_fraction;
+  collect.expert = expert.get();
   if (!CollectEpisode(*truth, *actor, collect, labeler.get(), rng(), out, error)) return false;
   out->weights_version = snapshot.version();
   return true;
@@ -256,7 +265,7 @@ void Trainer::Learn(const EpisodeRecord& episode) {
   const Clock::time_point start = Clock::now();
   for (int i = 0; i < config_.updates_per_episode; ++i) {
     replay_.Sample(config_.sac.batch_size, rng_, &batch_);
-    window_.stats = sac_.Update(batch_);
+    window_.stats = config_.imitation_only ? sac_.ImitationStep(batch_) : sac_.Update(batch_);
     ++progress_.iterations;
   }
   window_.iterations += config_.updates_per_episode;
@@ -381,13 +390,15 @@ bool Trainer::WarmStart(std::string* error) {
   for (int i = 1; i <= config_.clone_iterations; ++i) {
     replay_.Sample(config_.sac.batch_size, rng_, &batch_);
     clone_loss = sac_.CloneStep(batch_.state, batch_.action);
-    window_.stats = sac_.Update(batch_, /*update_policy=*/false);
+    if (!config_.imitation_only) window_.stats = sac_.Update(batch_, /*update_policy=*/false);
     if (i % 100 == 0 || i == config_.clone_iterations) {
       LogRow("clone", 0.0, lengths / config_.clone_episodes, 0.0, clone_loss);
       if (!options_.quiet) {
-        std::printf("[%s] clone %d/%d | -log pi(expert) %.4f | critic loss %.4f\n",
+        std::printf("[%s] clone %d/%d | -log pi(expert) %.4f",
                     FormatDuration(SecondsSince(start_)).c_str(), i, config_.clone_iterations,
-                    clone_loss, window_.stats.critic_loss);
+                    clone_loss);
+        if (!config_.imitation_only) std::printf(" | critic loss %.4f", window_.stats.critic_loss);
+        std::printf("\n");
         std::fflush(stdout);
       }
     }

@@ -168,6 +168,35 @@ TEST(AdamTest, ClipGradientNormScalesOnlyAboveTheLimit) {
 
 // Replay transitions that share a fixed cost-to-go label: the critics must
 // learn it and the policy must come to prefer the cheapest action.
+GraphRecord Record(const LineGraph& graph) {
+  GraphRecord record;
+  record.node_count = graph.n;
+  record.current = graph.current;
+  record.features = graph.features;
+  record.counts = graph.counts;
+  for (const int32_t v : graph.neighbors) record.neighbors.push_back(int16_t(v));
+  return record;
+}
+
+// Six transitions out of `graph`, each with the rollout labels `labels`.
+// Next states with a shorter list at the robot's node than the state's:
+// the labels belong to the state's actions, whatever the next state's mask.
+void FillReplay(const NetworkConfig& config, const LineGraph& graph,
+                const std::vector<float>& labels, ReplayBuffer* replay) {
+  const GraphRecord record = Record(graph);
+  const GraphRecord next_record = Record(LineGraph(3, config.k, 0, 0.1f));
+  for (int t = 0; t < 6; ++t) {
+    StepRecord step;
+    step.action = 1 + t % 4;
+    step.reward = -1.0f;
+    step.q_label = labels;
+    EpisodeRecord pair;
+    pair.states = {record, next_record};
+    pair.steps = {step};
+    ASSERT_EQ(replay->Add(pair), 1);
+  }
+}
+
 TEST(DiscreteSacTest, LearnsRolloutLabelsAndThePolicyFollowsTheCritic) {
   const NetworkConfig config = TinyConfig();
   SacConfig sac_config;
@@ -176,37 +205,9 @@ TEST(DiscreteSacTest, LearnsRolloutLabelsAndThePolicyFollowsTheCritic) {
   sac_config.critic_learning_rate = 3e-3;
   DiscreteSac sac(config, sac_config, 9);
   ReplayBuffer replay(32, 16, config.k);
-  EpisodeRecord episode;
   const LineGraph graph(8, config.k, 4, 0.0f);
-  GraphRecord record;
-  record.node_count = graph.n;
-  record.current = graph.current;
-  record.features = graph.features;
-  record.counts = graph.counts;
-  for (const int32_t v : graph.neighbors) record.neighbors.push_back(int16_t(v));
-  for (int t = 0; t < 6; ++t) {
-    StepRecord step;
-    step.action = 1 + t % 4;
-    step.reward = -1.0f;
-    // Action 2 costs least.
-    step.q_label = {NAN, -3.0f, -1.0f, -4.0f, -5.0f};
-    episode.steps.push_back(step);
-  }
-  // Next states with a shorter list at the robot's node than the state's:
-  // the labels belong to the state's actions, whatever the next state's mask.
-  const LineGraph next(3, config.k, 0, 0.1f);
-  GraphRecord next_record;
-  next_record.node_count = next.n;
-  next_record.current = next.current;
-  next_record.features = next.features;
-  next_record.counts = next.counts;
-  for (const int32_t v : next.neighbors) next_record.neighbors.push_back(int16_t(v));
-  for (int t = 0; t < 6; ++t) {
-    EpisodeRecord pair;
-    pair.states = {record, next_record};
-    pair.steps = {episode.steps[t]};
-    ASSERT_EQ(replay.Add(pair), 1);
-  }
+  // Action 2 costs least.
+  FillReplay(config, graph, {NAN, -3.0f, -1.0f, -4.0f, -5.0f}, &replay);
   std::mt19937_64 rng(1);
   TransitionBatch batch;
   double first_loss = 0.0, last_loss = 0.0;
@@ -235,6 +236,48 @@ TEST(DiscreteSacTest, LearnsRolloutLabelsAndThePolicyFollowsTheCritic) {
     for (int a = 1; a < config.k; ++a) EXPECT_NEAR(q[a], labels[a], 0.3) << a;
   }
   EXPECT_EQ(sac.iterations(), 300);
+}
+
+// Label imitation alone moves the policy to softmax(label / temperature) and
+// leaves the critics, their optimisers and the temperature as they were.
+TEST(DiscreteSacTest, ImitationStepLearnsTheSoftArgmaxOfTheLabelsAlone) {
+  const NetworkConfig config = TinyConfig();
+  SacConfig sac_config;
+  sac_config.batch_size = 8;
+  sac_config.policy_learning_rate = 3e-3;
+  sac_config.label_imitation_temperature = 1.0;
+  DiscreteSac sac(config, sac_config, 9);
+  const DiscreteSac::State before = sac.state();
+  ReplayBuffer replay(32, 16, config.k);
+  const LineGraph graph(8, config.k, 4, 0.0f);
+  const std::vector<float> labels = {NAN, -3.0f, -1.0f, -4.0f, -1.5f};
+  FillReplay(config, graph, labels, &replay);
+  std::mt19937_64 rng(1);
+  TransitionBatch batch;
+  double first_loss = 0.0, last_loss = 0.0;
+  for (int i = 0; i < 400; ++i) {
+    replay.Sample(sac_config.batch_size, rng, &batch);
+    const SacStats stats = sac.ImitationStep(batch);
+    if (i == 0) first_loss = stats.policy_loss;
+    last_loss = stats.policy_loss;
+  }
+  EXPECT_LT(last_loss, first_loss);
+  TrainableNetwork<float> policy(config, NetworkRole::kPolicy);
+  GraphBatch one;
+  one.Clear(config.input_dim, config.k);
+  one.Add(graph.input());
+  std::vector<float> logp(config.k);
+  policy.Forward(sac.state().policy, one, logp);
+  double sum = 0.0;
+  for (int a = 1; a < config.k; ++a) sum += std::exp(double(labels[a]));
+  for (int a = 1; a < config.k; ++a) {
+    EXPECT_NEAR(std::exp(logp[a]), std::exp(double(labels[a])) / sum, 0.03) << a;
+  }
+  EXPECT_EQ(sac.state().critic1, before.critic1);
+  EXPECT_EQ(sac.state().critic2, before.critic2);
+  EXPECT_EQ(sac.state().log_alpha, before.log_alpha);
+  EXPECT_NE(sac.state().policy, before.policy);
+  EXPECT_EQ(sac.iterations(), 400);
 }
 
 }  // namespace

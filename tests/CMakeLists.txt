@@ -21,6 +21,7 @@ add_executable(ariadne_tests
   tools/cli_test.cc
   tools/eval_cli_test.cc
   tools/explore_cli_test.cc
+  tools/export_c_test.cc
   tools/mapgen_cli_test.cc
   tools/model_tool_test.cc
   trainer/checkpoint_test.cc
@@ -67,6 +68,19 @@ target_link_libraries(ariadne_c_api_test PRIVATE ariadne::runtime m)
 target_compile_options(ariadne_c_api_test PRIVATE -Wall -Wextra -Wpedantic)
 add_test(NAME c_api_test COMMAND ariadne_c_api_test ${ARIADNE_TEST_MODEL})
 set_tests_properties(c_api_test PROPERTIES FIXTURES_REQUIRED test_model LABELS "unit")
+
+# tools/export_c_test.cc compiles what `ariadne-model export-c` writes at test
+# time, with this build's compilers and flags, and links it with the runtime
+# library as a firmware build would (the runtime's C API needs only
+# runtime/include, no schema header).
+target_compile_definitions(ariadne_tests PRIVATE
+  ARIADNE_C_COMPILER="${CMAKE_C_COMPILER}"
+  ARIADNE_C_FLAGS="${CMAKE_C_FLAGS}"
+  ARIADNE_CXX_COMPILER="${CMAKE_CXX_COMPILER}"
+  ARIADNE_CXX_FLAGS="${CMAKE_CXX_FLAGS}"
+  ARIADNE_RUNTIME_LIBRARY="$<TARGET_FILE:ariadne_runtime>"
+  ARIADNE_RUNTIME_INCLUDE_DIR="${PROJECT_SOURCE_DIR}/runtime/include"
+  ARIADNE_EXPORT_C_HARNESS="${CMAKE_CURRENT_SOURCE_DIR}/tools/export_c_harness.c")
 
 # The installed package as a downstream project sees it (tests/consumer).
 add_test(NAME consumer_package

@@ -1,20 +1,25 @@
 // ariadne-model: makes, inspects, validates and runs model files
 // (schema/model.fbs): imports the published network's weights (the shared
 // fixture manifests or a PyTorch checkpoint), writes the published
-// initialisation, and compares a model with the published network's outputs.
+// initialisation, compares a model with the published network's outputs, and
+// exports a model as a C array for firmware without a file system.
 //
 // Exit status: 0 on success, 2 for a bad command line, 1 for a failure (an
 // unreadable or invalid file, a network that fails, a comparison that could
 // not be made).
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
+#include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -53,6 +58,14 @@ constexpr char kUsage[] =
     "      and compare with their expected outputs\n"
     "  init --seed S --out M.ariadne\n"
     "      the published initialisation of the policy and the critic\n"
+    "  export-c M.ariadne --out MODEL_DATA.c [--name SYMBOL]\n"
+    "      after validate's checks, the model as a const, 64-byte aligned C array\n"
+    "      for a firmware image without a file system: MODEL_DATA.c and beside it\n"
+    "      MODEL_DATA.h, declaring SYMBOL[] and SYMBOL_size for\n"
+    "      ariadne_planner_create() (ariadne/ariadne.h). SYMBOL, a C identifier\n"
+    "      starting with a letter, defaults to the model's file name with each\n"
+    "      character that cannot be in one made '_' (m.ariadne: m_ariadne).\n"
+    "      See docs/firmware.md\n"
     "\n"
     "Networks are sized from the weights; k, max_nodes, tanh_clip and the\n"
     "observation settings are the published ones.\n";
@@ -74,6 +87,12 @@ struct InitArgs {
 struct RunArgs {
   std::string model;
   std::string cases;
+};
+
+struct ExportCArgs {
+  std::string model;
+  std::string out;   // The .c file; the .h goes beside it.
+  std::string name;  // The array's C identifier; empty: from the model's file name.
 };
 
 int Fail(const std::string& message) {
@@ -351,32 +370,296 @@ std::string CheckForward(const Model& model, NetworkRole role, const Graph& grap
   return "";
 }
 
-int Validate(const std::string& path) {
-  LoadedModel loaded;
-  std::string error;
-  if (!LoadModel(path, &loaded, &error)) return Fail(error);
-  std::printf("%s: load checks passed (verifier, schema_version, shapes, finite, checksum)\n",
-              path.c_str());
-  const Graph graph = SyntheticGraph(loaded.model);
+// The checks `validate` makes after loading: one forward pass of each network
+// in the file on the synthetic graph. Prints each failure on stderr and, when
+// `report`, each result on stdout; true if every pass succeeded.
+bool CheckForwardPasses(const std::string& path, const Model& model, bool report) {
+  const Graph graph = SyntheticGraph(model);
   bool ok = true;
   for (const NetworkRole role : {NetworkRole::kPolicy, NetworkRole::kCritic}) {
     const char* name = role == NetworkRole::kPolicy ? "policy" : "critic";
-    if (role == NetworkRole::kCritic && !loaded.model.has_critic()) {
-      std::printf("critic: none in the file\n");
+    if (role == NetworkRole::kCritic && !model.has_critic()) {
+      if (report) std::printf("critic: none in the file\n");
       continue;
     }
-    const std::string problem = CheckForward(loaded.model, role, graph);
+    const std::string problem = CheckForward(model, role, graph);
     if (problem.empty()) {
-      std::printf("%s: forward pass on a %d-node synthetic graph: outputs finite\n", name,
-                  graph.node_count);
+      if (report) {
+        std::printf("%s: forward pass on a %d-node synthetic graph: outputs finite\n", name,
+                    graph.node_count);
+      }
     } else {
       std::fprintf(stderr, "ariadne-model: error: %s: %s: %s\n", path.c_str(), name,
                    problem.c_str());
       ok = false;
     }
   }
+  return ok;
+}
+
+int Validate(const std::string& path) {
+  LoadedModel loaded;
+  std::string error;
+  if (!LoadModel(path, &loaded, &error)) return Fail(error);
+  std::printf("%s: load checks passed (verifier, schema_version, shapes, finite, checksum)\n",
+              path.c_str());
+  const bool ok = CheckForwardPasses(path, loaded.model, /*report=*/true);
   std::printf("%s\n", ok ? "valid" : "INVALID");
   return ok ? 0 : 1;
+}
+
+// Keywords of C (C23 included) and C++, which the header is also read as.
+// clang-format off
+constexpr std::string_view kCKeywords[] = {
+    "alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break",
+    "case", "catch", "char", "char8_t", "char16_t", "char32_t", "class", "co_await", "co_return",
+    "co_yield", "compl", "concept", "const", "const_cast", "consteval", "constexpr", "constinit",
+    "continue", "decltype", "default", "delete", "do", "double", "dynamic_cast", "else", "enum",
+    "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if", "inline",
+    "int", "long", "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr",
+    "operator", "or", "or_eq", "private", "protected", "public", "register", "reinterpret_cast",
+    "requires", "restrict", "return", "short", "signed", "sizeof", "static", "static_assert",
+    "static_cast", "struct", "switch", "template", "this", "thread_local", "throw", "true", "try",
+    "typedef", "typeid", "typename", "typeof", "typeof_unqual", "union", "unsigned", "using",
+    "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq"};
+// clang-format on
+
+bool IsIdentifierChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+// Empty if `name` can name the array in C and C++: letters, digits and '_',
+// a letter first (C reserves names with a leading '_' at file scope), not a
+// keyword; else what is wrong.
+std::string IdentifierProblem(const std::string& name) {
+  if (name.empty()) return "needs a value";
+  if (!std::all_of(name.begin(), name.end(), IsIdentifierChar) ||
+      std::isdigit(static_cast<unsigned char>(name[0]))) {
+    return "'" + name + "' is not a C identifier (letters, digits and _, not a digit first)";
+  }
+  if (std::find(std::begin(kCKeywords), std::end(kCKeywords), name) != std::end(kCKeywords)) {
+    return "'" + name + "' is a C or C++ keyword";
+  }
+  if (name[0] == '_') {
+    return "'" + name + "' starts with _, which C reserves for names at file scope";
+  }
+  return "";
+}
+
+CLI::Validator CIdentifier() { return CLI::Validator(IdentifierProblem, "", "C_IDENTIFIER"); }
+
+// The default array name: the model's file name with every character that
+// cannot be in an identifier made '_' ("default.ariadne": default_ariadne),
+// and "model_" in front if it would not start with a letter.
+std::string DefaultSymbol(const std::string& model_path) {
+  std::string name = FileName(model_path);
+  for (char& c : name) {
+    if (!IsIdentifierChar(c)) c = '_';
+  }
+  if (name.empty() || !std::isalpha(static_cast<unsigned char>(name[0]))) name = "model_" + name;
+  if (!IdentifierProblem(name).empty()) name += "_model";  // A keyword (a file named "int").
+  return name;
+}
+
+// `text` made safe inside a /* */ comment on one line.
+std::string CommentText(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const bool printable = c >= ' ' && c <= '~';
+    // Neither "*/" (it would end the comment) nor "/*" (-Wcomment).
+    if (!out.empty() && ((out.back() == '*' && c == '/') || (out.back() == '/' && c == '*'))) {
+      out += ' ';
+    }
+    out += printable ? c : '?';
+  }
+  return out;
+}
+
+// "init seed 3; ariadne-model 0.1.0; created ...; 0 training steps", or "none".
+std::string ProvenanceLine(const schema::Model& fb) {
+  const schema::Provenance* p = fb.provenance();
+  if (p == nullptr) return "none";
+  std::string line;
+  const auto add = [&line](const std::string& part) {
+    if (part.empty()) return;
+    if (!line.empty()) line += "; ";
+    line += part;
+  };
+  add(Text(p->source()));
+  add(Text(p->trainer_version()));
+  if (!Text(p->created()).empty()) add("created " + Text(p->created()));
+  add(std::to_string(p->steps()) + " training steps");
+  return CommentText(line);
+}
+
+// The files export-c writes, with @KEY@ for the values Fill() puts in.
+// Both open with kExportComment; the .c file's body follows kExportSourceHead.
+constexpr char kExportComment[] = R"(/* @FILE@: the ariadne model @MODEL@ as a C array, for a
+ * firmware image without a file system (docs/firmware.md). Written by
+ * `ariadne-model export-c`: do not edit, export again.
+ *   source: @MODEL@, @BYTES@ bytes, schema_version @VERSION@, weights checksum @CHECKSUM@
+ *   provenance: @PROVENANCE@
+ * Load it in place: ariadne_planner_create(@SYMBOL@, @SYMBOL@_size, ...)
+ * (ariadne/ariadne.h); the planner reads the array for as long as it lives. */
+)";
+
+constexpr char kExportHeader[] = R"(#ifndef @GUARD@
+#define @GUARD@
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The model file's bytes, 64-byte aligned, and their count. */
+extern const unsigned char @SYMBOL@[];
+extern const size_t @SYMBOL@_size;
+
+#ifdef __cplusplus
+}  /* extern "C" */
+#endif
+
+#endif  /* @GUARD@ */
+)";
+
+// The header comes first: compiled as C++, its extern "C" declarations give
+// the const definitions below external C linkage (a namespace-scope const
+// would otherwise be internal to this file).
+constexpr char kExportSourceHead[] = R"(#include "@HEADER@"
+
+/* Model::Load (ariadne/model.h) reads the flatbuffer in place, so the
+ * array must be at least 4-byte aligned, 16 for the schema's tensor data
+ * (force_align: 16 in schema/model.fbs); 64 also starts it on a cache
+ * line. Without an alignment the compiler may place it at any byte. */
+#if defined(__cplusplus) && __cplusplus >= 201103L
+#define ARIADNE_MODEL_ALIGN alignas(64)
+#elif defined(__STDC_VERSION__) && __STDC_VERSION__ >= 201112L
+#define ARIADNE_MODEL_ALIGN _Alignas(64)
+#elif defined(__GNUC__) || defined(__clang__)
+#define ARIADNE_MODEL_ALIGN __attribute__((aligned(64)))
+#else
+#error "no 64-byte alignment for the model array on this compiler: add one"
+#endif
+
+ARIADNE_MODEL_ALIGN const unsigned char @SYMBOL@[@BYTES@] = {
+)";
+
+constexpr char kExportSourceTail[] = R"(};
+const size_t @SYMBOL@_size = sizeof @SYMBOL@;
+
+#undef ARIADNE_MODEL_ALIGN
+)";
+
+struct FillValue {
+  std::string_view key;
+  std::string value;
+};
+
+// `text` with each @KEY@ of `values` replaced, in one pass (a value that
+// holds "@...@" stays as it is).
+std::string Fill(std::string_view text, std::initializer_list<FillValue> values) {
+  std::string out;
+  for (size_t i = 0; i < text.size();) {
+    const FillValue* match = nullptr;
+    if (text[i] == '@') {
+      for (const FillValue& v : values) {
+        if (text.substr(i + 1, v.key.size() + 1) == std::string(v.key) + "@") match = &v;
+      }
+    }
+    if (match == nullptr) {
+      out += text[i++];
+    } else {
+      out += match->value;
+      i += match->key.size() + 2;
+    }
+  }
+  return out;
+}
+
+// The 16-bytes-a-line hex initialiser of `bytes`: "  0x24, 0x00, ...,\n".
+std::string HexLines(std::span<const uint8_t> bytes) {
+  constexpr char kHex[] = "0123456789abcdef";
+  constexpr size_t kPerLine = 16;
+  std::string text;
+  text.reserve(bytes.size() * 6 + bytes.size() / kPerLine * 2 + 4);
+  for (size_t i = 0; i < bytes.size(); ++i) {
+    text += i % kPerLine == 0 ? "  0x" : " 0x";
+    text += kHex[bytes[i] >> 4];
+    text += kHex[bytes[i] & 0xf];
+    text += ',';
+    if (i % kPerLine == kPerLine - 1 || i + 1 == bytes.size()) text += '\n';
+  }
+  return text;
+}
+
+// The two files' text; the same model, names and symbol give the same bytes.
+struct ExportedFiles {
+  std::string header;
+  std::string source;
+};
+
+ExportedFiles ExportFiles(const std::string& model_path, const LoadedModel& loaded,
+                          const std::string& header_name, const std::string& source_name,
+                          const std::string& symbol) {
+  const schema::Model& fb = *loaded.model.flatbuffer();
+  char checksum[24];
+  std::snprintf(checksum, sizeof checksum, "0x%016llx",
+                static_cast<unsigned long long>(fb.checksum()));
+  std::string guard = "ARIADNE_EXPORT_" + symbol + "_H_";
+  std::transform(guard.begin(), guard.end(), guard.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  const std::string model = CommentText(FileName(model_path));
+  const std::string bytes = std::to_string(loaded.bytes.size());
+  const auto comment = [&](const std::string& file) {
+    return Fill(kExportComment, {{"FILE", CommentText(file)},
+                                 {"MODEL", model},
+                                 {"BYTES", bytes},
+                                 {"VERSION", std::to_string(fb.schema_version())},
+                                 {"CHECKSUM", checksum},
+                                 {"PROVENANCE", ProvenanceLine(fb)},
+                                 {"SYMBOL", symbol}});
+  };
+  ExportedFiles files;
+  files.header = comment(header_name) + Fill(kExportHeader, {{"GUARD", guard}, {"SYMBOL", symbol}});
+  files.source =
+      comment(source_name) +
+      Fill(kExportSourceHead, {{"HEADER", header_name}, {"SYMBOL", symbol}, {"BYTES", bytes}}) +
+      HexLines(loaded.bytes) + Fill(kExportSourceTail, {{"SYMBOL", symbol}});
+  return files;
+}
+
+bool WriteText(const std::string& path, const std::string& text, std::string* error) {
+  return WriteFileBytes(path, {reinterpret_cast<const uint8_t*>(text.data()), text.size()}, error);
+}
+
+int ExportC(const ExportCArgs& args) {
+  namespace fs = std::filesystem;
+  const fs::path source_path(args.out);
+  if (source_path.extension() != ".c" || source_path.stem().empty()) {
+    throw UsageError("export-c: --out must name a .c file (the .h goes beside it)");
+  }
+  const fs::path header_path = fs::path(source_path).replace_extension(".h");
+  std::error_code ec;
+  if (fs::equivalent(header_path, args.model, ec) || fs::equivalent(source_path, args.model, ec)) {
+    throw UsageError("export-c: the output would replace the model file " + args.model);
+  }
+
+  LoadedModel loaded;
+  std::string error;
+  if (!LoadModel(args.model, &loaded, &error)) return Fail(error);
+  if (!CheckForwardPasses(args.model, loaded.model, /*report=*/false)) {
+    return Fail(args.model + ": fails validate's forward pass; not exported");
+  }
+
+  const std::string symbol = args.name.empty() ? DefaultSymbol(args.model) : args.name;
+  const ExportedFiles files = ExportFiles(args.model, loaded, header_path.filename().string(),
+                                          source_path.filename().string(), symbol);
+  if (!WriteText(header_path.string(), files.header, &error) ||
+      !WriteText(source_path.string(), files.source, &error)) {
+    return Fail(error);
+  }
+  std::printf("wrote %s and %s: %s[%zu], %s_size\n", source_path.string().c_str(),
+              header_path.string().c_str(), symbol.c_str(), loaded.bytes.size(), symbol.c_str());
+  return 0;
 }
 
 // One case of the shared network_cases.json format.
@@ -595,6 +878,12 @@ int Main(int argc, char** argv) {
   AddSeedOption(*init_cmd, "--seed", &init_args.seed)->required();
   init_cmd->add_option("--out", init_args.out)->required()->check(NonEmpty());
 
+  ExportCArgs export_c_args;
+  CLI::App* export_c_cmd = app.add_subcommand("export-c");
+  export_c_cmd->add_option("M.ariadne", export_c_args.model)->required()->check(NonEmpty());
+  export_c_cmd->add_option("--out", export_c_args.out)->required()->check(NonEmpty());
+  export_c_cmd->add_option("--name", export_c_args.name)->check(CIdentifier());
+
   if (!ParseCommandLine(app, argc, argv)) {
     std::fputs(kUsage, stdout);
     return 0;
@@ -604,6 +893,7 @@ int Main(int argc, char** argv) {
   if (validate_cmd->parsed()) return Validate(validate_path);
   if (run_cmd->parsed()) return RunCases(run_args);
   if (init_cmd->parsed()) return Init(init_args);
+  if (export_c_cmd->parsed()) return ExportC(export_c_args);
   throw UsageError("no command given");
 }
 

@@ -15,6 +15,8 @@ target_link_libraries(ariadne_tools_common
   PUBLIC ariadne::sim ariadne::runtime ariadne::model_io nlohmann_json::nlohmann_json CLI11::CLI11
          ${OpenCV_LIBS})
 target_compile_options(ariadne_tools_common PRIVATE -Wall -Wextra)
+target_compile_definitions(ariadne_tools_common
+  PRIVATE ARIADNE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/default.ariadne")
 
 add_executable(ariadne-eval eval/main.cc)
 target_link_libraries(ariadne-eval PRIVATE ariadne::tools_common)

@@ -2,6 +2,7 @@
 
 #include <climits>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -158,11 +159,19 @@ TEST(CliTest, RepeatedOptionsFollowTheToolsPolicy) {
 
 TEST(CliTest, ModelGoesWithThePolicyPlanner) {
   EpisodeOptions options;
-  EXPECT_NO_THROW(CheckModelMatchesPlanner(false, options));
-  EXPECT_THROW(CheckModelMatchesPlanner(true, options), UsageError);
+  EXPECT_NO_THROW(ResolveModelForPlanner(false, &options));
+  EXPECT_TRUE(options.model_path.empty());
+  // Without --model the policy planner runs the shipped model, or says it is missing.
+  if (std::filesystem::is_regular_file(ShippedModelPath())) {
+    EXPECT_NO_THROW(ResolveModelForPlanner(true, &options));
+    EXPECT_EQ(options.model_path, ShippedModelPath());
+  } else {
+    EXPECT_THROW(ResolveModelForPlanner(true, &options), UsageError);
+  }
   options.model_path = "m.ariadne";
-  EXPECT_NO_THROW(CheckModelMatchesPlanner(true, options));
-  EXPECT_THROW(CheckModelMatchesPlanner(false, options), UsageError);
+  EXPECT_NO_THROW(ResolveModelForPlanner(true, &options));
+  EXPECT_EQ(options.model_path, "m.ariadne");
+  EXPECT_THROW(ResolveModelForPlanner(false, &options), UsageError);
 
   CLI::App app;
   SetUpApp(app, RepeatedOption::kLastWins);

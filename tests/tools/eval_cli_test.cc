@@ -102,8 +102,7 @@ TEST_F(EvalCliTest, UsageErrorsExitWithTwo) {
       {"--maps maps --planner nearest --max-maps 0", "--max-maps: Value 0 not in range 1 to"},
       {"--maps maps --planner nearest --max-maps -2", "--max-maps: '-2' is not a non-negative"},
       {"--maps maps --planner nearest --seed -1", "--seed:"},
-      {"--maps maps --planner ariadne", "--planner ariadne needs --model"},
-      {"--maps maps --planner nearest --model m.ariadne", "--planner ariadne needs --model"},
+      {"--maps maps --planner nearest --model m.ariadne", "--model needs --planner ariadne"},
       {"--maps maps --planner nearest --bogus", "The following argument was not expected: --bogus"},
       {"--maps maps --planner nearest --help=1", "help was given a disallowed flag override"},
   };

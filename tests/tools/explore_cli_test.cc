@@ -60,7 +60,7 @@ TEST_F(ExploreCliTest, UsageErrorsExitWithTwo) {
       {"--generate easy --max-steps 100001", "--max-steps: Value 100001 not in range 1 to 100000"},
       {"--generate easy --max-steps 5x", "--max-steps: '5x'"},
       {"--generate easy --planner greedy", "--planner: 'greedy' is not a planner (nearest, "},
-      {"--generate easy --planner nbvp --model m.ariadne", "--planner ariadne needs --model"},
+      {"--generate easy --planner nbvp --model m.ariadne", "--model needs --planner ariadne"},
       {"--generate easy --planner nbvp --sample", "--sample needs --planner ariadne"},
       {"--generate easy --planner-seed x", "--planner-seed: 'x'"},
       {"--generate easy --planner nearest --actions 1",

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <climits>
+#include <filesystem>
 #include <system_error>
 #include <utility>
 
@@ -156,9 +157,19 @@ void AddEpisodeOptions(CLI::App& app, EpisodeOptions* options) {
   AddIntOption(app, "--max-steps", &options->max_steps, 1, kMaxEpisodeSteps);
 }
 
-void CheckModelMatchesPlanner(bool uses_policy, const EpisodeOptions& options) {
-  if (uses_policy == options.model_path.empty()) {
-    throw UsageError("--planner ariadne needs --model, and --model needs --planner ariadne");
+std::string ShippedModelPath() { return ARIADNE_SHIPPED_MODEL; }
+
+void ResolveModelForPlanner(bool uses_policy, EpisodeOptions* options) {
+  if (!uses_policy) {
+    if (!options->model_path.empty()) throw UsageError("--model needs --planner ariadne");
+    return;
+  }
+  if (!options->model_path.empty()) return;
+  options->model_path = ShippedModelPath();
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(options->model_path, error)) {
+    throw UsageError("--planner ariadne without --model runs the shipped model " +
+                     options->model_path + ", which is missing");
   }
 }
 

@@ -74,9 +74,12 @@ struct EpisodeOptions {
 };
 inline constexpr int kMaxEpisodeSteps = 100000;
 void AddEpisodeOptions(CLI::App& app, EpisodeOptions* options);
-// The rule both tools apply after parsing: --planner ariadne needs --model,
-// and --model needs --planner ariadne (a UsageError otherwise).
-void CheckModelMatchesPlanner(bool uses_policy, const EpisodeOptions& options);
+// The shipped model (models/default.ariadne of this source tree).
+std::string ShippedModelPath();
+// The rule both tools apply after parsing: --model needs --planner ariadne,
+// and --planner ariadne without --model means the shipped model (a
+// UsageError otherwise, or when it is missing).
+void ResolveModelForPlanner(bool uses_policy, EpisodeOptions* options);
 
 }  // namespace ariadne::tools
 

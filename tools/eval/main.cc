@@ -135,7 +135,7 @@ Options ParseArgs(int argc, char** argv) {
   if (options.planners.empty()) throw UsageError("--planner NAME[,NAME...] is required");
   const bool uses_model = std::find(options.planners.begin(), options.planners.end(), "ariadne") !=
                           options.planners.end();
-  CheckModelMatchesPlanner(uses_model, options.episode);
+  ResolveModelForPlanner(uses_model, &options.episode);
   if (app.count("--threads") == 0) {
     options.threads = std::clamp(int(std::thread::hardware_concurrency()), 1, kMaxThreads);
   }

@@ -137,7 +137,7 @@ Options ParseArgs(int argc, char** argv) {
     throw UsageError("--planner and --actions exclude each other");
   }
   const bool use_policy = options.planner == "ariadne";
-  CheckModelMatchesPlanner(use_policy, options.episode);
+  ResolveModelForPlanner(use_policy, &options.episode);
   if (options.sample && !use_policy) throw UsageError("--sample needs --planner ariadne");
   if (!options.frames_dir.empty() && !options.video_path.empty()) {
     throw UsageError("--frames and --video exclude each other");

@@ -11,6 +11,7 @@ add_executable(ariadne_tests
   runtime/nearest_frontier_planner_test.cc
   runtime/observation_builder_test.cc
   runtime/oscillation_guard_test.cc
+  runtime/planner_guards_test.cc
   runtime/tare_local_planner_test.cc
   runtime/utility_planner_test.cc
   sim/episode_runner_test.cc

@@ -32,6 +32,11 @@ static_assert(ARIADNE_CELL_OCCUPIED == kCellOccupied && ARIADNE_CELL_UNKNOWN == 
               ARIADNE_CELL_FREE == kCellFree);
 static_assert(ARIADNE_CELLS_PUBLISHED == int(CellEncoding::kPublished) &&
               ARIADNE_CELLS_ROS_OCCUPANCY == int(CellEncoding::kRosOccupancy));
+static_assert(ARIADNE_EXPLORING == int(ExplorationState::kExploring) &&
+              ARIADNE_DONE_NO_FRONTIERS == int(ExplorationState::kDoneNoFrontiers) &&
+              ARIADNE_DONE_NO_REACHABLE_FRONTIER ==
+                  int(ExplorationState::kDoneNoReachableFrontier) &&
+              ARIADNE_STUCK == int(ExplorationState::kStuck));
 static_assert(alignof(ariadne_planner) <= internal::kArenaAlign);
 
 constexpr const char* kNullPlanner = "planner is null";
@@ -56,7 +61,8 @@ Status ToConfig(const ariadne_config* config, PlannerConfig* out) {
   *out = {.max_nodes = config->max_nodes,
           .greedy = config->greedy != 0,
           .seed = config->seed,
-          .oscillation_guard = config->oscillation_guard != 0};
+          .oscillation_guard = config->oscillation_guard != 0,
+          .deployment_guards = config->deployment_guards != 0};
   return Status::Ok();
 }
 
@@ -145,11 +151,18 @@ ariadne_config ariadne_default_config(void) {
   return {.max_nodes = defaults.max_nodes,
           .greedy = defaults.greedy ? 1 : 0,
           .seed = defaults.seed,
-          .oscillation_guard = defaults.oscillation_guard ? 1 : 0};
+          .oscillation_guard = defaults.oscillation_guard ? 1 : 0,
+          .deployment_guards = defaults.deployment_guards ? 1 : 0};
 }
 
 const char* ariadne_status_name(ariadne_status status) {
   return ariadne::StatusCodeName(static_cast<ariadne::StatusCode>(status));
+}
+
+const char* ariadne_exploration_state_message(ariadne_exploration_state state) {
+  // Checked before the cast: ExplorationState is 8 bits wide and would wrap.
+  if (state < ARIADNE_EXPLORING || state > ARIADNE_STUCK) return "unknown exploration state";
+  return ariadne::ExplorationStateMessage(static_cast<ariadne::ExplorationState>(state));
 }
 
 ariadne_status ariadne_planner_arena_size(const void* model_bytes, size_t model_size,
@@ -205,14 +218,14 @@ ariadne_status ariadne_planner_plan(ariadne_planner* planner, ariadne_plan* out)
   if (out == nullptr) return Record(planner, Status(StatusCode::kInvalidArgument, "out is null"));
   PlanResult result;
   const Status status = planner->planner.Plan(&result);
-  if (status.ok()) {
-    *out = {.target = {result.target.x, result.target.y},
-            .node = result.node,
-            .action = result.action,
-            .log_probs = result.log_probs.data(),
-            .action_count = int(result.log_probs.size()),
-            .fallback = result.fallback ? 1 : 0};
-  }
+  *out = {.target = {result.target.x, result.target.y},
+          .node = result.node,
+          .action = result.action,
+          .log_probs = result.log_probs.empty() ? nullptr : result.log_probs.data(),
+          .action_count = int(result.log_probs.size()),
+          .fallback = result.fallback ? 1 : 0,
+          .done = result.done() ? 1 : 0,
+          .exploration = static_cast<ariadne_exploration_state>(result.exploration)};
   return Record(planner, status);
 }
 

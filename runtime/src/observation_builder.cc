@@ -497,6 +497,13 @@ Status ObservationBuilder::Step(const GridView& grid, Point robot, Window change
   ARIADNE_ENSURE(has_episode_, kFailedPrecondition, "Step called before a successful Reset");
   ARIADNE_ENSURE(mode == UpdateMode::kIncremental || mode == UpdateMode::kFullRebuild,
                  kInvalidArgument, "update mode is not a known mode");
+  ARIADNE_ENSURE(robot.x >= 0 && robot.x < grid.width && robot.y >= 0 && robot.y < grid.height,
+                 kOutOfRange, "robot position is outside the map");
+  // A node's cell was free when it joined the graph; the caller's map may
+  // have changed it since.
+  const CellClassifier classify(grid);
+  ARIADNE_ENSURE(classify(grid.cells[size_t(robot.y) * grid.stride + robot.x]) == kCellFree,
+                 kInvalidArgument, "robot position is not a free cell of the grid");
   const int node = FindNode(robot);
   ARIADNE_ENSURE(node >= 0, kInvalidArgument, "robot position is not a node of the graph");
   const bool all = mode == UpdateMode::kFullRebuild;

@@ -11,6 +11,17 @@ ObservationConfig PlannerObservation(const Model& model, const PlannerConfig& co
   return observation;
 }
 
+constexpr const char* kGraphFull =
+    "viewpoint graph is full: the map needed more than max_nodes nodes; Reset() to go on";
+
+// The result of a Plan() that gives no target.
+PlanResult NoTarget(ExplorationState state) {
+  PlanResult result;
+  result.target = {-1, -1};
+  result.exploration = state;
+  return result;
+}
+
 }  // namespace
 
 Planner::Planner() = default;
@@ -43,6 +54,8 @@ Status Planner::Init(const Model& model, const PlannerConfig& config, std::span<
   ARIADNE_RETURN_IF_ERROR(policy_.Init(model, observation.max_nodes, config.greedy, config.seed,
                                        {cursor.Take(policy_bytes), policy_bytes}));
   policy_.set_oscillation_guard(config.oscillation_guard);
+  policy_.set_masked_fallback(config.deployment_guards);
+  deployment_guards_ = config.deployment_guards;
   arena_used_ = cursor.used();
   initialized_ = true;
   return Status::Ok();
@@ -51,17 +64,44 @@ Status Planner::Init(const Model& model, const PlannerConfig& config, std::span<
 Status Planner::Reset(const GridView& grid, Point start) {
   ARIADNE_ENSURE(initialized_, kFailedPrecondition, "Planner used before Init()");
   policy_.Reset();
-  return builder_.Reset(grid, start);
+  const Status status = builder_.Reset(grid, start);
+  has_episode_ = status.ok();
+  graph_full_ = status.code() == StatusCode::kCapacityExceeded;
+  return status;
 }
 
 Status Planner::Update(const GridView& grid, Point robot, Window changed) {
   ARIADNE_ENSURE(initialized_, kFailedPrecondition, "Planner used before Init()");
-  return builder_.Step(grid, robot, changed);
+  ARIADNE_ENSURE(!graph_full_, kCapacityExceeded, kGraphFull);
+  ARIADNE_ENSURE(has_episode_, kFailedPrecondition, "Update called before a successful Reset()");
+  const Status status = builder_.Step(grid, robot, changed);
+  graph_full_ = status.code() == StatusCode::kCapacityExceeded;
+  return status;
 }
 
 Status Planner::Plan(PlanResult* result) {
+  ARIADNE_ENSURE(result != nullptr, kInvalidArgument, "result must not be null");
+  *result = NoTarget(ExplorationState::kStuck);
   ARIADNE_ENSURE(initialized_, kFailedPrecondition, "Planner used before Init()");
-  return policy_.Plan(builder_, result);
+  ARIADNE_ENSURE(!graph_full_, kCapacityExceeded, kGraphFull);
+  ARIADNE_ENSURE(has_episode_, kFailedPrecondition, "Plan called before a successful Reset()");
+  if (deployment_guards_ && builder_.total_utility() == 0) {
+    *result = NoTarget(ExplorationState::kDoneNoFrontiers);
+    return Status::Ok();
+  }
+  const int current = builder_.current_node();
+  // The list starts with the node itself.
+  ARIADNE_ENSURE(builder_.neighbors(current).size() > 1, kFailedPrecondition,
+                 "the robot's node has no neighbour: no clear line leads from it to another node");
+  int next = -1, target = -1;
+  if (deployment_guards_ && builder_.utilities()[current] == 0 &&
+      !policy_.NearestFrontierStep(builder_, &next, &target).ok()) {
+    *result = NoTarget(ExplorationState::kDoneNoReachableFrontier);
+    return Status::Ok();
+  }
+  const Status status = policy_.Plan(builder_, result);
+  if (!status.ok()) *result = NoTarget(ExplorationState::kStuck);
+  return status;
 }
 
 }  // namespace ariadne

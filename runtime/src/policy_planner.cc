@@ -8,6 +8,20 @@
 
 namespace ariadne {
 
+const char* ExplorationStateMessage(ExplorationState state) {
+  switch (state) {
+    case ExplorationState::kExploring:
+      return "exploring";
+    case ExplorationState::kDoneNoFrontiers:
+      return "done: no node sees a frontier (total utility 0)";
+    case ExplorationState::kDoneNoReachableFrontier:
+      return "done: no frontier is reachable along the graph from the robot";
+    case ExplorationState::kStuck:
+      return "stuck: no target, the planner's status says why";
+  }
+  return "unknown exploration state";
+}
+
 PolicyPlanner::PolicyPlanner() = default;
 PolicyPlanner::~PolicyPlanner() {
   if (fallback_ != nullptr) fallback_->~GraphSearch();
@@ -70,37 +84,66 @@ Status PolicyPlanner::Plan(const ObservationBuilder& observation, PlanResult* re
   const int action =
       greedy_ ? policy_.GreedyAction()
               : policy_.SampleAction(double(internal::NextSplitMix64(&rng_state_) >> 11) * 0x1.0p-53);
-  ARIADNE_ENSURE(action >= 0, kFailedPrecondition, "every action of the current node is masked");
+  if (action < 0) return PlanMasked(observation, result);
   result->action = action;
   result->node = policy_.action_nodes()[action];
   result->target = observation.node_coords()[result->node];
   result->log_probs = policy_.log_probs();
   result->fallback = false;
+  result->exploration = ExplorationState::kExploring;
   if (guard_enabled_) ApplyOscillationGuard(observation, result);
   return Status::Ok();
 }
 
-void PolicyPlanner::ApplyOscillationGuard(const ObservationBuilder& observation,
-                                          PlanResult* result) {
-  const int current = observation.current_node();
-  guard_.Observe(observation.node_coords()[current], observation.total_utility());
-  if (!guard_.in_fallback() && guard_.ClosesEmptyCycle(result->target)) guard_.EnterFallback();
-  if (!guard_.in_fallback()) return;
-  int node = -1, target = -1;
-  // Nothing left to reach: the policy's choice stands.
-  if (!internal::NearestFrontierStep(*fallback_, observation, &node, &target).ok() || node < 0) {
-    return;
+Status PolicyPlanner::PlanMasked(const ObservationBuilder& observation, PlanResult* result) {
+  ARIADNE_ENSURE(masked_fallback_, kFailedPrecondition,
+                 "every action of the current node is masked");
+  PlanResult moved;
+  moved.log_probs = policy_.log_probs();
+  ARIADNE_ENSURE(MoveToNearestFrontier(observation, &moved), kFailedPrecondition,
+                 "every action of the current node is masked and no frontier is reachable");
+  // The oscillation guard keeps one entry per decision, this one included.
+  if (guard_enabled_) {
+    guard_.Observe(observation.node_coords()[observation.current_node()],
+                   observation.total_utility());
   }
-  const int k = observation.config().k;
-  const int32_t* neighbors = observation.neighbor_table() + size_t(current) * k;
-  for (int a = 0; a < observation.neighbor_counts()[current]; ++a) {
+  *result = moved;
+  return Status::Ok();
+}
+
+Status PolicyPlanner::NearestFrontierStep(const ObservationBuilder& observation, int* next_node,
+                                          int* target) {
+  ARIADNE_ENSURE(fallback_ != nullptr, kFailedPrecondition, "PolicyPlanner used before Init()");
+  ARIADNE_ENSURE(next_node != nullptr && target != nullptr, kInvalidArgument,
+                 "next_node and target must not be null");
+  return internal::NearestFrontierStep(*fallback_, observation, next_node, target);
+}
+
+bool PolicyPlanner::MoveToNearestFrontier(const ObservationBuilder& observation,
+                                          PlanResult* result) {
+  int node = -1, target = -1;
+  if (!internal::NearestFrontierStep(*fallback_, observation, &node, &target).ok() || node < 0) {
+    return false;
+  }
+  const auto neighbors = observation.neighbors(observation.current_node());
+  for (int a = 0; a < int(neighbors.size()); ++a) {
     if (neighbors[a] != node) continue;
     result->action = a;
     result->node = node;
     result->target = observation.node_coords()[node];
     result->fallback = true;
-    return;
+    return true;
   }
+  return false;
+}
+
+void PolicyPlanner::ApplyOscillationGuard(const ObservationBuilder& observation,
+                                          PlanResult* result) {
+  guard_.Observe(observation.node_coords()[observation.current_node()],
+                 observation.total_utility());
+  if (!guard_.in_fallback() && guard_.ClosesEmptyCycle(result->target)) guard_.EnterFallback();
+  // With nothing left to reach, the policy's choice stands.
+  if (guard_.in_fallback()) MoveToNearestFrontier(observation, result);
 }
 
 Status PolicyPlanner::Plan(const GridView& /*belief*/, const ObservationBuilder& observation,

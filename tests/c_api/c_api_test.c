@@ -112,9 +112,37 @@ static void TestStatusAndConfig(void) {
   CHECK(config.greedy == 1);
   CHECK(config.seed == 1);
   CHECK(config.oscillation_guard == 1);
+  CHECK(config.deployment_guards == 1);
   CHECK(strcmp(ariadne_status_name(ARIADNE_OK), "ok") == 0);
   CHECK(strcmp(ariadne_status_name(ARIADNE_CAPACITY_EXCEEDED), "capacity exceeded") == 0);
   CHECK(strcmp(ariadne_status_name(ARIADNE_DATA_LOSS), "data loss") == 0);
+  CHECK(strcmp(ariadne_exploration_state_message(ARIADNE_EXPLORING), "exploring") == 0);
+  CHECK(strstr(ariadne_exploration_state_message(ARIADNE_DONE_NO_FRONTIERS), "done") != NULL);
+  CHECK(strstr(ariadne_exploration_state_message(ARIADNE_DONE_NO_REACHABLE_FRONTIER),
+               "reachable") != NULL);
+  CHECK(strstr(ariadne_exploration_state_message(ARIADNE_STUCK), "stuck") != NULL);
+  CHECK(strcmp(ariadne_exploration_state_message((ariadne_exploration_state)259),
+               "unknown exploration state") == 0);
+}
+
+/* A plan without a target: node and action -1, no distribution. */
+static void CheckNoTarget(const ariadne_plan* plan, ariadne_exploration_state expected) {
+  CHECK(plan->node == -1);
+  CHECK(plan->action == -1);
+  CHECK(plan->target.x == -1 && plan->target.y == -1);
+  CHECK(plan->log_probs == NULL);
+  CHECK(plan->action_count == 0);
+  CHECK(plan->fallback == 0);
+  CHECK(plan->exploration == expected);
+  CHECK(plan->done == (expected == ARIADNE_DONE_NO_FRONTIERS ||
+                       expected == ARIADNE_DONE_NO_REACHABLE_FRONTIER));
+}
+
+/* A plan that was written over `stale` values. */
+static ariadne_plan StalePlan(void) {
+  ariadne_plan plan;
+  memset(&plan, 0x5a, sizeof plan);
+  return plan;
 }
 
 static void TestArenaSizeErrors(const Buffer* model) {
@@ -201,7 +229,9 @@ static void TestResetErrors(ariadne_planner* planner, Map* map) {
   ariadne_plan plan;
   right_of_map.x = map->grid.width;
 
+  plan = StalePlan();
   CHECK_STATUS(ariadne_planner_plan(planner, &plan), ARIADNE_FAILED_PRECONDITION);
+  CheckNoTarget(&plan, ARIADNE_STUCK);
   CHECK_STATUS(ariadne_planner_reset(planner, NULL, kStart), ARIADNE_INVALID_ARGUMENT);
   CHECK(strstr(ariadne_planner_last_error(planner), "grid") != NULL);
   grid.cells = NULL;
@@ -230,10 +260,43 @@ static void TestResetErrors(ariadne_planner* planner, Map* map) {
   CHECK(strstr(ariadne_planner_last_error(planner), "free") != NULL);
   map->cells[(size_t)obstacle.y * map->grid.stride + obstacle.x] = ARIADNE_CELL_FREE;
   CHECK_STATUS(ariadne_planner_plan(planner, &plan), ARIADNE_FAILED_PRECONDITION);
+
+  /* A failed reset ends the exploration before it. */
+  CHECK_STATUS(ariadne_planner_reset(planner, &map->grid, kStart), ARIADNE_OK);
+  CHECK_STATUS(ariadne_planner_reset(planner, &map->grid, unknown), ARIADNE_INVALID_ARGUMENT);
+  plan = StalePlan();
+  CHECK_STATUS(ariadne_planner_plan(planner, &plan), ARIADNE_FAILED_PRECONDITION);
+  CheckNoTarget(&plan, ARIADNE_STUCK);
+}
+
+/* Update's checks of the robot's position; none may change the observation. */
+static void TestUpdateErrors(ariadne_planner* planner, Map* map, const ariadne_plan* planned) {
+  const ariadne_window room = {kRoomX0, kRoomY0, kRoomX1, kRoomY1};
+  const size_t at = (size_t)planned->target.y * map->grid.stride + planned->target.x;
+  ariadne_point outside = {-1, 10};
+  ariadne_point below_map = {10, 0};
+  ariadne_plan plan;
+  below_map.y = map->grid.height;
+
+  CHECK_STATUS(ariadne_planner_update(planner, &map->grid, outside, room), ARIADNE_OUT_OF_RANGE);
+  CHECK(strstr(ariadne_planner_last_error(planner), "outside") != NULL);
+  CHECK_STATUS(ariadne_planner_update(planner, &map->grid, below_map, room), ARIADNE_OUT_OF_RANGE);
+  map->cells[at] = ARIADNE_CELL_OCCUPIED;
+  CHECK_STATUS(ariadne_planner_update(planner, &map->grid, planned->target, room),
+               ARIADNE_INVALID_ARGUMENT);
+  CHECK(strstr(ariadne_planner_last_error(planner), "free") != NULL);
+  map->cells[at] = ARIADNE_CELL_UNKNOWN;
+  CHECK_STATUS(ariadne_planner_update(planner, &map->grid, planned->target, room),
+               ARIADNE_INVALID_ARGUMENT);
+  CHECK(strstr(ariadne_planner_last_error(planner), "free") != NULL);
+  map->cells[at] = ARIADNE_CELL_FREE;
+  /* Still planning from the start, as before. */
+  CHECK_STATUS(ariadne_planner_plan(planner, &plan), ARIADNE_OK);
+  CHECK(plan.node == planned->node && plan.done == 0 && plan.exploration == ARIADNE_EXPLORING);
 }
 
 /* Reset, plan, drive, update, plan: the firmware cycle. Writes the first plan. */
-static void TestCycle(ariadne_planner* planner, const Map* map, ariadne_plan* first) {
+static void TestCycle(ariadne_planner* planner, Map* map, ariadne_plan* first) {
   ariadne_plan plan;
   ariadne_point off_graph = {kStart.x + 1, kStart.y + 1};
   const ariadne_window room = {kRoomX0, kRoomY0, kRoomX1, kRoomY1};
@@ -246,6 +309,8 @@ static void TestCycle(ariadne_planner* planner, const Map* map, ariadne_plan* fi
   CHECK(strcmp(ariadne_planner_last_error(planner), "ok") == 0);
   CheckPlan(first, map, kStart);
   CHECK(!first->fallback); /* No route yet, so no cycle for the guard to break. */
+  CHECK(first->done == 0 && first->exploration == ARIADNE_EXPLORING);
+  TestUpdateErrors(planner, map, first);
 
   /* Only a node of the graph is a place the robot can report reaching. */
   CHECK_STATUS(ariadne_planner_update(planner, &map->grid, off_graph, room),
@@ -315,11 +380,53 @@ static void TestArenasAndEncodings(const Buffer* model, size_t need, const Map* 
   CHECK(tiny_need > 0 && tiny_need < need);
   planner = Create(model, &tiny, arena, tiny_need);
   if (planner != NULL) {
+    const ariadne_window room = {kRoomX0, kRoomY0, kRoomX1, kRoomY1};
     CHECK_STATUS(ariadne_planner_reset(planner, &map->grid, kStart), ARIADNE_CAPACITY_EXCEEDED);
+    /* Full: plan and update say so until the next reset. */
+    plan = StalePlan();
+    CHECK_STATUS(ariadne_planner_plan(planner, &plan), ARIADNE_CAPACITY_EXCEEDED);
+    CHECK(strstr(ariadne_planner_last_error(planner), "max_nodes") != NULL);
+    CheckNoTarget(&plan, ARIADNE_STUCK);
+    CHECK_STATUS(ariadne_planner_update(planner, &map->grid, kStart, room),
+                 ARIADNE_CAPACITY_EXCEEDED);
     ariadne_planner_destroy(planner);
   }
   free(ros);
   free(arena);
+}
+
+/* A fully known map has no frontier: the first plan says exploration is
+ * done, and why; without the deployment guards the policy moves on. */
+static void TestDoneOnAKnownMap(const Buffer* model, size_t need, const Map* map) {
+  ariadne_config config = ariadne_default_config();
+  const size_t cells = (size_t)map->grid.stride * map->grid.height;
+  unsigned char* known = (unsigned char*)malloc(cells);
+  void* arena = malloc(need);
+  ariadne_grid grid = map->grid;
+  ariadne_planner* planner;
+  ariadne_plan plan;
+  int guards;
+
+  memset(known, ARIADNE_CELL_FREE, cells);
+  grid.cells = known;
+  for (guards = 1; guards >= 0; --guards) {
+    config.deployment_guards = guards;
+    planner = Create(model, &config, arena, need);
+    if (planner == NULL) continue;
+    CHECK_STATUS(ariadne_planner_reset(planner, &grid, kStart), ARIADNE_OK);
+    plan = StalePlan();
+    CHECK_STATUS(ariadne_planner_plan(planner, &plan), ARIADNE_OK);
+    if (guards) {
+      CheckNoTarget(&plan, ARIADNE_DONE_NO_FRONTIERS);
+      CHECK(plan.done == 1);
+      CHECK(strstr(ariadne_exploration_state_message(plan.exploration), "utility 0") != NULL);
+    } else {
+      CHECK(plan.node > 0 && plan.done == 0 && plan.exploration == ARIADNE_EXPLORING);
+    }
+    ariadne_planner_destroy(planner);
+  }
+  free(arena);
+  free(known);
 }
 
 int main(int argc, char** argv) {
@@ -360,6 +467,7 @@ int main(int argc, char** argv) {
   TestCycle(planner, &map, &first);
   ariadne_planner_destroy(planner);
   TestArenasAndEncodings(&model, need, &map, &first);
+  TestDoneOnAKnownMap(&model, need, &map);
 
   free(map.cells);
   free(arena);

@@ -148,6 +148,7 @@ TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
 
   const long before = g_allocations.load();
   int steps = 0;
+  int done = 0;
   for (int episode = 0; episode < 2; ++episode) {
     std::fill(published.begin(), published.end(), kCellUnknown);
     sim::ApplyLidarScan(truth, truth.start, sim::LidarConfig{}, published.data());
@@ -156,6 +157,10 @@ TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
     for (int step = 0; step < 128; ++step, ++steps) {
       PlanResult plan;
       ASSERT_TRUE(planner.Plan(&plan).ok());
+      if (plan.done()) {  // The map is explored: the done report ends the episode.
+        ++done;
+        break;
+      }
       const sim::ScanResult scan =
           sim::ApplyLidarScan(truth, plan.target, sim::LidarConfig{}, published.data());
       to_ros();
@@ -163,7 +168,10 @@ TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
     }
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
-  EXPECT_EQ(steps, 256);
+  // Both episodes end by the done report (after 81 moves each with these
+  // seeds), which the count covers too.
+  EXPECT_EQ(done, 2);
+  EXPECT_GT(steps, 40);
 }
 
 TEST(AllocationTest, CApiAllocatesNothingFromArenaSizeToDestroy) {
@@ -195,9 +203,11 @@ TEST(AllocationTest, CApiAllocatesNothingFromArenaSizeToDestroy) {
   sim::ApplyLidarScan(truth, truth.start, sim::LidarConfig{}, belief.data());
   ASSERT_EQ(ariadne_planner_reset(planner, &grid, {truth.start.x, truth.start.y}), ARIADNE_OK);
   int steps = 0;
+  bool done = false;
   for (; steps < 64; ++steps) {
     ariadne_plan plan;
     ASSERT_EQ(ariadne_planner_plan(planner, &plan), ARIADNE_OK);
+    if ((done = plan.done != 0)) break;  // Explored (after 54 moves with these seeds).
     const Point target{plan.target.x, plan.target.y};
     const Window changed =
         sim::ApplyLidarScan(truth, target, sim::LidarConfig{}, belief.data()).changed;
@@ -207,7 +217,8 @@ TEST(AllocationTest, CApiAllocatesNothingFromArenaSizeToDestroy) {
   }
   ariadne_planner_destroy(planner);
   EXPECT_EQ(g_allocations.load() - before, 0);
-  EXPECT_EQ(steps, 64);
+  EXPECT_TRUE(done);
+  EXPECT_GT(steps, 20);
 }
 
 TEST(AllocationTest, NbvpPlannerAllocatesNothingAfterInit) {

@@ -14,6 +14,7 @@
  *   ariadne_planner_create(model, model_size, &config, arena, bytes, &planner, &error);
  *   ariadne_planner_reset(planner, &grid, start);       // once per exploration
  *   loop: ariadne_planner_plan(planner, &plan);         // the next viewpoint
+ *         if (plan.done) stop: ariadne_exploration_state_message(plan.exploration)
  *         ... drive to plan.target, update the map ...
  *         ariadne_planner_update(planner, &grid, plan.target, changed);
  *   ariadne_planner_destroy(planner);                   // then free the arena
@@ -96,7 +97,19 @@ typedef struct ariadne_config {
   int greedy;            /* Nonzero: argmax (as in the paper's tests); 0: sampled. */
   uint64_t seed;         /* Sampling only. */
   int oscillation_guard; /* Nonzero: the guard of policy_planner.h may override the policy. */
+  /* Nonzero: the done report and the masked-action fallback of
+   * ariadne_planner_plan(); 0: the policy moves whatever the utility. */
+  int deployment_guards;
 } ariadne_config;
+
+/* Whether exploration goes on, and if not why (ariadne::ExplorationState,
+ * policy_planner.h, with the same values). */
+typedef enum ariadne_exploration_state {
+  ARIADNE_EXPLORING = 0,                  /* The plan has a target. */
+  ARIADNE_DONE_NO_FRONTIERS = 1,          /* Done: no node sees a frontier (total utility 0). */
+  ARIADNE_DONE_NO_REACHABLE_FRONTIER = 2, /* Done: the graph reaches no node that sees one. */
+  ARIADNE_STUCK = 3                       /* No target, not done: the status says why. */
+} ariadne_exploration_state;
 
 /* The outcome of ariadne_planner_plan(). */
 typedef struct ariadne_plan {
@@ -107,20 +120,28 @@ typedef struct ariadne_plan {
    * entries about -1e8); points into the arena, valid until the next plan or
    * destroy. */
   const float* log_probs;
-  int action_count; /* k: the entries of log_probs. */
-  /* Nonzero when the oscillation guard replaced the policy's choice with the
-   * nearest frontier's next step (log_probs stay the policy's). */
+  int action_count; /* k: the entries of log_probs (0 without a target). */
+  /* Nonzero when a guard replaced the policy's choice with the nearest
+   * frontier's next step: the oscillation guard, or the masked-action
+   * fallback when the policy masks every action (log_probs stay the policy's). */
   int fallback;
+  /* Nonzero when exploration is over: there is no target, and `exploration`
+   * says why. */
+  int done;
+  ariadne_exploration_state exploration;
 } ariadne_plan;
 
 typedef struct ariadne_planner ariadne_planner;
 
 /* The defaults of ariadne::PlannerConfig: the model's max_nodes, greedy,
- * seed 1, oscillation guard on. */
+ * seed 1, oscillation guard and deployment guards on. */
 ariadne_config ariadne_default_config(void);
 
 /* A short name of `status` ("ok", "capacity exceeded", ...); never NULL. */
 const char* ariadne_status_name(ariadne_status status);
+
+/* A short static message for `state` ("exploring", "done: ..."); never NULL. */
+const char* ariadne_exploration_state_message(ariadne_exploration_state state);
 
 /* Verifies the model (as create does) and writes to *out_bytes the arena size
  * create needs for it with `config`. `error`, if not NULL, receives a static
@@ -146,18 +167,28 @@ void ariadne_planner_destroy(ariadne_planner* planner);
 ariadne_status ariadne_planner_map_size(const ariadne_planner* planner, int* width, int* height);
 
 /* Starts an exploration with the robot at `start`, which must be a free cell
- * (ARIADNE_OUT_OF_RANGE outside the map, ARIADNE_INVALID_ARGUMENT not free). */
+ * (ARIADNE_OUT_OF_RANGE outside the map, ARIADNE_INVALID_ARGUMENT occupied or
+ * unknown; ARIADNE_CAPACITY_EXCEEDED when the graph exceeds max_nodes). Until
+ * a reset succeeds, update and plan fail. */
 ariadne_status ariadne_planner_reset(ariadne_planner* planner, const ariadne_grid* grid,
                                      ariadne_point start);
 
-/* The robot reached the viewpoint at `robot` (a node: the target of a plan)
- * and the map changed only inside `changed` (clipped to the map; pass the
- * whole map when unsure). On error the observation is unchanged. */
+/* The robot reached the viewpoint at `robot` (a node: the target of a plan),
+ * which must still be a free cell, and the map changed only inside `changed`
+ * (clipped to the map; pass the whole map when unsure). ARIADNE_OUT_OF_RANGE
+ * outside the map, ARIADNE_INVALID_ARGUMENT occupied, unknown or not a node:
+ * then the observation is unchanged. ARIADNE_CAPACITY_EXCEEDED: the graph is
+ * full, and update and plan fail so until the next reset. */
 ariadne_status ariadne_planner_update(ariadne_planner* planner, const ariadne_grid* grid,
                                       ariadne_point robot, ariadne_window changed);
 
-/* The next viewpoint. ARIADNE_FAILED_PRECONDITION before a successful reset
- * or when every action is masked. *out is written on success only. */
+/* The next viewpoint (ariadne::Planner::Plan(), planner.h, says each case).
+ * *out is always written: a target, or none (node and action -1, target
+ * (-1, -1), log_probs NULL, action_count 0) with `exploration` saying why:
+ * ARIADNE_OK with done set when exploration is over; ARIADNE_STUCK with an
+ * error otherwise: ARIADNE_FAILED_PRECONDITION before a successful reset, at
+ * a node with no neighbour, or when every action is masked and nothing can
+ * be reached; ARIADNE_CAPACITY_EXCEEDED when the graph is full. */
 ariadne_status ariadne_planner_plan(ariadne_planner* planner, ariadne_plan* out);
 
 /* The static message of the planner's last reset, update or plan ("ok" when

@@ -24,16 +24,40 @@ namespace internal {
 class GraphSearch;
 }  // namespace internal
 
+// Whether exploration goes on, and if not why. PolicyPlanner's plans are
+// always kExploring; Planner::Plan() (planner.h) reports the others.
+enum class ExplorationState : uint8_t {
+  kExploring = 0,  // The plan has a target.
+  // Done: no node sees a frontier, the total utility is 0 (the published done
+  // rule, reference-setting.md, "Episode, reward, done").
+  kDoneNoFrontiers = 1,
+  // Done: nodes see frontiers, but the graph reaches none of them from the
+  // robot's node, and the robot's own node sees none.
+  kDoneNoReachableFrontier = 2,
+  // No target and not done: the call failed, and its status says why.
+  kStuck = 3,
+};
+
+// A short static message for `state` ("exploring", "done: ..."); never null.
+const char* ExplorationStateMessage(ExplorationState state);
+
 struct PlanResult {
-  int node = -1;    // Node index of the next viewpoint.
+  int node = -1;    // Node index of the next viewpoint; -1 when there is none.
   Point target;     // Its coordinates.
   int action = -1;  // Its index in the current node's neighbour list.
   // The policy's k log-probabilities (masked entries about -1e8); valid until
   // the next Plan().
   std::span<const float> log_probs;
-  // The oscillation guard overrode the policy: the target is the nearest
-  // frontier's next step (log_probs stay the policy's).
+  // A guard overrode the policy (the oscillation guard, or the masked-action
+  // fallback below): the target is the nearest frontier's next step
+  // (log_probs stay the policy's, and may mask `action`).
   bool fallback = false;
+  ExplorationState exploration = ExplorationState::kExploring;
+
+  bool done() const {
+    return exploration == ExplorationState::kDoneNoFrontiers ||
+           exploration == ExplorationState::kDoneNoReachableFrontier;
+  }
 };
 
 class PolicyPlanner final : public ExplorationPlanner {
@@ -64,10 +88,22 @@ class PolicyPlanner final : public ExplorationPlanner {
   // as the trainer collects it.
   void set_oscillation_guard(bool on) { guard_enabled_ = on; }
   const OscillationGuard& oscillation_guard() const { return guard_; }
+  // The masked-action fallback, off by default (Planner turns it on): when
+  // every action is masked (the current node's list holds only itself and
+  // node 0, which the published policy masks), Plan() gives the nearest
+  // frontier's next step with fallback = true instead of failing. Off: the
+  // trainer's and the simulator's behaviour, an error.
+  void set_masked_fallback(bool on) { masked_fallback_ = on; }
 
-  // The next viewpoint with its distribution. kFailedPrecondition when every
-  // action is masked.
+  // The next viewpoint with its distribution; writes `result` on success
+  // only. kFailedPrecondition when every action is masked (and, with the
+  // masked-action fallback, no frontier is reachable either).
   Status Plan(const ObservationBuilder& observation, PlanResult* result);
+  // The nearest-frontier planner's choice (nearest_frontier_planner.h) on the
+  // guards' search: the node with utility > 0 nearest along the graph, never
+  // the robot's own, in *target, and the first node on the way in
+  // *next_node. kFailedPrecondition when none is reachable. Never allocates.
+  Status NearestFrontierStep(const ObservationBuilder& observation, int* next_node, int* target);
   // ExplorationPlanner: the node of Plan(); the belief is not read (the
   // policy sees only the observation).
   Status Plan(const GridView& belief, const ObservationBuilder& observation,
@@ -78,11 +114,16 @@ class PolicyPlanner final : public ExplorationPlanner {
 
  private:
   void ApplyOscillationGuard(const ObservationBuilder& observation, PlanResult* result);
+  Status PlanMasked(const ObservationBuilder& observation, PlanResult* result);
+  // Points `result` at the nearest frontier's next step with fallback = true;
+  // false, leaving it as it was, when there is none.
+  bool MoveToNearestFrontier(const ObservationBuilder& observation, PlanResult* result);
 
   AttentionNetwork policy_;
   OscillationGuard guard_;
   internal::GraphSearch* fallback_ = nullptr;  // Constructed in the arena.
   bool guard_enabled_ = true;
+  bool masked_fallback_ = false;
   std::unique_ptr<std::byte[]> owned_arena_;
   size_t arena_used_ = 0;
   float* features_ = nullptr;

@@ -209,12 +209,9 @@ bool BuildModelFile(const NetworkConfig& network, const ObservationConfig& obser
 bool ReadWeightsManifest(const std::string& json_path, std::vector<NamedTensor>* out,
                          std::string* error) {
   out->clear();
-  std::ifstream file(json_path);
-  if (!file) {
-    *error = "cannot open " + json_path;
-    return false;
-  }
-  const nlohmann::json manifest = nlohmann::json::parse(file, nullptr, /*allow_exceptions=*/false);
+  std::vector<uint8_t> text;
+  if (!ReadFileBytes(json_path, &text, error)) return false;
+  const nlohmann::json manifest = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (manifest.is_discarded()) {
     *error = json_path + " is not valid JSON";
     return false;
@@ -245,7 +242,10 @@ bool ReadWeightsManifest(const std::string& json_path, std::vector<NamedTensor>*
           return false;
         }
         t.shape.push_back(d);
-        values *= static_cast<uint64_t>(d);
+        if (__builtin_mul_overflow(values, static_cast<uint64_t>(d), &values)) {
+          *error = json_path + ": tensor '" + t.name + "' has a shape whose size overflows";
+          return false;
+        }
       }
       const uint64_t offset = entry.at("offset_floats").get<uint64_t>();
       if (offset > total || values > total - offset) {
@@ -343,6 +343,17 @@ std::string IsoTimestampNow() {
 }
 
 bool ReadFileBytes(const std::string& path, std::vector<uint8_t>* out, std::string* error) {
+  out->clear();
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    *error = "cannot open " + path + ": no such file";
+    return false;
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    *error = "cannot read " + path + ": not a regular file";
+    return false;
+  }
   std::ifstream file(path, std::ios::binary | std::ios::ate);
   if (!file) {
     *error = "cannot open " + path;
@@ -353,9 +364,15 @@ bool ReadFileBytes(const std::string& path, std::vector<uint8_t>* out, std::stri
     *error = "cannot read " + path;
     return false;
   }
+  if (static_cast<uint64_t>(size) > kMaxInputFileBytes) {
+    *error = "cannot read " + path + ": " + std::to_string(size) + " bytes, more than the " +
+             std::to_string(kMaxInputFileBytes) + " accepted";
+    return false;
+  }
   out->resize(static_cast<size_t>(size));
   file.seekg(0);
   if (!file.read(reinterpret_cast<char*>(out->data()), size)) {
+    out->clear();
     *error = "cannot read " + path;
     return false;
   }

@@ -71,7 +71,14 @@ std::vector<NamedTensor> InitTensors(const NetworkConfig& config, NetworkRole ro
 // The current UTC time as "YYYY-MM-DDTHH:MM:SSZ".
 std::string IsoTimestampNow();
 
-// Reads the whole file. The bytes live in a std::vector's storage, which
+// The largest file ReadFileBytes() reads: a model, weights file, .pth or
+// checkpoint of the published sizes is tens of megabytes; a larger input is
+// refused rather than allowed to exhaust memory.
+inline constexpr uint64_t kMaxInputFileBytes = uint64_t{1} << 30;  // 1 GiB.
+
+// Reads the whole file; fails with a one-line message naming `path` when it
+// does not exist, is not a regular file (a directory, a device, a FIFO) or
+// holds more than kMaxInputFileBytes. The bytes live in a std::vector's storage, which
 // ::operator new aligns for std::max_align_t (16 bytes on the platforms we
 // build for), enough for Model::Load() (4 bytes) and for the 16-byte aligned
 // tensor data of the schema.

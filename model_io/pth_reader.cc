@@ -14,6 +14,8 @@
 #include <unordered_set>
 #include <utility>
 
+#include "model_io/model_writer.h"
+
 namespace ariadne::model_io {
 namespace {
 
@@ -994,14 +996,8 @@ bool ReadPthStateDictFromBytes(std::span<const uint8_t> bytes, std::vector<Named
 bool ReadPthStateDict(const std::string& path, std::vector<NamedTensor>* out, std::string* error,
                       const std::string& key) {
   out->clear();
-  std::ifstream file(path, std::ios::binary | std::ios::ate);
-  if (!file) return Fail(error, path + ": cannot open");
-  const std::streamoff size = file.tellg();
-  std::vector<uint8_t> bytes(size > 0 ? static_cast<size_t>(size) : 0);
-  file.seekg(0);
-  if (size < 0 || !file.read(reinterpret_cast<char*>(bytes.data()), size)) {
-    return Fail(error, path + ": cannot read");
-  }
+  std::vector<uint8_t> bytes;
+  if (!ReadFileBytes(path, &bytes, error)) return false;
   if (!ReadPthStateDictFromBytes(bytes, out, error, key)) return Fail(error, path + ": " + *error);
   return true;
 }

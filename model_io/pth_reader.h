@@ -53,7 +53,8 @@ namespace ariadne::model_io {
 // entries of a checkpoint are not looked at.
 //
 // Returns false with a one-line message in `error` (and `out` cleared) when the
-// file cannot be read or is not such a checkpoint: a bad archive (truncated,
+// file cannot be read (ReadFileBytes(): missing, not a regular file, larger
+// than kMaxInputFileBytes) or is not such a checkpoint: a bad archive (truncated,
 // corrupt, CRC mismatch where the archive has CRCs), a pickle the machine does
 // not run, a missing storage, a tensor reaching outside its storage, a `key`
 // that is absent (the message lists the keys there are). Never reads outside

@@ -300,7 +300,8 @@ Status Model::Load(std::span<const uint8_t> bytes) {
   ARIADNE_RETURN_IF_ERROR(observation.Validate());
   ARIADNE_ENSURE(observation.k == network.k, kInvalidArgument,
                  "model observation k differs from the architecture's k");
-  ARIADNE_ENSURE(o.sensor_range() >= 1, kInvalidArgument, "model sensor_range must be >= 1");
+  ARIADNE_ENSURE(o.sensor_range() >= 1 && o.sensor_range() <= 32767, kInvalidArgument,
+                 "model sensor_range must be in [1, 32767]");
   ARIADNE_ENSURE(o.cell_free() == kCellFree && o.cell_unknown() == kCellUnknown &&
                      o.cell_occupied() == kCellOccupied,
                  kInvalidArgument,

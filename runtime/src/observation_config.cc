@@ -24,14 +24,18 @@ Status ObservationConfig::Validate() const {
                  "utility_range must be in [1, 1024]");
   ARIADNE_ENSURE(utility_update_range >= 0 && utility_update_range <= utility_range,
                  kInvalidArgument, "utility_update_range must be in [0, utility_range]");
-  ARIADNE_ENSURE(utility_update_radius >= 0, kInvalidArgument,
-                 "utility_update_radius must be >= 0");
-  ARIADNE_ENSURE(utility_zero_threshold >= 0, kInvalidArgument,
-                 "utility_zero_threshold must be >= 0");
+  // Distances in cells: 65536 is beyond any map's diagonal (sides <= 32767).
+  ARIADNE_ENSURE(utility_update_radius >= 0 && utility_update_radius <= 65536, kInvalidArgument,
+                 "utility_update_radius must be in [0, 65536]");
+  ARIADNE_ENSURE(utility_zero_threshold >= 0 && utility_zero_threshold <= 65536,
+                 kInvalidArgument, "utility_zero_threshold must be in [0, 65536]");
   ARIADNE_ENSURE(utility_rule == UtilityRule::kPublished || utility_rule == UtilityRule::kExact,
                  kInvalidArgument, "utility_rule is not a known rule");
-  ARIADNE_ENSURE(coord_scale > 0.0f && utility_scale > 0.0f, kInvalidArgument,
-                 "coord_scale and utility_scale must be > 0");
+  // Written so that NaN fails too; an infinite scale would zero every feature.
+  ARIADNE_ENSURE(coord_scale > 0.0f && coord_scale <= 1e9f, kInvalidArgument,
+                 "coord_scale must be in (0, 1e9]");
+  ARIADNE_ENSURE(utility_scale > 0.0f && utility_scale <= 1e9f, kInvalidArgument,
+                 "utility_scale must be in (0, 1e9]");
   return Status::Ok();
 }
 

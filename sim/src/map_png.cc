@@ -7,8 +7,10 @@
 // rounding, which may truncate to 126 but is occupied either way.
 #include "ariadne/sim/map_png.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -34,6 +36,16 @@ constexpr int kStartSquareSide = 16;
 constexpr int kStartPixelIndex = 127;
 constexpr int kStartDx = kStartPixelIndex % kStartSquareSide;
 constexpr int kStartDy = kStartPixelIndex / kStartSquareSide;
+
+// Limits on what is read before decoding: the signature, the IHDR chunk's
+// length and type, its width and height.
+constexpr size_t kPngHeaderBytes = 24;
+// ObservationConfig's largest map side, and at most 2^26 pixels (256 MiB as
+// RGBA) for a map of any size.
+constexpr uint32_t kMaxMapSide = 32767;
+constexpr uint64_t kMaxMapPixels = uint64_t{1} << 26;
+// A PNG of kMaxMapPixels is far smaller, even stored uncompressed.
+constexpr uintmax_t kMaxMapFileBytes = uintmax_t{1} << 30;
 
 // Colours written by SaveDungeonMap, in OpenCV's BGRA order.
 const cv::Vec4b kWallBgra(127, 127, 127, 255);
@@ -62,13 +74,56 @@ int PixelLuma(const uint8_t* p, int channels) {
 
 bool ReadFile(const std::string& path, std::vector<uint8_t>* bytes, std::string* error) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    return Fail(error, path + ": no such file");
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) return Fail(error, path + ": no such file");
+  if (!std::filesystem::is_regular_file(status)) {
+    return Fail(error, path + ": not a regular file");
+  }
+  const uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return Fail(error, path + ": cannot read the file size");
+  if (size > kMaxMapFileBytes) {
+    return Fail(error, path + ": " + std::to_string(size) + " bytes, more than the " +
+                           std::to_string(kMaxMapFileBytes) + " a map file may have");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) return Fail(error, path + ": cannot open for reading");
   bytes->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   if (in.bad()) return Fail(error, path + ": read error");
+  return true;
+}
+
+uint32_t Be32(const uint8_t* p) {
+  return uint32_t{p[0]} << 24 | uint32_t{p[1]} << 16 | uint32_t{p[2]} << 8 | uint32_t{p[3]};
+}
+
+// Checks the PNG signature and the IHDR chunk's width and height (bytes 16 to
+// 24 of every PNG) before anything is decoded, so that a crafted header cannot
+// make the decoder allocate an image of its choosing.
+bool CheckPngHeader(const std::string& path, const std::vector<uint8_t>& bytes,
+                    int expected_width, int expected_height, std::string* error) {
+  static constexpr uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() < kPngHeaderBytes ||
+      !std::equal(std::begin(kSignature), std::end(kSignature), bytes.begin()) ||
+      std::memcmp(bytes.data() + 12, "IHDR", 4) != 0) {
+    return Fail(error, path + ": not a readable image (PNG expected)");
+  }
+  const uint32_t width = Be32(bytes.data() + 16);
+  const uint32_t height = Be32(bytes.data() + 20);
+  const std::string size = std::to_string(width) + "x" + std::to_string(height);
+  if (expected_width > 0 && expected_height > 0) {
+    if (width != uint32_t(expected_width) || height != uint32_t(expected_height)) {
+      return Fail(error, path + ": image is " + size + ", expected " +
+                             std::to_string(expected_width) + "x" +
+                             std::to_string(expected_height));
+    }
+    return true;
+  }
+  if (width == 0 || height == 0 || width > kMaxMapSide || height > kMaxMapSide ||
+      uint64_t{width} * height > kMaxMapPixels) {
+    return Fail(error, path + ": image is " + size + ", beyond the largest map (sides up to " +
+                           std::to_string(kMaxMapSide) + ", " + std::to_string(kMaxMapPixels) +
+                           " pixels)");
+  }
   return true;
 }
 
@@ -78,9 +133,10 @@ bool LoadDungeonMap(const std::string& path, GroundTruth* out, std::string* erro
                     int expected_width, int expected_height) {
   std::vector<uint8_t> bytes;
   if (!ReadFile(path, &bytes, error)) return false;
+  if (!CheckPngHeader(path, bytes, expected_width, expected_height, error)) return false;
   // imdecode rather than imread: a missing file is reported above, and OpenCV
   // prints nothing of its own.
-  const cv::Mat image = bytes.empty() ? cv::Mat() : cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+  const cv::Mat image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   if (image.empty()) return Fail(error, path + ": not a readable image (PNG expected)");
   if (image.depth() != CV_8U) {
     return Fail(error, path + ": " + std::to_string(8 * image.elemSize1()) +
@@ -101,6 +157,8 @@ bool LoadDungeonMap(const std::string& path, GroundTruth* out, std::string* erro
   std::vector<uint8_t> cells(size_t(image.rows) * size_t(image.cols));
   int start_pixels = 0;
   Point start;
+  // The bounding box of the start pixels: one start square fits in 16 x 16.
+  Window start_box = Window::Empty();
   // The maps hold long runs of one colour: the last pixel's luma is reused.
   uint32_t last_pixel = 0;
   int last_luma = -1;
@@ -119,6 +177,7 @@ bool LoadDungeonMap(const std::string& path, GroundTruth* out, std::string* erro
       if (last_luma == kStartLuma) {
         if (start_pixels == kStartPixelIndex) start = {x, y};
         ++start_pixels;
+        start_box.Include({x, y});
       }
     }
   }
@@ -126,6 +185,13 @@ bool LoadDungeonMap(const std::string& path, GroundTruth* out, std::string* erro
     return Fail(error, path + ": no start square (" + std::to_string(start_pixels) +
                            " pixels of luma 208, at least " + std::to_string(kStartPixelIndex + 1) +
                            " needed)");
+  }
+  if (start_box.x1 - start_box.x0 >= kStartSquareSide ||
+      start_box.y1 - start_box.y0 >= kStartSquareSide) {
+    return Fail(error, path + ": several start squares (pixels of luma 208 spread over (" +
+                           std::to_string(start_box.x0) + ", " + std::to_string(start_box.y0) +
+                           ") to (" + std::to_string(start_box.x1) + ", " +
+                           std::to_string(start_box.y1) + "), more than one 16x16 square)");
   }
   const std::string name = std::filesystem::path(path).filename().string();
   std::string message;

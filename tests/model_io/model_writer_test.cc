@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -234,6 +235,60 @@ TEST(ModelWriterTest, ReadsTheFixtureManifests) {
   EXPECT_FALSE(ReadWeightsManifest((dir / "network_cases.json").string(), &policy, &error));
   EXPECT_TRUE(policy.empty());
   EXPECT_FALSE(ReadWeightsManifest((dir / "absent.json").string(), &policy, &error));
+}
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::path(::testing::TempDir()) / ("model_writer_test_" + name)).string();
+}
+
+TEST(ModelWriterTest, ReadFileBytesRefusesWhatIsNotARegularFileOfSaneSize) {
+  std::vector<uint8_t> bytes{1, 2, 3};
+  std::string error;
+  const std::string missing = TempPath("missing.bin");
+  EXPECT_FALSE(ReadFileBytes(missing, &bytes, &error));
+  EXPECT_EQ(error, "cannot open " + missing + ": no such file");
+  EXPECT_TRUE(bytes.empty());
+
+  const std::string folder = TempPath("folder.ariadne");
+  std::filesystem::create_directories(folder);
+  EXPECT_FALSE(ReadFileBytes(folder, &bytes, &error));
+  EXPECT_EQ(error, "cannot read " + folder + ": not a regular file");
+  // A device never ends: reading it whole would exhaust memory.
+  EXPECT_FALSE(ReadFileBytes("/dev/zero", &bytes, &error));
+  EXPECT_EQ(error, "cannot read /dev/zero: not a regular file");
+
+  // A sparse file one byte over the limit takes no disk space.
+  const std::string huge = TempPath("huge.ariadne");
+  std::ofstream{huge};
+  std::filesystem::resize_file(huge, kMaxInputFileBytes + 1);
+  EXPECT_FALSE(ReadFileBytes(huge, &bytes, &error));
+  EXPECT_EQ(error, "cannot read " + huge + ": 1073741825 bytes, more than the 1073741824 accepted");
+  std::filesystem::remove(huge);
+
+  Model model;
+  EXPECT_FALSE(LoadModelFile(folder, &bytes, &model, &error));
+  EXPECT_EQ(error, "cannot read " + folder + ": not a regular file");
+  EXPECT_FALSE(model.loaded());
+}
+
+TEST(ModelWriterTest, ManifestReaderRefusesFoldersAndOverflowingShapes) {
+  std::vector<NamedTensor> tensors;
+  std::string error;
+  const std::string folder = TempPath("folder.json");
+  std::filesystem::create_directories(folder);
+  EXPECT_FALSE(ReadWeightsManifest(folder, &tensors, &error));
+  EXPECT_EQ(error, "cannot read " + folder + ": not a regular file");
+
+  // 2^31 * 2^31 * 2^31 * 8 wraps to 0 in 64 bits: a product computed
+  // unchecked would take the tensor for an empty one inside the file.
+  const std::string json = TempPath("overflow.json");
+  std::ofstream(json) << R"({"dtype": "float32", "total_floats": 1, "tensors": [)"
+                      << R"({"name": "w", "shape": [2147483648, 2147483648, 2147483648, 8],)"
+                      << R"( "offset_floats": 0}]})";
+  std::ofstream(TempPath("overflow.bin"), std::ios::binary).write("\0\0\0\0", 4);
+  EXPECT_FALSE(ReadWeightsManifest(json, &tensors, &error));
+  EXPECT_EQ(error, json + ": tensor 'w' has a shape whose size overflows");
+  EXPECT_TRUE(tensors.empty());
 }
 
 }  // namespace

@@ -514,6 +514,26 @@ std::vector<Malformed> MalformedInputs() {
   cases.push_back({"storage size",
                    Zip(TinyEntries(Pickle().StateDict({{"b", wrong_numel}}).Stop())),
                    "tensor 'b': storage '1' has 16 bytes, not 5 elements of 4"});
+  // Sizes whose products wrap around in 64 bits: checked multiplications refuse them.
+  TensorSpec huge_numel = BiasSpec();
+  huge_numel.numel = (int64_t{1} << 62) + 4;  // * 4 bytes = 2^64 + 16: the entry's 16 if wrapped.
+  cases.push_back({"storage bytes overflow",
+                   Zip(TinyEntries(Pickle().StateDict({{"b", huge_numel}}).Stop())),
+                   "tensor 'b': storage '1' has 16 bytes, not 4611686018427387908 elements of 4"});
+  TensorSpec wrapping = WeightSpec();
+  wrapping.size = {int64_t{1} << 32, int64_t{1} << 32};  // 2^64 elements, 0 when wrapped.
+  wrapping.stride = {0, 0};
+  cases.push_back({"element count overflow",
+                   Zip(TinyEntries(Pickle().StateDict({{"w", wrapping}}).Stop())),
+                   "tensor 'w': size [4294967296, 4294967296], stride [0, 0] and offset 0 exceed "
+                   "storage '0'"});
+  TensorSpec far_stride = WeightSpec();
+  // The last element at 2^62 + 2 * 2^62, which wraps to -2^62: before the storage.
+  far_stride.stride = {int64_t{1} << 62, int64_t{1} << 62};
+  cases.push_back({"stride reach overflow",
+                   Zip(TinyEntries(Pickle().StateDict({{"w", far_stride}}).Stop())),
+                   "tensor 'w': size [2, 3], stride [4611686018427387904, 4611686018427387904] "
+                   "and offset 0 exceed storage '0'"});
   TensorSpec long_storage = BiasSpec();
   long_storage.storage_type = "LongStorage";
   cases.push_back({"storage type",
@@ -548,7 +568,14 @@ TEST(PthReaderTest, FileErrorsNameThePath) {
   std::string error;
   const std::string missing = TempPath("missing.pth");
   EXPECT_FALSE(ReadPthStateDict(missing, &tensors, &error));
-  EXPECT_EQ(error, missing + ": cannot open");
+  EXPECT_EQ(error, "cannot open " + missing + ": no such file");
+  // A directory or a device where the file belongs is refused before any read.
+  const std::string folder = TempPath("folder.pth");
+  std::filesystem::create_directories(folder);
+  EXPECT_FALSE(ReadPthStateDict(folder, &tensors, &error));
+  EXPECT_EQ(error, "cannot read " + folder + ": not a regular file");
+  EXPECT_FALSE(ReadPthStateDict("/dev/zero", &tensors, &error));
+  EXPECT_EQ(error, "cannot read /dev/zero: not a regular file");
   const std::string empty = TempPath("empty.pth");
   WriteFile(empty, "");
   EXPECT_FALSE(ReadPthStateDict(empty, &tensors, &error));

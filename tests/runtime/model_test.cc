@@ -349,12 +349,95 @@ TEST(ModelTest, RejectsInconsistentSettings) {
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->observation->k = 16; }),
                  "model observation k differs from the architecture's k");
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->observation->sensor_range = 0; }),
-                 "model sensor_range must be >= 1");
+                 "model sensor_range must be in [1, 32767]");
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->observation->cell_unknown = 0; }),
                  "model cell encoding differs from the runtime's (cell_values.h)");
   // 0, which a field missing from a file reads as, fails the range checks.
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->architecture->feed_forward_dim = 0; }),
                  "network feed_forward_dim must be in [1, 65536]");
+}
+
+// Every setting of the file is checked, not only the tensors: one bad value
+// at a time, each rejected with a message that names its field.
+TEST(ModelTest, RejectsEveryOutOfRangeSettingByName) {
+  const std::vector<uint8_t> good = BuildModel(SmallConfig(), /*with_critic=*/false);
+  ASSERT_TRUE(Model().Load(good).ok());
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  using Change = std::function<void(schema::ModelT*)>;
+  const std::vector<std::pair<Change, std::string>> cases = {
+      {[](schema::ModelT* m) { m->architecture->input_dim = 0; },
+       "network input_dim must be in [1, 64]"},
+      {[](schema::ModelT* m) { m->architecture->embedding_dim = 8192; },
+       "network embedding_dim must be in [1, 4096]"},
+      {[](schema::ModelT* m) { m->architecture->heads = 0; },
+       "network heads must be in [1, embedding_dim]"},
+      {[](schema::ModelT* m) { m->architecture->encoder_layers = -1; },
+       "network encoder_layers must be in [0, 64]"},
+      {[](schema::ModelT* m) { m->architecture->encoder_layers = 65; },
+       "network encoder_layers must be in [0, 64]"},
+      {[](schema::ModelT* m) { m->architecture->decoder_layers = 0; },
+       "network decoder_layers must be in [1, 64]"},
+      {[](schema::ModelT* m) { m->architecture->feed_forward_dim = 1 << 20; },
+       "network feed_forward_dim must be in [1, 65536]"},
+      {[](schema::ModelT* m) { m->architecture->k = 1; }, "network k must be in [2, 255]"},
+      {[](schema::ModelT* m) { m->architecture->k = 256; }, "network k must be in [2, 255]"},
+      {[](schema::ModelT* m) { m->architecture->max_nodes = 0; },
+       "network max_nodes must be in [1, 2^20]"},
+      {[](schema::ModelT* m) { m->architecture->max_nodes = (1 << 20) + 1; },
+       "network max_nodes must be in [1, 2^20]"},
+      {[](schema::ModelT* m) { m->architecture->tanh_clip = 0.0f; },
+       "network tanh_clip must be in (0, 1e6]"},
+      {[nan](schema::ModelT* m) { m->architecture->tanh_clip = nan; },
+       "network tanh_clip must be in (0, 1e6]"},
+      {[inf](schema::ModelT* m) { m->architecture->tanh_clip = inf; },
+       "network tanh_clip must be in (0, 1e6]"},
+      {[](schema::ModelT* m) { m->observation->map_width = 1; }, "map_width must be in [2, 32767]"},
+      {[](schema::ModelT* m) { m->observation->map_height = 40000; },
+       "map_height must be in [2, 32767]"},
+      {[](schema::ModelT* m) { m->observation->frontier_downsample = 0; },
+       "frontier_downsample must be in [1, 64]"},
+      {[](schema::ModelT* m) { m->observation->frontier_min_unknown = -1; },
+       "frontier unknown-neighbour bounds must satisfy 0 <= min <= max <= 8"},
+      {[](schema::ModelT* m) { m->observation->frontier_max_unknown = 9; },
+       "frontier unknown-neighbour bounds must satisfy 0 <= min <= max <= 8"},
+      {[](schema::ModelT* m) { m->observation->lattice_rows = 481; },
+       "lattice_rows must be in [2, map_height]"},
+      {[](schema::ModelT* m) { m->observation->k = 0; }, "k must be in [1, 255]"},
+      {[](schema::ModelT* m) { m->observation->max_nodes = 0; }, "max_nodes must be in [1, 2^20]"},
+      {[](schema::ModelT* m) { m->observation->utility_range = 0; },
+       "utility_range must be in [1, 1024]"},
+      {[](schema::ModelT* m) { m->observation->utility_update_range = -1; },
+       "utility_update_range must be in [0, utility_range]"},
+      {[](schema::ModelT* m) { m->observation->utility_update_radius = -1; },
+       "utility_update_radius must be in [0, 65536]"},
+      {[](schema::ModelT* m) { m->observation->utility_update_radius = 1 << 30; },
+       "utility_update_radius must be in [0, 65536]"},
+      {[](schema::ModelT* m) { m->observation->utility_zero_threshold = 1 << 30; },
+       "utility_zero_threshold must be in [0, 65536]"},
+      {[](schema::ModelT* m) { m->observation->utility_rule = static_cast<schema::UtilityRule>(7); },
+       "utility_rule is not a known rule"},
+      {[](schema::ModelT* m) { m->observation->coord_scale = 0.0f; },
+       "coord_scale must be in (0, 1e9]"},
+      {[nan](schema::ModelT* m) { m->observation->coord_scale = nan; },
+       "coord_scale must be in (0, 1e9]"},
+      {[inf](schema::ModelT* m) { m->observation->coord_scale = inf; },
+       "coord_scale must be in (0, 1e9]"},
+      {[inf](schema::ModelT* m) { m->observation->utility_scale = inf; },
+       "utility_scale must be in (0, 1e9]"},
+      {[](schema::ModelT* m) { m->observation->utility_scale = -1.0f; },
+       "utility_scale must be in (0, 1e9]"},
+      {[](schema::ModelT* m) { m->observation->sensor_range = 1 << 30; },
+       "model sensor_range must be in [1, 32767]"},
+      {[](schema::ModelT* m) { m->observation->cell_free = 0; },
+       "model cell encoding differs from the runtime's (cell_values.h)"},
+      {[](schema::ModelT* m) { m->observation->cell_occupied = 0; },
+       "model cell encoding differs from the runtime's (cell_values.h)"},
+  };
+  for (const auto& [change, message] : cases) {
+    SCOPED_TRACE(message);
+    ExpectRejected(Edit(good, change), message);
+  }
 }
 
 TEST(ModelTest, AFailedLoadUnloadsThePreviousModel) {

@@ -232,6 +232,62 @@ TEST(MapPngTest, RejectsImageWithoutStartSquare) {
   }
 }
 
+TEST(MapPngTest, RejectsSeveralStartSquares) {
+  cv::Mat image = SyntheticMap(4, 100, 80, 16);
+  image(cv::Rect(200, 150, 16, 16)).setTo(kStart);
+  GroundTruth t;
+  std::string error;
+  EXPECT_FALSE(LoadDungeonMap(WriteImage(image, "two_starts.png"), &t, &error));
+  EXPECT_NE(error.find("several start squares"), std::string::npos) << error;
+  EXPECT_NE(error.find("(100, 80) to (215, 165)"), std::string::npos) << error;
+  // One square, even at the edge of the room, is fine.
+  ASSERT_TRUE(LoadDungeonMap(WriteImage(SyntheticMap(4, 64, 64, 16), "one_start.png"), &t, &error))
+      << error;
+  EXPECT_EQ(t.start, (Point{64 + 15, 64 + 7}));
+}
+
+TEST(MapPngTest, RejectsDirectoryAndDevice) {
+  const std::string folder = TempPath("folder.png");
+  fs::create_directories(folder);
+  for (const std::string& path : {folder, std::string("/dev/zero")}) {
+    GroundTruth t;
+    std::string error;
+    EXPECT_FALSE(LoadDungeonMap(path, &t, &error));
+    EXPECT_EQ(error, path + ": not a regular file");
+  }
+}
+
+// The 24 bytes every PNG starts with: signature, IHDR length and type, width, height.
+std::string PngHeader(uint32_t width, uint32_t height) {
+  std::string h("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR", 16);
+  for (const uint32_t v : {width, height}) {
+    for (int shift = 24; shift >= 0; shift -= 8) h.push_back(char(v >> shift));
+  }
+  return h + std::string("\x08\x06\0\0\0", 5);  // 8-bit RGBA; no CRC, no data.
+}
+
+TEST(MapPngTest, ChecksTheHeaderSizeBeforeDecoding) {
+  const std::string path = TempPath("huge_header.png");
+  std::ofstream(path, std::ios::binary) << PngHeader(100000, 100000);
+  GroundTruth t;
+  std::string error;
+  EXPECT_FALSE(LoadDungeonMap(path, &t, &error));
+  EXPECT_EQ(error, path + ": image is 100000x100000, expected 640x480");
+  EXPECT_FALSE(LoadDungeonMap(path, &t, &error, 0, 0));
+  EXPECT_EQ(error, path + ": image is 100000x100000, beyond the largest map (sides up to 32767, "
+                          "67108864 pixels)");
+  std::ofstream(path, std::ios::binary) << PngHeader(20000, 20000);  // Sides fine, area not.
+  EXPECT_FALSE(LoadDungeonMap(path, &t, &error, 0, 0));
+  EXPECT_NE(error.find("beyond the largest map"), std::string::npos) << error;
+  std::ofstream(path, std::ios::binary) << PngHeader(0, 480);
+  EXPECT_FALSE(LoadDungeonMap(path, &t, &error, 0, 0));
+  EXPECT_NE(error.find("image is 0x480, beyond the largest map"), std::string::npos) << error;
+  // The header of a good size passes; the missing data then fails the decode.
+  std::ofstream(path, std::ios::binary) << PngHeader(640, 480);
+  EXPECT_FALSE(LoadDungeonMap(path, &t, &error));
+  EXPECT_EQ(error, path + ": not a readable image (PNG expected)");
+}
+
 TEST(MapPngTest, RejectsSixteenBitImage) {
   cv::Mat image;
   SyntheticMap(3, 100, 80, 16).convertTo(image, CV_16UC3, 257.0);
@@ -267,6 +323,26 @@ TEST(MapPngTest, MatchesPublishedLoaderOnRealMaps) {
     ++checked;
   }
   EXPECT_GE(checked, 1) << "no trace_*.json in " << traces.string();
+}
+
+// Every shipped map, training maps included, has exactly one start square.
+TEST(MapPngTest, LoadsEveryShippedMap) {
+  const fs::path maps = SharedDir() / "maps";
+  if (!fs::is_directory(maps / "dungeon-dev")) {
+    GTEST_SKIP() << maps.string() << " not found (set ARIADNE_SHARED_DIR)";
+  }
+  int loaded = 0;
+  for (const char* set : {"dungeon-dev", "dungeon-train"}) {
+    if (!fs::is_directory(maps / set)) continue;
+    for (const fs::directory_entry& entry : fs::directory_iterator(maps / set)) {
+      if (entry.path().extension() != ".png") continue;
+      GroundTruth t;
+      std::string error;
+      EXPECT_TRUE(LoadDungeonMap(entry.path().string(), &t, &error)) << error;
+      ++loaded;
+    }
+  }
+  EXPECT_GE(loaded, 100);
 }
 
 TEST(MapPngTest, LoadsImg10007) {

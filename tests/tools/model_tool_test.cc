@@ -126,6 +126,58 @@ TEST_F(ModelToolTest, BadCommandLinesExitWith2) {
   EXPECT_EQ(Run("--help").exit_code, 0);
 }
 
+// A cases file of one case on a 3-node graph for a k = 20 network: node 1 is
+// current, its neighbour list [1, 2, 0, ...] leaves one action (node 2)
+// unmasked; `first_node` is node 0's input row.
+std::string OneCase(const std::string& first_node) {
+  std::string zeros = "0";
+  std::string neighbor_list = "1, 2";
+  for (int j = 1; j < 20; ++j) zeros += ", 0";
+  for (int j = 2; j < 20; ++j) neighbor_list += ", 0";
+  return R"({"cases": [{"map": "synthetic", "step": 0, "padded_to": null,
+    "node_inputs": [[)" + first_node + R"(], [0.1, 0.2, 0.3, 0], [0.2, 0.1, 0.5, 1]],
+    "node_neighbors": [[0, 1], [1, 2, 0], [2, 1]], "current_index": 1,
+    "neighbor_list": [)" + neighbor_list + R"(],
+    "expected_policy_logp": [)" + zeros + R"(], "expected_q": [)" + zeros + "]}]}";
+}
+
+// A NaN output is a failure: std::max(error, NaN) would have reported it as 0,
+// a perfect match.
+TEST_F(ModelToolTest, RunTreatsNaNAsAFailure) {
+  ASSERT_EQ(Run("init --seed 3 --out m.ariadne").exit_code, 0);
+  std::ofstream(Path("case.json")) << OneCase("1, 1, 0, 0");
+  CliResult r = Run("run --model m.ariadne --cases case.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_TRUE(Contains(LastLine(r.out), "max_abs_error_policy=")) << r.out;
+
+  // Finite weights whose embedding of node 0 is +inf in even and -inf in odd
+  // dimensions: the layer norm's mean, and so every output, is NaN.
+  const NetworkConfig config;
+  std::vector<NamedTensor> policy = InitTensors(config, NetworkRole::kPolicy, 3);
+  ASSERT_EQ(policy[0].name, "initial_embedding.weight");
+  for (size_t i = 0; i < policy[0].data.size(); ++i) {
+    policy[0].data[i] = (i / config.input_dim) % 2 == 0 ? 3e38f : -3e38f;
+  }
+  std::vector<uint8_t> bytes;
+  std::string error;
+  ASSERT_TRUE(BuildModelFile(config, ObservationConfig{}, 80, policy, {}, Provenance{}, &bytes,
+                             &error))
+      << error;
+  ASSERT_TRUE(WriteFileBytes(Path("nan.ariadne"), bytes, &error)) << error;
+  r = Run("run --model nan.ariadne --cases case.json");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_TRUE(Contains(r.err, "case.json: 1 cases with a NaN or infinite output or error"))
+      << r.err;
+  EXPECT_TRUE(Contains(r.out, "[an output or its error is NaN or infinite]")) << r.out;
+  EXPECT_TRUE(Contains(LastLine(r.out), "max_abs_error_policy=nan")) << r.out;
+
+  // A directory where the cases file belongs is named as such.
+  fs::create_directories(Path("cases_dir.json"));
+  r = Run("run --model m.ariadne --cases cases_dir.json");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(Contains(r.err, "cases_dir.json: not a regular file")) << r.err;
+}
+
 // The parity test of issue #3: the fixture weights imported, the published
 // network's cases reproduced within 1e-4 (log-probabilities) and 1e-5 of the
 // case's largest |Q| (Q values), padded and unpadded cases alike.

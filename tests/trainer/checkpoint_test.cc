@@ -124,6 +124,11 @@ TEST(CheckpointTest, RejectsForeignTruncatedAndMismatchedFiles) {
   ASSERT_TRUE(model_io::WriteFileBytes(path, huge, &error));
   EXPECT_FALSE(ReadCheckpoint(path, "smoke", &read, &sac, &error));
   EXPECT_FALSE(ReadCheckpoint(TempPath("missing.ckpt"), "smoke", &read, &sac, &error));
+  // A directory where the checkpoint belongs is refused by name, not read.
+  const std::string folder = TempPath("folder.ckpt");
+  std::filesystem::create_directories(folder);
+  EXPECT_FALSE(ReadCheckpoint(folder, "smoke", &read, &sac, &error));
+  EXPECT_EQ(error, "cannot read " + folder + ": not a regular file");
 }
 
 }  // namespace

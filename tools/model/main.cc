@@ -14,8 +14,8 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -722,12 +722,9 @@ bool ParseCase(const nlohmann::json& c, size_t index, int k, Case* out, std::str
 }
 
 bool ReadCases(const std::string& path, int k, std::vector<Case>* cases, std::string* error) {
-  std::ifstream file(path);
-  if (!file) {
-    *error = "cannot open " + path;
-    return false;
-  }
-  const nlohmann::json doc = nlohmann::json::parse(file, nullptr, /*allow_exceptions=*/false);
+  std::vector<uint8_t> text;
+  if (!ReadFileBytes(path, &text, error)) return false;
+  const nlohmann::json doc = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (doc.is_discarded()) {
     *error = path + " is not valid JSON";
     return false;
@@ -748,6 +745,13 @@ bool ReadCases(const std::string& path, int k, std::vector<Case>* cases, std::st
     return false;
   }
   return true;
+}
+
+// max(a, b), except that a NaN in either wins: std::max(0.0, NaN) is 0, which
+// would read a NaN output as a perfect match.
+double MaxKeepingNaN(double a, double b) {
+  if (std::isnan(a) || std::isnan(b)) return std::numeric_limits<double>::quiet_NaN();
+  return std::max(a, b);
 }
 
 int RunCases(const RunArgs& args) {
@@ -776,6 +780,7 @@ int RunCases(const RunArgs& args) {
   double max_q = 0.0;
   double max_rel_q = 0.0;
   int inconsistent = 0;
+  int not_finite = 0;  // Cases with a NaN or infinite error: failures, never matches.
   for (const Case& c : cases) {
     const GraphInput input = c.graph.input();
     // The published mask: entry 0 (the node itself) and every entry naming node 0.
@@ -800,9 +805,11 @@ int RunCases(const RunArgs& args) {
     double policy_error = 0.0;
     for (int j = 0; j < k; ++j) {
       if (mask[j]) continue;
-      policy_error = std::max(policy_error, std::abs(policy.log_probs()[j] - c.expected_logp[j]));
+      policy_error =
+          MaxKeepingNaN(policy_error, std::abs(policy.log_probs()[j] - c.expected_logp[j]));
     }
-    max_policy = std::max(max_policy, policy_error);
+    max_policy = MaxKeepingNaN(max_policy, policy_error);
+    bool finite = std::isfinite(policy_error);
     char text[160];
     std::snprintf(text, sizeof(text), " nodes %d: policy max_abs_error=%.3e", c.graph.node_count,
                   policy_error);
@@ -817,16 +824,27 @@ int RunCases(const RunArgs& args) {
       for (int j = 0; j < k; ++j) {
         largest_q = std::max(largest_q, std::abs(c.expected_q[j]));
         if (mask[j]) continue;
-        q_error = std::max(q_error, std::abs(critic.q_values()[j] - c.expected_q[j]));
+        q_error = MaxKeepingNaN(q_error, std::abs(critic.q_values()[j] - c.expected_q[j]));
       }
       const double rel = largest_q > 0.0 ? q_error / largest_q : q_error;
-      max_q = std::max(max_q, q_error);
-      max_rel_q = std::max(max_rel_q, rel);
+      max_q = MaxKeepingNaN(max_q, q_error);
+      max_rel_q = MaxKeepingNaN(max_rel_q, rel);
+      finite = finite && std::isfinite(q_error) && std::isfinite(rel);
       std::snprintf(text, sizeof(text), " q max_abs_error=%.3e rel=%.3e (largest |Q| %.3f)",
                     q_error, rel, largest_q);
       line += text;
     }
+    if (!finite) {
+      notes += " [an output or its error is NaN or infinite]";
+      ++not_finite;
+    }
     std::printf("%s%s\n", line.c_str(), notes.c_str());
+  }
+  if (not_finite > 0) {
+    std::fprintf(stderr,
+                 "ariadne-model: error: %s: %d cases with a NaN or infinite output or error (see "
+                 "the case lines)\n",
+                 args.cases.c_str(), not_finite);
   }
   if (inconsistent > 0) {
     std::fprintf(stderr,
@@ -840,7 +858,7 @@ int RunCases(const RunArgs& args) {
   } else {
     std::printf("max_abs_error_policy=%.6e max_abs_error_q=n/a max_rel_error_q=n/a\n", max_policy);
   }
-  return inconsistent > 0 ? 1 : 0;
+  return inconsistent > 0 || not_finite > 0 ? 1 : 0;
 }
 
 int Main(int argc, char** argv) {

@@ -12,9 +12,12 @@ namespace ariadne::sim {
 
 // Loads `path` exactly as the published loader does: luma = 0.2125 R +
 // 0.7154 G + 0.0721 B truncated, > 150 free; the start is the 128th pixel
-// (row-major) of the start square. Returns false with a message naming the
-// problem (missing or unreadable file, no start square, start not free, size
-// other than `expected_width` x `expected_height` when those are > 0).
+// (row-major) of the start square. Returns false with a one-line message
+// naming `path` and the problem: missing file, not a regular file (a
+// directory, a device), a file over 1 GiB, not a PNG, a size other than
+// `expected_width` x `expected_height` when those are > 0 (else sides above
+// 32767 or more than 2^26 pixels) — the size read from the PNG header before
+// anything is decoded —, no start square or several, start not free.
 bool LoadDungeonMap(const std::string& path, GroundTruth* out, std::string* error,
                     int expected_width = 640, int expected_height = 480);
 

@@ -35,6 +35,7 @@ add_executable(ariadne_tests
   model_io/pth_reader_test.cc
   integration/incremental_vs_full_test.cc
   integration/published_baselines_test.cc
+  integration/shipped_model_test.cc
   integration/trace_replay_test.cc
 )
 # runtime/src for the private kernel headers that tests check directly.

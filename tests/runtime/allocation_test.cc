@@ -119,16 +119,21 @@ TEST(AllocationTest, ObservationAndGraphPlannersAllocateNothingAfterInit) {
   }
 }
 
+// A model file of the published sizes with initialised policy weights.
+void BuildInitModel(std::vector<uint8_t>* bytes) {
+  std::string error;
+  const NetworkConfig network;
+  ASSERT_TRUE(model_io::BuildModelFile(network, ObservationConfig{}, 80,
+                                       model_io::InitTensors(network, NetworkRole::kPolicy, 2), {},
+                                       model_io::Provenance{}, bytes, &error))
+      << error;
+}
+
 TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
   const sim::GroundTruth truth =
       sim::GenerateDungeonMap({.level = sim::MapLevel::kMedium, .seed = 9});
   std::vector<uint8_t> bytes;
-  std::string error;
-  const NetworkConfig network;
-  ASSERT_TRUE(model_io::BuildModelFile(network, ObservationConfig{}, 80,
-                                    model_io::InitTensors(network, NetworkRole::kPolicy, 2), {},
-                                    model_io::Provenance{}, &bytes, &error))
-      << error;
+  ASSERT_NO_FATAL_FAILURE(BuildInitModel(&bytes));
   Model model;
   ASSERT_TRUE(model.Load(bytes).ok());
   std::vector<uint8_t> belief(truth.cells.size(), kCellUnknown);
@@ -178,12 +183,7 @@ TEST(AllocationTest, CApiAllocatesNothingFromArenaSizeToDestroy) {
   const sim::GroundTruth truth =
       sim::GenerateDungeonMap({.level = sim::MapLevel::kMedium, .seed = 9});
   std::vector<uint8_t> bytes;
-  std::string error;
-  const NetworkConfig network;
-  ASSERT_TRUE(model_io::BuildModelFile(network, ObservationConfig{}, 80,
-                                       model_io::InitTensors(network, NetworkRole::kPolicy, 2), {},
-                                       model_io::Provenance{}, &bytes, &error))
-      << error;
+  ASSERT_NO_FATAL_FAILURE(BuildInitModel(&bytes));
   std::vector<uint8_t> belief(truth.cells.size(), kCellUnknown);
   const ariadne_grid grid{belief.data(), truth.width, truth.height, truth.width,
                           ARIADNE_CELLS_PUBLISHED, 65};

@@ -197,6 +197,18 @@ void FillReplay(const NetworkConfig& config, const LineGraph& graph,
   }
 }
 
+// The policy's k log-probabilities on `graph` alone.
+std::vector<float> PolicyLogProbs(const NetworkConfig& config, const std::vector<float>& params,
+                                  const LineGraph& graph) {
+  TrainableNetwork<float> policy(config, NetworkRole::kPolicy);
+  GraphBatch one;
+  one.Clear(config.input_dim, config.k);
+  one.Add(graph.input());
+  std::vector<float> logp(config.k);
+  policy.Forward(params, one, logp);
+  return logp;
+}
+
 TEST(DiscreteSacTest, LearnsRolloutLabelsAndThePolicyFollowsTheCritic) {
   const NetworkConfig config = TinyConfig();
   SacConfig sac_config;
@@ -220,17 +232,15 @@ TEST(DiscreteSacTest, LearnsRolloutLabelsAndThePolicyFollowsTheCritic) {
     EXPECT_TRUE(std::isfinite(stats.policy_loss));
   }
   EXPECT_LT(last_loss, 0.05 * first_loss);
-  TrainableNetwork<float> policy(config, NetworkRole::kPolicy);
-  GraphBatch one;
-  one.Clear(config.input_dim, config.k);
-  one.Add(graph.input());
-  std::vector<float> logp(config.k);
-  policy.Forward(sac.state().policy, one, logp);
+  const std::vector<float> logp = PolicyLogProbs(config, sac.state().policy, graph);
   EXPECT_EQ(std::max_element(logp.begin() + 1, logp.end()) - logp.begin(), 2);
   // Both critics learnt every label.
   TrainableNetwork<float> critic(config, NetworkRole::kCritic);
   std::vector<float> q(config.k);
   const float labels[] = {0.0f, -3.0f, -1.0f, -4.0f, -5.0f};
+  GraphBatch one;
+  one.Clear(config.input_dim, config.k);
+  one.Add(graph.input());
   for (const auto* params : {&sac.state().critic1, &sac.state().critic2}) {
     critic.Forward(*params, one, q);
     for (int a = 1; a < config.k; ++a) EXPECT_NEAR(q[a], labels[a], 0.3) << a;
@@ -262,12 +272,7 @@ TEST(DiscreteSacTest, ImitationStepLearnsTheSoftArgmaxOfTheLabelsAlone) {
     last_loss = stats.policy_loss;
   }
   EXPECT_LT(last_loss, first_loss);
-  TrainableNetwork<float> policy(config, NetworkRole::kPolicy);
-  GraphBatch one;
-  one.Clear(config.input_dim, config.k);
-  one.Add(graph.input());
-  std::vector<float> logp(config.k);
-  policy.Forward(sac.state().policy, one, logp);
+  const std::vector<float> logp = PolicyLogProbs(config, sac.state().policy, graph);
   double sum = 0.0;
   for (int a = 1; a < config.k; ++a) sum += std::exp(double(labels[a]));
   for (int a = 1; a < config.k; ++a) {

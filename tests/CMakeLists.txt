@@ -12,6 +12,7 @@ add_executable(ariadne_tests
   runtime/observation_builder_test.cc
   runtime/oscillation_guard_test.cc
   runtime/planner_guards_test.cc
+  runtime/planner_test.cc
   runtime/tare_local_planner_test.cc
   runtime/utility_planner_test.cc
   sim/episode_runner_test.cc

@@ -13,8 +13,10 @@
 namespace {
 
 constexpr char kUsage[] =
-    "usage: ariadne-train --config paper|fast|smoke --out MODEL.ariadne [options]\n"
+    "usage: ariadne-train --config paper|fast|fast-pi|fast-dagger|fast-dagger-ft|smoke --out MODEL.ariadne [options]\n"
     "  --resume CKPT        go on from a checkpoint (written to OUT.ckpt by default)\n"
+    "  --init MODEL         start from MODEL's weights instead of the warm start (fine-tuning;\n"
+    "                       the network must be the config's; ignored with --resume)\n"
     "  --hours H            wall-time budget of this run (default: the config's)\n"
     "  --max-episodes N     stop after N episodes in all (0: no limit; default: the config's)\n"
     "  --seed S             seed of every random choice (default 1)\n"
@@ -55,6 +57,7 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember(trainer::TrainConfigNames()));
     app.add_option("--out", options.out_model)->required()->check(tools::NonEmpty());
     app.add_option("--resume", options.resume)->check(CLI::ExistingFile);
+    app.add_option("--init", options.init_model)->check(CLI::ExistingFile);
     app.add_option("--hours", options.hours)->check(CLI::Range(0.0, 10000.0));
     tools::AddIntOption(app, "--max-episodes", &options.max_episodes, 0, 100000000);
     tools::AddSeedOption(app, "--seed", &options.seed);

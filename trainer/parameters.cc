@@ -39,6 +39,33 @@ bool FromNamedTensors(const ParameterLayout& layout,
   return true;
 }
 
+bool ReadModelParameters(const std::string& path, const NetworkConfig& config, NetworkRole role,
+                         std::vector<float>* params, std::string* error) {
+  std::vector<uint8_t> bytes;
+  if (!model_io::ReadFileBytes(path, &bytes, error)) return false;
+  Model model;
+  if (const Status s = model.Load(bytes); !s.ok()) {
+    *error = path + ": " + s.message();
+    return false;
+  }
+  if (!(model.network() == config)) {
+    *error = path + " holds another network than the config's";
+    return false;
+  }
+  if (role == NetworkRole::kCritic && !model.has_critic()) {
+    *error = path + " holds no critic";
+    return false;
+  }
+  const ParameterLayout layout(config, role);
+  params->assign(layout.total(), 0.0f);
+  for (int i = 0; i < layout.tensor_count(); ++i) {
+    // Load() checked that every tensor is present with its shape.
+    const TensorView view = model.tensor(role, layout.spec(i).name);
+    std::memcpy(params->data() + layout.offset(i), view.data, sizeof(float) * layout.size(i));
+  }
+  return true;
+}
+
 std::vector<float> InitParameters(const NetworkConfig& config, NetworkRole role, uint64_t seed) {
   std::vector<float> params;
   std::string error;

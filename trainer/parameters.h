@@ -23,6 +23,12 @@ bool FromNamedTensors(const ParameterLayout& layout,
                       const std::vector<model_io::NamedTensor>& tensors,
                       std::vector<float>* params, std::string* error);
 
+// The weights of `role` in the model file at `path`, whose network must be
+// `config`; false with a message (unreadable or invalid file, another
+// network, no critic in it).
+bool ReadModelParameters(const std::string& path, const NetworkConfig& config, NetworkRole role,
+                         std::vector<float>* params, std::string* error);
+
 // The published initialisation (model_io::InitTensors) as a flat vector.
 std::vector<float> InitParameters(const NetworkConfig& config, NetworkRole role, uint64_t seed);
 

@@ -52,14 +52,15 @@ std::string TrainConfig::ToJson() const {
   return j.dump();
 }
 
-std::vector<std::string> TrainConfigNames() { return {"paper", "fast", "fast-pi", "fast-dagger", "smoke"}; }
+std::vector<std::string> TrainConfigNames() { return {"paper", "fast", "fast-pi", "fast-dagger", "fast-dagger-ft", "smoke"}; }
 
 bool TrainConfigByName(const std::string& name, TrainConfig* out) {
   TrainConfig c;
   c.name = name;
   if (name == "paper") {
     // Everything as published; the levers off.
-  } else if (name == "fast" || name == "fast-pi" || name == "fast-dagger") {
+  } else if (name == "fast" || name == "fast-pi" || name == "fast-dagger" ||
+             name == "fast-dagger-ft") {
     c.network.embedding_dim = 64;
     c.network.heads = 4;  // Head dim 16, the runtime's fast attention path.
     c.network.encoder_layers = 3;
@@ -78,7 +79,7 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
     c.eval_interval_episodes = 25;
     c.eval_maps = 20;
     c.default_hours = 4.0;
-    if (name == "fast-pi" || name == "fast-dagger") {
+    if (name == "fast-pi" || name == "fast-dagger" || name == "fast-dagger-ft") {
       // The policy learns only by imitation: of the expert, then of the soft
       // argmax of rollout labels over utility10 on the states it visits
       // greedily. No critic is trained.
@@ -91,13 +92,25 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
       c.updates_per_episode = 16;
       c.eval_interval_episodes = 20;
     }
-    if (name == "fast-dagger") {
+    if (name == "fast-dagger" || name == "fast-dagger-ft") {
       // The expert labels the policy's own states: cheap, so the learner
       // sets the pace and takes more iterations per episode.
       c.label_fraction = 0.0;
       c.dagger = true;
       c.updates_per_episode = 32;
       c.eval_interval_episodes = 40;
+    }
+    if (name == "fast-dagger-ft") {
+      // Fine-tuning a fast-dagger model (--init): a tenth of the learning
+      // rate, twice the replay (DAgger aggregates), no warm start, and model
+      // selection on every dev map since its gains are small.
+      c.clone_episodes = 0;
+      c.clone_iterations = 0;
+      c.sac.policy_learning_rate = 1e-5;
+      c.replay_capacity = 60000;
+      c.warmup_steps = 2000;
+      c.eval_maps = 100;
+      c.eval_interval_episodes = 50;
     }
   } else if (name == "smoke") {
     c.network.embedding_dim = 16;

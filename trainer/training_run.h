@@ -21,6 +21,7 @@ struct TrainOptions {
   TrainConfig config;
   std::string out_model;   // The model file written at the end.
   std::string resume;      // A checkpoint to go on from; empty: a fresh run.
+  std::string init_model;  // Weights to start from (no warm start); ignored on resume.
   std::string checkpoint;  // Where checkpoints go; empty: out_model + ".ckpt".
   std::string log_csv;     // Empty: out_model with .csv for its extension.
   std::string curve_png;   // Empty: out_model with .png for its extension.

@@ -104,6 +104,31 @@ TEST_F(TrainCliTest, AKilledRunResumesFromItsLastCheckpoint) {
   EXPECT_GT(last, 0);
 }
 
+TEST_F(TrainCliTest, InitStartsFromAModelsWeightsWithoutTheWarmStart) {
+  auto r = Run(std::string(kQuick) + "--max-episodes 1 --out a.ariadne --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // No time for an episode: the model written is the one it started from.
+  r = Run(std::string(kQuick) + "--init a.ariadne --hours 1e-9 --out b.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(Contains(r.out, "warm start")) << r.out;
+  Model a, b;
+  std::vector<uint8_t> a_bytes, b_bytes;
+  std::string error;
+  ASSERT_TRUE(model_io::LoadModelFile(Path("a.ariadne"), &a_bytes, &a, &error)) << error;
+  ASSERT_TRUE(model_io::LoadModelFile(Path("b.ariadne"), &b_bytes, &b, &error)) << error;
+  EXPECT_EQ(a.flatbuffer()->checksum(), b.flatbuffer()->checksum());
+
+  // A model of another network, and a file that is no model.
+  r = Run("--config fast --train-maps '' --eval-maps '' --init a.ariadne --out f.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--init: ")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "another network")) << r.err;
+  std::ofstream(Path("junk.ariadne")) << "not a model";
+  r = Run(std::string(kQuick) + "--init junk.ariadne --out m.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--init: ")) << r.err;
+}
+
 TEST_F(TrainCliTest, BadInputGetsAMessageAndExitTwo) {
   auto r = Run("--config huge --out m.ariadne");
   EXPECT_EQ(r.exit_code, 2);

@@ -98,9 +98,11 @@ class Planner {
   size_t arena_used_bytes() const { return arena_used_; }
 
  private:
+  // First, so that it is freed last: builder_ and policy_ keep objects in it
+  // (the fallback search) that their destructors still touch.
+  std::unique_ptr<std::byte[]> owned_arena_;
   ObservationBuilder builder_;
   PolicyPlanner policy_;
-  std::unique_ptr<std::byte[]> owned_arena_;
   size_t arena_used_ = 0;
   bool initialized_ = false;
   bool deployment_guards_ = true;

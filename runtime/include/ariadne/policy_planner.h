@@ -119,12 +119,13 @@ class PolicyPlanner final : public ExplorationPlanner {
   // false, leaving it as it was, when there is none.
   bool MoveToNearestFrontier(const ObservationBuilder& observation, PlanResult* result);
 
+  // First, so that it is freed last (the destructor ends fallback_'s life in it).
+  std::unique_ptr<std::byte[]> owned_arena_;
   AttentionNetwork policy_;
   OscillationGuard guard_;
   internal::GraphSearch* fallback_ = nullptr;  // Constructed in the arena.
   bool guard_enabled_ = true;
   bool masked_fallback_ = false;
-  std::unique_ptr<std::byte[]> owned_arena_;
   size_t arena_used_ = 0;
   float* features_ = nullptr;
   int max_nodes_ = 0;

@@ -15,7 +15,7 @@ namespace {
 constexpr char kUsage[] =
     "usage: ariadne-train --config paper|fast|fast-pi|fast-dagger|fast-dagger-ft|smoke --out MODEL.ariadne [options]\n"
     "  --resume CKPT        go on from a checkpoint (written to OUT.ckpt by default)\n"
-    "  --init MODEL         start from MODEL's weights instead of the warm start (fine-tuning;\n"
+    "  --init MODEL         start from MODEL's weights, not the initialisation (fine-tuning;\n"
     "                       the network must be the config's; ignored with --resume)\n"
     "  --hours H            wall-time budget of this run (default: the config's)\n"
     "  --max-episodes N     stop after N episodes in all (0: no limit; default: the config's)\n"

@@ -101,10 +101,11 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
       c.eval_interval_episodes = 40;
     }
     if (name == "fast-dagger-ft") {
-      // Fine-tuning a fast-dagger model (--init): a tenth of the learning
-      // rate, twice the replay (DAgger aggregates), no warm start, and model
-      // selection on every dev map since its gains are small.
-      c.clone_episodes = 0;
+      // Fine-tuning a fast-dagger model (--init): the expert's episodes
+      // fill the replay as in fast-dagger's warm start (DAgger aggregates
+      // the expert's states and the policy's) but no cloning step is taken;
+      // a tenth of the learning rate, twice the replay, and model selection
+      // on every dev map since the gains are small.
       c.clone_iterations = 0;
       c.sac.policy_learning_rate = 1e-5;
       c.replay_capacity = 60000;

@@ -156,8 +156,8 @@ TrainOutcome Trainer::Setup(std::string* error) {
     progress_ = checkpoint.progress;
     seconds_before_ = progress_.seconds;
   } else if (!options_.init_model.empty()) {
-    // Fine-tuning: both networks from a model file, no warm start; the
-    // optimisers and counters start afresh.
+    // Fine-tuning: both networks from a model file; the optimisers and
+    // counters start afresh, and the warm start runs as configured.
     DiscreteSac::State& st = sac_.state();
     if (!ReadModelParameters(options_.init_model, config_.network, NetworkRole::kPolicy,
                              &st.policy, error) ||
@@ -167,7 +167,6 @@ TrainOutcome Trainer::Setup(std::string* error) {
       return TrainOutcome::kBadInput;
     }
     st.critic2 = st.target1 = st.target2 = st.critic1;
-    progress_.clone_done = true;
   }
   // The log goes on where the checkpoint left it; rows after the checkpoint
   // (work that was lost) are dropped so that the curve does not double back.

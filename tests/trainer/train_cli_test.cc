@@ -2,6 +2,8 @@
 // killed with SIGKILL and resumed from its checkpoint, and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,6 +14,8 @@
 #include "ariadne/schema/model_generated.h"
 #include "model_io/model_writer.h"
 #include "tests/cli_test_support.h"
+#include "trainer/parameters.h"
+#include "trainer/train_config.h"
 
 namespace ariadne::trainer {
 namespace {
@@ -104,19 +108,32 @@ TEST_F(TrainCliTest, AKilledRunResumesFromItsLastCheckpoint) {
   EXPECT_GT(last, 0);
 }
 
-TEST_F(TrainCliTest, InitStartsFromAModelsWeightsWithoutTheWarmStart) {
+// The largest difference between the policy weights of two model files.
+float PolicyDistance(const std::string& a, const std::string& b) {
+  TrainConfig smoke;
+  TrainConfigByName("smoke", &smoke);
+  std::vector<float> pa, pb;
+  std::string error;
+  EXPECT_TRUE(ReadModelParameters(a, smoke.network, NetworkRole::kPolicy, &pa, &error)) << error;
+  EXPECT_TRUE(ReadModelParameters(b, smoke.network, NetworkRole::kPolicy, &pb, &error)) << error;
+  float most = 0.0f;
+  for (size_t i = 0; i < pa.size() && i < pb.size(); ++i) most = std::max(most, std::abs(pa[i] - pb[i]));
+  return most;
+}
+
+TEST_F(TrainCliTest, InitStartsFromAModelsWeights) {
   auto r = Run(std::string(kQuick) + "--max-episodes 1 --out a.ariadne --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  // No time for an episode: the model written is the one it started from.
-  r = Run(std::string(kQuick) + "--init a.ariadne --hours 1e-9 --out b.ariadne");
+  // No time for an episode: only the warm start's 20 cloning steps move the
+  // weights from where they started, a.ariadne's with --init.
+  r = Run(std::string(kQuick) + "--init a.ariadne --hours 1e-9 --seed 2 --out b.ariadne --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_FALSE(Contains(r.out, "warm start")) << r.out;
-  Model a, b;
-  std::vector<uint8_t> a_bytes, b_bytes;
-  std::string error;
-  ASSERT_TRUE(model_io::LoadModelFile(Path("a.ariadne"), &a_bytes, &a, &error)) << error;
-  ASSERT_TRUE(model_io::LoadModelFile(Path("b.ariadne"), &b_bytes, &b, &error)) << error;
-  EXPECT_EQ(a.flatbuffer()->checksum(), b.flatbuffer()->checksum());
+  r = Run(std::string(kQuick) + "--hours 1e-9 --seed 2 --out c.ariadne --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const float from_a = PolicyDistance(Path("a.ariadne"), Path("b.ariadne"));
+  const float fresh = PolicyDistance(Path("a.ariadne"), Path("c.ariadne"));
+  EXPECT_LT(from_a, 0.05f);
+  EXPECT_GT(fresh, 10 * from_a);
 
   // A model of another network, and a file that is no model.
   r = Run("--config fast --train-maps '' --eval-maps '' --init a.ariadne --out f.ariadne");

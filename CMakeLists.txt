@@ -14,12 +14,27 @@ endif()
 option(ARIADNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ARIADNE_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(ARIADNE_BUILD_TOOLS "Build the simulator, tools and trainer (need OpenCV)" ON)
+option(ARIADNE_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
 # The network kernels are written for the compiler to vectorise; -march=native
 # lets it use the build machine's vector units (AVX-512 here). Turn it off to
 # build for another machine.
 option(ARIADNE_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 if(ARIADNE_NATIVE)
   add_compile_options(-march=native)
+endif()
+
+# Sanitizers for every target and for what tests compile at run time (the
+# export-c harness, the consumer project): e.g. -DARIADNE_SANITIZE=address,undefined.
+set(ARIADNE_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list; empty for none")
+if(ARIADNE_SANITIZE)
+  set(ARIADNE_SANITIZE_FLAGS "-fsanitize=${ARIADNE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all")
+  if(ARIADNE_SANITIZE MATCHES "undefined")
+    # The runtime is built without RTTI, which UBSan's vptr check needs.
+    string(APPEND ARIADNE_SANITIZE_FLAGS " -fno-sanitize=vptr")
+  endif()
+  foreach(kind C CXX EXE_LINKER SHARED_LINKER)
+    string(APPEND CMAKE_${kind}_FLAGS " ${ARIADNE_SANITIZE_FLAGS}")
+  endforeach()
 endif()
 
 # Where ../shared (maps, reference fixtures) lives; tests skip when it is absent.
@@ -34,6 +49,9 @@ if(ARIADNE_BUILD_TOOLS)
   add_subdirectory(sim)
   add_subdirectory(tools)
   add_subdirectory(trainer)
+endif()
+if(ARIADNE_FUZZ AND ARIADNE_BUILD_TOOLS)
+  add_subdirectory(fuzz)
 endif()
 if(ARIADNE_BUILD_TESTS)
   enable_testing()

@@ -94,9 +94,25 @@ add_test(NAME consumer_package
           "-DGENERATOR=${CMAKE_GENERATOR}"
           -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
           -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+          "-DCXX_FLAGS=${ARIADNE_SANITIZE_FLAGS}"
           -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
           -DMODEL=${ARIADNE_TEST_MODEL}
           -DRUNTIME_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/runtime/include
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(consumer_package PROPERTIES FIXTURES_REQUIRED test_model LABELS "unit"
                                                  TIMEOUT 120)
+
+# The robustness suite: every planner on generated maps of every level. A
+# dozen maps in the default run; 1,000 under the slow label (docs/robustness.md).
+add_executable(ariadne_robustness_tests integration/robustness_test.cc)
+target_include_directories(ariadne_robustness_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(ariadne_robustness_tests PRIVATE ariadne::tools_common ariadne::model_io
+                                                       GTest::gtest GTest::gtest_main)
+target_compile_options(ariadne_robustness_tests PRIVATE -Wall -Wextra)
+add_test(NAME robustness_small COMMAND ariadne_robustness_tests)
+set_tests_properties(robustness_small PROPERTIES ENVIRONMENT ARIADNE_ROBUSTNESS_MAPS=12
+                                                 LABELS "unit" TIMEOUT 600)
+add_test(NAME robustness_full COMMAND ariadne_robustness_tests)
+set_tests_properties(robustness_full PROPERTIES
+  ENVIRONMENT "ARIADNE_ROBUSTNESS_MAPS=1000;ARIADNE_ROBUSTNESS_REPORT=${CMAKE_CURRENT_BINARY_DIR}/robustness.md"
+  LABELS "slow" TIMEOUT 7200)

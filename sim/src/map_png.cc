@@ -133,6 +133,12 @@ bool LoadDungeonMap(const std::string& path, GroundTruth* out, std::string* erro
                     int expected_width, int expected_height) {
   std::vector<uint8_t> bytes;
   if (!ReadFile(path, &bytes, error)) return false;
+  return DecodeDungeonMap(bytes, path, out, error, expected_width, expected_height);
+}
+
+bool DecodeDungeonMap(const std::vector<uint8_t>& bytes, const std::string& path,
+                      GroundTruth* out, std::string* error, int expected_width,
+                      int expected_height) {
   if (!CheckPngHeader(path, bytes, expected_width, expected_height, error)) return false;
   // imdecode rather than imread: a missing file is reported above, and OpenCV
   // prints nothing of its own.

@@ -2,8 +2,8 @@
 # installs the "runtime" component of BUILD_DIR into WORK_DIR/prefix, builds
 # this folder's project against that prefix alone and runs it on MODEL; fails
 # if a header of RUNTIME_INCLUDE_DIR was not installed.
-# Needs no network; GENERATOR, MAKE_PROGRAM, CXX_COMPILER and BUILD_TYPE are
-# those of the build tree.
+# Needs no network; GENERATOR, MAKE_PROGRAM, CXX_COMPILER, CXX_FLAGS (the
+# sanitizers, if any) and BUILD_TYPE are those of the build tree.
 foreach(var BUILD_DIR SOURCE_DIR WORK_DIR GENERATOR CXX_COMPILER MODEL RUNTIME_INCLUDE_DIR)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "run_consumer.cmake needs -D${var}=...")
@@ -26,6 +26,7 @@ execute_process(
   COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/build -G ${GENERATOR}
           -DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM} -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
           -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_PREFIX_PATH=${prefix}
+          "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CXX_FLAGS}"
   COMMAND_ERROR_IS_FATAL ANY)
 execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build COMMAND_ERROR_IS_FATAL ANY)
 execute_process(COMMAND ${WORK_DIR}/build/ariadne_consumer ${MODEL} COMMAND_ERROR_IS_FATAL ANY)

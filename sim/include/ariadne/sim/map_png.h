@@ -4,7 +4,9 @@
 #ifndef ARIADNE_SIM_MAP_PNG_H_
 #define ARIADNE_SIM_MAP_PNG_H_
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "ariadne/sim/ground_truth.h"
 
@@ -20,6 +22,12 @@ namespace ariadne::sim {
 // anything is decoded —, no start square or several, start not free.
 bool LoadDungeonMap(const std::string& path, GroundTruth* out, std::string* error,
                     int expected_width = 640, int expected_height = 480);
+
+// LoadDungeonMap() of a PNG file's `bytes`; `path` names it in messages and
+// gives the map its name.
+bool DecodeDungeonMap(const std::vector<uint8_t>& bytes, const std::string& path,
+                      GroundTruth* out, std::string* error, int expected_width = 640,
+                      int expected_height = 480);
 
 // Writes `truth` in the same encoding, the start square drawn so that
 // LoadDungeonMap() finds the same start. Returns false with a message on failure.

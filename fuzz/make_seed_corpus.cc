@@ -1,0 +1,128 @@
+// Writes the fuzzers' seed corpora into OUT/<target>/: small valid inputs of
+// each format, made here so that no data file is kept in git.
+//   usage: ariadne_fuzz_seeds OUT
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "ariadne/cell_values.h"
+#include "ariadne/model.h"
+#include "ariadne/sim/ground_truth.h"
+#include "ariadne/sim/map_png.h"
+#include "model_io/model_writer.h"
+#include "tests/model_io/torch_save_writer.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+bool Write(const fs::path& path, const void* data, size_t size) {
+  fs::create_directories(path.parent_path());
+  std::ofstream out(path, std::ios::binary);
+  out.write(static_cast<const char*>(data), std::streamsize(size));
+  return bool(out);
+}
+bool Write(const fs::path& path, const std::string& bytes) {
+  return Write(path, bytes.data(), bytes.size());
+}
+bool Write(const fs::path& path, const std::vector<uint8_t>& bytes) {
+  return Write(path, bytes.data(), bytes.size());
+}
+
+ariadne::ObservationConfig TinyObservation() {
+  ariadne::ObservationConfig c;
+  c.map_width = 64;
+  c.map_height = 16;
+  c.lattice_cols = 9;
+  c.lattice_rows = 2;
+  c.k = 4;
+  c.max_nodes = 19;
+  c.utility_range = 12;
+  c.utility_update_range = 12;
+  return c;
+}
+
+bool ModelSeeds(const fs::path& dir, std::string* error) {
+  ariadne::NetworkConfig n;
+  n.embedding_dim = 8;
+  n.heads = 2;
+  n.encoder_layers = 1;
+  n.feed_forward_dim = 16;
+  n.k = 4;
+  n.max_nodes = 19;
+  using ariadne::NetworkRole;
+  std::vector<uint8_t> policy_only, with_critic;
+  return ariadne::model_io::BuildModelFile(n, TinyObservation(), 20,
+                                           ariadne::model_io::InitTensors(n, NetworkRole::kPolicy, 1),
+                                           {}, {}, &policy_only, error) &&
+         ariadne::model_io::BuildModelFile(n, TinyObservation(), 20,
+                                           ariadne::model_io::InitTensors(n, NetworkRole::kPolicy, 2),
+                                           ariadne::model_io::InitTensors(n, NetworkRole::kCritic, 3),
+                                           {}, &with_critic, error) &&
+         Write(dir / "policy_only.ariadne", policy_only) &&
+         Write(dir / "with_critic.ariadne", with_critic);
+}
+
+bool PthSeeds(const fs::path& dir) {
+  using namespace ariadne::model_io::torch_save;
+  return Write(dir / "tiny.pth", TinyPth()) &&
+         Write(dir / "tiny_deflate.pth", TinyPth({.deflate = true})) &&
+         Write(dir / "tiny_zip64.pth", TinyPth({.zip64 = true})) &&
+         Write(dir / "tiny_protocol4.pth", Zip(TinyEntries(TinyStateDictPickle(4))));
+}
+
+// A 64 x 48 map: a walled room with a pillar and the start in a corner.
+bool MapSeeds(const fs::path& dir, std::string* error) {
+  constexpr int kWidth = 64, kHeight = 48;
+  std::vector<uint8_t> cells(kWidth * kHeight, ariadne::kCellOccupied);
+  for (int y = 2; y < kHeight - 2; ++y) {
+    for (int x = 2; x < kWidth - 2; ++x) {
+      const bool pillar = x >= 30 && x < 36 && y >= 20 && y < 28;
+      if (!pillar) cells[y * kWidth + x] = ariadne::kCellFree;
+    }
+  }
+  ariadne::sim::GroundTruth truth;
+  return ariadne::sim::MakeGroundTruth(kWidth, kHeight, cells, {12, 12}, "room", &truth, error) &&
+         ariadne::sim::SaveDungeonMap(truth, (dir / "room.png").string(), error);
+}
+
+// Inputs in observation_fuzzer.cc's format: shape byte 3 (64 x 16), an
+// occupancy threshold, then (value, run length - 1) pairs, a start, and for
+// each update a grid, a robot choice and a window.
+bool ObservationSeeds(const fs::path& dir) {
+  std::vector<uint8_t> corridor = {3, 65};
+  // 16 rows: 8 unknown, 48 free, 8 unknown.
+  for (int row = 0; row < 16; ++row) {
+    corridor.insert(corridor.end(), {ariadne::kCellUnknown, 7, ariadne::kCellFree, 47,
+                                     ariadne::kCellUnknown, 7});
+  }
+  std::vector<uint8_t> start_and_steps = corridor;
+  start_and_steps.insert(start_and_steps.end(), {40, 16});  // The start: (32, 8).
+  for (int step = 0; step < 3; ++step) {
+    start_and_steps.insert(start_and_steps.end(), corridor.begin(), corridor.end());
+    start_and_steps.insert(start_and_steps.end(), {1, 8, 8, 79, 31});  // The target; all.
+  }
+  std::vector<uint8_t> ros = start_and_steps;
+  ros[0] = 3 | 8;  // The ROS encoding: the same bytes read as occupancy.
+  return Write(dir / "corridor.bin", start_and_steps) && Write(dir / "corridor_ros.bin", ros);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: ariadne_fuzz_seeds OUT\n");
+    return 2;
+  }
+  const fs::path out = argv[1];
+  std::string error;
+  if (!ModelSeeds(out / "model_loader", &error) || !PthSeeds(out / "pth_reader") ||
+      !MapSeeds(out / "map_png", &error) || !ObservationSeeds(out / "observation")) {
+    std::fprintf(stderr, "ariadne_fuzz_seeds: %s\n", error.empty() ? "cannot write" : error.c_str());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Builds everything with AddressSanitizer and UndefinedBehaviorSanitizer into
+# build-sanitize/ and runs the test suite there (slow tests excluded). Run
+# scripts/setup.sh (or scripts/test.sh) first for the packages.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Release -DARIADNE_SANITIZE=address,undefined \
+  -DARIADNE_BUILD_BENCH=OFF > /dev/null
+cmake --build build-sanitize -j"${ARIADNE_JOBS:-2}"
+# Leaks are errors too; a failed check stops the process (no recovery).
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+ctest --test-dir build-sanitize --output-on-failure -LE slow -j2

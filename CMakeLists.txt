@@ -15,13 +15,18 @@ option(ARIADNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ARIADNE_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(ARIADNE_BUILD_TOOLS "Build the simulator, tools and trainer (need OpenCV)" ON)
 option(ARIADNE_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
-# The network kernels are written for the compiler to vectorise; -march=native
-# lets it use the build machine's vector units (AVX-512 here). Turn it off to
-# build for another machine.
-option(ARIADNE_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+# The default build runs on any CPU of its architecture: the network's
+# kernels are compiled for several instruction sets and the best the CPU has
+# is chosen at Init() (runtime/CMakeLists.txt). ARIADNE_NATIVE compiles
+# everything for the build machine instead (-march=native), one kernel set.
+option(ARIADNE_NATIVE "Compile everything for the build machine's CPU (-march=native)" OFF)
 if(ARIADNE_NATIVE)
   add_compile_options(-march=native)
 endif()
+# The trainer runs where it is built, and its Eigen GEMMs are several times
+# faster with the machine's vector units: it alone is built for the build
+# machine unless this is off.
+option(ARIADNE_TRAINER_NATIVE "Compile the trainer for the build machine's CPU" ON)
 
 # Sanitizers for every target and for what tests compile at run time (the
 # export-c harness, the consumer project): e.g. -DARIADNE_SANITIZE=address,undefined.

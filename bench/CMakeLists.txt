@@ -13,6 +13,11 @@ target_include_directories(ariadne-bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT
 target_link_libraries(ariadne-bench PRIVATE ariadne::tools_common ariadne::trainer benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(ariadne-bench PRIVATE ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}")
 target_compile_options(ariadne-bench PRIVATE -Wall -Wextra)
+# The benchmarks run where they are built: BM_FmaPeak measures the build
+# machine's vector unit (the runtime it times picks its kernels at run time).
+if(ARIADNE_TRAINER_NATIVE AND NOT ARIADNE_NATIVE)
+  target_compile_options(ariadne-bench PRIVATE -march=native)
+endif()
 
 if(ARIADNE_BUILD_TESTS)
   # Every benchmark also runs in ctest with a tiny time budget so it cannot rot.

@@ -71,7 +71,8 @@ struct LatticeGraph {
   }
 };
 
-void BM_PolicyForward(benchmark::State& state) {
+// The forward pass on `kernels` (null: the set Init() chooses).
+void PolicyForward(benchmark::State& state, const char* kernels) {
   const int n = int(state.range(0));
   Model model;
   AttentionNetwork policy;
@@ -80,6 +81,11 @@ void BM_PolicyForward(benchmark::State& state) {
     state.SkipWithError("could not build the init model");
     return;
   }
+  if (kernels != nullptr && !policy.UseKernels(kernels).ok()) {
+    state.SkipWithError("the CPU cannot run these kernels");
+    return;
+  }
+  state.SetLabel(policy.kernels());
   const LatticeGraph graph(n, model.network().k);
   for (auto _ : state) {
     if (!policy.Forward(graph.input).ok()) {
@@ -93,6 +99,8 @@ void BM_PolicyForward(benchmark::State& state) {
       benchmark::Counter::kIs1000);
   state.counters["arena_MiB"] = double(policy.arena_used_bytes()) / (1 << 20);
 }
+
+void BM_PolicyForward(benchmark::State& state) { PolicyForward(state, nullptr); }
 BENCHMARK(BM_PolicyForward)
     ->Arg(50)   // a young graph
     ->Arg(100)
@@ -100,7 +108,22 @@ BENCHMARK(BM_PolicyForward)
     ->Arg(360)  // the training padding, the published worst case
     ->Unit(benchmark::kMillisecond);
 
-// The network's dense shapes through our GEMM kernel, 368 node columns.
+// The published worst case on each kernel set this build holds, in one run
+// (BM_PolicyForwardKernels/NAME/360; skipped where the CPU lacks the set).
+const bool kPerKernelForward = [] {
+  for (const internal::DenseKernels* k : internal::CompiledDenseKernels()) {
+    const char* name = k->name;
+    benchmark::RegisterBenchmark(
+        (std::string("BM_PolicyForwardKernels/") + name).c_str(),
+        [name](benchmark::State& state) { PolicyForward(state, name); })
+        ->Arg(360)
+        ->Unit(benchmark::kMillisecond);
+  }
+  return true;
+}();
+
+// The network's dense shapes through our GEMM kernel (the set Init() would
+// choose), 368 node columns.
 void BM_Gemm(benchmark::State& state) {
   const int out = int(state.range(0));
   const int in = int(state.range(1));
@@ -110,9 +133,11 @@ void BM_Gemm(benchmark::State& state) {
   std::vector<float> bias(out, 0.1f);
   std::vector<float> x(size_t(in) * ld, 0.5f);
   std::vector<float> y(size_t(out) * ld);
+  const internal::DenseKernels& kernels = internal::BestDenseKernels();
+  state.SetLabel(kernels.name);
   for (auto _ : state) {
-    internal::Gemm({w.data(), in, 1}, bias.data(), out, in, x.data(), ld, cols, y.data(), ld,
-                   internal::GemmOutput::kStore);
+    kernels.gemm({w.data(), in, 1}, bias.data(), out, in, x.data(), ld, cols, y.data(), ld,
+                 internal::GemmOutput::kStore);
     benchmark::DoNotOptimize(y.data());
   }
   state.counters["GFLOP/s"] =

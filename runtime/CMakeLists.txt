@@ -45,9 +45,32 @@ target_link_libraries(ariadne_runtime PUBLIC ariadne::schema)
 target_compile_features(ariadne_runtime PUBLIC cxx_std_20)
 # The runtime is firmware-side: no exceptions, no RTTI.
 target_compile_options(ariadne_runtime PRIVATE -Wall -Wextra -Wpedantic -fno-exceptions -fno-rtti)
-# GCC 12's AVX-512 intrinsic headers trip -Wmaybe-uninitialized on their own
-# _mm512_undefined_ps() (GCC bug 105593); silence it for the kernels only.
-set_source_files_properties(src/dense_kernels.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+
+# The fast kernels, once per instruction set, chosen at Init() from the CPU's
+# features (src/dense_kernels.h): on x86-64 the baseline, AVX2 + FMA and
+# AVX-512 (F, DQ, BW, VL); elsewhere, or with ARIADNE_NATIVE, the build's own
+# target alone. The rest of the runtime is compiled for the baseline.
+if(ARIADNE_NATIVE)
+  set(ARIADNE_KERNEL_SETS native)
+  target_compile_definitions(ariadne_runtime PRIVATE ARIADNE_KERNELS_NATIVE)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(ARIADNE_KERNEL_SETS baseline avx2 avx512)
+  target_compile_definitions(ariadne_runtime PRIVATE ARIADNE_KERNELS_X86)
+else()
+  set(ARIADNE_KERNEL_SETS baseline)
+endif()
+set(ARIADNE_KERNEL_FLAGS_avx2 -mavx2 -mfma)
+set(ARIADNE_KERNEL_FLAGS_avx512 -mavx512f -mavx512dq -mavx512bw -mavx512vl -mavx2 -mfma)
+foreach(set IN LISTS ARIADNE_KERNEL_SETS)
+  add_library(ariadne_kernels_${set} OBJECT src/dense_kernels_target.cc)
+  target_include_directories(ariadne_kernels_${set} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_definitions(ariadne_kernels_${set} PRIVATE ARIADNE_KERNEL_TARGET=${set})
+  # GCC 12's AVX-512 intrinsic headers trip -Wmaybe-uninitialized on their
+  # own _mm512_undefined_ps() (GCC bug 105593).
+  target_compile_options(ariadne_kernels_${set} PRIVATE ${ARIADNE_KERNEL_FLAGS_${set}}
+                         -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized -fno-exceptions -fno-rtti)
+  target_sources(ariadne_runtime PRIVATE $<TARGET_OBJECTS:ariadne_kernels_${set}>)
+endforeach()
 # Exported as ariadne::runtime, the name users link in and out of this tree.
 set_target_properties(ariadne_runtime PROPERTIES EXPORT_NAME runtime)
 

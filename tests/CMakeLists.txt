@@ -46,6 +46,9 @@ target_compile_definitions(ariadne_tests PRIVATE
   ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}"
   ARIADNE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 target_compile_options(ariadne_tests PRIVATE -Wall -Wextra)
+if(ARIADNE_NATIVE)
+  target_compile_definitions(ariadne_tests PRIVATE ARIADNE_TEST_NATIVE_KERNELS)
+endif()
 add_dependencies(ariadne_tests ariadne-eval ariadne-explore ariadne-mapgen ariadne-model ariadne-train)
 gtest_discover_tests(ariadne_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 

@@ -39,3 +39,9 @@ add_executable(ariadne-train main.cc)
 target_link_libraries(ariadne-train PRIVATE ariadne::trainer)
 target_compile_definitions(ariadne-train PRIVATE ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}")
 target_compile_options(ariadne-train PRIVATE -Wall -Wextra)
+# Built for the machine that trains (CMakeLists.txt, ARIADNE_TRAINER_NATIVE):
+# only binaries that link the trainer (ariadne-train, the tests) carry it.
+if(ARIADNE_TRAINER_NATIVE AND NOT ARIADNE_NATIVE)
+  target_compile_options(ariadne_trainer PRIVATE -march=native)
+  target_compile_options(ariadne-train PRIVATE -march=native)
+endif()

@@ -13,13 +13,9 @@
 namespace ariadne {
 namespace {
 
-using internal::Gemm;
 using internal::GemmOutput;
-using internal::LayerNormColumns;
-using internal::NeighbourAttention;
 using internal::PaddedColumns;
 using internal::StridedWeights;
-using internal::Transpose;
 
 constexpr int kMaxEncoderLayers = 16;
 constexpr int kMaxDecoderLayers = 4;
@@ -170,6 +166,19 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   role_ = role;
   max_nodes_ = max_nodes;
   weights_ = weights;
+  kernels_ = &internal::BestDenseKernels();
+  return Status::Ok();
+}
+
+const char* AttentionNetwork::kernels() const { return kernels_ != nullptr ? kernels_->name : ""; }
+
+Status AttentionNetwork::UseKernels(const char* name) {
+  ARIADNE_ENSURE(weights_ != nullptr, kFailedPrecondition, "AttentionNetwork used before Init()");
+  ARIADNE_ENSURE(name != nullptr, kInvalidArgument, "kernel name must not be null");
+  const internal::DenseKernels* kernels = internal::FindDenseKernels(name);
+  ARIADNE_ENSURE(kernels != nullptr, kInvalidArgument,
+                 "no such kernels in this build, or the CPU cannot run them");
+  kernels_ = kernels;
   return Status::Ok();
 }
 
@@ -218,43 +227,43 @@ Status AttentionNetwork::Forward(const GraphInput& in) {
   // Per-head projections: Wq[h] is d x dh, read as weights[c][p] = Wq[h][p][c].
   auto project = [&](const float* weight, const float* x, float* y) {
     for (int h = 0; h < c.heads; ++h) {
-      Gemm({weight + size_t(h) * d * dh, 1, dh}, nullptr, dh, d, x, ld, n,
+      kernels_->gemm({weight + size_t(h) * d * dh, 1, dh}, nullptr, dh, d, x, ld, n,
            y + size_t(h) * dh * ld, ld, GemmOutput::kStore);
     }
   };
   auto feed_forward = [&](const Weights::Layer& layer) {
-    LayerNormColumns(h_, d, ld, n, layer.norm2_weight, layer.norm2_bias, norm_);
-    Gemm({layer.ff0_weight, d, 1}, layer.ff0_bias, c.feed_forward_dim, d, norm_, ld, n, hidden_,
+    kernels_->layer_norm_columns(h_, d, ld, n, layer.norm2_weight, layer.norm2_bias, norm_);
+    kernels_->gemm({layer.ff0_weight, d, 1}, layer.ff0_bias, c.feed_forward_dim, d, norm_, ld, n, hidden_,
          ld, GemmOutput::kStoreRelu);
-    Gemm({layer.ff2_weight, c.feed_forward_dim, 1}, layer.ff2_bias, d, c.feed_forward_dim,
+    kernels_->gemm({layer.ff2_weight, c.feed_forward_dim, 1}, layer.ff2_bias, d, c.feed_forward_dim,
          hidden_, ld, n, h_, ld, GemmOutput::kAccumulate);
   };
 
   for (int l = 0; l < c.encoder_layers; ++l) {
     const Weights::Layer& layer = w.encoder[l];
-    LayerNormColumns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
+    kernels_->layer_norm_columns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
     if (dh == 16) {
       // Node-major straight from the projection: the attention reads rows.
-      internal::ProjectHeadsNodeMajor(layer.w_query, c.heads, d, norm_, ld, n, q_nodes_, d);
-      internal::ProjectHeadsNodeMajor(layer.w_key, c.heads, d, norm_, ld, n, k_nodes_, d);
-      internal::ProjectHeadsNodeMajor(layer.w_value, c.heads, d, norm_, ld, n, v_nodes_, d);
+      kernels_->project_heads_node_major(layer.w_query, c.heads, d, norm_, ld, n, q_nodes_, d);
+      kernels_->project_heads_node_major(layer.w_key, c.heads, d, norm_, ld, n, k_nodes_, d);
+      kernels_->project_heads_node_major(layer.w_value, c.heads, d, norm_, ld, n, v_nodes_, d);
     } else {
       project(layer.w_query, norm_, q_);
       project(layer.w_key, norm_, k_);
       project(layer.w_value, norm_, v_);
-      Transpose(q_, d, n, ld, q_nodes_, d);
-      Transpose(k_, d, n, ld, k_nodes_, d);
-      Transpose(v_, d, n, ld, v_nodes_, d);
+      kernels_->transpose(q_, d, n, ld, q_nodes_, d);
+      kernels_->transpose(k_, d, n, ld, k_nodes_, d);
+      kernels_->transpose(v_, d, n, ld, v_nodes_, d);
     }
     // Attention over each node's neighbour list only (the published edge mask).
     for (int i = 0; i < n; ++i) {
-      NeighbourAttention(q_nodes_ + size_t(i) * d, k_nodes_, v_nodes_, d, c.heads,
+      kernels_->neighbour_attention(q_nodes_ + size_t(i) * d, k_nodes_, v_nodes_, d, c.heads,
                          in.neighbors + size_t(i) * in.neighbor_stride, in.neighbor_counts[i],
                          head_scale, heads_nodes_ + size_t(i) * d);
     }
-    Transpose(heads_nodes_, n, d, d, heads_, ld);
+    kernels_->transpose(heads_nodes_, n, d, d, heads_, ld);
     // w_out is heads x dh x d: weights[e][p] = w_out[p][e] with p = (head, t).
-    Gemm({layer.w_out, 1, d}, nullptr, d, d, heads_, ld, n, h_, ld, GemmOutput::kAccumulate);
+    kernels_->gemm({layer.w_out, 1, d}, nullptr, d, d, heads_, ld, n, h_, ld, GemmOutput::kAccumulate);
     feed_forward(layer);
   }
 
@@ -284,7 +293,7 @@ Status AttentionNetwork::Forward(const GraphInput& in) {
   for (int l = 0; l < c.decoder_layers; ++l) {
     const Weights::Layer& layer = w.decoder[l];
     layer_norm_vector(target, layer.norm1_weight, layer.norm1_bias, normed);
-    LayerNormColumns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
+    kernels_->layer_norm_columns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
     project(layer.w_key, norm_, k_);
     project(layer.w_value, norm_, v_);
     for (int h = 0; h < c.heads; ++h) {

@@ -1,18 +1,61 @@
+// The reference kernels, and the choice of the fast ones
+// (dense_kernels_target.cc) for the CPU at hand.
 #include "dense_kernels.h"
 
 #include <algorithm>
 #include <cmath>
-
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
+#include <cstring>
 
 namespace ariadne::internal {
+
+// Each copy's table, from dense_kernels_target.cc.
+#define ARIADNE_DECLARE_KERNELS(target) \
+  namespace target {                    \
+  extern const DenseKernels kKernels;   \
+  }
+#if defined(ARIADNE_KERNELS_X86)
+ARIADNE_DECLARE_KERNELS(baseline)
+ARIADNE_DECLARE_KERNELS(avx2)
+ARIADNE_DECLARE_KERNELS(avx512)
+#elif defined(ARIADNE_KERNELS_NATIVE)
+ARIADNE_DECLARE_KERNELS(native)
+#else
+ARIADNE_DECLARE_KERNELS(baseline)
+#endif
+#undef ARIADNE_DECLARE_KERNELS
+
 namespace {
 
-constexpr float kLayerNormEps = 1e-5f;
-constexpr int kRowBlock = 8;
-constexpr int kWideColumns = 2 * kColumnBlock;
+
+// Best first.
+const DenseKernels* const kCompiled[] = {
+#if defined(ARIADNE_KERNELS_X86)
+    &avx512::kKernels,
+    &avx2::kKernels,
+    &baseline::kKernels,
+#elif defined(ARIADNE_KERNELS_NATIVE)
+    &native::kKernels,
+#else
+    &baseline::kKernels,
+#endif
+};
+
+bool CpuRuns(const DenseKernels& kernels) {
+#if defined(ARIADNE_KERNELS_X86)
+  // The instruction sets the copies are compiled for (runtime/CMakeLists.txt);
+  // __builtin_cpu_supports also checks that the OS saves the wider registers.
+  if (std::strcmp(kernels.name, "avx512") == 0) {
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+           __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl") &&
+           __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  }
+  if (std::strcmp(kernels.name, "avx2") == 0) {
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  }
+#endif
+  (void)kernels;
+  return true;  // Baseline, or native: built for this machine.
+}
 
 inline float Finish(float acc, GemmOutput mode, float old) {
   switch (mode) {
@@ -26,126 +69,26 @@ inline float Finish(float acc, GemmOutput mode, float old) {
   return acc;
 }
 
-#if defined(__AVX512F__)
-// One register tile: R weight rows by 16 V node columns, accumulated over
-// `in` in R V zmm registers; each weight is broadcast once per step.
-template <int R, int V>
-inline void Tile(StridedWeights w, const float* bias, int o, int in, const float* x, int ld_x,
-                 int c0, float* y, int ld_y, GemmOutput mode) {
-  __m512 acc[R][V];
-  for (int r = 0; r < R; ++r) {
-    for (int v = 0; v < V; ++v) acc[r][v] = _mm512_set1_ps(bias ? bias[o + r] : 0.0f);
-  }
-  const float* wp = w.w + size_t(o) * w.row_stride;
-  for (int p = 0; p < in; ++p) {
-    const float* xr = x + size_t(p) * ld_x + c0;
-    __m512 xv[V];
-    for (int v = 0; v < V; ++v) xv[v] = _mm512_loadu_ps(xr + 16 * v);
-    const float* wc = wp + size_t(p) * w.col_stride;
-    for (int r = 0; r < R; ++r) {
-      const __m512 wv = _mm512_set1_ps(wc[size_t(r) * w.row_stride]);
-      for (int v = 0; v < V; ++v) acc[r][v] = _mm512_fmadd_ps(wv, xv[v], acc[r][v]);
-    }
-  }
-  const __m512 zero = _mm512_setzero_ps();
-  for (int r = 0; r < R; ++r) {
-    float* yr = y + size_t(o + r) * ld_y + c0;
-    for (int v = 0; v < V; ++v) {
-      __m512 out = acc[r][v];
-      if (mode == GemmOutput::kStoreRelu) {
-        out = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(out, zero, _CMP_GT_OQ), out);
-      }
-      if (mode == GemmOutput::kAccumulate) out = _mm512_add_ps(out, _mm512_loadu_ps(yr + 16 * v));
-      _mm512_storeu_ps(yr + 16 * v, out);
-    }
-  }
-}
-#else
-// Portable tile: R weight rows by 16 V node columns.
-template <int R, int V>
-inline void Tile(StridedWeights w, const float* bias, int o, int in, const float* x, int ld_x,
-                 int c0, float* y, int ld_y, GemmOutput mode) {
-  constexpr int kColumns = 16 * V;
-  float acc[R][kColumns];
-  for (int r = 0; r < R; ++r) {
-    for (int c = 0; c < kColumns; ++c) acc[r][c] = bias ? bias[o + r] : 0.0f;
-  }
-  for (int p = 0; p < in; ++p) {
-    const float* xr = x + size_t(p) * ld_x + c0;
-    for (int r = 0; r < R; ++r) {
-      const float wv = w.w[size_t(o + r) * w.row_stride + size_t(p) * w.col_stride];
-      for (int c = 0; c < kColumns; ++c) acc[r][c] += wv * xr[c];
-    }
-  }
-  for (int r = 0; r < R; ++r) {
-    float* yr = y + size_t(o + r) * ld_y + c0;
-    for (int c = 0; c < kColumns; ++c) yr[c] = Finish(acc[r][c], mode, yr[c]);
-  }
-}
-#endif
-
-#if defined(__AVX512F__)
-// exp(x) for x <= 0 on 16 lanes (x = -inf gives 0): 2^n e^r with
-// |r| <= ln2 / 2 and a degree-6 polynomial, about 2 ulp from expf.
-inline __m512 Exp16(__m512 x) {
-  x = _mm512_max_ps(x, _mm512_set1_ps(-87.0f));
-  const __m512 n = _mm512_roundscale_ps(_mm512_mul_ps(x, _mm512_set1_ps(1.44269504f)),
-                                        _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-  __m512 r = _mm512_fnmadd_ps(n, _mm512_set1_ps(0.693359375f), x);
-  r = _mm512_fnmadd_ps(n, _mm512_set1_ps(-2.12194440e-4f), r);
-  __m512 p = _mm512_set1_ps(1.9875691500e-4f);
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.3981999507e-3f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(8.3334519073e-3f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(4.1665795894e-2f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.6666665459e-1f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(5.0000001201e-1f));
-  p = _mm512_fmadd_ps(p, _mm512_mul_ps(r, r), _mm512_add_ps(r, _mm512_set1_ps(1.0f)));
-  return _mm512_scalef_ps(p, n);
-}
-
-// Lane h of the result (h < 8) is the sum of the 16 lanes of p[h]; lanes 8..15
-// hold copies. About 20 shuffles and adds instead of eight full reductions.
-inline __m512 HorizontalSums8(const __m512 p[8]) {
-  // Within each 128-bit chunk: [p0, p1, p0, p1] partial sums, and so on.
-  const __m512 t0 = _mm512_add_ps(_mm512_unpacklo_ps(p[0], p[1]), _mm512_unpackhi_ps(p[0], p[1]));
-  const __m512 t1 = _mm512_add_ps(_mm512_unpacklo_ps(p[2], p[3]), _mm512_unpackhi_ps(p[2], p[3]));
-  const __m512 t2 = _mm512_add_ps(_mm512_unpacklo_ps(p[4], p[5]), _mm512_unpackhi_ps(p[4], p[5]));
-  const __m512 t3 = _mm512_add_ps(_mm512_unpacklo_ps(p[6], p[7]), _mm512_unpackhi_ps(p[6], p[7]));
-  // Each chunk: [p0, p1, p2, p3] (u0) and [p4, p5, p6, p7] (u1), one partial per chunk.
-  const __m512 u0 = _mm512_add_ps(_mm512_shuffle_ps(t0, t1, 0x44), _mm512_shuffle_ps(t0, t1, 0xEE));
-  const __m512 u1 = _mm512_add_ps(_mm512_shuffle_ps(t2, t3, 0x44), _mm512_shuffle_ps(t2, t3, 0xEE));
-  // Chunks: [u0c0 + u0c2, u0c1 + u0c3, u1c0 + u1c2, u1c1 + u1c3].
-  const __m512 w = _mm512_add_ps(_mm512_shuffle_f32x4(u0, u1, 0x88),
-                                 _mm512_shuffle_f32x4(u0, u1, 0xDD));
-  // Adjacent chunks summed: chunk 0 = p0..p3, chunk 2 = p4..p7.
-  const __m512 r = _mm512_add_ps(w, _mm512_shuffle_f32x4(w, w, 0xB1));
-  // Gather chunks 0 and 2 into lanes 0..7.
-  return _mm512_shuffle_f32x4(r, r, 0x88);
-}
-#endif
-
 }  // namespace
 
-void Gemm(StridedWeights w, const float* bias, int out, int in, const float* x, int ld_x,
-          int cols, float* y, int ld_y, GemmOutput mode) {
-  // Tiles cover 32 columns, then 16: the callers' buffers hold
-  // PaddedColumns(cols) columns, so the last tile may run into the padding.
-  const int wide = cols / kWideColumns * kWideColumns;
-  int o = 0;
-  for (; o + kRowBlock <= out; o += kRowBlock) {
-    for (int c = 0; c < wide; c += kWideColumns) {
-      Tile<kRowBlock, 2>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
-    }
-    for (int c = wide; c < cols; c += kColumnBlock) {
-      Tile<kRowBlock, 1>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
-    }
+std::span<const DenseKernels* const> CompiledDenseKernels() { return kCompiled; }
+
+const DenseKernels* FindDenseKernels(const char* name) {
+  for (const DenseKernels* k : kCompiled) {
+    if (std::strcmp(k->name, name) == 0) return CpuRuns(*k) ? k : nullptr;
   }
-  for (; o < out; ++o) {
-    for (int c = 0; c < wide; c += kWideColumns) Tile<1, 2>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
-    for (int c = wide; c < cols; c += kColumnBlock) {
-      Tile<1, 1>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
+  return nullptr;
+}
+
+const DenseKernels& BestDenseKernels() {
+  // Chosen once; a function-local static is thread-safe and costs nothing after.
+  static const DenseKernels* const best = [] {
+    for (const DenseKernels* k : kCompiled) {
+      if (CpuRuns(*k)) return k;
     }
-  }
+    return kCompiled[std::size(kCompiled) - 1];
+  }();
+  return *best;
 }
 
 void GemmReference(StridedWeights w, const float* bias, int out, int in, const float* x,
@@ -163,41 +106,6 @@ void GemmReference(StridedWeights w, const float* bias, int out, int in, const f
   }
 }
 
-void ProjectHeadsNodeMajor(const float* w, int heads, int in, const float* x, int ld_x, int cols,
-                           float* y, int ld_y) {
-  const int padded = PaddedColumns(cols);
-#if defined(__AVX512F__)
-  if (heads % 4 == 0) {
-    // Tiles of 4 heads by 4 nodes in 16 zmm accumulators; one head's 16
-    // weights for input p are one vector.
-    for (int h0 = 0; h0 < heads; h0 += 4) {
-      for (int c0 = 0; c0 < padded; c0 += 4) {
-        __m512 acc[4][4];
-        for (auto& row : acc) {
-          for (__m512& a : row) a = _mm512_setzero_ps();
-        }
-        for (int p = 0; p < in; ++p) {
-          __m512 wv[4];
-          for (int h = 0; h < 4; ++h) wv[h] = _mm512_loadu_ps(w + (size_t(h0 + h) * in + p) * 16);
-          const float* xr = x + size_t(p) * ld_x + c0;
-          for (int c = 0; c < 4; ++c) {
-            const __m512 xv = _mm512_set1_ps(xr[c]);
-            for (int h = 0; h < 4; ++h) acc[c][h] = _mm512_fmadd_ps(wv[h], xv, acc[c][h]);
-          }
-        }
-        for (int c = 0; c < 4; ++c) {
-          for (int h = 0; h < 4; ++h) {
-            _mm512_storeu_ps(y + size_t(c0 + c) * ld_y + (h0 + h) * 16, acc[c][h]);
-          }
-        }
-      }
-    }
-    return;
-  }
-#endif
-  ProjectHeadsNodeMajorReference(w, heads, in, x, ld_x, padded, y, ld_y);
-}
-
 void ProjectHeadsNodeMajorReference(const float* w, int heads, int in, const float* x, int ld_x,
                                     int cols, float* y, int ld_y) {
   for (int c = 0; c < cols; ++c) {
@@ -207,34 +115,6 @@ void ProjectHeadsNodeMajorReference(const float* w, int heads, int in, const flo
         for (int p = 0; p < in; ++p) acc += double(w[(size_t(h) * in + p) * 16 + t]) * x[size_t(p) * ld_x + c];
         y[size_t(c) * ld_y + h * 16 + t] = float(acc);
       }
-    }
-  }
-}
-
-void LayerNormColumns(const float* x, int rows, int ld, int cols, const float* gamma,
-                      const float* beta, float* y) {
-  const int padded = PaddedColumns(cols);
-  for (int c0 = 0; c0 < padded; c0 += kColumnBlock) {
-    float mean[kColumnBlock] = {};
-    float var[kColumnBlock] = {};
-    for (int r = 0; r < rows; ++r) {
-      const float* xr = x + size_t(r) * ld + c0;
-      for (int c = 0; c < kColumnBlock; ++c) mean[c] += xr[c];
-    }
-    for (int c = 0; c < kColumnBlock; ++c) mean[c] /= float(rows);
-    for (int r = 0; r < rows; ++r) {
-      const float* xr = x + size_t(r) * ld + c0;
-      for (int c = 0; c < kColumnBlock; ++c) {
-        const float d = xr[c] - mean[c];
-        var[c] += d * d;
-      }
-    }
-    float inv[kColumnBlock];
-    for (int c = 0; c < kColumnBlock; ++c) inv[c] = 1.0f / std::sqrt(var[c] / float(rows) + kLayerNormEps);
-    for (int r = 0; r < rows; ++r) {
-      const float* xr = x + size_t(r) * ld + c0;
-      float* yr = y + size_t(r) * ld + c0;
-      for (int c = 0; c < kColumnBlock; ++c) yr[c] = (xr[c] - mean[c]) * inv[c] * gamma[r] + beta[r];
     }
   }
 }
@@ -255,75 +135,6 @@ void LayerNormColumnsReference(const float* x, int rows, int ld, int cols, const
       y[size_t(r) * ld + c] = float((x[size_t(r) * ld + c] - mean) * inv * gamma[r] + beta[r]);
     }
   }
-}
-
-void Transpose(const float* x, int rows, int cols, int ld_x, float* y, int ld_y) {
-  constexpr int kTile = 16;
-  for (int r0 = 0; r0 < rows; r0 += kTile) {
-    const int r1 = r0 + kTile < rows ? r0 + kTile : rows;
-    for (int c0 = 0; c0 < cols; c0 += kTile) {
-      const int c1 = c0 + kTile < cols ? c0 + kTile : cols;
-#if defined(__AVX512F__)
-      if (r1 - r0 == kTile && c1 - c0 == kTile) {
-        // Gather one source column per output row: 16 strided loads become
-        // one 16-lane gather.
-        const __m512i offsets = _mm512_mullo_epi32(
-            _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
-            _mm512_set1_epi32(ld_x));
-        for (int c = c0; c < c1; ++c) {
-          const __m512 column = _mm512_i32gather_ps(offsets, x + size_t(r0) * ld_x + c, 4);
-          _mm512_storeu_ps(y + size_t(c) * ld_y + r0, column);
-        }
-        continue;
-      }
-#endif
-      for (int r = r0; r < r1; ++r) {
-        for (int c = c0; c < c1; ++c) y[size_t(c) * ld_y + r] = x[size_t(r) * ld_x + c];
-      }
-    }
-  }
-}
-
-void NeighbourAttention(const float* query, const float* keys, const float* values, int d,
-                        int heads, const int32_t* list, int count, float scale, float* out) {
-#if defined(__AVX512F__)
-  if (d == 128 && heads == 8) {
-    // Eight heads of 16: the eight dot products with one neighbour are reduced
-    // together, then the softmax runs on the eight heads at once.
-    __m512 q[8];
-    for (int h = 0; h < 8; ++h) q[h] = _mm512_loadu_ps(query + h * 16);
-    alignas(64) float scores[256][16];
-    __m512 top = _mm512_set1_ps(-INFINITY);
-    for (int j = 0; j < count; ++j) {
-      const float* k = keys + size_t(list[j]) * d;
-      __m512 p[8];
-      for (int h = 0; h < 8; ++h) p[h] = _mm512_mul_ps(q[h], _mm512_loadu_ps(k + h * 16));
-      const __m512 s = _mm512_mul_ps(_mm512_set1_ps(scale), HorizontalSums8(p));
-      _mm512_store_ps(scores[j], s);
-      top = _mm512_max_ps(top, s);
-    }
-    __m512 sum = _mm512_setzero_ps();
-    for (int j = 0; j < count; ++j) {
-      const __m512 e = Exp16(_mm512_sub_ps(_mm512_load_ps(scores[j]), top));
-      _mm512_store_ps(scores[j], e);
-      sum = _mm512_add_ps(sum, e);
-    }
-    alignas(64) float inv[16];
-    _mm512_store_ps(inv, _mm512_div_ps(_mm512_set1_ps(1.0f), sum));
-    __m512 acc[8];
-    for (int h = 0; h < 8; ++h) acc[h] = _mm512_setzero_ps();
-    for (int j = 0; j < count; ++j) {
-      const float* v = values + size_t(list[j]) * d;
-      for (int h = 0; h < 8; ++h) {
-        acc[h] = _mm512_fmadd_ps(_mm512_set1_ps(scores[j][h] * inv[h]),
-                                 _mm512_loadu_ps(v + h * 16), acc[h]);
-      }
-    }
-    for (int h = 0; h < 8; ++h) _mm512_storeu_ps(out + h * 16, acc[h]);
-    return;
-  }
-#endif
-  NeighbourAttentionReference(query, keys, values, d, heads, list, count, scale, out);
 }
 
 void NeighbourAttentionReference(const float* query, const float* keys, const float* values,

@@ -3,16 +3,25 @@
 // kColumnBlock), so every kernel vectorises over nodes and reads the
 // PyTorch-layout weights in place through a (row, column) stride pair.
 // Private to the runtime; tests/runtime/dense_kernels_test.cc checks each fast
-// kernel against its reference.
+// kernel of every instruction set against its reference.
+//
+// The fast kernels are compiled once per instruction set (baseline x86-64,
+// AVX2 + FMA, AVX-512 on x86-64; the build's own target elsewhere, or with
+// ARIADNE_NATIVE) and reached through a DenseKernels table: an
+// AttentionNetwork takes BestDenseKernels() at Init(), which reads the CPU's
+// features once.
 #ifndef ARIADNE_SRC_DENSE_KERNELS_H_
 #define ARIADNE_SRC_DENSE_KERNELS_H_
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 namespace ariadne::internal {
 
 inline constexpr int kColumnBlock = 16;
+
+inline constexpr float kLayerNormEps = 1e-5f;  // As torch.nn.LayerNorm.
 
 inline int PaddedColumns(int n) { return (n + kColumnBlock - 1) / kColumnBlock * kColumnBlock; }
 
@@ -27,8 +36,6 @@ enum class GemmOutput { kStore, kStoreRelu, kAccumulate };
 
 // Y[o][c] (op)= sum_p W[o][p] * X[p][c] (+ bias[o]) for o < out, c < cols.
 // X is in x ld_x, Y is out x ld_y; `bias` may be null. kAccumulate adds to Y.
-void Gemm(StridedWeights w, const float* bias, int out, int in, const float* x, int ld_x,
-          int cols, float* y, int ld_y, GemmOutput mode);
 void GemmReference(StridedWeights w, const float* bias, int out, int in, const float* x,
                    int ld_x, int cols, float* y, int ld_y, GemmOutput mode);
 
@@ -36,15 +43,11 @@ void GemmReference(StridedWeights w, const float* bias, int out, int in, const f
 // y[c][h * 16 + t] = sum_p w[h][p][t] * x[p][c] for every column c < PaddedColumns(cols)
 // and head h < heads; w is heads x in x 16 (the published w_query layout), x
 // is in x ld_x feature-major, y has ld_y >= 16 heads floats a row.
-void ProjectHeadsNodeMajor(const float* w, int heads, int in, const float* x, int ld_x, int cols,
-                           float* y, int ld_y);
 void ProjectHeadsNodeMajorReference(const float* w, int heads, int in, const float* x, int ld_x,
                                     int cols, float* y, int ld_y);
 
 // LayerNorm of every column over its `rows` features (eps 1e-5, biased
 // variance, as torch.nn.LayerNorm); x and y may not alias.
-void LayerNormColumns(const float* x, int rows, int ld, int cols, const float* gamma,
-                      const float* beta, float* y);
 void LayerNormColumnsReference(const float* x, int rows, int ld, int cols, const float* gamma,
                                const float* beta, float* y);
 
@@ -52,14 +55,29 @@ void LayerNormColumnsReference(const float* x, int rows, int ld, int cols, const
 // node indices, at most 255): for each head, softmax(scale * q . k_j) over the
 // list, then the weighted sum of the v_j. `keys` and `values` are node-major
 // (d floats a row); `query` and `out` are the node's d floats.
-void NeighbourAttention(const float* query, const float* keys, const float* values, int d,
-                        int heads, const int32_t* list, int count, float scale, float* out);
 void NeighbourAttentionReference(const float* query, const float* keys, const float* values,
                                  int d, int heads, const int32_t* list, int count, float scale,
                                  float* out);
 
-// y[c][r] = x[r][c]: feature-major (rows x ld_x) to node-major (cols x rows) and back.
-void Transpose(const float* x, int rows, int cols, int ld_x, float* y, int ld_y);
+// The fast kernels of one instruction set; each entry computes what the
+// reference of the same name computes (within float rounding), and
+// `transpose` does y[c][r] = x[r][c]: feature-major (rows x ld_x) to
+// node-major (cols x rows) and back.
+struct DenseKernels {
+  const char* name;  // "baseline", "avx2", "avx512" or "native".
+  decltype(&GemmReference) gemm;
+  decltype(&ProjectHeadsNodeMajorReference) project_heads_node_major;
+  decltype(&LayerNormColumnsReference) layer_norm_columns;
+  decltype(&NeighbourAttentionReference) neighbour_attention;
+  void (*transpose)(const float* x, int rows, int cols, int ld_x, float* y, int ld_y);
+};
+
+// Every set this build holds, best first (the CPU may not run all of them).
+std::span<const DenseKernels* const> CompiledDenseKernels();
+// The set called `name` if this build holds it and the CPU runs it; else null.
+const DenseKernels* FindDenseKernels(const char* name);
+// The best set the CPU runs, chosen on the first call.
+const DenseKernels& BestDenseKernels();
 
 }  // namespace ariadne::internal
 

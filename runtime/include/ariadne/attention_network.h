@@ -24,6 +24,9 @@
 #include "ariadne/status.h"
 
 namespace ariadne {
+namespace internal {
+struct DenseKernels;
+}  // namespace internal
 
 // A graph observation as the builder lays it out.
 struct GraphInput {
@@ -76,8 +79,18 @@ class AttentionNetwork {
   const NetworkConfig& config() const { return config_; }
   size_t arena_used_bytes() const { return arena_used_; }
 
+  // The instruction set of the kernels Init() chose from the CPU's features:
+  // "baseline", "avx2" or "avx512" on x86-64, "native" in a -march=native
+  // build, "baseline" elsewhere. Empty before Init().
+  const char* kernels() const;
+  // Runs on the kernels of `name` instead (benchmarks, or ruling out a
+  // vector unit on a robot); after Init(). kInvalidArgument when this build
+  // has no such kernels or the CPU cannot run them; the choice is kept then.
+  Status UseKernels(const char* name);
+
  private:
   struct Weights;
+  const internal::DenseKernels* kernels_ = nullptr;
   Weights* weights_ = nullptr;  // In the arena; null until Init() succeeds.
   NetworkConfig config_;
   NetworkRole role_ = NetworkRole::kPolicy;

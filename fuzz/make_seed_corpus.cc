@@ -85,7 +85,8 @@ bool MapSeeds(const fs::path& dir, std::string* error) {
     }
   }
   ariadne::sim::GroundTruth truth;
-  return ariadne::sim::MakeGroundTruth(kWidth, kHeight, cells, {12, 12}, "room", &truth, error) &&
+  fs::create_directories(dir);
+  return ariadne::sim::MakeGroundTruth(kWidth, kHeight, cells, {20, 12}, "room", &truth, error) &&
          ariadne::sim::SaveDungeonMap(truth, (dir / "room.png").string(), error);
 }
 

@@ -45,6 +45,12 @@ target_link_libraries(ariadne_runtime PUBLIC ariadne::schema)
 target_compile_features(ariadne_runtime PUBLIC cxx_std_20)
 # The runtime is firmware-side: no exceptions, no RTTI.
 target_compile_options(ariadne_runtime PRIVATE -Wall -Wextra -Wpedantic -fno-exceptions -fno-rtti)
+# GCC writes each object's call graph with frame sizes beside it (.ci), which
+# tests/runtime/budgets_test.cc adds up along Planner::Plan.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(ARIADNE_RUNTIME_CALLGRAPH -fcallgraph-info=su)
+  target_compile_options(ariadne_runtime PRIVATE ${ARIADNE_RUNTIME_CALLGRAPH})
+endif()
 
 # The fast kernels, once per instruction set, chosen at Init() from the CPU's
 # features (src/dense_kernels.h): on x86-64 the baseline, AVX2 + FMA and
@@ -68,7 +74,8 @@ foreach(set IN LISTS ARIADNE_KERNEL_SETS)
   # GCC 12's AVX-512 intrinsic headers trip -Wmaybe-uninitialized on their
   # own _mm512_undefined_ps() (GCC bug 105593).
   target_compile_options(ariadne_kernels_${set} PRIVATE ${ARIADNE_KERNEL_FLAGS_${set}}
-                         -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized -fno-exceptions -fno-rtti)
+                         -Wall -Wextra -Wpedantic -Wno-maybe-uninitialized -fno-exceptions -fno-rtti
+                         ${ARIADNE_RUNTIME_CALLGRAPH})
   target_sources(ariadne_runtime PRIVATE $<TARGET_OBJECTS:ariadne_kernels_${set}>)
 endforeach()
 # Exported as ariadne::runtime, the name users link in and out of this tree.

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(ariadne_tests
   runtime/attention_network_test.cc
+  runtime/budgets_test.cc
   runtime/dense_kernels_test.cc
   runtime/graph_search_test.cc
   runtime/grid_view_test.cc
@@ -49,6 +50,13 @@ target_compile_options(ariadne_tests PRIVATE -Wall -Wextra)
 if(ARIADNE_NATIVE)
   target_compile_definitions(ariadne_tests PRIVATE ARIADNE_TEST_NATIVE_KERNELS)
 endif()
+# The stack pin holds for the build it was measured on (budgets_test.cc).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release" AND
+   NOT ARIADNE_NATIVE AND NOT ARIADNE_SANITIZE AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64")
+  target_compile_definitions(ariadne_tests PRIVATE ARIADNE_STACK_PIN_BUILD)
+endif()
+target_compile_definitions(ariadne_tests PRIVATE
+  ARIADNE_RUNTIME_OBJECT_DIR="${PROJECT_BINARY_DIR}/runtime/CMakeFiles")
 add_dependencies(ariadne_tests ariadne-eval ariadne-explore ariadne-mapgen ariadne-model ariadne-train)
 gtest_discover_tests(ariadne_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 

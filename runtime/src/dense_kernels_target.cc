@@ -7,7 +7,7 @@
 // set, which is why this file uses builtins, not <algorithm> or <cmath>.
 #include "dense_kernels.h"
 
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>
 #endif
 
@@ -18,11 +18,20 @@
 namespace ariadne::internal::ARIADNE_KERNEL_TARGET {
 namespace {
 
+// A tile of kRowBlock weight rows by kWideTiles x 16 node columns: 16 zmm
+// accumulators with AVX-512, 8 of the 16 ymm registers with AVX2; the
+// portable tile's size is the one that measured fastest.
+#if defined(__AVX2__) && defined(__FMA__) && !defined(__AVX512F__)
+constexpr int kRowBlock = 4;
+constexpr int kWideTiles = 1;
+#else
 constexpr int kRowBlock = 8;
+constexpr int kWideTiles = 2;
+#endif
 
 // PaddedColumns() with internal linkage (see the top).
 inline int Padded(int n) { return (n + kColumnBlock - 1) / kColumnBlock * kColumnBlock; }
-constexpr int kWideColumns = 2 * kColumnBlock;
+constexpr int kWideColumns = kWideTiles * kColumnBlock;
 
 // A copy of dense_kernels.cc's, with internal linkage (see the top).
 inline float Finish(float acc, GemmOutput mode, float old) {
@@ -68,6 +77,38 @@ inline void Tile(StridedWeights w, const float* bias, int o, int in, const float
       }
       if (mode == GemmOutput::kAccumulate) out = _mm512_add_ps(out, _mm512_loadu_ps(yr + 16 * v));
       _mm512_storeu_ps(yr + 16 * v, out);
+    }
+  }
+}
+#elif defined(__AVX2__) && defined(__FMA__)
+// One register tile: R weight rows by 16 V node columns in R 2V ymm registers.
+template <int R, int V>
+inline void Tile(StridedWeights w, const float* bias, int o, int in, const float* x, int ld_x,
+                 int c0, float* y, int ld_y, GemmOutput mode) {
+  constexpr int kVectors = 2 * V;
+  __m256 acc[R][kVectors];
+  for (int r = 0; r < R; ++r) {
+    for (int v = 0; v < kVectors; ++v) acc[r][v] = _mm256_set1_ps(bias ? bias[o + r] : 0.0f);
+  }
+  const float* wp = w.w + size_t(o) * w.row_stride;
+  for (int p = 0; p < in; ++p) {
+    const float* xr = x + size_t(p) * ld_x + c0;
+    __m256 xv[kVectors];
+    for (int v = 0; v < kVectors; ++v) xv[v] = _mm256_loadu_ps(xr + 8 * v);
+    const float* wc = wp + size_t(p) * w.col_stride;
+    for (int r = 0; r < R; ++r) {
+      const __m256 wv = _mm256_set1_ps(wc[size_t(r) * w.row_stride]);
+      for (int v = 0; v < kVectors; ++v) acc[r][v] = _mm256_fmadd_ps(wv, xv[v], acc[r][v]);
+    }
+  }
+  const __m256 zero = _mm256_setzero_ps();
+  for (int r = 0; r < R; ++r) {
+    float* yr = y + size_t(o + r) * ld_y + c0;
+    for (int v = 0; v < kVectors; ++v) {
+      __m256 out = acc[r][v];
+      if (mode == GemmOutput::kStoreRelu) out = _mm256_max_ps(out, zero);
+      if (mode == GemmOutput::kAccumulate) out = _mm256_add_ps(out, _mm256_loadu_ps(yr + 8 * v));
+      _mm256_storeu_ps(yr + 8 * v, out);
     }
   }
 }
@@ -145,14 +186,16 @@ void Gemm(StridedWeights w, const float* bias, int out, int in, const float* x, 
   int o = 0;
   for (; o + kRowBlock <= out; o += kRowBlock) {
     for (int c = 0; c < wide; c += kWideColumns) {
-      Tile<kRowBlock, 2>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
+      Tile<kRowBlock, kWideTiles>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
     }
     for (int c = wide; c < cols; c += kColumnBlock) {
       Tile<kRowBlock, 1>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
     }
   }
   for (; o < out; ++o) {
-    for (int c = 0; c < wide; c += kWideColumns) Tile<1, 2>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
+    for (int c = 0; c < wide; c += kWideColumns) {
+      Tile<1, kWideTiles>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
+    }
     for (int c = wide; c < cols; c += kColumnBlock) {
       Tile<1, 1>(w, bias, o, in, x, ld_x, c, y, ld_y, mode);
     }
@@ -190,8 +233,51 @@ void ProjectHeadsNodeMajor(const float* w, int heads, int in, const float* x, in
     }
     return;
   }
+#elif defined(__AVX2__) && defined(__FMA__)
+  // Tiles of one head by 4 nodes in 8 ymm accumulators; one head's 16
+  // weights for input p are two vectors.
+  for (int h = 0; h < heads; ++h) {
+    for (int c0 = 0; c0 < padded; c0 += 4) {
+      __m256 acc[4][2];
+      for (auto& node : acc) node[0] = node[1] = _mm256_setzero_ps();
+      for (int p = 0; p < in; ++p) {
+        const float* wp = w + (size_t(h) * in + p) * 16;
+        const __m256 w0 = _mm256_loadu_ps(wp);
+        const __m256 w1 = _mm256_loadu_ps(wp + 8);
+        const float* xr = x + size_t(p) * ld_x + c0;
+        for (int c = 0; c < 4; ++c) {
+          const __m256 xv = _mm256_set1_ps(xr[c]);
+          acc[c][0] = _mm256_fmadd_ps(w0, xv, acc[c][0]);
+          acc[c][1] = _mm256_fmadd_ps(w1, xv, acc[c][1]);
+        }
+      }
+      for (int c = 0; c < 4; ++c) {
+        float* yc = y + size_t(c0 + c) * ld_y + h * 16;
+        _mm256_storeu_ps(yc, acc[c][0]);
+        _mm256_storeu_ps(yc + 8, acc[c][1]);
+      }
+    }
+  }
+  return;
 #endif
-  ProjectHeadsNodeMajorReference(w, heads, in, x, ld_x, padded, y, ld_y);
+  // Portable: tiles of 4 nodes by one head's 16 outputs, which the compiler
+  // vectorises over the 16.
+  for (int h = 0; h < heads; ++h) {
+    for (int c0 = 0; c0 < padded; c0 += 4) {
+      float acc[4][16] = {};
+      for (int p = 0; p < in; ++p) {
+        const float* wp = w + (size_t(h) * in + p) * 16;
+        const float* xr = x + size_t(p) * ld_x + c0;
+        for (int c = 0; c < 4; ++c) {
+          const float xv = xr[c];
+          for (int t = 0; t < 16; ++t) acc[c][t] += wp[t] * xv;
+        }
+      }
+      for (int c = 0; c < 4; ++c) {
+        for (int t = 0; t < 16; ++t) y[size_t(c0 + c) * ld_y + h * 16 + t] = acc[c][t];
+      }
+    }
+  }
 }
 
 void LayerNormColumns(const float* x, int rows, int ld, int cols, const float* gamma,
@@ -254,36 +340,40 @@ void NeighbourAttention(const float* query, const float* keys, const float* valu
 #if defined(__AVX512F__)
   if (d == 128 && heads == 8) {
     // Eight heads of 16: the eight dot products with one neighbour are reduced
-    // together, then the softmax runs on the eight heads at once.
+    // together, then the softmax runs on the eight heads at once, online (a
+    // running maximum rescales what is summed so far), so that no score is
+    // kept: the stack holds registers' worth, not a list's.
     __m512 q[8];
     for (int h = 0; h < 8; ++h) q[h] = _mm512_loadu_ps(query + h * 16);
-    alignas(64) float scores[256][16];
     __m512 top = _mm512_set1_ps(-__builtin_inff());
+    __m512 sum = _mm512_setzero_ps();
+    __m512 acc[8];
+    for (int h = 0; h < 8; ++h) acc[h] = _mm512_setzero_ps();
+    alignas(64) float rescale[16];
+    alignas(64) float weight[16];
     for (int j = 0; j < count; ++j) {
       const float* k = keys + size_t(list[j]) * d;
       __m512 p[8];
       for (int h = 0; h < 8; ++h) p[h] = _mm512_mul_ps(q[h], _mm512_loadu_ps(k + h * 16));
       const __m512 s = _mm512_mul_ps(_mm512_set1_ps(scale), HorizontalSums8(p));
-      _mm512_store_ps(scores[j], s);
-      top = _mm512_max_ps(top, s);
-    }
-    __m512 sum = _mm512_setzero_ps();
-    for (int j = 0; j < count; ++j) {
-      const __m512 e = Exp16(_mm512_sub_ps(_mm512_load_ps(scores[j]), top));
-      _mm512_store_ps(scores[j], e);
-      sum = _mm512_add_ps(sum, e);
+      const __m512 next_top = _mm512_max_ps(top, s);
+      // exp(-inf) on the first neighbour: Exp16 clamps it to about 1e-38,
+      // which multiplies sums of 0.
+      const __m512 r = Exp16(_mm512_sub_ps(top, next_top));
+      const __m512 e = Exp16(_mm512_sub_ps(s, next_top));
+      sum = _mm512_fmadd_ps(sum, r, e);
+      top = next_top;
+      _mm512_store_ps(rescale, r);
+      _mm512_store_ps(weight, e);
+      const float* v = values + size_t(list[j]) * d;
+      for (int h = 0; h < 8; ++h) {
+        acc[h] = _mm512_fmadd_ps(_mm512_set1_ps(weight[h]), _mm512_loadu_ps(v + h * 16),
+                                 _mm512_mul_ps(acc[h], _mm512_set1_ps(rescale[h])));
+      }
     }
     alignas(64) float inv[16];
     _mm512_store_ps(inv, _mm512_div_ps(_mm512_set1_ps(1.0f), sum));
-    __m512 acc[8];
-    for (int h = 0; h < 8; ++h) acc[h] = _mm512_setzero_ps();
-    for (int j = 0; j < count; ++j) {
-      const float* v = values + size_t(list[j]) * d;
-      for (int h = 0; h < 8; ++h) {
-        acc[h] = _mm512_fmadd_ps(_mm512_set1_ps(scores[j][h] * inv[h]),
-                                 _mm512_loadu_ps(v + h * 16), acc[h]);
-      }
-    }
+    for (int h = 0; h < 8; ++h) acc[h] = _mm512_mul_ps(acc[h], _mm512_set1_ps(inv[h]));
     for (int h = 0; h < 8; ++h) _mm512_storeu_ps(out + h * 16, acc[h]);
     return;
   }

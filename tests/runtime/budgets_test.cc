@@ -28,8 +28,8 @@ namespace ariadne {
 namespace {
 
 // Measured 2026-12-16 on the portable x86-64 build (GCC 12, Release).
-constexpr size_t kPublishedArenaBytes = 0;
-constexpr int64_t kPlanStackBytes = 0;
+constexpr size_t kPublishedArenaBytes = 7445056;
+constexpr int64_t kPlanStackBytes = 3664;
 constexpr double kTolerance = 0.03;
 
 void ExpectWithinPin(double value, double pin, const char* what) {
@@ -59,7 +59,7 @@ TEST(BudgetsTest, PlannerArenaAtThePublishedSizes) {
 struct CallGraph {
   std::map<std::string, int64_t> frame;    // Mangled name -> frame bytes.
   std::map<std::string, std::string> label;  // Mangled name -> readable name.
-  std::set<std::string> dynamic;            // Frames of dynamic size (alloca, VLAs).
+  std::set<std::string> dynamic;            // Frames of unbounded size (alloca, VLAs).
   std::map<std::string, std::vector<std::string>> calls;
   std::set<std::string> kernels;            // Functions of dense_kernels_target.cc.
 };
@@ -79,7 +79,8 @@ CallGraph ReadCallGraphs(const std::filesystem::path& dir) {
       if (std::regex_search(line, m, node)) {
         g.frame[m[1]] = std::max<int64_t>(g.frame[m[1]], std::stoll(m[3]));
         g.label[m[1]] = m[2];
-        if (m[4].str().find("dynamic") != std::string::npos) g.dynamic.insert(m[1]);
+        // "dynamic,bounded" (a realigned frame) has a bound; "dynamic" alone has none.
+        if (m[4].str() == "dynamic") g.dynamic.insert(m[1]);
         if (kernel_file) g.kernels.insert(m[1]);
       } else if (std::regex_search(line, m, edge)) {
         g.calls[m[1]].push_back(m[2]);
@@ -122,7 +123,7 @@ TEST(BudgetsTest, DeepestStackOfAPlanCall) {
   const std::string plan = "_ZN7ariadne7Planner4PlanEPNS_10PlanResultE";
   ASSERT_TRUE(g.frame.count(plan)) << "Planner::Plan is not in the call graph";
   ASSERT_FALSE(g.kernels.empty()) << "no kernel in the call graph";
-  for (const std::string& fn : g.dynamic) ADD_FAILURE() << g.label.at(fn) << ": dynamic frame";
+  for (const std::string& fn : g.dynamic) ADD_FAILURE() << g.label.at(fn) << ": frame of unbounded size";
   std::map<std::string, int64_t> memo;
   std::set<std::string> on_path;
   std::map<std::string, std::string> next;

@@ -61,11 +61,16 @@ add_dependencies(ariadne_tests ariadne-eval ariadne-explore ariadne-mapgen ariad
 gtest_discover_tests(ariadne_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 # Replaces the global operator new to count allocations, so it is a binary of its own.
-add_executable(ariadne_allocation_tests runtime/allocation_test.cc)
-target_include_directories(ariadne_allocation_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(ariadne_allocation_tests PRIVATE ariadne::tools_common GTest::gtest GTest::gtest_main)
-target_compile_options(ariadne_allocation_tests PRIVATE -Wall -Wextra)
-gtest_discover_tests(ariadne_allocation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+# It interposes malloc as AddressSanitizer does, and the two cannot share a
+# process: a sanitizer build leaves it out (the plain build runs it).
+if(NOT ARIADNE_SANITIZE)
+  add_executable(ariadne_allocation_tests runtime/allocation_test.cc)
+  target_include_directories(ariadne_allocation_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(ariadne_allocation_tests PRIVATE ariadne::tools_common GTest::gtest
+                                                         GTest::gtest_main)
+  target_compile_options(ariadne_allocation_tests PRIVATE -Wall -Wextra)
+  gtest_discover_tests(ariadne_allocation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+endif()
 
 # A model file for the tests that read one: the published initialisation
 # (untrained), written at test time.

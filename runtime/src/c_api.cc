@@ -1,8 +1,10 @@
 #include "ariadne/ariadne.h"
 
 #include <cstdint>
+#include <cstring>
 #include <new>
 #include <span>
+#include <type_traits>
 
 #include "arena.h"
 #include "ariadne/cell_values.h"
@@ -68,15 +70,19 @@ Status ToConfig(const ariadne_config* config, PlannerConfig* out) {
 
 Status ToGridView(const ariadne_grid* grid, GridView* out) {
   ARIADNE_ENSURE(grid != nullptr, kInvalidArgument, "grid is null");
-  // Checked before the cast: CellEncoding is 8 bits wide and would wrap.
-  ARIADNE_ENSURE(
-      grid->encoding == ARIADNE_CELLS_PUBLISHED || grid->encoding == ARIADNE_CELLS_ROS_OCCUPANCY,
-      kInvalidArgument, "grid cell encoding is not a known encoding");
+  // A C caller may store any int in the enum field, which C++ may not load
+  // as the enum (UBSan: invalid enum load): it is read as its integer, and
+  // checked before the cast, as CellEncoding is 8 bits wide and would wrap.
+  std::underlying_type_t<ariadne_cell_encoding> encoding;
+  static_assert(sizeof encoding == sizeof grid->encoding);
+  std::memcpy(&encoding, &grid->encoding, sizeof encoding);
+  ARIADNE_ENSURE(encoding == ARIADNE_CELLS_PUBLISHED || encoding == ARIADNE_CELLS_ROS_OCCUPANCY,
+                 kInvalidArgument, "grid cell encoding is not a known encoding");
   *out = {grid->cells,
           grid->width,
           grid->height,
           grid->stride,
-          CellEncoding(grid->encoding),
+          CellEncoding(encoding),
           grid->occupied_threshold};
   return Status::Ok();
 }

@@ -322,8 +322,10 @@ TEST(ModelTest, CriticIsCompleteOrAbsent) {
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->critic.pop_back(); }),
                  "model is missing a critic tensor (a critic must be complete or absent)",
                  TensorName(NetworkRole::kCritic, ExpectedTensorCount(SmallConfig(), NetworkRole::kCritic) - 1));
+  // The Model reads its bytes in place: they must outlive it (model.h).
+  const std::vector<uint8_t> no_critic = Edit(good, [](schema::ModelT* m) { m->critic.clear(); });
   Model model;
-  ASSERT_TRUE(model.Load(Edit(good, [](schema::ModelT* m) { m->critic.clear(); })).ok());
+  ASSERT_TRUE(model.Load(no_critic).ok());
   EXPECT_FALSE(model.has_critic());
   EXPECT_EQ(model.tensor(NetworkRole::kCritic, "initial_embedding.weight").data, nullptr);
   const std::vector<uint8_t> policy_only = BuildModel(SmallConfig(), /*with_critic=*/false);

@@ -49,6 +49,7 @@ set(ARIADNE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Shared data
 include(GNUInstallDirs)
 add_subdirectory(schema)
 add_subdirectory(runtime)
+add_subdirectory(baselines)
 if(ARIADNE_BUILD_TOOLS)
   add_subdirectory(model_io)
   add_subdirectory(sim)

@@ -6,16 +6,12 @@ add_library(ariadne_runtime
   src/grid_view.cc
   src/line_of_sight.cc
   src/model.cc
-  src/nbvp_planner.cc
-  src/nearest_frontier_planner.cc
   src/observation_builder.cc
   src/observation_config.cc
   src/oscillation_guard.cc
   src/planner.cc
   src/policy_planner.cc
   src/status.cc
-  src/tare_local_planner.cc
-  src/utility_planner.cc
 )
 add_library(ariadne::runtime ALIAS ariadne_runtime)
 # The public surface: installed as is, and on the include path of every user.
@@ -28,16 +24,12 @@ target_sources(ariadne_runtime PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/ariadne/grid_view.h
   include/ariadne/line_of_sight.h
   include/ariadne/model.h
-  include/ariadne/nbvp_planner.h
-  include/ariadne/nearest_frontier_planner.h
   include/ariadne/observation_builder.h
   include/ariadne/observation_config.h
   include/ariadne/oscillation_guard.h
   include/ariadne/planner.h
   include/ariadne/policy_planner.h
   include/ariadne/status.h
-  include/ariadne/tare_local_planner.h
-  include/ariadne/utility_planner.h
 )
 target_include_directories(ariadne_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ariadne_runtime PUBLIC ariadne::schema)

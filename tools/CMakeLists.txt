@@ -12,7 +12,7 @@ add_library(ariadne::tools_common ALIAS ariadne_tools_common)
 target_include_directories(ariadne_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(ariadne_tools_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(ariadne_tools_common
-  PUBLIC ariadne::sim ariadne::runtime ariadne::model_io nlohmann_json::nlohmann_json CLI11::CLI11
+  PUBLIC ariadne::sim ariadne::runtime ariadne::baselines ariadne::model_io nlohmann_json::nlohmann_json CLI11::CLI11
          ${OpenCV_LIBS})
 target_compile_options(ariadne_tools_common PRIVATE -Wall -Wextra)
 target_compile_definitions(ariadne_tools_common

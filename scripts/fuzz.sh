@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets of fuzz/ with clang, AddressSanitizer and
 # UndefinedBehaviorSanitizer into build-fuzz/, writes their seed corpora and
-# runs each for SECONDS (default 60), two at a time. A crash, a leak, a
+# runs each for SECONDS (default 60), all at once. A crash, a leak, a
 # sanitizer report or a timeout fails the script and leaves the input in
 # build-fuzz/findings/. docs/fuzzing.md says how to run them longer.
 #   usage: scripts/fuzz.sh [SECONDS]
@@ -41,14 +41,11 @@ run() {
     -artifact_prefix="build-fuzz/findings/$name-" -print_final_stats=1 \
     > "build-fuzz/$name.log" 2>&1
 }
+# All at once: on 2 cores each gets half of one for SECONDS of wall time.
 status=0
 pids=()
 for name in "${targets[@]}"; do
   run "$name" & pids+=($!)
-  if [ ${#pids[@]} -eq 2 ]; then
-    for pid in "${pids[@]}"; do wait "$pid" || status=1; done
-    pids=()
-  fi
 done
 for pid in "${pids[@]}"; do wait "$pid" || status=1; done
 for name in "${targets[@]}"; do

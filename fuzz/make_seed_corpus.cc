@@ -14,6 +14,7 @@
 #include "ariadne/sim/map_png.h"
 #include "model_io/model_writer.h"
 #include "tests/model_io/torch_save_writer.h"
+#include "tests/runtime/corridor_setting.h"
 
 namespace {
 
@@ -32,33 +33,14 @@ bool Write(const fs::path& path, const std::vector<uint8_t>& bytes) {
   return Write(path, bytes.data(), bytes.size());
 }
 
-ariadne::ObservationConfig TinyObservation() {
-  ariadne::ObservationConfig c;
-  c.map_width = 64;
-  c.map_height = 16;
-  c.lattice_cols = 9;
-  c.lattice_rows = 2;
-  c.k = 4;
-  c.max_nodes = 19;
-  c.utility_range = 12;
-  c.utility_update_range = 12;
-  return c;
-}
-
 bool ModelSeeds(const fs::path& dir, std::string* error) {
-  ariadne::NetworkConfig n;
-  n.embedding_dim = 8;
-  n.heads = 2;
-  n.encoder_layers = 1;
-  n.feed_forward_dim = 16;
-  n.k = 4;
-  n.max_nodes = 19;
+  const ariadne::NetworkConfig n = ariadne::testing::CorridorNetwork();
   using ariadne::NetworkRole;
   std::vector<uint8_t> policy_only, with_critic;
-  return ariadne::model_io::BuildModelFile(n, TinyObservation(), 20,
+  return ariadne::model_io::BuildModelFile(n, ariadne::testing::CorridorConfig(), 20,
                                            ariadne::model_io::InitTensors(n, NetworkRole::kPolicy, 1),
                                            {}, {}, &policy_only, error) &&
-         ariadne::model_io::BuildModelFile(n, TinyObservation(), 20,
+         ariadne::model_io::BuildModelFile(n, ariadne::testing::CorridorConfig(), 20,
                                            ariadne::model_io::InitTensors(n, NetworkRole::kPolicy, 2),
                                            ariadne::model_io::InitTensors(n, NetworkRole::kCritic, 3),
                                            {}, &with_critic, error) &&

@@ -12,38 +12,19 @@
 #include "ariadne/observation_config.h"
 #include "ariadne/planner.h"
 #include "model_io/model_writer.h"
+#include "tests/runtime/corridor_setting.h"
 
 namespace {
-
-// The corridor setting of the unit tests: 64 x 16 cells, a 9 x 2 lattice.
-ariadne::ObservationConfig Observation() {
-  ariadne::ObservationConfig c;
-  c.map_width = 64;
-  c.map_height = 16;
-  c.lattice_cols = 9;
-  c.lattice_rows = 2;
-  c.k = 4;
-  c.max_nodes = 19;
-  c.utility_range = 12;
-  c.utility_update_range = 12;
-  return c;
-}
 
 // A tiny untrained model, made once.
 const ariadne::Model& TinyModel() {
   static std::vector<uint8_t> bytes;
   static ariadne::Model model;
   if (!model.loaded()) {
-    ariadne::NetworkConfig n;
-    n.embedding_dim = 8;
-    n.heads = 2;
-    n.encoder_layers = 1;
-    n.feed_forward_dim = 16;
-    n.k = Observation().k;
-    n.max_nodes = Observation().max_nodes;
+    const ariadne::NetworkConfig n = ariadne::testing::CorridorNetwork();
     std::string error;
     if (!ariadne::model_io::BuildModelFile(
-            n, Observation(), 20, ariadne::model_io::InitTensors(n, ariadne::NetworkRole::kPolicy, 1),
+            n, ariadne::testing::CorridorConfig(), 20, ariadne::model_io::InitTensors(n, ariadne::NetworkRole::kPolicy, 1),
             {}, ariadne::model_io::Provenance{}, &bytes, &error) ||
         !model.Load(bytes).ok()) {
       __builtin_trap();  // A bug of this harness, not of the input.

@@ -29,18 +29,6 @@ constexpr uint8_t kUnknown = kCellUnknown;
 // lattice and the start.
 ObservationConfig GuardConfig() { return testing::CorridorConfig(); }
 
-NetworkConfig TinyNetwork() {
-  NetworkConfig n;
-  n.embedding_dim = 8;
-  n.heads = 2;
-  n.encoder_layers = 1;
-  n.decoder_layers = 1;
-  n.feed_forward_dim = 16;
-  n.k = GuardConfig().k;
-  n.max_nodes = GuardConfig().max_nodes;
-  return n;
-}
-
 // Everything known and free: no frontier anywhere.
 Belief KnownMap() { return Belief(64, 16, kFree); }
 
@@ -83,7 +71,7 @@ class PlannerGuardsTest : public ::testing::Test {
  protected:
   void SetUp() override {
     std::string error;
-    const NetworkConfig network = TinyNetwork();
+    const NetworkConfig network = testing::CorridorNetwork();
     ASSERT_TRUE(model_io::BuildModelFile(network, GuardConfig(), 20,
                                          model_io::InitTensors(network, NetworkRole::kPolicy, 1),
                                          {}, model_io::Provenance{}, &bytes_, &error))

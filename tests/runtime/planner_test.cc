@@ -32,23 +32,11 @@ using testing::Belief;
 Belief Room() { return testing::Corridor(); }
 constexpr Point kStart{32, 8};
 
-NetworkConfig TinyNetwork() {
-  NetworkConfig n;
-  n.embedding_dim = 8;
-  n.heads = 2;
-  n.encoder_layers = 1;
-  n.decoder_layers = 1;
-  n.feed_forward_dim = 16;
-  n.k = testing::CorridorConfig().k;
-  n.max_nodes = testing::CorridorConfig().max_nodes;
-  return n;
-}
-
 class PlannerTest : public ::testing::Test {
  protected:
   void SetUp() override {
     std::string error;
-    const NetworkConfig network = TinyNetwork();
+    const NetworkConfig network = testing::CorridorNetwork();
     const std::vector<model_io::NamedTensor> tensors =
         model_io::InitTensors(network, NetworkRole::kPolicy, 3);
     ASSERT_TRUE(model_io::BuildModelFile(network, testing::CorridorConfig(), 20, tensors, {},

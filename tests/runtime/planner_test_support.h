@@ -19,6 +19,7 @@
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_generator.h"
+#include "tests/runtime/corridor_setting.h"
 
 namespace ariadne::testing {
 
@@ -46,19 +47,6 @@ struct Belief {
 // and a utility range of 12, the nodes at x = 8 and 16 see the left
 // frontiers and those at x = 47 and 55 the right ones.
 inline Belief Corridor() { return Belief(64, 16).Draw({8, 0, 55, 15}, kCellFree); }
-
-inline ObservationConfig CorridorConfig() {
-  ObservationConfig c;
-  c.map_width = 64;
-  c.map_height = 16;
-  c.lattice_cols = 9;
-  c.lattice_rows = 2;
-  c.k = 4;
-  c.max_nodes = 19;
-  c.utility_range = 12;
-  c.utility_update_range = 12;
-  return c;
-}
 
 // A 320 x 48 room, known free but for an unknown pocket in its top-left
 // corner (x in [16, 32), y < 8), with the start far to the right at

@@ -15,6 +15,14 @@ option(ARIADNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ARIADNE_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(ARIADNE_BUILD_TOOLS "Build the simulator, tools and trainer (need OpenCV)" ON)
 option(ARIADNE_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
+# What a firmware or cross build needs (cmake/toolchains/): the runtime, the
+# classical baselines, the simulator and model writer the tests use, and the
+# tests that need neither OpenCV nor zlib. No tools, trainer or benchmarks.
+option(ARIADNE_RUNTIME_ONLY "Build only the runtime and the tests that need no OpenCV" OFF)
+if(ARIADNE_RUNTIME_ONLY)
+  set(ARIADNE_BUILD_TOOLS OFF CACHE BOOL "" FORCE)
+  set(ARIADNE_BUILD_BENCH OFF CACHE BOOL "" FORCE)
+endif()
 # The default build runs on any CPU of its architecture: the network's
 # kernels are compiled for several instruction sets and the best the CPU has
 # is chosen at Init() (runtime/CMakeLists.txt). ARIADNE_NATIVE compiles
@@ -50,9 +58,11 @@ include(GNUInstallDirs)
 add_subdirectory(schema)
 add_subdirectory(runtime)
 add_subdirectory(baselines)
+# Without the tools these two leave out the parts that need zlib (the .pth
+# importer) and OpenCV (PNG maps).
+add_subdirectory(model_io)
+add_subdirectory(sim)
 if(ARIADNE_BUILD_TOOLS)
-  add_subdirectory(model_io)
-  add_subdirectory(sim)
   add_subdirectory(tools)
   add_subdirectory(trainer)
 endif()

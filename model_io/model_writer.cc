@@ -21,9 +21,6 @@
 namespace ariadne::model_io {
 namespace {
 
-static_assert(alignof(std::max_align_t) >= 16,
-              "std::vector storage must be 16-byte aligned for the schema's tensor data");
-
 // Uniform in [lo, hi] from the top 24 bits of one draw: a float conversion
 // that is the same everywhere, unlike std::uniform_real_distribution's.
 float UniformFloat(std::mt19937_64& rng, float lo, float hi) {

@@ -79,9 +79,9 @@ inline constexpr uint64_t kMaxInputFileBytes = uint64_t{1} << 30;  // 1 GiB.
 // Reads the whole file; fails with a one-line message naming `path` when it
 // does not exist, is not a regular file (a directory, a device, a FIFO) or
 // holds more than kMaxInputFileBytes. The bytes live in a std::vector's storage, which
-// ::operator new aligns for std::max_align_t (16 bytes on the platforms we
-// build for), enough for Model::Load() (4 bytes) and for the 16-byte aligned
-// tensor data of the schema.
+// ::operator new aligns for std::max_align_t (16 bytes on x86-64 and aarch64,
+// 8 on armhf), enough for Model::Load() (4 bytes); the kernels read the
+// schema's 16-byte aligned tensors with unaligned loads, so 8 is enough too.
 bool ReadFileBytes(const std::string& path, std::vector<uint8_t>* out, std::string* error);
 
 // Reads the model file at `path` into `bytes` and loads `model` from them

@@ -46,14 +46,19 @@ endif()
 
 # The fast kernels, once per instruction set, chosen at Init() from the CPU's
 # features (src/dense_kernels.h): on x86-64 the baseline, AVX2 + FMA and
-# AVX-512 (F, DQ, BW, VL); elsewhere, or with ARIADNE_NATIVE, the build's own
-# target alone. The rest of the runtime is compiled for the baseline.
+# AVX-512 (F, DQ, BW, VL); on aarch64 NEON, which every ARMv8-A CPU has (the
+# compiler vectorises the portable loops with it); elsewhere (armhf, whose
+# Debian baseline has no NEON), or with ARIADNE_NATIVE, the build's own target
+# alone. The rest of the runtime is compiled for the baseline.
 if(ARIADNE_NATIVE)
   set(ARIADNE_KERNEL_SETS native)
   target_compile_definitions(ariadne_runtime PRIVATE ARIADNE_KERNELS_NATIVE)
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set(ARIADNE_KERNEL_SETS baseline avx2 avx512)
   target_compile_definitions(ariadne_runtime PRIVATE ARIADNE_KERNELS_X86)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
+  set(ARIADNE_KERNEL_SETS neon)
+  target_compile_definitions(ariadne_runtime PRIVATE ARIADNE_KERNELS_AARCH64)
 else()
   set(ARIADNE_KERNEL_SETS baseline)
 endif()

@@ -4,7 +4,11 @@
 # scripts/setup.sh (or scripts/test.sh) first for the packages.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Release -DARIADNE_SANITIZE=address,undefined \
+# -O1, the level the sanitizers' authors advise: it compiles the Eigen-heavy
+# trainer in under half the time of -O3 (117 s against 52 s for
+# trainer/trainable_network.cc), which keeps CI within its time.
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
+  -DCMAKE_C_FLAGS_RELEASE="-O1 -DNDEBUG" -DARIADNE_SANITIZE=address,undefined \
   -DARIADNE_BUILD_BENCH=OFF > /dev/null
 cmake --build build-sanitize -j"${ARIADNE_JOBS:-2}"
 # Leaks are errors too; a failed check stops the process (no recovery).

@@ -1,7 +1,18 @@
-find_package(GTest REQUIRED)
+if(CMAKE_CROSSCOMPILING)
+  # A cross sysroot has no GoogleTest of its architecture: build Debian's
+  # sources (package googletest) with the cross compiler.
+  set(ARIADNE_GTEST_SOURCE_DIR /usr/src/googletest/googletest CACHE PATH "GoogleTest sources")
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  # It names its targets GTest::gtest and GTest::gtest_main, as the package does.
+  add_subdirectory(${ARIADNE_GTEST_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+else()
+  find_package(GTest REQUIRED)
+endif()
 include(GoogleTest)
 
-add_executable(ariadne_tests
+# The runtime, the baselines, the simulator's core and the model writer:
+# neither OpenCV nor zlib, so these run in a runtime-only or cross build too.
+set(ARIADNE_RUNTIME_TEST_SOURCES
   runtime/attention_network_test.cc
   runtime/budgets_test.cc
   runtime/dense_kernels_test.cc
@@ -20,6 +31,11 @@ add_executable(ariadne_tests
   sim/episode_test.cc
   sim/lidar_test.cc
   sim/map_generator_test.cc
+  model_io/model_writer_test.cc
+  integration/incremental_vs_full_test.cc
+)
+# The tools, the trainer, the .pth importer and the PNG maps.
+set(ARIADNE_TOOL_TEST_SOURCES
   sim/map_png_test.cc
   tools/cli_test.cc
   tools/eval_cli_test.cc
@@ -33,23 +49,36 @@ add_executable(ariadne_tests
   trainer/replay_buffer_test.cc
   trainer/train_cli_test.cc
   trainer/trainable_network_test.cc
-  model_io/model_writer_test.cc
   model_io/pth_reader_test.cc
-  integration/incremental_vs_full_test.cc
   integration/published_baselines_test.cc
   integration/shipped_model_test.cc
   integration/trace_replay_test.cc
 )
+if(ARIADNE_BUILD_TOOLS)
+  add_executable(ariadne_tests ${ARIADNE_RUNTIME_TEST_SOURCES} ${ARIADNE_TOOL_TEST_SOURCES})
+  target_link_libraries(ariadne_tests PRIVATE ariadne::tools_common ariadne::trainer)
+  add_dependencies(ariadne_tests ariadne-eval ariadne-explore ariadne-mapgen ariadne-model
+                   ariadne-train)
+else()
+  add_executable(ariadne_tests ${ARIADNE_RUNTIME_TEST_SOURCES})
+endif()
 # runtime/src for the private kernel headers that tests check directly.
 target_include_directories(ariadne_tests PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/runtime/src)
-target_link_libraries(ariadne_tests PRIVATE ariadne::tools_common ariadne::trainer GTest::gtest GTest::gtest_main)
+target_link_libraries(ariadne_tests PRIVATE ariadne::baselines ariadne::model_io ariadne::sim
+                                            GTest::gtest GTest::gtest_main)
 target_compile_definitions(ariadne_tests PRIVATE
   ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}"
+  ARIADNE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/default.ariadne"
   ARIADNE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 target_compile_options(ariadne_tests PRIVATE -Wall -Wextra)
 if(ARIADNE_NATIVE)
   target_compile_definitions(ariadne_tests PRIVATE ARIADNE_TEST_NATIVE_KERNELS)
 endif()
+# tests/emulation.h: the cross builds' tests run under qemu-user.
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  set(ARIADNE_TEST_EMULATED ARIADNE_TEST_EMULATED)
+endif()
+target_compile_definitions(ariadne_tests PRIVATE ${ARIADNE_TEST_EMULATED})
 # The stack pin holds for the build it was measured on (budgets_test.cc).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release" AND
    NOT ARIADNE_NATIVE AND NOT ARIADNE_SANITIZE AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64")
@@ -57,8 +86,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release" 
 endif()
 target_compile_definitions(ariadne_tests PRIVATE
   ARIADNE_RUNTIME_OBJECT_DIR="${PROJECT_BINARY_DIR}/runtime/CMakeFiles")
-add_dependencies(ariadne_tests ariadne-eval ariadne-explore ariadne-mapgen ariadne-model ariadne-train)
-gtest_discover_tests(ariadne_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+# Under qemu-user (cross builds) listing the tests takes longer.
+gtest_discover_tests(ariadne_tests DISCOVERY_TIMEOUT 240 PROPERTIES LABELS "unit")
 
 # Replaces the global operator new to count allocations, so it is a binary of its own.
 # It interposes malloc as AddressSanitizer does, and the two cannot share a
@@ -66,16 +95,20 @@ gtest_discover_tests(ariadne_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit"
 if(NOT ARIADNE_SANITIZE)
   add_executable(ariadne_allocation_tests runtime/allocation_test.cc)
   target_include_directories(ariadne_allocation_tests PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(ariadne_allocation_tests PRIVATE ariadne::tools_common GTest::gtest
-                                                         GTest::gtest_main)
+  target_link_libraries(ariadne_allocation_tests PRIVATE ariadne::baselines ariadne::model_io
+                                                         ariadne::sim GTest::gtest GTest::gtest_main)
+  target_compile_definitions(ariadne_allocation_tests PRIVATE ${ARIADNE_TEST_EMULATED})
   target_compile_options(ariadne_allocation_tests PRIVATE -Wall -Wextra)
-  gtest_discover_tests(ariadne_allocation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  gtest_discover_tests(ariadne_allocation_tests DISCOVERY_TIMEOUT 240 PROPERTIES LABELS "unit")
 endif()
 
 # A model file for the tests that read one: the published initialisation
 # (untrained), written at test time.
 set(ARIADNE_TEST_MODEL ${CMAKE_CURRENT_BINARY_DIR}/init_model.ariadne)
-add_test(NAME init_test_model COMMAND ariadne-model init --seed 1 --out ${ARIADNE_TEST_MODEL})
+add_executable(ariadne_write_init_model write_init_model.cc)
+target_include_directories(ariadne_write_init_model PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(ariadne_write_init_model PRIVATE ariadne::model_io ariadne::sim)
+add_test(NAME init_test_model COMMAND ariadne_write_init_model 1 ${ARIADNE_TEST_MODEL})
 set_tests_properties(init_test_model PROPERTIES FIXTURES_SETUP test_model LABELS "unit")
 
 # The C API from C99; CMake links it with the C++ runtime's linker.
@@ -102,6 +135,7 @@ target_compile_definitions(ariadne_tests PRIVATE
   ARIADNE_EXPORT_C_HARNESS="${CMAKE_CURRENT_SOURCE_DIR}/tools/export_c_harness.c")
 
 # The installed package as a downstream project sees it (tests/consumer).
+string(REPLACE ";" "|" ARIADNE_EMULATOR_WORDS "${CMAKE_CROSSCOMPILING_EMULATOR}")
 add_test(NAME consumer_package
   COMMAND ${CMAKE_COMMAND}
           -DBUILD_DIR=${PROJECT_BINARY_DIR}
@@ -114,21 +148,25 @@ add_test(NAME consumer_package
           -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
           -DMODEL=${ARIADNE_TEST_MODEL}
           -DRUNTIME_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/runtime/include
+          -DTOOLCHAIN_FILE=${CMAKE_TOOLCHAIN_FILE}
+          "-DEMULATOR=${ARIADNE_EMULATOR_WORDS}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(consumer_package PROPERTIES FIXTURES_REQUIRED test_model LABELS "unit"
                                                  TIMEOUT 120)
 
-# The robustness suite: every planner on generated maps of every level. A
-# dozen maps in the default run; 1,000 under the slow label (docs/robustness.md).
-add_executable(ariadne_robustness_tests integration/robustness_test.cc)
-target_include_directories(ariadne_robustness_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(ariadne_robustness_tests PRIVATE ariadne::tools_common ariadne::model_io
-                                                       GTest::gtest GTest::gtest_main)
-target_compile_options(ariadne_robustness_tests PRIVATE -Wall -Wextra)
-add_test(NAME robustness_small COMMAND ariadne_robustness_tests)
-set_tests_properties(robustness_small PROPERTIES ENVIRONMENT ARIADNE_ROBUSTNESS_MAPS=12
-                                                 LABELS "unit" TIMEOUT 600)
-add_test(NAME robustness_full COMMAND ariadne_robustness_tests)
-set_tests_properties(robustness_full PROPERTIES
-  ENVIRONMENT "ARIADNE_ROBUSTNESS_MAPS=1000;ARIADNE_ROBUSTNESS_REPORT=${CMAKE_CURRENT_BINARY_DIR}/robustness.md"
-  LABELS "slow" TIMEOUT 7200)
+if(ARIADNE_BUILD_TOOLS)
+  # The robustness suite: every planner on generated maps of every level. A
+  # dozen maps in the default run; 1,000 under the slow label (docs/robustness.md).
+  add_executable(ariadne_robustness_tests integration/robustness_test.cc)
+  target_include_directories(ariadne_robustness_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(ariadne_robustness_tests PRIVATE ariadne::tools_common ariadne::model_io
+                                                         GTest::gtest GTest::gtest_main)
+  target_compile_options(ariadne_robustness_tests PRIVATE -Wall -Wextra)
+  add_test(NAME robustness_small COMMAND ariadne_robustness_tests)
+  set_tests_properties(robustness_small PROPERTIES ENVIRONMENT ARIADNE_ROBUSTNESS_MAPS=12
+                                                   LABELS "unit" TIMEOUT 600)
+  add_test(NAME robustness_full COMMAND ariadne_robustness_tests)
+  set_tests_properties(robustness_full PROPERTIES
+    ENVIRONMENT "ARIADNE_ROBUSTNESS_MAPS=1000;ARIADNE_ROBUSTNESS_REPORT=${CMAKE_CURRENT_BINARY_DIR}/robustness.md"
+    LABELS "slow" TIMEOUT 7200)
+endif()

@@ -17,6 +17,9 @@ inline std::filesystem::path SharedDir() {
 
 inline std::filesystem::path ReferenceDir() { return SharedDir() / "fixtures" / "reference"; }
 
+// models/default.ariadne of this checkout.
+inline std::string ShippedModelPath() { return ARIADNE_SHIPPED_MODEL; }
+
 // Folder of the built executables (ariadne-explore, ariadne-mapgen).
 inline std::filesystem::path BinDir() { return ARIADNE_BIN_DIR; }
 

@@ -17,6 +17,8 @@ namespace ariadne::internal {
 ARIADNE_DECLARE_KERNELS(baseline)
 ARIADNE_DECLARE_KERNELS(avx2)
 ARIADNE_DECLARE_KERNELS(avx512)
+#elif defined(ARIADNE_KERNELS_AARCH64)
+ARIADNE_DECLARE_KERNELS(neon)
 #elif defined(ARIADNE_KERNELS_NATIVE)
 ARIADNE_DECLARE_KERNELS(native)
 #else
@@ -33,6 +35,8 @@ const DenseKernels* const kCompiled[] = {
     &avx512::kKernels,
     &avx2::kKernels,
     &baseline::kKernels,
+#elif defined(ARIADNE_KERNELS_AARCH64)
+    &neon::kKernels,
 #elif defined(ARIADNE_KERNELS_NATIVE)
     &native::kKernels,
 #else
@@ -54,7 +58,7 @@ bool CpuRuns(const DenseKernels& kernels) {
   }
 #endif
   (void)kernels;
-  return true;  // Baseline, or native: built for this machine.
+  return true;  // Baseline, NEON (every aarch64 CPU), or native: built for this machine.
 }
 
 inline float Finish(float acc, GemmOutput mode, float old) {

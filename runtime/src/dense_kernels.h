@@ -6,8 +6,8 @@
 // kernel of every instruction set against its reference.
 //
 // The fast kernels are compiled once per instruction set (baseline x86-64,
-// AVX2 + FMA, AVX-512 on x86-64; the build's own target elsewhere, or with
-// ARIADNE_NATIVE) and reached through a DenseKernels table: an
+// AVX2 + FMA, AVX-512 on x86-64; NEON on aarch64; the build's own target
+// elsewhere, or with ARIADNE_NATIVE) and reached through a DenseKernels table: an
 // AttentionNetwork takes BestDenseKernels() at Init(), which reads the CPU's
 // features once.
 #ifndef ARIADNE_SRC_DENSE_KERNELS_H_
@@ -64,7 +64,7 @@ void NeighbourAttentionReference(const float* query, const float* keys, const fl
 // `transpose` does y[c][r] = x[r][c]: feature-major (rows x ld_x) to
 // node-major (cols x rows) and back.
 struct DenseKernels {
-  const char* name;  // "baseline", "avx2", "avx512" or "native".
+  const char* name;  // "baseline", "avx2", "avx512", "neon" or "native".
   decltype(&GemmReference) gemm;
   decltype(&ProjectHeadsNodeMajorReference) project_heads_node_major;
   decltype(&LayerNormColumnsReference) layer_norm_columns;

@@ -3,7 +3,8 @@
 # this folder's project against that prefix alone and runs it on MODEL; fails
 # if a header of RUNTIME_INCLUDE_DIR was not installed.
 # Needs no network; GENERATOR, MAKE_PROGRAM, CXX_COMPILER, CXX_FLAGS (the
-# sanitizers, if any) and BUILD_TYPE are those of the build tree.
+# sanitizers, if any) and BUILD_TYPE are those of the build tree, and so are
+# TOOLCHAIN_FILE and EMULATOR (its words joined by "|") in a cross build.
 foreach(var BUILD_DIR SOURCE_DIR WORK_DIR GENERATOR CXX_COMPILER MODEL RUNTIME_INCLUDE_DIR)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "run_consumer.cmake needs -D${var}=...")
@@ -27,6 +28,9 @@ execute_process(
           -DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM} -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
           -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_PREFIX_PATH=${prefix}
           "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CXX_FLAGS}"
+          "-DCMAKE_TOOLCHAIN_FILE=${TOOLCHAIN_FILE}"
   COMMAND_ERROR_IS_FATAL ANY)
 execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build COMMAND_ERROR_IS_FATAL ANY)
-execute_process(COMMAND ${WORK_DIR}/build/ariadne_consumer ${MODEL} COMMAND_ERROR_IS_FATAL ANY)
+string(REPLACE "|" ";" emulator "${EMULATOR}")
+execute_process(COMMAND ${emulator} ${WORK_DIR}/build/ariadne_consumer ${MODEL}
+                COMMAND_ERROR_IS_FATAL ANY)

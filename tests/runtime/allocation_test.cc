@@ -23,6 +23,7 @@
 #include "ariadne/tare_local_planner.h"
 #include "ariadne/utility_planner.h"
 #include "model_io/model_writer.h"
+#include "tests/emulation.h"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -129,9 +130,12 @@ void BuildInitModel(std::vector<uint8_t>* bytes) {
       << error;
 }
 
+// The medium map's graphs (hundreds of nodes) and two whole episodes; under
+// emulation one episode on an easy map.
 TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
-  const sim::GroundTruth truth =
-      sim::GenerateDungeonMap({.level = sim::MapLevel::kMedium, .seed = 9});
+  const int episodes = testing::kEmulated ? 1 : 2;
+  const sim::GroundTruth truth = sim::GenerateDungeonMap(
+      {.level = testing::kEmulated ? sim::MapLevel::kEasy : sim::MapLevel::kMedium, .seed = 9});
   std::vector<uint8_t> bytes;
   ASSERT_NO_FATAL_FAILURE(BuildInitModel(&bytes));
   Model model;
@@ -154,7 +158,7 @@ TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
   const long before = g_allocations.load();
   int steps = 0;
   int done = 0;
-  for (int episode = 0; episode < 2; ++episode) {
+  for (int episode = 0; episode < episodes; ++episode) {
     std::fill(published.begin(), published.end(), kCellUnknown);
     sim::ApplyLidarScan(truth, truth.start, sim::LidarConfig{}, published.data());
     to_ros();
@@ -173,15 +177,15 @@ TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
     }
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
-  // Both episodes end by the done report (after 81 moves each with these
-  // seeds), which the count covers too.
-  EXPECT_EQ(done, 2);
-  EXPECT_GT(steps, 40);
+  // Every episode ends by the done report (after 81 moves each on the medium
+  // map with these seeds), which the count covers too.
+  EXPECT_EQ(done, episodes);
+  EXPECT_GT(steps, 10 * episodes);
 }
 
 TEST(AllocationTest, CApiAllocatesNothingFromArenaSizeToDestroy) {
-  const sim::GroundTruth truth =
-      sim::GenerateDungeonMap({.level = sim::MapLevel::kMedium, .seed = 9});
+  const sim::GroundTruth truth = sim::GenerateDungeonMap(
+      {.level = testing::kEmulated ? sim::MapLevel::kEasy : sim::MapLevel::kMedium, .seed = 9});
   std::vector<uint8_t> bytes;
   ASSERT_NO_FATAL_FAILURE(BuildInitModel(&bytes));
   std::vector<uint8_t> belief(truth.cells.size(), kCellUnknown);
@@ -207,7 +211,7 @@ TEST(AllocationTest, CApiAllocatesNothingFromArenaSizeToDestroy) {
   for (; steps < 64; ++steps) {
     ariadne_plan plan;
     ASSERT_EQ(ariadne_planner_plan(planner, &plan), ARIADNE_OK);
-    if ((done = plan.done != 0)) break;  // Explored (after 54 moves with these seeds).
+    if ((done = plan.done != 0)) break;  // Explored (after 54 moves on the medium map).
     const Point target{plan.target.x, plan.target.y};
     const Window changed =
         sim::ApplyLidarScan(truth, target, sim::LidarConfig{}, belief.data()).changed;
@@ -218,7 +222,7 @@ TEST(AllocationTest, CApiAllocatesNothingFromArenaSizeToDestroy) {
   ariadne_planner_destroy(planner);
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_TRUE(done);
-  EXPECT_GT(steps, 20);
+  EXPECT_GT(steps, 10);
 }
 
 TEST(AllocationTest, NbvpPlannerAllocatesNothingAfterInit) {

@@ -55,6 +55,11 @@ TEST(DenseKernelsTest, TheBestRunnableSetIsChosen) {
                                                         __builtin_cpu_supports("avx512vl")));
   EXPECT_EQ(FindDenseKernels("avx2") != nullptr,
             bool(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")));
+#elif defined(__aarch64__) && !defined(ARIADNE_TEST_NATIVE_KERNELS)
+  // NEON is part of ARMv8-A: one set, which every aarch64 CPU runs.
+  ASSERT_EQ(compiled.size(), size_t(1));
+  EXPECT_STREQ(compiled[0]->name, "neon");
+  EXPECT_EQ(FindDenseKernels("neon"), compiled[0]);
 #endif
 }
 

@@ -119,9 +119,11 @@ TEST(ModelTest, LoadsThePublishedSizesAndReadsWeightsInPlace) {
   EXPECT_EQ(w.shape[1], 16);
   EXPECT_EQ(w.shape[2], 128);
   EXPECT_EQ(w.size(), size_t{8 * 16 * 128});
-  // In place: the view points into the caller's bytes, at the schema's 16-byte alignment.
-  EXPECT_EQ(reinterpret_cast<uintptr_t>(bytes.data()) % 16, 0u);
-  EXPECT_EQ(reinterpret_cast<uintptr_t>(w.data) % 16, 0u);
+  // In place: the view points into the caller's bytes, at the schema's
+  // 16-byte alignment from the buffer's start (the buffer itself is as
+  // aligned as operator new makes it: 16 bytes on x86-64, 8 on armhf).
+  const auto* w_bytes = reinterpret_cast<const uint8_t*>(w.data);
+  EXPECT_EQ((w_bytes - bytes.data()) % 16, 0);
   EXPECT_GE(reinterpret_cast<const uint8_t*>(w.data), bytes.data());
   EXPECT_LT(reinterpret_cast<const uint8_t*>(w.data), bytes.data() + bytes.size());
 

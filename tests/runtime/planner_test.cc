@@ -21,7 +21,8 @@
 #include "ariadne/sim/map_generator.h"
 #include "model_io/model_writer.h"
 #include "tests/runtime/planner_test_support.h"
-#include "tools/common/cli.h"
+#include "tests/emulation.h"
+#include "tests/test_paths.h"
 
 namespace ariadne {
 namespace {
@@ -117,7 +118,8 @@ TEST(PlannerSamplingTest, SampledPlansFollowThePolicysProbabilities) {
   std::vector<uint8_t> bytes;
   Model model;
   std::string error;
-  ASSERT_TRUE(model_io::LoadModelFile(tools::ShippedModelPath(), &bytes, &model, &error)) << error;
+  ASSERT_TRUE(model_io::LoadModelFile(testing::ShippedModelPath(), &bytes, &model, &error))
+      << error;
   sim::MapGeneratorConfig generator;
   generator.level = sim::MapLevel::kMedium;
   generator.seed = 7;
@@ -155,7 +157,8 @@ TEST(PlannerSamplingTest, SampledPlansFollowThePolicysProbabilities) {
   }
 
   // Plan() reads the same observation each time; only the generator moves.
-  constexpr int kDraws = 4000;
+  // Under emulation fewer draws, still dozens for each pooled action.
+  const int kDraws = testing::kEmulated ? 300 : 4000;
   std::vector<int> counts(p.size(), 0);
   for (int i = 0; i < kDraws; ++i) {
     PlanResult plan;

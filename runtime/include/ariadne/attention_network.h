@@ -80,8 +80,8 @@ class AttentionNetwork {
   size_t arena_used_bytes() const { return arena_used_; }
 
   // The instruction set of the kernels Init() chose from the CPU's features:
-  // "baseline", "avx2" or "avx512" on x86-64, "native" in a -march=native
-  // build, "baseline" elsewhere. Empty before Init().
+  // "baseline", "avx2" or "avx512" on x86-64, "neon" on aarch64, "native" in
+  // a -march=native build, "baseline" elsewhere. Empty before Init().
   const char* kernels() const;
   // Runs on the kernels of `name` instead (benchmarks, or ruling out a
   // vector unit on a robot); after Init(). kInvalidArgument when this build

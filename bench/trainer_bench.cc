@@ -53,7 +53,7 @@ NetworkConfig ConfigNetwork(const char* name) {
 
 // Runs a whole training episode with `actor` per iteration, map after map;
 // counts decisions per second.
-void CollectWhileTiming(benchmark::State& state, ExplorationPlanner& actor) {
+void CollectWhileTiming(benchmark::State& state, GraphPlanner& actor) {
   std::string error;
   int64_t decisions = 0;
   int map = 0;
@@ -66,7 +66,8 @@ void CollectWhileTiming(benchmark::State& state, ExplorationPlanner& actor) {
     }
     decisions += int64_t(episode.steps.size());
   }
-  state.counters["decisions/s"] = benchmark::Counter(double(decisions), benchmark::Counter::kIsRate);
+  state.counters["decisions/s"] =
+      benchmark::Counter(double(decisions), benchmark::Counter::kIsRate);
 }
 
 // Whole training episodes with utility10 acting: decisions per second on one core.

@@ -10,7 +10,7 @@ add_library(ariadne_runtime
   src/observation_config.cc
   src/oscillation_guard.cc
   src/planner.cc
-  src/policy_planner.cc
+  src/policy_graph_planner.cc
   src/status.cc
 )
 add_library(ariadne::runtime ALIAS ariadne_runtime)
@@ -19,7 +19,7 @@ target_sources(ariadne_runtime PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/ariadne/ariadne.h
   include/ariadne/attention_network.h
   include/ariadne/cell_values.h
-  include/ariadne/exploration_planner.h
+  include/ariadne/graph_planner.h
   include/ariadne/geometry.h
   include/ariadne/grid_view.h
   include/ariadne/line_of_sight.h
@@ -28,7 +28,7 @@ target_sources(ariadne_runtime PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/ariadne/observation_config.h
   include/ariadne/oscillation_guard.h
   include/ariadne/planner.h
-  include/ariadne/policy_planner.h
+  include/ariadne/policy_graph_planner.h
   include/ariadne/status.h
 )
 target_include_directories(ariadne_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -136,6 +136,16 @@ target_compile_definitions(ariadne_tests PRIVATE
 
 # The installed package as a downstream project sees it (tests/consumer).
 string(REPLACE ";" "|" ARIADNE_EMULATOR_WORDS "${CMAKE_CROSSCOMPILING_EMULATOR}")
+# Absolute, as CMake resolves it (build folder, then source folder): a
+# reconfigure with a relative -DCMAKE_TOOLCHAIN_FILE keeps it relative.
+set(ARIADNE_TOOLCHAIN_FILE "")
+if(CMAKE_TOOLCHAIN_FILE)
+  set(base ${PROJECT_SOURCE_DIR})
+  if(EXISTS ${PROJECT_BINARY_DIR}/${CMAKE_TOOLCHAIN_FILE})
+    set(base ${PROJECT_BINARY_DIR})
+  endif()
+  file(REAL_PATH ${CMAKE_TOOLCHAIN_FILE} ARIADNE_TOOLCHAIN_FILE BASE_DIRECTORY ${base})
+endif()
 add_test(NAME consumer_package
   COMMAND ${CMAKE_COMMAND}
           -DBUILD_DIR=${PROJECT_BINARY_DIR}
@@ -148,7 +158,7 @@ add_test(NAME consumer_package
           -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
           -DMODEL=${ARIADNE_TEST_MODEL}
           -DRUNTIME_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/runtime/include
-          -DTOOLCHAIN_FILE=${CMAKE_TOOLCHAIN_FILE}
+          -DTOOLCHAIN_FILE=${ARIADNE_TOOLCHAIN_FILE}
           "-DEMULATOR=${ARIADNE_EMULATOR_WORDS}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(consumer_package PROPERTIES FIXTURES_REQUIRED test_model LABELS "unit"

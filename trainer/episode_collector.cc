@@ -31,10 +31,10 @@ bool PolicySnapshot::Build(const NetworkConfig& network, const ObservationConfig
   return true;
 }
 
-std::unique_ptr<PolicyPlanner> PolicySnapshot::MakePlanner(bool greedy, uint64_t seed,
+std::unique_ptr<PolicyGraphPlanner> PolicySnapshot::MakePlanner(bool greedy, uint64_t seed,
                                                            std::string* error) const {
-  auto planner = std::make_unique<PolicyPlanner>();
-  if (const Status s = planner->Init(model_, model_.observation().max_nodes, greedy, seed);
+  auto planner = std::make_unique<PolicyGraphPlanner>();
+  if (const Status s = planner->Init(model_, model_.observation_config().max_nodes, greedy, seed);
       !s.ok()) {
     *error = std::string("cannot set up the policy: ") + s.message();
     return nullptr;
@@ -108,7 +108,7 @@ class RecordingObserver final : public sim::EpisodeObserver {
 
 }  // namespace
 
-bool CollectEpisode(const sim::GroundTruth& truth, ExplorationPlanner& actor,
+bool CollectEpisode(const sim::GroundTruth& truth, GraphPlanner& actor,
                     const CollectOptions& options, RolloutLabeler* labeler, uint64_t seed,
                     EpisodeRecord* out, std::string* error) {
   sim::Episode episode;

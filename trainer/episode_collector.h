@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/model.h"
-#include "ariadne/policy_planner.h"
+#include "ariadne/policy_graph_planner.h"
 #include "ariadne/sim/episode.h"
 #include "trainer/episode_record.h"
 
@@ -29,7 +29,8 @@ class PolicySnapshot {
              std::span<const float> policy, uint64_t version, std::string* error);
   // A planner on this snapshot (which must outlive it): greedy, or sampling
   // from the policy with a generator seeded by `seed`.
-  std::unique_ptr<PolicyPlanner> MakePlanner(bool greedy, uint64_t seed, std::string* error) const;
+  std::unique_ptr<PolicyGraphPlanner> MakePlanner(bool greedy, uint64_t seed,
+                                                  std::string* error) const;
   uint64_t version() const { return version_; }
   const std::vector<uint8_t>& bytes() const { return bytes_; }
   const Model& model() const { return model_; }
@@ -53,13 +54,13 @@ struct CollectOptions {
   // episode this planner (which must outlive the call) is asked too, and its
   // choice becomes the label: 0 for its action, NaN for the others, which
   // label imitation turns into cloning on the actor's own states. Null: off.
-  ExplorationPlanner* expert = nullptr;
+  GraphPlanner* expert = nullptr;
 };
 
 // Runs one episode on `truth` with `actor` and records it. `labeler` may be
 // null. `seed` drives the labelling draws. False with a message if the
 // episode could not start or a planner failed.
-bool CollectEpisode(const sim::GroundTruth& truth, ExplorationPlanner& actor,
+bool CollectEpisode(const sim::GroundTruth& truth, GraphPlanner& actor,
                     const CollectOptions& options, RolloutLabeler* labeler, uint64_t seed,
                     EpisodeRecord* out, std::string* error);
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/sim/episode.h"
 
 namespace ariadne::trainer {
@@ -22,8 +22,8 @@ class RolloutLabeler {
  public:
   // `base` (which must outlive the labeler) rolls out after each action; `k`
   // is the network's action count.
-  RolloutLabeler(ExplorationPlanner* base, int k) : base_(base), k_(k) {}
-  void set_base(ExplorationPlanner* base) { base_ = base; }
+  RolloutLabeler(GraphPlanner* base, int k) : base_(base), k_(k) {}
+  void set_base(GraphPlanner* base) { base_ = base; }
 
   // q: k values; entry a is the return after taking action a of `state`'s
   // current node and following the base planner, NaN for actions the
@@ -34,7 +34,7 @@ class RolloutLabeler {
   int64_t rollout_steps() const { return rollout_steps_; }
 
  private:
-  ExplorationPlanner* base_;
+  GraphPlanner* base_;
   int k_;
   sim::Episode clone_;
   int64_t rollouts_ = 0;

@@ -209,7 +209,8 @@ TrainOutcome Trainer::Setup(std::string* error) {
 }
 
 bool Trainer::TimeLeft() const {
-  const int max_episodes = options_.max_episodes >= 0 ? options_.max_episodes : config_.max_episodes;
+  const int max_episodes =
+      options_.max_episodes >= 0 ? options_.max_episodes : config_.max_episodes;
   const double hours = options_.hours > 0 ? options_.hours : config_.default_hours;
   if (max_episodes > 0 && progress_.episodes >= max_episodes) return false;
   return SecondsSince(start_) < hours * 3600.0;
@@ -238,18 +239,18 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
   if (actor == nullptr) return false;
   // The policy's own choices, loops included: those are the states to label.
   actor->set_oscillation_guard(false);
-  std::unique_ptr<ExplorationPlanner> base;
+  std::unique_ptr<GraphPlanner> base;
   std::unique_ptr<RolloutLabeler> labeler;
   if (config_.label_fraction > 0.0) {
     const ObservationConfig& obs = train_episode_.observation;
     base = config_.base_planner == "policy"
-               ? std::unique_ptr<ExplorationPlanner>(snapshot.MakePlanner(true, 0, error))
+               ? std::unique_ptr<GraphPlanner>(snapshot.MakePlanner(true, 0, error))
                : tools::MakePlanner(config_.base_planner, nullptr, obs.max_nodes, obs.k, rng(),
                                     error);
     if (base == nullptr) return false;
     labeler = std::make_unique<RolloutLabeler>(base.get(), config_.network.k);
   }
-  std::unique_ptr<ExplorationPlanner> expert;
+  std::unique_ptr<GraphPlanner> expert;
   if (config_.dagger) {
     const ObservationConfig& obs = train_episode_.observation;
     expert = tools::MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng(), error);
@@ -305,7 +306,8 @@ void Trainer::PrintProgress() {
   if (options_.quiet || window_.episodes == 0) return;
   const double elapsed = SecondsSince(start_);
   const double hours = options_.hours > 0 ? options_.hours : config_.default_hours;
-  const int max_episodes = options_.max_episodes >= 0 ? options_.max_episodes : config_.max_episodes;
+  const int max_episodes =
+      options_.max_episodes >= 0 ? options_.max_episodes : config_.max_episodes;
   double eta = hours * 3600.0 - elapsed;
   if (max_episodes > 0 && progress_.episodes > 0) {
     const double per_episode = elapsed / double(std::max<int64_t>(1, progress_.episodes));

@@ -190,8 +190,8 @@ void ariadne_planner_destroy(ariadne_planner* planner) {
 
 ariadne_status ariadne_planner_map_size(const ariadne_planner* planner, int* width, int* height) {
   if (planner == nullptr || width == nullptr || height == nullptr) return ARIADNE_INVALID_ARGUMENT;
-  *width = planner->model.observation().map_width;
-  *height = planner->model.observation().map_height;
+  *width = planner->model.observation_config().map_width;
+  *height = planner->model.observation_config().map_height;
   return ARIADNE_OK;
 }
 

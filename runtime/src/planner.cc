@@ -6,7 +6,7 @@ namespace ariadne {
 namespace {
 
 ObservationConfig PlannerObservation(const Model& model, const PlannerConfig& config) {
-  ObservationConfig observation = model.observation();
+  ObservationConfig observation = model.observation_config();
   if (config.max_nodes > 0) observation.max_nodes = config.max_nodes;
   return observation;
 }
@@ -31,7 +31,7 @@ size_t Planner::RequiredArenaBytes(const Model& model, const PlannerConfig& conf
   if (!model.loaded() || config.max_nodes < 0) return 0;
   const ObservationConfig observation = PlannerObservation(model, config);
   const size_t builder = ObservationBuilder::RequiredArenaBytes(observation);
-  const size_t policy = PolicyPlanner::RequiredArenaBytes(model, observation.max_nodes);
+  const size_t policy = PolicyGraphPlanner::RequiredArenaBytes(model, observation.max_nodes);
   if (builder == 0 || policy == 0) return 0;
   return internal::ArenaBytesFor(internal::AlignUp(builder) + internal::AlignUp(policy));
 }
@@ -49,7 +49,7 @@ Status Planner::Init(const Model& model, const PlannerConfig& config, std::span<
   ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
       need, arena, &owned_arena_, "arena smaller than Planner::RequiredArenaBytes()", &cursor));
   const size_t builder_bytes = ObservationBuilder::RequiredArenaBytes(observation);
-  const size_t policy_bytes = PolicyPlanner::RequiredArenaBytes(model, observation.max_nodes);
+  const size_t policy_bytes = PolicyGraphPlanner::RequiredArenaBytes(model, observation.max_nodes);
   ARIADNE_RETURN_IF_ERROR(builder_.Init(observation, {cursor.Take(builder_bytes), builder_bytes}));
   ARIADNE_RETURN_IF_ERROR(policy_.Init(model, observation.max_nodes, config.greedy, config.seed,
                                        {cursor.Take(policy_bytes), policy_bytes}));

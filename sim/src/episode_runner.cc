@@ -4,7 +4,7 @@
 
 namespace ariadne::sim {
 
-Status RunEpisode(Episode& episode, ExplorationPlanner& planner, const RunOptions& options,
+Status RunEpisode(Episode& episode, GraphPlanner& planner, const RunOptions& options,
                   EpisodeObserver* observer, RunReport* report) {
   RunReport local;
   RunReport& r = report != nullptr ? *report : local;

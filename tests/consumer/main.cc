@@ -21,8 +21,8 @@ int main(int argc, char** argv) {
   ariadne::Planner planner;
   ariadne::Status status = model.Load(bytes);
   if (status.ok()) status = planner.Init(model, {});
-  const int width = model.observation().map_width;
-  const int height = model.observation().map_height;
+  const int width = model.observation_config().map_width;
+  const int height = model.observation_config().map_height;
   std::vector<uint8_t> cells(size_t(width) * height, ariadne::kCellUnknown);
   for (int y = height / 3; y < 2 * height / 3; ++y) {
     for (int x = width / 3; x < 2 * width / 3; ++x)
@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("ariadne_consumer: schema_version %u model, next viewpoint (%d, %d), node %d\n",
-              model.flatbuffer()->schema_version(), plan.target.x, plan.target.y, plan.node);
+              ariadne::schema::GetModel(bytes.data())->schema_version(), plan.target.x,
+              plan.target.y, plan.node);
   return 0;
 }

@@ -15,7 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/nearest_frontier_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
@@ -32,7 +32,7 @@ struct Outcome {
   bool done = false;
 };
 
-Outcome RunEpisode(const sim::GroundTruth& truth, ExplorationPlanner& planner) {
+Outcome RunEpisode(const sim::GroundTruth& truth, GraphPlanner& planner) {
   const sim::EpisodeConfig config;
   sim::Episode episode;
   EXPECT_TRUE(episode.Reset(truth, config).ok());
@@ -57,7 +57,7 @@ TEST_P(PublishedBaselinesTest, MeanLengthOnTheDevMapsMatchesThePublishedEnvironm
   const ObservationConfig observation;
   NearestFrontierPlanner nearest;
   UtilityPlanner utility10(10.0, "utility10");
-  ExplorationPlanner* planner = &nearest;
+  GraphPlanner* planner = &nearest;
   if (name == "utility10") planner = &utility10;
   ASSERT_TRUE(nearest.Init(observation.max_nodes, observation.k).ok());
   ASSERT_TRUE(utility10.Init(observation.max_nodes, observation.k).ok());

@@ -96,7 +96,7 @@ TEST(RobustnessTest, EveryPlannerOnGeneratedMapsOfEveryLevel) {
     const sim::GroundTruth truth =
         sim::GenerateDungeonMap({.level = levels[m % 3], .seed = kFirstSeed + uint64_t(m)});
     sim::EpisodeConfig config;
-    config.observation = model.observation();
+    config.observation = model.observation_config();
     for (size_t p = 0; p < names.size(); ++p) {
       auto planner = tools::MakePlanner(names[p], &model, config.observation.max_nodes,
                                         config.observation.k, uint64_t(m) + 1, &error);

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "ariadne/model.h"
-#include "ariadne/policy_planner.h"
+#include "ariadne/policy_graph_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_generator.h"
@@ -50,8 +50,8 @@ TEST_F(ShippedModelTest, LoadsValidatesAndFinishesAMap) {
     truth = sim::GenerateDungeonMap(generator);
   }
   sim::EpisodeConfig config;
-  config.observation = model.observation();
-  PolicyPlanner planner;
+  config.observation = model.observation_config();
+  PolicyGraphPlanner planner;
   ASSERT_TRUE(planner.Init(model, config.observation.max_nodes, /*greedy=*/true, 0).ok());
   sim::Episode episode;
   ASSERT_TRUE(episode.Reset(truth, config).ok());

@@ -62,7 +62,7 @@ TEST(ModelWriterTest, BuildsAFileThatLoadsWithTheProvenance) {
   ASSERT_TRUE(model.Load(bytes).ok());
   EXPECT_EQ(model.network(), config);
   EXPECT_TRUE(model.has_critic());
-  const auto* fb = model.flatbuffer();
+  const auto* fb = schema::GetModel(bytes.data());  // Verified by Load().
   EXPECT_EQ(fb->policy()->Get(0)->name()->str(), "initial_embedding.weight");
   EXPECT_EQ(fb->provenance()->config()->str(), provenance.config);
   EXPECT_EQ(fb->provenance()->steps(), 1234u);
@@ -108,8 +108,8 @@ TEST(ModelWriterTest, EverySettingSurvivesTheFile) {
   Model model;
   ASSERT_TRUE(model.Load(bytes).ok());
   EXPECT_EQ(model.network(), network);
-  EXPECT_EQ(model.observation(), observation);
-  EXPECT_EQ(model.flatbuffer()->observation()->sensor_range(), 60);
+  EXPECT_EQ(model.observation_config(), observation);
+  EXPECT_EQ(schema::GetModel(bytes.data())->observation()->sensor_range(), 60);
 }
 
 TEST(ModelWriterTest, NamesTheTensorThatIsWrong) {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "ariadne/ariadne.h"
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/nbvp_planner.h"
 #include "ariadne/nearest_frontier_planner.h"
 #include "ariadne/observation_builder.h"
@@ -82,7 +82,8 @@ namespace {
 
 TEST(AllocationTest, ObservationAndGraphPlannersAllocateNothingAfterInit) {
   // The ground truth, belief and lidar are the simulator's, set up first.
-  const sim::GroundTruth truth = sim::GenerateDungeonMap({.level = sim::MapLevel::kComplex, .seed = 4});
+  const sim::GroundTruth truth =
+      sim::GenerateDungeonMap({.level = sim::MapLevel::kComplex, .seed = 4});
   std::vector<uint8_t> belief(truth.cells.size(), kCellUnknown);
   const GridView view{belief.data(), truth.width, truth.height, truth.width};
   ObservationBuilder builder;
@@ -96,8 +97,8 @@ TEST(AllocationTest, ObservationAndGraphPlannersAllocateNothingAfterInit) {
   ASSERT_TRUE(tare.Init(config.max_nodes, config.k, /*seed=*/1).ok());
   std::vector<float> features(size_t(config.max_nodes) * kNodeFeatureDim);
 
-  for (ExplorationPlanner* planner :
-       std::initializer_list<ExplorationPlanner*>{&nearest, &utility, &tare}) {
+  for (GraphPlanner* planner :
+       std::initializer_list<GraphPlanner*>{&nearest, &utility, &tare}) {
     const long before = g_allocations.load();
     int steps = 0;
     for (int episode = 0; episode < 2; ++episode) {

@@ -42,9 +42,9 @@ std::vector<uint8_t> BuildModel(const NetworkConfig& config, bool with_critic = 
   provenance.seed = 7;
   std::vector<uint8_t> bytes;
   std::string error;
-  const std::vector<NamedTensor> critic = with_critic
-                                              ? model_io::InitTensors(config, NetworkRole::kCritic, 7)
-                                              : std::vector<NamedTensor>{};
+  const std::vector<NamedTensor> critic =
+      with_critic ? model_io::InitTensors(config, NetworkRole::kCritic, 7)
+                  : std::vector<NamedTensor>{};
   EXPECT_TRUE(model_io::BuildModelFile(config, ObservationConfig{}, 80,
                                     model_io::InitTensors(config, NetworkRole::kPolicy, 7), critic,
                                     provenance, &bytes, &error))
@@ -105,11 +105,12 @@ TEST(ModelTest, LoadsThePublishedSizesAndReadsWeightsInPlace) {
   ASSERT_TRUE(model.Load(bytes).ok());
   EXPECT_TRUE(model.loaded());
   EXPECT_EQ(model.network(), config);
-  EXPECT_EQ(model.observation(), ObservationConfig{});
+  EXPECT_EQ(model.observation_config(), ObservationConfig{});
   EXPECT_TRUE(model.has_critic());
-  EXPECT_EQ(model.flatbuffer()->schema_version(), kModelSchemaVersion);
-  EXPECT_EQ(model.flatbuffer()->observation()->sensor_range(), 80);
-  EXPECT_EQ(model.flatbuffer()->provenance()->source()->str(), "init seed 7");
+  const schema::Model* fb = schema::GetModel(bytes.data());  // Verified by Load().
+  EXPECT_EQ(fb->schema_version(), kModelSchemaVersion);
+  EXPECT_EQ(fb->observation()->sensor_range(), 80);
+  EXPECT_EQ(fb->provenance()->source()->str(), "init seed 7");
 
   const TensorView w =
       model.tensor(NetworkRole::kPolicy, "encoder.layers.5.multiHeadAttention.w_out");
@@ -323,7 +324,8 @@ TEST(ModelTest, CriticIsCompleteOrAbsent) {
   const std::vector<uint8_t> good = BuildModel(SmallConfig());
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->critic.pop_back(); }),
                  "model is missing a critic tensor (a critic must be complete or absent)",
-                 TensorName(NetworkRole::kCritic, ExpectedTensorCount(SmallConfig(), NetworkRole::kCritic) - 1));
+                 TensorName(NetworkRole::kCritic,
+                            ExpectedTensorCount(SmallConfig(), NetworkRole::kCritic) - 1));
   // The Model reads its bytes in place: they must outlive it (model.h).
   const std::vector<uint8_t> no_critic = Edit(good, [](schema::ModelT* m) { m->critic.clear(); });
   Model model;
@@ -419,7 +421,9 @@ TEST(ModelTest, RejectsEveryOutOfRangeSettingByName) {
        "utility_update_radius must be in [0, 65536]"},
       {[](schema::ModelT* m) { m->observation->utility_zero_threshold = 1 << 30; },
        "utility_zero_threshold must be in [0, 65536]"},
-      {[](schema::ModelT* m) { m->observation->utility_rule = static_cast<schema::UtilityRule>(7); },
+      {[](schema::ModelT* m) {
+         m->observation->utility_rule = static_cast<schema::UtilityRule>(7);
+       },
        "utility_rule is not a known rule"},
       {[](schema::ModelT* m) { m->observation->coord_scale = 0.0f; },
        "coord_scale must be in (0, 1e9]"},

@@ -190,7 +190,8 @@ TEST_F(PlannerGuardsTest, EveryActionMaskedFallsBackToTheNearestFrontiersStep) {
   EXPECT_TRUE(plan.fallback);
   EXPECT_EQ(plan.exploration, ExplorationState::kExploring);
   EXPECT_EQ(plan.log_probs.size(), size_t(GuardConfig().k));  // The policy's.
-  for (const uint8_t masked : planner.policy().action_mask()) EXPECT_EQ(masked, 1);
+  ASSERT_EQ(plan.action_mask.size(), size_t(GuardConfig().k));
+  for (const uint8_t masked : plan.action_mask) EXPECT_EQ(masked, 1);
 
   // The robot drives out of the dead end and explores on (the policy, or the
   // oscillation guard if it turns back, leads away from node 1).
@@ -343,7 +344,8 @@ TEST(ExplorationStateTest, MessagesSayWhy) {
   const char* no_frontiers = ExplorationStateMessage(ExplorationState::kDoneNoFrontiers);
   const char* unreachable = ExplorationStateMessage(ExplorationState::kDoneNoReachableFrontier);
   const char* stuck = ExplorationStateMessage(ExplorationState::kStuck);
-  EXPECT_TRUE(Contains(no_frontiers, "done") && Contains(no_frontiers, "utility 0")) << no_frontiers;
+  EXPECT_TRUE(Contains(no_frontiers, "done") && Contains(no_frontiers, "utility 0"))
+      << no_frontiers;
   EXPECT_TRUE(Contains(unreachable, "done") && Contains(unreachable, "reachable")) << unreachable;
   EXPECT_TRUE(Contains(stuck, "stuck")) << stuck;
   EXPECT_STREQ(ExplorationStateMessage(ExplorationState(200)), "unknown exploration state");

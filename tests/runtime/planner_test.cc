@@ -51,15 +51,6 @@ class PlannerTest : public ::testing::Test {
     ASSERT_TRUE(s.ok()) << s.message();
   }
 
-  // The unmasked actions' probabilities of the plan's distribution.
-  static std::vector<double> Probabilities(const Planner& planner, const PlanResult& plan) {
-    std::vector<double> p(plan.log_probs.size(), 0.0);
-    for (size_t a = 0; a < p.size(); ++a) {
-      if (!planner.policy().action_mask()[a]) p[a] = std::exp(double(plan.log_probs[a]));
-    }
-    return p;
-  }
-
   std::vector<uint8_t> bytes_;
   Model model_;
 };
@@ -79,7 +70,7 @@ TEST_F(PlannerTest, GreedyPlanIsTheArgmaxAndItsTargetIsTheChosenNodesPosition) {
     ASSERT_GT(list.size(), size_t(2)) << "the test needs a choice";
     int argmax = -1;
     for (int a = 0; a < int(plan.log_probs.size()); ++a) {
-      if (planner.policy().action_mask()[a]) continue;
+      if (plan.action_mask[a]) continue;
       if (argmax < 0 || plan.log_probs[a] > plan.log_probs[argmax]) argmax = a;
     }
     EXPECT_EQ(plan.action, argmax) << "step " << step;
@@ -125,7 +116,7 @@ TEST(PlannerSamplingTest, SampledPlansFollowThePolicysProbabilities) {
   generator.seed = 7;
   const sim::GroundTruth truth = sim::GenerateDungeonMap(generator);
   sim::EpisodeConfig config;
-  config.observation = model.observation();
+  config.observation = model.observation_config();
   sim::Episode episode;
   ASSERT_TRUE(episode.Reset(truth, config).ok());
 
@@ -144,7 +135,7 @@ TEST(PlannerSamplingTest, SampledPlansFollowThePolicysProbabilities) {
     int likely = 0;
     double lo = 1.0, hi = 0.0;
     for (size_t a = 0; a < p.size(); ++a) {
-      if (greedy.policy().action_mask()[a]) continue;
+      if (plan.action_mask[a]) continue;
       p[a] = std::exp(double(plan.log_probs[a]));
       if (p[a] >= 0.1) ++likely, lo = std::min(lo, p[a]), hi = std::max(hi, p[a]);
     }

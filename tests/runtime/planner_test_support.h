@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "ariadne/cell_values.h"
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/geometry.h"
 #include "ariadne/grid_view.h"
 #include "ariadne/line_of_sight.h"
@@ -93,7 +93,7 @@ struct EpisodeRecord {
 // The checks of RunCheckedEpisode() on each decision, and the robot's nodes.
 class CheckingObserver : public sim::EpisodeObserver {
  public:
-  CheckingObserver(const sim::GroundTruth& truth, const ExplorationPlanner& planner,
+  CheckingObserver(const sim::GroundTruth& truth, const GraphPlanner& planner,
                    std::vector<int>* nodes)
       : truth_(truth), planner_(planner), nodes_(nodes) {}
 
@@ -118,7 +118,7 @@ class CheckingObserver : public sim::EpisodeObserver {
 
  private:
   const sim::GroundTruth& truth_;
-  const ExplorationPlanner& planner_;
+  const GraphPlanner& planner_;
   std::vector<int>* nodes_;
   int alternating_ = 0;  // Consecutive positions equal to the one two moves before.
 };
@@ -128,7 +128,7 @@ class CheckingObserver : public sim::EpisodeObserver {
 // returns a collision-free edge of the robot's node, the planner only fails
 // when no utility is left, and the robot never alternates between two nodes
 // for 8 moves or more.
-inline EpisodeRecord RunCheckedEpisode(const sim::GroundTruth& truth, ExplorationPlanner& planner) {
+inline EpisodeRecord RunCheckedEpisode(const sim::GroundTruth& truth, GraphPlanner& planner) {
   EpisodeRecord record;
   sim::Episode episode;
   EXPECT_TRUE(episode.Reset(truth, sim::EpisodeConfig{}).ok());
@@ -163,7 +163,7 @@ inline std::vector<sim::GroundTruth> GeneratedMaps() {
 // The checks of RunCheckedEpisode() on every generated map; each episode must
 // end by the done rule within 128 steps, and a second run from the same seed
 // must make the same moves.
-inline void CheckOnGeneratedMaps(ExplorationPlanner& planner) {
+inline void CheckOnGeneratedMaps(GraphPlanner& planner) {
   for (const sim::GroundTruth& truth : GeneratedMaps()) {
     const EpisodeRecord first = RunCheckedEpisode(truth, planner);
     EXPECT_TRUE(first.done) << truth.name << ": " << planner.name() << " stopped after "

@@ -17,7 +17,7 @@ namespace {
 // Nearest-frontier, except for the decisions `script` takes: given the
 // 1-based decision number, it returns true after writing the status to return
 // (and, for ok, the node), or false to leave the decision to nearest.
-class ScriptedPlanner : public ExplorationPlanner {
+class ScriptedPlanner : public GraphPlanner {
  public:
   using Script = std::function<bool(int decision, const ObservationBuilder&, int*, Status*)>;
 

@@ -157,7 +157,7 @@ TEST(CliTest, RepeatedOptionsFollowTheToolsPolicy) {
   EXPECT_TRUE(Contains(strict.Parse({"--threads", "3", "--threads", "5"}), "--threads"));
 }
 
-TEST(CliTest, ModelGoesWithThePolicyPlanner) {
+TEST(CliTest, ModelGoesWithTheLearnedPlanner) {
   EpisodeOptions options;
   EXPECT_NO_THROW(ResolveModelForPlanner(false, &options));
   EXPECT_TRUE(options.model_path.empty());

@@ -45,7 +45,7 @@ uint64_t FileChecksum(const std::string& path) {
   EXPECT_TRUE(ReadFileBytes(path, &bytes, &error)) << error;
   Model model;
   EXPECT_TRUE(model.Load(bytes).ok());
-  return model.loaded() ? model.flatbuffer()->checksum() : 0;
+  return model.loaded() ? schema::GetModel(bytes.data())->checksum() : 0;
 }
 
 class ModelToolTest : public testing::CliTest {

@@ -61,7 +61,7 @@ TEST_F(TrainCliTest, SmokeRunWritesAModelTheRuntimeAccepts) {
   ASSERT_TRUE(model.Load(bytes).ok());
   EXPECT_TRUE(model.has_critic());
   EXPECT_EQ(model.network().embedding_dim, 16);
-  const auto* provenance = model.flatbuffer()->provenance();
+  const auto* provenance = schema::GetModel(bytes.data())->provenance();
   ASSERT_NE(provenance, nullptr);
   EXPECT_TRUE(Contains(provenance->source()->str(), "--config smoke"));
   EXPECT_TRUE(Contains(provenance->config()->str(), "\"name\":\"smoke\""));
@@ -79,7 +79,8 @@ TEST_F(TrainCliTest, SmokeRunWritesAModelTheRuntimeAccepts) {
 TEST_F(TrainCliTest, AKilledRunResumesFromItsLastCheckpoint) {
   // Kill the run some seconds in, longer each try until a checkpoint exists
   // (the warm start ends with one; then one every second).
-  const std::string args = std::string(kQuick) + "--max-episodes 400 --checkpoint-every 1 --out k.ariadne";
+  const std::string args =
+      std::string(kQuick) + "--max-episodes 400 --checkpoint-every 1 --out k.ariadne";
   int seconds = 6;
   while (!std::filesystem::exists(Path("k.ariadne.ckpt")) && seconds <= 96) {
     const auto killed = Run("--quiet " + args + " & pid=$!; sleep " + std::to_string(seconds) +
@@ -117,7 +118,8 @@ float PolicyDistance(const std::string& a, const std::string& b) {
   EXPECT_TRUE(ReadModelParameters(a, smoke.network, NetworkRole::kPolicy, &pa, &error)) << error;
   EXPECT_TRUE(ReadModelParameters(b, smoke.network, NetworkRole::kPolicy, &pb, &error)) << error;
   float most = 0.0f;
-  for (size_t i = 0; i < pa.size() && i < pb.size(); ++i) most = std::max(most, std::abs(pa[i] - pb[i]));
+  for (size_t i = 0; i < pa.size() && i < pb.size(); ++i)
+    most = std::max(most, std::abs(pa[i] - pb[i]));
   return most;
 }
 

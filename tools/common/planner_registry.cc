@@ -2,7 +2,7 @@
 
 #include "ariadne/nbvp_planner.h"
 #include "ariadne/nearest_frontier_planner.h"
-#include "ariadne/policy_planner.h"
+#include "ariadne/policy_graph_planner.h"
 #include "ariadne/tare_local_planner.h"
 #include "ariadne/utility_planner.h"
 
@@ -12,10 +12,10 @@ std::vector<std::string> AllPlannerNames() {
   return {"nearest", "utility1", "utility10", "utility25", "nbvp", "tare_local", "ariadne"};
 }
 
-std::unique_ptr<ExplorationPlanner> MakePlanner(const std::string& name, const Model* model,
+std::unique_ptr<GraphPlanner> MakePlanner(const std::string& name, const Model* model,
                                                 int max_nodes, int k, uint64_t seed,
                                                 std::string* error) {
-  std::unique_ptr<ExplorationPlanner> planner;
+  std::unique_ptr<GraphPlanner> planner;
   Status status;
   if (name == "nearest") {
     auto p = std::make_unique<NearestFrontierPlanner>();
@@ -41,7 +41,7 @@ std::unique_ptr<ExplorationPlanner> MakePlanner(const std::string& name, const M
       *error = "planner ariadne needs a model file (--model)";
       return nullptr;
     }
-    auto p = std::make_unique<PolicyPlanner>();
+    auto p = std::make_unique<PolicyGraphPlanner>();
     status = p->Init(*model, max_nodes, /*greedy=*/true, seed);
     planner = std::move(p);
   } else {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/model.h"
 
 namespace ariadne::tools {
@@ -23,7 +23,7 @@ std::vector<std::string> AllPlannerNames();
 // (nbvp, tare_local) and is ignored by the others. "ariadne" needs `model`
 // (loaded, outliving the planner) and runs it greedily; the others ignore it.
 // nullptr with a message for an unknown name, a missing model or a failed Init().
-std::unique_ptr<ExplorationPlanner> MakePlanner(const std::string& name, const Model* model,
+std::unique_ptr<GraphPlanner> MakePlanner(const std::string& name, const Model* model,
                                                 int max_nodes, int k, uint64_t seed,
                                                 std::string* error);
 

@@ -35,7 +35,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/model.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
@@ -190,9 +190,9 @@ EpisodeRecord EvaluateEpisode(const sim::GroundTruth& truth, const std::string& 
                               const Model* model, const Options& options, uint64_t seed) {
   EpisodeRecord record;
   sim::EpisodeConfig config;
-  if (planner_name == "ariadne") config.observation = model->observation();
+  if (planner_name == "ariadne") config.observation = model->observation_config();
   if (options.episode.max_steps) config.max_steps = *options.episode.max_steps;
-  std::unique_ptr<ExplorationPlanner> planner = MakePlanner(
+  std::unique_ptr<GraphPlanner> planner = MakePlanner(
       planner_name, model, config.observation.max_nodes, config.observation.k, seed, &record.error);
   sim::Episode episode;
   if (planner == nullptr) {

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/model.h"
-#include "ariadne/policy_planner.h"
+#include "ariadne/policy_graph_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/ground_truth.h"
@@ -194,7 +194,7 @@ class FrameSink {
 // Replays --actions: the next node of the list at every decision, accepted
 // along a clear line when it is not a neighbour; kFailedPrecondition at the end
 // of the list, kOutOfRange for a node the graph does not have.
-class ActionListPlanner : public ExplorationPlanner {
+class ActionListPlanner : public GraphPlanner {
  public:
   explicit ActionListPlanner(std::vector<int> actions) : actions_(std::move(actions)) {}
 
@@ -272,7 +272,7 @@ int Run(const Options& options) {
     if (!LoadModelFile(options.episode.model_path, &model_bytes, &model, &error)) {
       return Fail(error);
     }
-    config.observation = model.observation();
+    config.observation = model.observation_config();
   }
   config.done_rule = options.done_rule;
   if (options.episode.max_steps) config.max_steps = *options.episode.max_steps;
@@ -298,10 +298,10 @@ int Run(const Options& options) {
   if (const Status s = episode.Reset(truth, config); !s.ok()) {
     return Fail(std::string("cannot start the episode on ") + truth.name + ": " + s.message());
   }
-  std::unique_ptr<ExplorationPlanner> planner;
+  std::unique_ptr<GraphPlanner> planner;
   const ActionListPlanner* action_list = nullptr;
   if (options.sample) {
-    auto policy = std::make_unique<PolicyPlanner>();
+    auto policy = std::make_unique<PolicyGraphPlanner>();
     if (const Status s = policy->Init(model, config.observation.max_nodes, /*greedy=*/false,
                                       options.planner_seed);
         !s.ok()) {

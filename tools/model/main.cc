@@ -222,9 +222,9 @@ int Inspect(const std::string& path) {
   std::string error;
   if (!LoadModel(path, &loaded, &error)) return Fail(error);
   const Model& model = loaded.model;
-  const schema::Model& fb = *model.flatbuffer();
+  const schema::Model& fb = *schema::GetModel(loaded.bytes.data());  // Verified by Load().
   const NetworkConfig& n = model.network();
-  const ObservationConfig& o = model.observation();
+  const ObservationConfig& o = model.observation_config();
   const schema::Observation& fo = *fb.observation();
 
   std::printf("file: %s (%zu bytes)\n", path.c_str(), loaded.bytes.size());
@@ -313,7 +313,7 @@ Graph SyntheticGraph(const Model& model) {
   constexpr int kCols = 6;
   constexpr int kRows = 5;
   constexpr float kSpacing = 40.0f;
-  const ObservationConfig& o = model.observation();
+  const ObservationConfig& o = model.observation_config();
   Graph g;
   g.node_count = kCols * kRows;
   g.stride = model.network().k;
@@ -346,7 +346,7 @@ Graph SyntheticGraph(const Model& model) {
 // finite (and, for the policy, the probabilities sum to 1), else what failed.
 std::string CheckForward(const Model& model, NetworkRole role, const Graph& graph) {
   AttentionNetwork net;
-  if (const Status s = net.Init(model, role, model.observation().max_nodes); !s.ok()) {
+  if (const Status s = net.Init(model, role, model.observation_config().max_nodes); !s.ok()) {
     return std::string("init failed: ") + s.message();
   }
   if (const Status s = net.Forward(graph.input()); !s.ok()) {
@@ -600,7 +600,7 @@ struct ExportedFiles {
 ExportedFiles ExportFiles(const std::string& model_path, const LoadedModel& loaded,
                           const std::string& header_name, const std::string& source_name,
                           const std::string& symbol) {
-  const schema::Model& fb = *loaded.model.flatbuffer();
+  const schema::Model& fb = *schema::GetModel(loaded.bytes.data());  // Verified by Load().
   char checksum[24];
   std::snprintf(checksum, sizeof checksum, "0x%016llx",
                 static_cast<unsigned long long>(fb.checksum()));

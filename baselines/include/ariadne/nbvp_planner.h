@@ -66,7 +66,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/geometry.h"
 #include "ariadne/grid_view.h"
 #include "ariadne/observation_builder.h"
@@ -100,7 +100,7 @@ struct NbvpConfig {
   Status Validate() const;
 };
 
-class NbvpPlanner final : public ExplorationPlanner {
+class NbvpPlanner final : public GraphPlanner {
  public:
   NbvpPlanner();
   ~NbvpPlanner() override;

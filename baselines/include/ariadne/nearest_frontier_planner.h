@@ -10,7 +10,7 @@
 
 #include <memory>
 
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/grid_view.h"
 #include "ariadne/observation_builder.h"
 #include "ariadne/status.h"
@@ -20,7 +20,7 @@ namespace internal {
 class GraphSearch;
 }  // namespace internal
 
-class NearestFrontierPlanner final : public ExplorationPlanner {
+class NearestFrontierPlanner final : public GraphPlanner {
  public:
   NearestFrontierPlanner();
   ~NearestFrontierPlanner() override;

@@ -46,7 +46,7 @@
 #include <memory>
 #include <span>
 
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/grid_view.h"
 #include "ariadne/observation_builder.h"
 #include "ariadne/status.h"
@@ -93,7 +93,7 @@ struct TareLocalConfig {
   Status Validate() const;
 };
 
-class TareLocalPlanner final : public ExplorationPlanner {
+class TareLocalPlanner final : public GraphPlanner {
  public:
   TareLocalPlanner();
   ~TareLocalPlanner() override;

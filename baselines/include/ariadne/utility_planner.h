@@ -23,7 +23,7 @@
 
 #include <memory>
 
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/grid_view.h"
 #include "ariadne/observation_builder.h"
 #include "ariadne/status.h"
@@ -33,7 +33,7 @@ namespace internal {
 class GraphSearch;
 }  // namespace internal
 
-class UtilityPlanner final : public ExplorationPlanner {
+class UtilityPlanner final : public GraphPlanner {
  public:
   // `lambda` >= 0 (checked by Init()); `name` must be a string with static
   // lifetime ("utility10").

@@ -78,27 +78,23 @@ class Model {
  public:
   Model() = default;
 
-  // Verifies `bytes` and, when ok, keeps pointers into them: flatbuffer(),
-  // every TensorView from tensor() and every AttentionNetwork bound to this
-  // Model read `bytes` in place, so the caller must keep them alive, unchanged
-  // and 4-byte aligned until this Model is destroyed or loaded again and no
-  // bound network is used any more. Copying the Model copies the pointers,
-  // not the bytes. A failed Load() leaves the Model unloaded, holding no
-  // pointer into `bytes` (nor into a previously loaded buffer); `bytes` is then
-  // only read during the call. Load() allocates nothing.
+  // Verifies `bytes` and, when ok, keeps pointers into them: every TensorView from tensor() and
+  // every AttentionNetwork bound to this Model read `bytes` in place, so the caller must keep them
+  // alive, unchanged and 4-byte aligned until this Model is destroyed or loaded again and no bound
+  // network is used any more. Copying the Model copies the pointers, not the bytes. A failed Load()
+  // leaves the Model unloaded, holding no pointer into `bytes` (nor into a previously loaded
+  // buffer); `bytes` is then only read during the call. Load() allocates nothing.
   Status Load(std::span<const uint8_t> bytes);
 
   bool loaded() const { return model_ != nullptr; }
   const NetworkConfig& network() const { return network_; }
   // The observation settings the model was trained with.
-  const ObservationConfig& observation() const { return observation_; }
+  const ObservationConfig& observation_config() const { return observation_; }
   bool has_critic() const { return has_critic_; }
   // The tensor called `name` (state_dict name) of `role`; data null if absent
   // or not loaded. A linear scan with string compares: for binding weights at
   // Init() time, not for hot paths.
   TensorView tensor(NetworkRole role, const char* name) const;
-  // The generated flatbuffers accessor, for tools (provenance, listing).
-  const schema::Model* flatbuffer() const { return model_; }
   // After a Load() that failed on a tensor (missing, unexpected, repeated,
   // wrong dtype, shape or size, not finite): its name; else "".
   const char* failed_tensor() const { return failed_tensor_; }

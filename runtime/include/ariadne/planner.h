@@ -29,7 +29,7 @@
 #include "ariadne/grid_view.h"
 #include "ariadne/model.h"
 #include "ariadne/observation_builder.h"
-#include "ariadne/policy_planner.h"
+#include "ariadne/policy_graph_planner.h"
 #include "ariadne/status.h"
 
 namespace ariadne {
@@ -40,7 +40,7 @@ struct PlannerConfig {
   // Greedy (argmax, as in the paper's tests) or sampled from the policy.
   bool greedy = true;
   uint64_t seed = 1;  // Sampling only.
-  // The oscillation guard (policy_planner.h, oscillation_guard.h).
+  // The oscillation guard (policy_graph_planner.h, oscillation_guard.h).
   bool oscillation_guard = true;
   // Plan()'s done report and masked-action fallback (see Plan()). Off: the
   // policy's choice alone, as in the paper, until the caller stops.
@@ -94,7 +94,6 @@ class Planner {
   Status Plan(PlanResult* result);
 
   const ObservationBuilder& observation() const { return builder_; }
-  const AttentionNetwork& policy() const { return policy_.policy(); }
   size_t arena_used_bytes() const { return arena_used_; }
 
  private:
@@ -102,7 +101,7 @@ class Planner {
   // (the fallback search) that their destructors still touch.
   std::unique_ptr<std::byte[]> owned_arena_;
   ObservationBuilder builder_;
-  PolicyPlanner policy_;
+  PolicyGraphPlanner policy_;
   size_t arena_used_ = 0;
   bool initialized_ = false;
   bool deployment_guards_ = true;

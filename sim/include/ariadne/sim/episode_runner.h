@@ -15,7 +15,7 @@
 
 #include <cstdint>
 
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/status.h"
 
@@ -82,7 +82,7 @@ class EpisodeObserver {
 // another code than kFailedPrecondition or Step() fails; `report` (may be
 // null) says which end it was. kFailedPrecondition before Reset(),
 // kInvalidArgument for a negative max_steps.
-Status RunEpisode(Episode& episode, ExplorationPlanner& planner, const RunOptions& options = {},
+Status RunEpisode(Episode& episode, GraphPlanner& planner, const RunOptions& options = {},
                   EpisodeObserver* observer = nullptr, RunReport* report = nullptr);
 
 }  // namespace ariadne::sim

@@ -1,4 +1,4 @@
-#include "ariadne/policy_planner.h"
+#include "ariadne/policy_graph_planner.h"
 
 #include <new>
 
@@ -22,12 +22,12 @@ const char* ExplorationStateMessage(ExplorationState state) {
   return "unknown exploration state";
 }
 
-PolicyPlanner::PolicyPlanner() = default;
-PolicyPlanner::~PolicyPlanner() {
+PolicyGraphPlanner::PolicyGraphPlanner() = default;
+PolicyGraphPlanner::~PolicyGraphPlanner() {
   if (fallback_ != nullptr) fallback_->~GraphSearch();
 }
 
-size_t PolicyPlanner::RequiredArenaBytes(const Model& model, int max_nodes) {
+size_t PolicyGraphPlanner::RequiredArenaBytes(const Model& model, int max_nodes) {
   if (!model.loaded()) return 0;
   const size_t network = AttentionNetwork::RequiredArenaBytes(model.network(), max_nodes);
   if (network == 0) return 0;
@@ -39,15 +39,16 @@ size_t PolicyPlanner::RequiredArenaBytes(const Model& model, int max_nodes) {
       internal::AlignUp(sizeof(internal::GraphSearch)) + internal::AlignUp(search));
 }
 
-Status PolicyPlanner::Init(const Model& model, int max_nodes, bool greedy, uint64_t seed,
+Status PolicyGraphPlanner::Init(const Model& model, int max_nodes, bool greedy, uint64_t seed,
                            std::span<std::byte> arena) {
-  ARIADNE_ENSURE(features_ == nullptr, kFailedPrecondition, "PolicyPlanner::Init called twice");
+  ARIADNE_ENSURE(features_ == nullptr, kFailedPrecondition,
+                 "PolicyGraphPlanner::Init called twice");
   ARIADNE_ENSURE(model.loaded(), kFailedPrecondition, "model is not loaded");
   const size_t need = RequiredArenaBytes(model, max_nodes);
   ARIADNE_ENSURE(need > 0, kInvalidArgument, "model or max_nodes is invalid");
   internal::ArenaCursor cursor;
   ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
-      need, arena, &owned_arena_, "arena smaller than PolicyPlanner::RequiredArenaBytes()",
+      need, arena, &owned_arena_, "arena smaller than PolicyGraphPlanner::RequiredArenaBytes()",
       &cursor));
   const size_t network = AttentionNetwork::RequiredArenaBytes(model.network(), max_nodes);
   ARIADNE_RETURN_IF_ERROR(
@@ -64,8 +65,9 @@ Status PolicyPlanner::Init(const Model& model, int max_nodes, bool greedy, uint6
   return Status::Ok();
 }
 
-Status PolicyPlanner::Plan(const ObservationBuilder& observation, PlanResult* result) {
-  ARIADNE_ENSURE(features_ != nullptr, kFailedPrecondition, "PolicyPlanner used before Init()");
+Status PolicyGraphPlanner::Plan(const ObservationBuilder& observation, PlanResult* result) {
+  ARIADNE_ENSURE(features_ != nullptr, kFailedPrecondition,
+                 "PolicyGraphPlanner used before Init()");
   ARIADNE_ENSURE(result != nullptr, kInvalidArgument, "result must not be null");
   const int n = observation.node_count();
   ARIADNE_ENSURE(n > 0, kFailedPrecondition, "observation has no graph yet");
@@ -82,24 +84,27 @@ Status PolicyPlanner::Plan(const ObservationBuilder& observation, PlanResult* re
   input.current = observation.current_node();
   ARIADNE_RETURN_IF_ERROR(policy_.Forward(input));
   const int action =
-      greedy_ ? policy_.GreedyAction()
-              : policy_.SampleAction(double(internal::NextSplitMix64(&rng_state_) >> 11) * 0x1.0p-53);
+      greedy_
+          ? policy_.GreedyAction()
+          : policy_.SampleAction(double(internal::NextSplitMix64(&rng_state_) >> 11) * 0x1.0p-53);
   if (action < 0) return PlanMasked(observation, result);
   result->action = action;
   result->node = policy_.action_nodes()[action];
   result->target = observation.node_coords()[result->node];
   result->log_probs = policy_.log_probs();
+  result->action_mask = policy_.action_mask();
   result->fallback = false;
   result->exploration = ExplorationState::kExploring;
   if (guard_enabled_) ApplyOscillationGuard(observation, result);
   return Status::Ok();
 }
 
-Status PolicyPlanner::PlanMasked(const ObservationBuilder& observation, PlanResult* result) {
+Status PolicyGraphPlanner::PlanMasked(const ObservationBuilder& observation, PlanResult* result) {
   ARIADNE_ENSURE(masked_fallback_, kFailedPrecondition,
                  "every action of the current node is masked");
   PlanResult moved;
   moved.log_probs = policy_.log_probs();
+  moved.action_mask = policy_.action_mask();
   ARIADNE_ENSURE(MoveToNearestFrontier(observation, &moved), kFailedPrecondition,
                  "every action of the current node is masked and no frontier is reachable");
   // The oscillation guard keeps one entry per decision, this one included.
@@ -111,15 +116,16 @@ Status PolicyPlanner::PlanMasked(const ObservationBuilder& observation, PlanResu
   return Status::Ok();
 }
 
-Status PolicyPlanner::NearestFrontierStep(const ObservationBuilder& observation, int* next_node,
-                                          int* target) {
-  ARIADNE_ENSURE(fallback_ != nullptr, kFailedPrecondition, "PolicyPlanner used before Init()");
+Status PolicyGraphPlanner::NearestFrontierStep(const ObservationBuilder& observation,
+                                               int* next_node, int* target) {
+  ARIADNE_ENSURE(fallback_ != nullptr, kFailedPrecondition,
+                 "PolicyGraphPlanner used before Init()");
   ARIADNE_ENSURE(next_node != nullptr && target != nullptr, kInvalidArgument,
                  "next_node and target must not be null");
   return internal::NearestFrontierStep(*fallback_, observation, next_node, target);
 }
 
-bool PolicyPlanner::MoveToNearestFrontier(const ObservationBuilder& observation,
+bool PolicyGraphPlanner::MoveToNearestFrontier(const ObservationBuilder& observation,
                                           PlanResult* result) {
   int node = -1, target = -1;
   if (!internal::NearestFrontierStep(*fallback_, observation, &node, &target).ok() || node < 0) {
@@ -137,7 +143,7 @@ bool PolicyPlanner::MoveToNearestFrontier(const ObservationBuilder& observation,
   return false;
 }
 
-void PolicyPlanner::ApplyOscillationGuard(const ObservationBuilder& observation,
+void PolicyGraphPlanner::ApplyOscillationGuard(const ObservationBuilder& observation,
                                           PlanResult* result) {
   guard_.Observe(observation.node_coords()[observation.current_node()],
                  observation.total_utility());
@@ -146,7 +152,7 @@ void PolicyPlanner::ApplyOscillationGuard(const ObservationBuilder& observation,
   if (guard_.in_fallback()) MoveToNearestFrontier(observation, result);
 }
 
-Status PolicyPlanner::Plan(const GridView& /*belief*/, const ObservationBuilder& observation,
+Status PolicyGraphPlanner::Plan(const GridView& /*belief*/, const ObservationBuilder& observation,
                            int* next_node) {
   ARIADNE_ENSURE(next_node != nullptr, kInvalidArgument, "next_node must not be null");
   PlanResult result;

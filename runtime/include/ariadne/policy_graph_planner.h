@@ -1,10 +1,10 @@
 // Picks the next viewpoint with the learned ARiADNE policy (Cao et al., ICRA
-// 2023) from an observation someone else keeps, behind the ExplorationPlanner
+// 2023) from an observation someone else keeps, behind the GraphPlanner
 // interface as "ariadne", so the simulator and the tools swap it with the
 // classical planners. Robots use Planner (planner.h), which owns the
 // observation too.
-#ifndef ARIADNE_POLICY_PLANNER_H_
-#define ARIADNE_POLICY_PLANNER_H_
+#ifndef ARIADNE_POLICY_GRAPH_PLANNER_H_
+#define ARIADNE_POLICY_GRAPH_PLANNER_H_
 
 #include <cstddef>
 #include <cstdint>
@@ -12,7 +12,7 @@
 #include <span>
 
 #include "ariadne/attention_network.h"
-#include "ariadne/exploration_planner.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/geometry.h"
 #include "ariadne/model.h"
 #include "ariadne/observation_builder.h"
@@ -24,7 +24,7 @@ namespace internal {
 class GraphSearch;
 }  // namespace internal
 
-// Whether exploration goes on, and if not why. PolicyPlanner's plans are
+// Whether exploration goes on, and if not why. PolicyGraphPlanner's plans are
 // always kExploring; Planner::Plan() (planner.h) reports the others.
 enum class ExplorationState : uint8_t {
   kExploring = 0,  // The plan has a target.
@@ -45,9 +45,11 @@ struct PlanResult {
   int node = -1;    // Node index of the next viewpoint; -1 when there is none.
   Point target;     // Its coordinates.
   int action = -1;  // Its index in the current node's neighbour list.
-  // The policy's k log-probabilities (masked entries about -1e8); valid until
-  // the next Plan().
+  // The policy's k log-probabilities (masked entries about -1e8) and its
+  // action mask (1: masked, never chosen by the policy); valid until the next
+  // Plan().
   std::span<const float> log_probs;
+  std::span<const uint8_t> action_mask;
   // A guard overrode the policy (the oscillation guard, or the masked-action
   // fallback below): the target is the nearest frontier's next step
   // (log_probs stay the policy's, and may mask `action`).
@@ -60,12 +62,12 @@ struct PlanResult {
   }
 };
 
-class PolicyPlanner final : public ExplorationPlanner {
+class PolicyGraphPlanner final : public GraphPlanner {
  public:
-  PolicyPlanner();
-  ~PolicyPlanner() override;
-  PolicyPlanner(const PolicyPlanner&) = delete;
-  PolicyPlanner& operator=(const PolicyPlanner&) = delete;
+  PolicyGraphPlanner();
+  ~PolicyGraphPlanner() override;
+  PolicyGraphPlanner(const PolicyGraphPlanner&) = delete;
+  PolicyGraphPlanner& operator=(const PolicyGraphPlanner&) = delete;
 
   static size_t RequiredArenaBytes(const Model& model, int max_nodes);
 
@@ -104,12 +106,11 @@ class PolicyPlanner final : public ExplorationPlanner {
   // the robot's own, in *target, and the first node on the way in
   // *next_node. kFailedPrecondition when none is reachable. Never allocates.
   Status NearestFrontierStep(const ObservationBuilder& observation, int* next_node, int* target);
-  // ExplorationPlanner: the node of Plan(); the belief is not read (the
+  // GraphPlanner: the node of Plan(); the belief is not read (the
   // policy sees only the observation).
   Status Plan(const GridView& belief, const ObservationBuilder& observation,
               int* next_node) override;
 
-  const AttentionNetwork& policy() const { return policy_; }
   size_t arena_used_bytes() const { return arena_used_; }
 
  private:
@@ -136,4 +137,4 @@ class PolicyPlanner final : public ExplorationPlanner {
 
 }  // namespace ariadne
 
-#endif  // ARIADNE_POLICY_PLANNER_H_
+#endif  // ARIADNE_POLICY_GRAPH_PLANNER_H_

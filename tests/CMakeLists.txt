@@ -14,6 +14,7 @@ include(GoogleTest)
 # neither OpenCV nor zlib, so these run in a runtime-only or cross build too.
 set(ARIADNE_RUNTIME_TEST_SOURCES
   runtime/attention_network_test.cc
+  runtime/baseline_arena_test.cc
   runtime/budgets_test.cc
   runtime/dense_kernels_test.cc
   runtime/graph_search_test.cc

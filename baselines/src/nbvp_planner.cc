@@ -4,6 +4,7 @@
 #include <cmath>
 #include <new>
 
+#include "arena.h"
 #include "line_walk.h"
 #include "split_mix64.h"
 
@@ -37,22 +38,39 @@ Status NbvpConfig::Validate() const {
 NbvpPlanner::NbvpPlanner() = default;
 NbvpPlanner::~NbvpPlanner() = default;
 
-Status NbvpPlanner::Init(int max_nodes, uint64_t seed, const NbvpConfig& config) {
+size_t NbvpPlanner::Carve(internal::ArenaCursor& cursor, int max_nodes, const NbvpConfig& config) {
+  const size_t vertices = size_t(config.max_iterations) + 1;
+  position_ = cursor.Take<Point>(vertices);
+  parent_ = cursor.Take<int32_t>(vertices);
+  cost_ = cursor.Take<double>(vertices);
+  gain_ = cursor.Take<double>(vertices);
+  kept_ = cursor.Take<Point>(vertices);
+  node_key_ = cursor.Take<uint64_t>(size_t(max_nodes));
+  return cursor.used();
+}
+
+size_t NbvpPlanner::RequiredArenaBytes(int max_nodes, const NbvpConfig& config) {
+  if (!config.Validate().ok() || max_nodes < 1 || max_nodes > 1 << 20) return 0;
+  NbvpPlanner counter;  // Only counts: its buffers stay null.
+  internal::ArenaCursor cursor;
+  return internal::ArenaBytesFor(counter.Carve(cursor, max_nodes, config));
+}
+
+Status NbvpPlanner::Init(int max_nodes, uint64_t seed, const NbvpConfig& config,
+                         std::span<std::byte> arena) {
   ARIADNE_RETURN_IF_ERROR(config.Validate());
   ARIADNE_ENSURE(max_nodes >= 1 && max_nodes <= 1 << 20, kInvalidArgument,
                  "max_nodes must be in [1, 2^20]");
-  const int vertices = config.max_iterations + 1;
-  position_.reset(new (std::nothrow) Point[vertices]);
-  parent_.reset(new (std::nothrow) int32_t[vertices]);
-  cost_.reset(new (std::nothrow) double[vertices]);
-  gain_.reset(new (std::nothrow) double[vertices]);
-  kept_.reset(new (std::nothrow) Point[vertices]);
-  node_key_.reset(new (std::nothrow) uint64_t[max_nodes]);
-  ARIADNE_ENSURE(position_ && parent_ && cost_ && gain_ && kept_ && node_key_, kCapacityExceeded,
-                 "could not allocate the planner's buffers");
+  max_nodes_ = max_vertices_ = 0;
+  owned_arena_.reset();
+  internal::ArenaCursor cursor;
+  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
+      RequiredArenaBytes(max_nodes, config), arena, &owned_arena_,
+      "arena smaller than NbvpPlanner::RequiredArenaBytes()", &cursor));
+  Carve(cursor, max_nodes, config);
   config_ = config;
   max_nodes_ = max_nodes;
-  max_vertices_ = vertices;
+  max_vertices_ = config.max_iterations + 1;
   seed_ = seed;
   Reset();
   return Status::Ok();
@@ -128,7 +146,7 @@ int NbvpPlanner::NearestVisibleNode(Point p, Point robot, int current, const Gri
   for (int i = 0; i < int(coords.size()); ++i) {
     if (i != current) node_key_[count++] = uint64_t(SquaredDistance(coords[i], p)) << 32 | i;
   }
-  std::sort(node_key_.get(), node_key_.get() + count);  // Nearest first, ties by index.
+  std::sort(node_key_, node_key_ + count);  // Nearest first, ties by index.
   for (int j = 0; j < count; ++j) {
     const int node = int(node_key_[j] & 0xffffffffu);
     if (!internal::LineBlocked(belief, classify, robot, coords[node])) return node;
@@ -203,7 +221,7 @@ Status NbvpPlanner::Plan(const GridView& belief, const ObservationBuilder& obser
     }
     walked += edge;
   }
-  std::copy(kept_.get() + beyond, kept_.get() + depth, kept_.get());
+  std::copy(kept_ + beyond, kept_ + depth, kept_);
   lookahead_ = look;
   const int target = NearestVisibleNode(lookahead_, robot, current, belief, classify, observation);
   ARIADNE_ENSURE(target >= 0, kFailedPrecondition, "the robot sees no other graph node");

@@ -5,6 +5,7 @@
 #include <limits>
 #include <new>
 
+#include "arena.h"
 #include "graph_search.h"
 #include "split_mix64.h"
 
@@ -16,12 +17,6 @@ namespace {
 constexpr double kNoPath = 1e9;
 // A local-search move must shorten the path by more than this (pixels).
 constexpr double kMinImprovement = 1e-7;
-
-template <typename T>
-bool Allocate(std::unique_ptr<T[]>* p, size_t n) {
-  p->reset(new (std::nothrow) T[n]);
-  return *p != nullptr;
-}
 
 }  // namespace
 
@@ -42,40 +37,73 @@ Status TareLocalConfig::Validate() const {
 }
 
 TareLocalPlanner::TareLocalPlanner() = default;
-TareLocalPlanner::~TareLocalPlanner() = default;
+TareLocalPlanner::~TareLocalPlanner() {
+  internal::DestroyPlacedGraphSearch(&search_);
+  internal::DestroyPlacedGraphSearch(&row_search_);
+}
 
-Status TareLocalPlanner::Init(int max_nodes, int k, uint64_t seed, const TareLocalConfig& config) {
+size_t TareLocalPlanner::CarveBuffers(internal::ArenaCursor& cursor, int max_nodes,
+                                      const TareLocalConfig& config) {
+  const size_t nodes = size_t(max_nodes);
+  const size_t side = size_t(config.max_viewpoints) + 1;
+  const size_t viewpoints = size_t(config.max_viewpoints);
+  candidate_ = cursor.Take<int32_t>(nodes);
+  list_begin_ = cursor.Take<int32_t>(nodes);
+  list_size_ = cursor.Take<int32_t>(nodes);
+  gain_ = cursor.Take<int32_t>(nodes);
+  chosen_ = cursor.Take<uint8_t>(nodes);
+  candidate_of_ = cursor.Take<int32_t>(nodes);
+  order_ = cursor.Take<int32_t>(nodes);
+  observed_ = cursor.Take<int32_t>(size_t(config.max_observations));
+  observers_ = cursor.Take<int32_t>(size_t(config.max_observations));
+  observer_begin_ = cursor.Take<int32_t>(size_t(config.max_frontiers) + 1);
+  covered_ = cursor.Take<uint8_t>(size_t(config.max_frontiers));
+  cover_ = cursor.Take<int32_t>(side);
+  tour_ = cursor.Take<int32_t>(side);
+  scratch_ = cursor.Take<int32_t>(side);
+  forward_ = cursor.Take<double>(side);
+  backward_ = cursor.Take<double>(side);
+  nearest_ = cursor.Take<double>(side);
+  matrix_ = cursor.Take<double>(side * side);
+  matrix_node_ = cursor.Take<int32_t>(side);
+  rows_ = cursor.Take<double>(viewpoints * nodes);
+  row_node_ = cursor.Take<int32_t>(viewpoints);
+  row_stamp_ = cursor.Take<int32_t>(viewpoints);
+  row_of_ = cursor.Take<int32_t>(nodes);
+  previous_ = cursor.Take<int32_t>(viewpoints);
+  best_tour_ = cursor.Take<int32_t>(viewpoints);
+  return cursor.used();
+}
+
+size_t TareLocalPlanner::RequiredArenaBytes(int max_nodes, int k, const TareLocalConfig& config) {
+  if (!config.Validate().ok() || max_nodes < 1 || max_nodes > 1 << 24 || k < 1) return 0;
+  TareLocalPlanner counter;  // Only counts: its buffers stay null.
+  internal::ArenaCursor cursor;
+  const size_t buffers = counter.CarveBuffers(cursor, max_nodes, config);
+  return internal::ArenaBytesFor(buffers + 2 * internal::PlacedGraphSearchBytes(max_nodes, k));
+}
+
+Status TareLocalPlanner::Init(int max_nodes, int k, uint64_t seed, const TareLocalConfig& config,
+                              std::span<std::byte> arena) {
   ARIADNE_RETURN_IF_ERROR(config.Validate());
   ARIADNE_ENSURE(max_nodes >= 1 && max_nodes <= 1 << 24 && k >= 1, kInvalidArgument,
                  "max_nodes must be in [1, 2^24] and k >= 1");
   max_nodes_ = 0;
-  const size_t side = size_t(config.max_viewpoints) + 1;
-  search_.reset(new (std::nothrow) internal::GraphSearch);
-  row_search_.reset(new (std::nothrow) internal::GraphSearch);
-  const bool ok =
-      search_ && row_search_ && Allocate(&candidate_, max_nodes) &&
-      Allocate(&list_begin_, max_nodes) && Allocate(&list_size_, max_nodes) &&
-      Allocate(&gain_, max_nodes) && Allocate(&chosen_, max_nodes) &&
-      Allocate(&candidate_of_, max_nodes) && Allocate(&order_, max_nodes) &&
-      Allocate(&observed_, config.max_observations) &&
-      Allocate(&observers_, config.max_observations) &&
-      Allocate(&observer_begin_, size_t(config.max_frontiers) + 1) &&
-      Allocate(&covered_, config.max_frontiers) && Allocate(&cover_, side) &&
-      Allocate(&tour_, side) && Allocate(&scratch_, side) && Allocate(&forward_, side) &&
-      Allocate(&backward_, side) && Allocate(&nearest_, side) && Allocate(&matrix_, side * side) &&
-      Allocate(&matrix_node_, side) &&
-      Allocate(&rows_, size_t(config.max_viewpoints) * max_nodes) &&
-      Allocate(&row_node_, config.max_viewpoints) && Allocate(&row_stamp_, config.max_viewpoints) &&
-      Allocate(&row_of_, max_nodes) && Allocate(&previous_, config.max_viewpoints) &&
-      Allocate(&best_tour_, config.max_viewpoints);
-  ARIADNE_ENSURE(ok, kCapacityExceeded, "could not allocate the planner's buffers");
-  ARIADNE_RETURN_IF_ERROR(search_->Init(max_nodes, k));
-  ARIADNE_RETURN_IF_ERROR(row_search_->Init(max_nodes, k));
-  std::fill(row_of_.get(), row_of_.get() + max_nodes, -1);
+  internal::DestroyPlacedGraphSearch(&search_);  // A second Init() starts over.
+  internal::DestroyPlacedGraphSearch(&row_search_);
+  owned_arena_.reset();
+  internal::ArenaCursor cursor;
+  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
+      RequiredArenaBytes(max_nodes, k, config), arena, &owned_arena_,
+      "arena smaller than TareLocalPlanner::RequiredArenaBytes()", &cursor));
+  CarveBuffers(cursor, max_nodes, config);
+  ARIADNE_RETURN_IF_ERROR(internal::PlaceGraphSearch(cursor, max_nodes, k, &search_));
+  ARIADNE_RETURN_IF_ERROR(internal::PlaceGraphSearch(cursor, max_nodes, k, &row_search_));
+  std::fill(row_of_, row_of_ + max_nodes, -1);
   config_ = config;
   max_nodes_ = max_nodes;
   max_frontiers_ = config.max_frontiers;
-  matrix_side_ = int(side);
+  matrix_side_ = int(config.max_viewpoints) + 1;
   row_count_ = 0;
   seed_ = seed;
   Reset();
@@ -94,7 +122,7 @@ void TareLocalPlanner::CollectViewpoints(const ObservationBuilder& observation) 
   const int n = observation.node_count();
   const int robot = observation.current_node();
   const auto utility = observation.utilities();
-  std::fill(candidate_of_.get(), candidate_of_.get() + n, -1);
+  std::fill(candidate_of_, candidate_of_ + n, -1);
   // Pass 1: who covers how many current frontiers; a node that covers fewer
   // than min_new_frontiers can never join a cover.
   candidate_count_ = 0;
@@ -112,7 +140,7 @@ void TareLocalPlanner::CollectViewpoints(const ObservationBuilder& observation) 
     // Keep the viewpoints that cover most (ties to the lower index) while they fit.
     capped_ = true;
     for (int c = 0; c < candidate_count_; ++c) order_[c] = c;
-    std::sort(order_.get(), order_.get() + candidate_count_, [&](int a, int b) {
+    std::sort(order_, order_ + candidate_count_, [&](int a, int b) {
       return list_size_[a] > list_size_[b] || (list_size_[a] == list_size_[b] && a < b);
     });
     int64_t used = 0;
@@ -133,11 +161,11 @@ void TareLocalPlanner::CollectViewpoints(const ObservationBuilder& observation) 
   }
   // Pass 2: the lists, then the same pairs by frontier (a counting sort).
   frontier_count_ = int(observation.frontiers().size());
-  std::fill(observer_begin_.get(), observer_begin_.get() + frontier_count_ + 1, 0);
+  std::fill(observer_begin_, observer_begin_ + frontier_count_ + 1, 0);
   int offset = 0;
   for (int c = 0; c < candidate_count_; ++c) {
     list_begin_[c] = offset;
-    observation.ObservedFrontiers(candidate_[c], {observed_.get() + offset, size_t(list_size_[c])});
+    observation.ObservedFrontiers(candidate_[c], {observed_ + offset, size_t(list_size_[c])});
     for (int j = 0; j < list_size_[c]; ++j) ++observer_begin_[observed_[offset + j] + 1];
     offset += list_size_[c];
     candidate_of_[candidate_[c]] = c;
@@ -154,7 +182,7 @@ void TareLocalPlanner::CollectViewpoints(const ObservationBuilder& observation) 
 }
 
 void TareLocalPlanner::SelectCover(bool randomised) {
-  std::memset(covered_.get(), 0, size_t(frontier_count_));
+  std::memset(covered_, 0, size_t(frontier_count_));
   for (int c = 0; c < candidate_count_; ++c) {
     gain_[c] = list_size_[c];
     chosen_[c] = 0;
@@ -163,7 +191,7 @@ void TareLocalPlanner::SelectCover(bool randomised) {
   auto pick = [&](int c) {
     chosen_[c] = 1;
     cover_[cover_count_++] = c;
-    const int32_t* list = observed_.get() + list_begin_[c];
+    const int32_t* list = observed_ + list_begin_[c];
     for (int j = 0; j < list_size_[c]; ++j) {
       const int f = list[j];
       if (covered_[f]) continue;
@@ -186,7 +214,7 @@ void TareLocalPlanner::SelectCover(bool randomised) {
     return da != db ? da < db : a < b;
   };
   const int range = randomised ? config_.sample_range : 1;
-  int32_t* top = order_.get();  // The best `range` candidates, best first.
+  int32_t* top = order_;  // The best `range` candidates, best first.
   for (;;) {
     int found = 0;
     for (int c = 0; c < candidate_count_; ++c) {
@@ -222,12 +250,12 @@ Status TareLocalPlanner::RowOf(const ObservationBuilder& observation, int node, 
     }
     ARIADNE_RETURN_IF_ERROR(row_search_->Run(observation, node));
     const auto dist = row_search_->distances();
-    std::copy(dist.begin(), dist.end(), rows_.get() + size_t(r) * max_nodes_);
+    std::copy(dist.begin(), dist.end(), rows_ + size_t(r) * max_nodes_);
     row_node_[r] = node;
     row_of_[node] = r;
   }
   row_stamp_[r] = stamp;
-  *row = rows_.get() + size_t(r) * max_nodes_;
+  *row = rows_ + size_t(r) * max_nodes_;
   return Status::Ok();
 }
 
@@ -240,8 +268,8 @@ double TareLocalPlanner::PathLength(const int32_t* path, int m) const {
 double TareLocalPlanner::SolvePath(int m) {
   // Nearest insertion: the position nearest to the path so far goes where it
   // lengthens the path least (the robot stays first).
-  int32_t* path = tour_.get();
-  double* key = nearest_.get();
+  int32_t* path = tour_;
+  double* key = nearest_;
   path[0] = 0;
   int length = 1;
   for (int j = 1; j <= m; ++j) key[j] = Dist(0, j);
@@ -272,9 +300,9 @@ double TareLocalPlanner::SolvePath(int m) {
 }
 
 void TareLocalPlanner::TwoOptAndOrOpt(int m) {
-  int32_t* t = tour_.get();
-  double* fwd = forward_.get();   // fwd[i]: length of t[0..i] walked forwards.
-  double* bwd = backward_.get();  // bwd[i]: the same edges walked backwards.
+  int32_t* t = tour_;
+  double* fwd = forward_;   // fwd[i]: length of t[0..i] walked forwards.
+  double* bwd = backward_;  // bwd[i]: the same edges walked backwards.
   const int max_rounds = 8 * (m + 1);
   for (int round = 0; round < max_rounds; ++round) {
     fwd[0] = bwd[0] = 0.0;
@@ -334,7 +362,7 @@ void TareLocalPlanner::TwoOptAndOrOpt(int m) {
       std::reverse(t + bi, t + bj + 1);
       continue;
     }
-    int32_t* out = scratch_.get();
+    int32_t* out = scratch_;
     int n = 0;
     for (int p = 0; p <= m; ++p) {
       if (p >= bi && p <= bj) continue;
@@ -359,7 +387,7 @@ Status TareLocalPlanner::Plan(const GridView& /*belief*/, const ObservationBuild
   const int robot = observation.current_node();
   ARIADNE_RETURN_IF_ERROR(search_->Run(observation, robot));
   // The last decision's path, for reuse.
-  std::copy(best_tour_.get(), best_tour_.get() + best_count_, previous_.get());
+  std::copy(best_tour_, best_tour_ + best_count_, previous_);
   previous_count_ = best_count_;
   best_count_ = 0;
   best_length_ = 0.0;
@@ -379,7 +407,7 @@ Status TareLocalPlanner::Plan(const GridView& /*belief*/, const ObservationBuild
     for (int j = 1; j <= m; ++j) {
       const double* row = nullptr;
       ARIADNE_RETURN_IF_ERROR(RowOf(observation, matrix_node_[j], it, &row));
-      double* out = matrix_.get() + size_t(j) * matrix_side_;
+      double* out = matrix_ + size_t(j) * matrix_side_;
       for (int x = 0; x <= m; ++x) {
         const double d = row[matrix_node_[x]];
         out[x] = d == internal::GraphSearch::kUnreachable ? kNoPath : d;

@@ -3,19 +3,33 @@
 #include <cmath>
 #include <new>
 
+#include "arena.h"
 #include "graph_search.h"
 
 namespace ariadne {
 
 UtilityPlanner::UtilityPlanner(double lambda, const char* name) : lambda_(lambda), name_(name) {}
-UtilityPlanner::~UtilityPlanner() = default;
+UtilityPlanner::~UtilityPlanner() { internal::DestroyPlacedGraphSearch(&search_); }
 
-Status UtilityPlanner::Init(int max_nodes, int k) {
+size_t UtilityPlanner::RequiredArenaBytes(int max_nodes, int k) {
+  const size_t search = internal::PlacedGraphSearchBytes(max_nodes, k);
+  return search == 0 ? 0 : internal::ArenaBytesFor(search);
+}
+
+Status UtilityPlanner::Init(int max_nodes, int k, std::span<std::byte> arena) {
   ARIADNE_ENSURE(std::isfinite(lambda_) && lambda_ >= 0.0, kInvalidArgument,
                  "lambda must be finite and >= 0");
-  search_.reset(new (std::nothrow) internal::GraphSearch);
-  ARIADNE_ENSURE(search_ != nullptr, kCapacityExceeded, "could not allocate the planner");
-  return search_->Init(max_nodes, k);
+  const size_t need = RequiredArenaBytes(max_nodes, k);
+  ARIADNE_ENSURE(need > 0, kInvalidArgument, "max_nodes and k must be >= 1");
+  internal::DestroyPlacedGraphSearch(&search_);  // A second Init() starts over.
+  owned_arena_.reset();
+  internal::ArenaCursor cursor;
+  ARIADNE_RETURN_IF_ERROR(
+      internal::AcquireArena(need, arena, &owned_arena_,
+                             "arena smaller than UtilityPlanner::RequiredArenaBytes()", &cursor));
+  const Status s = internal::PlaceGraphSearch(cursor, max_nodes, k, &search_);
+  if (!s.ok()) internal::DestroyPlacedGraphSearch(&search_);
+  return s;
 }
 
 Status UtilityPlanner::Plan(const GridView& /*belief*/, const ObservationBuilder& observation,

@@ -52,6 +52,23 @@ Status GraphSearch::Init(int max_nodes, int k, std::span<std::byte> arena) {
   return Status::Ok();
 }
 
+size_t PlacedGraphSearchBytes(int max_nodes, int k) {
+  const size_t buffers = GraphSearch::RequiredArenaBytes(max_nodes, k);
+  return buffers == 0 ? 0 : AlignUp(sizeof(GraphSearch)) + AlignUp(buffers);
+}
+
+Status PlaceGraphSearch(ArenaCursor& cursor, int max_nodes, int k, GraphSearch** out) {
+  const size_t buffers = GraphSearch::RequiredArenaBytes(max_nodes, k);
+  ARIADNE_ENSURE(buffers > 0, kInvalidArgument, "max_nodes and k must be >= 1");
+  *out = new (cursor.Take(sizeof(GraphSearch))) GraphSearch;
+  return (*out)->Init(max_nodes, k, {cursor.Take(buffers), buffers});
+}
+
+void DestroyPlacedGraphSearch(GraphSearch** search) {
+  if (*search != nullptr) (*search)->~GraphSearch();
+  *search = nullptr;
+}
+
 bool GraphSearch::HeapLess(int a, int b) const {
   return heap_key_[a] < heap_key_[b] || (heap_key_[a] == heap_key_[b] && heap_[a] < heap_[b]);
 }

@@ -76,6 +76,16 @@ class GraphSearch {
   double* heap_key_ = nullptr;
 };
 
+class ArenaCursor;
+
+// A GraphSearch constructed in an arena with its buffers behind it, as the
+// planners keep theirs: PlacedGraphSearchBytes() to carve (0 for invalid
+// sizes), PlaceGraphSearch() to construct and Init() it at `cursor`. The
+// owner calls ~GraphSearch() (DestroyPlacedGraphSearch) before the arena goes.
+size_t PlacedGraphSearchBytes(int max_nodes, int k);
+Status PlaceGraphSearch(ArenaCursor& cursor, int max_nodes, int k, GraphSearch** out);
+void DestroyPlacedGraphSearch(GraphSearch** search);
+
 // Nearest-frontier step (nearest_frontier_planner.h): runs `search` from the
 // robot's node, writes the node with utility > 0 nearest along the graph
 // (never the robot's own, ties to the lower index) to `target` and the

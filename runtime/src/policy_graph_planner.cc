@@ -23,20 +23,17 @@ const char* ExplorationStateMessage(ExplorationState state) {
 }
 
 PolicyGraphPlanner::PolicyGraphPlanner() = default;
-PolicyGraphPlanner::~PolicyGraphPlanner() {
-  if (fallback_ != nullptr) fallback_->~GraphSearch();
-}
+PolicyGraphPlanner::~PolicyGraphPlanner() { internal::DestroyPlacedGraphSearch(&fallback_); }
 
 size_t PolicyGraphPlanner::RequiredArenaBytes(const Model& model, int max_nodes) {
   if (!model.loaded()) return 0;
   const size_t network = AttentionNetwork::RequiredArenaBytes(model.network(), max_nodes);
   if (network == 0) return 0;
-  const size_t search = internal::GraphSearch::RequiredArenaBytes(max_nodes, model.network().k);
+  const size_t search = internal::PlacedGraphSearchBytes(max_nodes, model.network().k);
   if (search == 0) return 0;
   return internal::ArenaBytesFor(
       internal::AlignUp(network) +
-      internal::AlignUp(size_t(max_nodes) * kNodeFeatureDim * sizeof(float)) +
-      internal::AlignUp(sizeof(internal::GraphSearch)) + internal::AlignUp(search));
+      internal::AlignUp(size_t(max_nodes) * kNodeFeatureDim * sizeof(float)) + search);
 }
 
 Status PolicyGraphPlanner::Init(const Model& model, int max_nodes, bool greedy, uint64_t seed,
@@ -54,10 +51,8 @@ Status PolicyGraphPlanner::Init(const Model& model, int max_nodes, bool greedy, 
   ARIADNE_RETURN_IF_ERROR(
       policy_.Init(model, NetworkRole::kPolicy, max_nodes, {cursor.Take(network), network}));
   features_ = cursor.Take<float>(size_t(max_nodes) * kNodeFeatureDim);
-  const size_t search = internal::GraphSearch::RequiredArenaBytes(max_nodes, model.network().k);
-  fallback_ = new (cursor.Take(sizeof(internal::GraphSearch))) internal::GraphSearch;
   ARIADNE_RETURN_IF_ERROR(
-      fallback_->Init(max_nodes, model.network().k, {cursor.Take(search), search}));
+      internal::PlaceGraphSearch(cursor, max_nodes, model.network().k, &fallback_));
   arena_used_ = cursor.used();
   max_nodes_ = max_nodes;
   greedy_ = greedy;

@@ -58,13 +58,15 @@
 //   paper's tree is a plain RRT).
 //
 // Memory: Init() takes buffers for max_iterations + 1 vertices and for
-// `max_nodes` graph nodes, the only allocation the planner makes; Plan()
-// never allocates.
+// `max_nodes` graph nodes, in the caller's arena or one allocation
+// (graph_planner.h); Plan() never allocates.
 #ifndef ARIADNE_NBVP_PLANNER_H_
 #define ARIADNE_NBVP_PLANNER_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <span>
 
 #include "ariadne/graph_planner.h"
 #include "ariadne/geometry.h"
@@ -73,6 +75,9 @@
 #include "ariadne/status.h"
 
 namespace ariadne {
+namespace internal {
+class ArenaCursor;
+}  // namespace internal
 
 struct NbvpConfig {
   // N_max: vertices added to the tree per decision, in [1, max_iterations].
@@ -107,9 +112,14 @@ class NbvpPlanner final : public GraphPlanner {
   NbvpPlanner(const NbvpPlanner&) = delete;
   NbvpPlanner& operator=(const NbvpPlanner&) = delete;
 
-  // Validates `config` and takes memory for graphs of up to `max_nodes` nodes;
-  // `seed` starts the sampling sequence (and Reset() restarts it).
-  Status Init(int max_nodes, uint64_t seed, const NbvpConfig& config = {});
+  // 0 for invalid sizes or an invalid `config`.
+  static size_t RequiredArenaBytes(int max_nodes, const NbvpConfig& config = {});
+  // Validates `config` and takes memory for graphs of up to `max_nodes` nodes:
+  // from `arena` (at least RequiredArenaBytes(), outliving the planner), or
+  // else one allocation, the only one the planner makes. `seed` starts the
+  // sampling sequence (and Reset() restarts it).
+  Status Init(int max_nodes, uint64_t seed, const NbvpConfig& config = {},
+              std::span<std::byte> arena = {});
 
   const char* name() const override { return "nbvp"; }
   // Back to the seed, and no kept branch.
@@ -136,6 +146,9 @@ class NbvpPlanner final : public GraphPlanner {
   Point lookahead() const { return lookahead_; }
 
  private:
+  // Points the buffers at their parts of `cursor`'s block (null parts for a
+  // counting cursor) and returns the bytes carved.
+  size_t Carve(internal::ArenaCursor& cursor, int max_nodes, const NbvpConfig& config);
   // Appends a vertex at `p` under `parent` with its gain; returns its index.
   int AddVertex(Point p, int parent, const GridView& belief, const CellClassifier& classify,
                 const ObservationBuilder& observation);
@@ -149,6 +162,8 @@ class NbvpPlanner final : public GraphPlanner {
   int NearestVisibleNode(Point p, Point robot, int current, const GridView& belief,
                          const CellClassifier& classify, const ObservationBuilder& observation);
 
+  // First, so that it is freed last: the buffers below live in it.
+  std::unique_ptr<std::byte[]> owned_arena_;
   NbvpConfig config_;
   int max_nodes_ = 0;
   int max_vertices_ = 0;
@@ -156,16 +171,16 @@ class NbvpPlanner final : public GraphPlanner {
   uint64_t rng_state_ = 0;
 
   // The tree, max_vertices_ long; vertex 0 is the robot.
-  std::unique_ptr<Point[]> position_;
-  std::unique_ptr<int32_t[]> parent_;
-  std::unique_ptr<double[]> cost_;  // Path length from the root, pixels.
-  std::unique_ptr<double[]> gain_;
+  Point* position_ = nullptr;
+  int32_t* parent_ = nullptr;
+  double* cost_ = nullptr;  // Path length from the root, pixels.
+  double* gain_ = nullptr;
   int vertex_count_ = 0;
   // The previous best branch past the lookahead point, root side first.
-  std::unique_ptr<Point[]> kept_;
+  Point* kept_ = nullptr;
   int kept_count_ = 0;
   // max_nodes_ keys (squared distance << 32 | node) for the snap to the graph.
-  std::unique_ptr<uint64_t[]> node_key_;
+  uint64_t* node_key_ = nullptr;
 
   double best_gain_ = 0.0;
   Point lookahead_;

@@ -8,7 +8,9 @@
 #ifndef ARIADNE_NEAREST_FRONTIER_PLANNER_H_
 #define ARIADNE_NEAREST_FRONTIER_PLANNER_H_
 
+#include <cstddef>
 #include <memory>
+#include <span>
 
 #include "ariadne/graph_planner.h"
 #include "ariadne/grid_view.h"
@@ -27,9 +29,12 @@ class NearestFrontierPlanner final : public GraphPlanner {
 
   const char* name() const override { return "nearest"; }
 
-  // Takes memory for graphs of up to `max_nodes` nodes with `k` neighbours; the
-  // only allocation the planner makes.
-  Status Init(int max_nodes, int k);
+  // 0 for invalid sizes.
+  static size_t RequiredArenaBytes(int max_nodes, int k);
+  // Takes memory for graphs of up to `max_nodes` nodes with `k` neighbours:
+  // from `arena` (at least RequiredArenaBytes(), outliving the planner), or
+  // else one allocation, the only one the planner makes.
+  Status Init(int max_nodes, int k, std::span<std::byte> arena = {});
 
   // The neighbour of the current node to move to; `belief` is not read.
   // kFailedPrecondition before Init() and when no node with utility > 0 is
@@ -43,7 +48,9 @@ class NearestFrontierPlanner final : public GraphPlanner {
   double last_target_distance() const { return last_target_distance_; }
 
  private:
-  std::unique_ptr<internal::GraphSearch> search_;
+  // First, so that it is freed last: search_ lives in it.
+  std::unique_ptr<std::byte[]> owned_arena_;
+  internal::GraphSearch* search_ = nullptr;  // Constructed in the arena.
   int last_target_ = -1;
   double last_target_distance_ = 0.0;
 };

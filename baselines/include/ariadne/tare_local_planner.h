@@ -35,13 +35,14 @@
 // and the robot executes one edge and re-plans, instead of following the path
 // through a look-ahead point.
 //
-// Memory: Init() sizes every buffer from its arguments, the only allocation
-// the planner makes; Plan() never allocates. About
+// Memory: Init() sizes every buffer from its arguments, in the caller's arena
+// or one allocation (graph_planner.h); Plan() never allocates. About
 // max_viewpoints x max_nodes doubles of distance rows (0.9 MiB at the
 // defaults) and 8 bytes per entry of max_observations (2 MiB).
 #ifndef ARIADNE_TARE_LOCAL_PLANNER_H_
 #define ARIADNE_TARE_LOCAL_PLANNER_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -53,6 +54,7 @@
 
 namespace ariadne {
 namespace internal {
+class ArenaCursor;
 class GraphSearch;
 }  // namespace internal
 
@@ -100,10 +102,15 @@ class TareLocalPlanner final : public GraphPlanner {
   TareLocalPlanner(const TareLocalPlanner&) = delete;
   TareLocalPlanner& operator=(const TareLocalPlanner&) = delete;
 
+  // 0 for invalid sizes or an invalid `config`.
+  static size_t RequiredArenaBytes(int max_nodes, int k, const TareLocalConfig& config = {});
   // Validates `config` and takes memory for graphs of up to `max_nodes` nodes
-  // with `k` neighbours (the builder's ObservationConfig); `seed` starts the
-  // random picks (Reset() restarts it).
-  Status Init(int max_nodes, int k, uint64_t seed, const TareLocalConfig& config = {});
+  // with `k` neighbours (the builder's ObservationConfig): from `arena` (at
+  // least RequiredArenaBytes(), outliving the planner), or else one
+  // allocation, the only one the planner makes. `seed` starts the random
+  // picks (Reset() restarts it).
+  Status Init(int max_nodes, int k, uint64_t seed, const TareLocalConfig& config = {},
+              std::span<std::byte> arena = {});
 
   const char* name() const override { return "tare_local"; }
   // Back to the seed, and no previous tour.
@@ -121,12 +128,16 @@ class TareLocalPlanner final : public GraphPlanner {
   // order (the robot's node not included; empty after the fallback to the
   // nearest node), its length in pixels from the robot, the node the robot
   // heads for, and whether a capacity above cut the problem down.
-  std::span<const int32_t> last_tour() const { return {best_tour_.get(), size_t(best_count_)}; }
+  std::span<const int32_t> last_tour() const { return {best_tour_, size_t(best_count_)}; }
   double last_tour_length() const { return best_length_; }
   int last_target() const { return last_target_; }
   bool capped() const { return capped_; }
 
  private:
+  // Points the buffers at their parts of `cursor`'s block (null parts for a
+  // counting cursor) and returns the bytes carved; the searches are placed
+  // after them (PlaceGraphSearch).
+  size_t CarveBuffers(internal::ArenaCursor& cursor, int max_nodes, const TareLocalConfig& config);
   // Fills candidates, their frontier lists and the frontier -> viewpoint lists.
   void CollectViewpoints(const ObservationBuilder& observation);
   // One cover into cover_ / cover_count_; `randomised` false for the greedy one.
@@ -145,49 +156,51 @@ class TareLocalPlanner final : public GraphPlanner {
   int max_frontiers_ = 0;
   uint64_t seed_ = 0;
   uint64_t rng_state_ = 0;
-  std::unique_ptr<internal::GraphSearch> search_;      // From the robot.
-  std::unique_ptr<internal::GraphSearch> row_search_;  // From cover viewpoints.
+  // First, so that it is freed last: the searches and buffers below live in it.
+  std::unique_ptr<std::byte[]> owned_arena_;
+  internal::GraphSearch* search_ = nullptr;      // From the robot.
+  internal::GraphSearch* row_search_ = nullptr;  // From cover viewpoints.
 
   // Viewpoints of this decision (max_nodes_ each).
   int candidate_count_ = 0;
   int frontier_count_ = 0;
-  std::unique_ptr<int32_t[]> candidate_;     // Node of each candidate.
-  std::unique_ptr<int32_t[]> list_begin_;    // Offset of its frontier list in observed_.
-  std::unique_ptr<int32_t[]> list_size_;     // Frontiers it covers.
-  std::unique_ptr<int32_t[]> gain_;          // Frontiers it would add to the cover.
-  std::unique_ptr<uint8_t[]> chosen_;        // 1 once in the cover being built.
-  std::unique_ptr<int32_t[]> candidate_of_;  // Node -> candidate, -1 if none.
-  std::unique_ptr<int32_t[]> order_;         // Scratch for ranking candidates.
+  int32_t* candidate_ = nullptr;     // Node of each candidate.
+  int32_t* list_begin_ = nullptr;    // Offset of its frontier list in observed_.
+  int32_t* list_size_ = nullptr;     // Frontiers it covers.
+  int32_t* gain_ = nullptr;          // Frontiers it would add to the cover.
+  uint8_t* chosen_ = nullptr;        // 1 once in the cover being built.
+  int32_t* candidate_of_ = nullptr;  // Node -> candidate, -1 if none.
+  int32_t* order_ = nullptr;         // Scratch for ranking candidates.
   // (viewpoint, frontier) pairs, both ways (max_observations each).
-  std::unique_ptr<int32_t[]> observed_;   // Frontier indices, by candidate.
-  std::unique_ptr<int32_t[]> observers_;  // Candidate indices, by frontier.
+  int32_t* observed_ = nullptr;   // Frontier indices, by candidate.
+  int32_t* observers_ = nullptr;  // Candidate indices, by frontier.
   // Frontiers (max_frontiers_ each, plus one).
-  std::unique_ptr<int32_t[]> observer_begin_;
-  std::unique_ptr<uint8_t[]> covered_;
+  int32_t* observer_begin_ = nullptr;
+  uint8_t* covered_ = nullptr;
 
   // Covers and paths (max_viewpoints + 1 each: index 0 is the robot).
   int cover_count_ = 0;
-  std::unique_ptr<int32_t[]> cover_;  // Candidate indices in pick order.
-  std::unique_ptr<int32_t[]> tour_;   // Positions into the matrix, robot first.
-  std::unique_ptr<int32_t[]> scratch_;
-  std::unique_ptr<double[]> forward_;   // Prefix lengths along tour_.
-  std::unique_ptr<double[]> backward_;  // The same, walked in reverse.
-  std::unique_ptr<double[]> nearest_;   // Nearest insertion keys.
+  int32_t* cover_ = nullptr;  // Candidate indices in pick order.
+  int32_t* tour_ = nullptr;   // Positions into the matrix, robot first.
+  int32_t* scratch_ = nullptr;
+  double* forward_ = nullptr;   // Prefix lengths along tour_.
+  double* backward_ = nullptr;  // The same, walked in reverse.
+  double* nearest_ = nullptr;   // Nearest insertion keys.
   int matrix_side_ = 0;
-  std::unique_ptr<double[]> matrix_;        // (max_viewpoints + 1)^2 path lengths.
-  std::unique_ptr<int32_t[]> matrix_node_;  // Graph node of each matrix position.
+  double* matrix_ = nullptr;        // (max_viewpoints + 1)^2 path lengths.
+  int32_t* matrix_node_ = nullptr;  // Graph node of each matrix position.
 
   // Distance rows from cover viewpoints, cached within one decision.
-  std::unique_ptr<double[]> rows_;  // max_viewpoints x max_nodes_.
-  std::unique_ptr<int32_t[]> row_node_;
-  std::unique_ptr<int32_t[]> row_stamp_;
-  std::unique_ptr<int32_t[]> row_of_;  // Node -> row, -1 if none (max_nodes_).
+  double* rows_ = nullptr;  // max_viewpoints x max_nodes_.
+  int32_t* row_node_ = nullptr;
+  int32_t* row_stamp_ = nullptr;
+  int32_t* row_of_ = nullptr;  // Node -> row, -1 if none (max_nodes_).
   int row_count_ = 0;
 
   // The chosen path (graph nodes) and the last decision's, for reuse.
-  std::unique_ptr<int32_t[]> best_tour_;
+  int32_t* best_tour_ = nullptr;
   int best_count_ = 0;
-  std::unique_ptr<int32_t[]> previous_;
+  int32_t* previous_ = nullptr;
   int previous_count_ = 0;
   double best_length_ = 0.0;
   int last_target_ = -1;

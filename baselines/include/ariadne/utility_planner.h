@@ -21,7 +21,9 @@
 #ifndef ARIADNE_UTILITY_PLANNER_H_
 #define ARIADNE_UTILITY_PLANNER_H_
 
+#include <cstddef>
 #include <memory>
+#include <span>
 
 #include "ariadne/graph_planner.h"
 #include "ariadne/grid_view.h"
@@ -43,10 +45,13 @@ class UtilityPlanner final : public GraphPlanner {
   const char* name() const override { return name_; }
   double lambda() const { return lambda_; }
 
-  // Takes memory for graphs of up to `max_nodes` nodes with `k` neighbours; the
-  // only allocation the planner makes. kInvalidArgument for a negative or
-  // non-finite lambda.
-  Status Init(int max_nodes, int k);
+  // 0 for invalid sizes.
+  static size_t RequiredArenaBytes(int max_nodes, int k);
+  // Takes memory for graphs of up to `max_nodes` nodes with `k` neighbours:
+  // from `arena` (at least RequiredArenaBytes(), outliving the planner), or
+  // else one allocation, the only one the planner makes.
+  // kInvalidArgument for a negative or non-finite lambda.
+  Status Init(int max_nodes, int k, std::span<std::byte> arena = {});
 
   // The neighbour of the current node to move to; `belief` is not read.
   // kFailedPrecondition before Init() and when no node with utility > 0 is
@@ -59,9 +64,11 @@ class UtilityPlanner final : public GraphPlanner {
   double last_score() const { return last_score_; }
 
  private:
+  // First, so that it is freed last: search_ lives in it.
+  std::unique_ptr<std::byte[]> owned_arena_;
+  internal::GraphSearch* search_ = nullptr;  // Constructed in the arena.
   double lambda_;
   const char* name_;
-  std::unique_ptr<internal::GraphSearch> search_;
   int last_target_ = -1;
   double last_score_ = 0.0;
 };

@@ -3,13 +3,13 @@
 // keeps (and the belief it was built from), pick the node the robot moves to
 // next. A robot uses Planner (planner.h) instead, which owns the observation.
 //
-// Memory, for every planner: Init() takes all of it, sized by its arguments,
-// and nothing is allocated after. The runtime's planners and their parts
-// (Planner, PolicyGraphPlanner, ObservationBuilder, AttentionNetwork) also
-// run in a caller's arena: `static size_t RequiredArenaBytes(...)` with
-// Init()'s sizing arguments, and `Init(..., std::span<std::byte> arena = {})`,
-// where an empty arena means one allocation of that size inside Init(). The
-// classical baselines, which no firmware links, allocate inside Init() only.
+// Memory, one contract for every planner (and for Planner, ObservationBuilder
+// and AttentionNetwork): `static size_t RequiredArenaBytes(...)` with Init()'s
+// sizing arguments (0 when they are invalid), and
+// `Init(..., std::span<std::byte> arena = {})`, which takes all memory from
+// the caller's arena of at least that size (any alignment), or, when it is
+// empty, in one allocation of that size; kCapacityExceeded for a smaller
+// arena. Nothing is allocated after Init().
 #ifndef ARIADNE_GRAPH_PLANNER_H_
 #define ARIADNE_GRAPH_PLANNER_H_
 

@@ -20,6 +20,11 @@ Status ObservationConfig::Validate() const {
   ARIADNE_ENSURE(k >= 1 && k <= 255, kInvalidArgument, "k must be in [1, 255]");
   ARIADNE_ENSURE(max_nodes >= 1 && max_nodes <= 1 << 20, kInvalidArgument,
                  "max_nodes must be in [1, 2^20]");
+  // The graph's nodes are lattice points and the start: a larger capacity
+  // (say from a model file) would only size buffers that are never used.
+  ARIADNE_ENSURE(int64_t{max_nodes} <= int64_t{lattice_cols} * lattice_rows + 1, kInvalidArgument,
+                 "max_nodes must be at most lattice_cols * lattice_rows + 1 (every lattice "
+                 "point and the start)");
   ARIADNE_ENSURE(utility_range >= 1 && utility_range <= 1024, kInvalidArgument,
                  "utility_range must be in [1, 1024]");
   ARIADNE_ENSURE(utility_update_range >= 0 && utility_update_range <= utility_range,

@@ -41,6 +41,8 @@ Status Planner::Init(const Model& model, const PlannerConfig& config, std::span<
   ARIADNE_ENSURE(model.loaded(), kFailedPrecondition, "model is not loaded");
   ARIADNE_ENSURE(config.max_nodes >= 0, kInvalidArgument, "max_nodes must be >= 0");
   const ObservationConfig observation = PlannerObservation(model, config);
+  // Says which setting is wrong (a max_nodes override past the lattice, say).
+  ARIADNE_RETURN_IF_ERROR(observation.Validate());
   ARIADNE_ENSURE(observation.k == model.network().k, kInvalidArgument,
                  "model's observation k differs from its network k");
   const size_t need = RequiredArenaBytes(model, config);

@@ -411,6 +411,10 @@ TEST(ModelTest, RejectsEveryOutOfRangeSettingByName) {
        "lattice_rows must be in [2, map_height]"},
       {[](schema::ModelT* m) { m->observation->k = 0; }, "k must be in [1, 255]"},
       {[](schema::ModelT* m) { m->observation->max_nodes = 0; }, "max_nodes must be in [1, 2^20]"},
+      // A capacity past the lattice would make Init() take memory no graph uses.
+      {[](schema::ModelT* m) { m->observation->max_nodes = 30 * 30 + 2; },
+       "max_nodes must be at most lattice_cols * lattice_rows + 1 (every lattice point and the "
+       "start)"},
       {[](schema::ModelT* m) { m->observation->utility_range = 0; },
        "utility_range must be in [1, 1024]"},
       {[](schema::ModelT* m) { m->observation->utility_update_range = -1; },

@@ -252,12 +252,20 @@ TEST_F(PlannerTest, MaxNodesOverridesTheModelsCapacity) {
   const Status s = planner.Reset(Room().view(), kStart);
   EXPECT_EQ(s.code(), StatusCode::kCapacityExceeded) << s.message();
 
-  Planner larger;
-  Init(larger, {.max_nodes = 40});
-  EXPECT_EQ(larger.observation().config().max_nodes, 40);
-  ASSERT_TRUE(larger.Reset(Room().view(), kStart).ok());
-  EXPECT_EQ(larger.observation().node_count(), 15);
+  Planner fits;
+  Init(fits, {.max_nodes = 15});
+  EXPECT_EQ(fits.observation().config().max_nodes, 15);
+  ASSERT_TRUE(fits.Reset(Room().view(), kStart).ok());
+  EXPECT_EQ(fits.observation().node_count(), 15);
   EXPECT_EQ(Planner::RequiredArenaBytes(model_, {.max_nodes = -1}), size_t(0));
+
+  // Past the model's whole lattice and start (19 nodes) is memory no graph uses.
+  Planner past;
+  const Status too_many = past.Init(model_, {.max_nodes = 20});
+  EXPECT_EQ(too_many.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(too_many.message()).find("lattice_cols * lattice_rows + 1"),
+            std::string::npos)
+      << too_many.message();
 }
 
 }  // namespace

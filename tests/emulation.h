@@ -1,7 +1,8 @@
 // Whether the tests run under qemu-user, as a cross build's do
-// (cmake/toolchains/): there a Plan() on the published network costs 10 to
-// 50 times what it costs natively, so the few tests that plan thousands of
-// times do a smaller share of their work. The native run does all of it.
+// (cmake/toolchains/): there the published network runs about 45 times
+// slower than natively with AVX-512 (docs/firmware.md), so the few tests that
+// plan thousands of times do a smaller share of their work. The native run
+// does all of it.
 #ifndef ARIADNE_TESTS_EMULATION_H_
 #define ARIADNE_TESTS_EMULATION_H_
 

@@ -16,8 +16,9 @@ option(ARIADNE_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(ARIADNE_BUILD_TOOLS "Build the simulator, tools and trainer (need OpenCV)" ON)
 option(ARIADNE_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
 # What a firmware or cross build needs (cmake/toolchains/): the runtime, the
-# classical baselines, the simulator and model writer the tests use, and the
-# tests that need neither OpenCV nor zlib. No tools, trainer or benchmarks.
+# classical baselines, the ROS map adapter, the simulator and model writer the
+# tests use, and the tests that need neither OpenCV nor zlib. No tools,
+# trainer or benchmarks.
 option(ARIADNE_RUNTIME_ONLY "Build only the runtime and the tests that need no OpenCV" OFF)
 if(ARIADNE_RUNTIME_ONLY)
   set(ARIADNE_BUILD_TOOLS OFF CACHE BOOL "" FORCE)
@@ -62,6 +63,7 @@ add_subdirectory(baselines)
 # importer) and OpenCV (PNG maps).
 add_subdirectory(model_io)
 add_subdirectory(sim)
+add_subdirectory(ros)
 if(ARIADNE_BUILD_TOOLS)
   add_subdirectory(tools)
   add_subdirectory(trainer)

@@ -33,6 +33,7 @@ set(ARIADNE_RUNTIME_TEST_SOURCES
   sim/lidar_test.cc
   sim/map_generator_test.cc
   model_io/model_writer_test.cc
+  ros/map_adapter_test.cc
   integration/incremental_vs_full_test.cc
 )
 # The tools, the trainer, the .pth importer and the PNG maps.
@@ -66,7 +67,7 @@ endif()
 # runtime/src for the private kernel headers that tests check directly.
 target_include_directories(ariadne_tests PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/runtime/src)
 target_link_libraries(ariadne_tests PRIVATE ariadne::baselines ariadne::model_io ariadne::sim
-                                            GTest::gtest GTest::gtest_main)
+                                            ariadne::ros_map GTest::gtest GTest::gtest_main)
 target_compile_definitions(ariadne_tests PRIVATE
   ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}"
   ARIADNE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/default.ariadne"

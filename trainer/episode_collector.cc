@@ -32,7 +32,7 @@ bool PolicySnapshot::Build(const NetworkConfig& network, const ObservationConfig
 }
 
 std::unique_ptr<PolicyGraphPlanner> PolicySnapshot::MakePlanner(bool greedy, uint64_t seed,
-                                                           std::string* error) const {
+                                                                std::string* error) const {
   auto planner = std::make_unique<PolicyGraphPlanner>();
   if (const Status s = planner->Init(model_, model_.observation_config().max_nodes, greedy, seed);
       !s.ok()) {

@@ -243,10 +243,10 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
   std::unique_ptr<RolloutLabeler> labeler;
   if (config_.label_fraction > 0.0) {
     const ObservationConfig& obs = train_episode_.observation;
-    base = config_.base_planner == "policy"
-               ? std::unique_ptr<GraphPlanner>(snapshot.MakePlanner(true, 0, error))
-               : tools::MakePlanner(config_.base_planner, nullptr, obs.max_nodes, obs.k, rng(),
-                                    error);
+    base =
+        config_.base_planner == "policy"
+            ? std::unique_ptr<GraphPlanner>(snapshot.MakePlanner(true, 0, error))
+            : tools::MakePlanner(config_.base_planner, nullptr, obs.max_nodes, obs.k, rng(), error);
     if (base == nullptr) return false;
     labeler = std::make_unique<RolloutLabeler>(base.get(), config_.network.k);
   }

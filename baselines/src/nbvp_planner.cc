@@ -64,9 +64,9 @@ Status NbvpPlanner::Init(int max_nodes, uint64_t seed, const NbvpConfig& config,
   max_nodes_ = max_vertices_ = 0;
   owned_arena_.reset();
   internal::ArenaCursor cursor;
-  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
-      RequiredArenaBytes(max_nodes, config), arena, &owned_arena_,
-      "arena smaller than NbvpPlanner::RequiredArenaBytes()", &cursor));
+  ARIADNE_RETURN_IF_ERROR(
+      internal::AcquireArena(RequiredArenaBytes(max_nodes, config), arena, &owned_arena_,
+                             "arena smaller than NbvpPlanner::RequiredArenaBytes()", &cursor));
   Carve(cursor, max_nodes, config);
   config_ = config;
   max_nodes_ = max_nodes;

@@ -93,9 +93,9 @@ Status TareLocalPlanner::Init(int max_nodes, int k, uint64_t seed, const TareLoc
   internal::DestroyPlacedGraphSearch(&row_search_);
   owned_arena_.reset();
   internal::ArenaCursor cursor;
-  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
-      RequiredArenaBytes(max_nodes, k, config), arena, &owned_arena_,
-      "arena smaller than TareLocalPlanner::RequiredArenaBytes()", &cursor));
+  ARIADNE_RETURN_IF_ERROR(
+      internal::AcquireArena(RequiredArenaBytes(max_nodes, k, config), arena, &owned_arena_,
+                             "arena smaller than TareLocalPlanner::RequiredArenaBytes()", &cursor));
   CarveBuffers(cursor, max_nodes, config);
   ARIADNE_RETURN_IF_ERROR(internal::PlaceGraphSearch(cursor, max_nodes, k, &search_));
   ARIADNE_RETURN_IF_ERROR(internal::PlaceGraphSearch(cursor, max_nodes, k, &row_search_));

@@ -37,7 +37,7 @@ size_t PolicyGraphPlanner::RequiredArenaBytes(const Model& model, int max_nodes)
 }
 
 Status PolicyGraphPlanner::Init(const Model& model, int max_nodes, bool greedy, uint64_t seed,
-                           std::span<std::byte> arena) {
+                                std::span<std::byte> arena) {
   ARIADNE_ENSURE(features_ == nullptr, kFailedPrecondition,
                  "PolicyGraphPlanner::Init called twice");
   ARIADNE_ENSURE(model.loaded(), kFailedPrecondition, "model is not loaded");
@@ -121,7 +121,7 @@ Status PolicyGraphPlanner::NearestFrontierStep(const ObservationBuilder& observa
 }
 
 bool PolicyGraphPlanner::MoveToNearestFrontier(const ObservationBuilder& observation,
-                                          PlanResult* result) {
+                                               PlanResult* result) {
   int node = -1, target = -1;
   if (!internal::NearestFrontierStep(*fallback_, observation, &node, &target).ok() || node < 0) {
     return false;
@@ -139,7 +139,7 @@ bool PolicyGraphPlanner::MoveToNearestFrontier(const ObservationBuilder& observa
 }
 
 void PolicyGraphPlanner::ApplyOscillationGuard(const ObservationBuilder& observation,
-                                          PlanResult* result) {
+                                               PlanResult* result) {
   guard_.Observe(observation.node_coords()[observation.current_node()],
                  observation.total_utility());
   if (!guard_.in_fallback() && guard_.ClosesEmptyCycle(result->target)) guard_.EnterFallback();
@@ -148,7 +148,7 @@ void PolicyGraphPlanner::ApplyOscillationGuard(const ObservationBuilder& observa
 }
 
 Status PolicyGraphPlanner::Plan(const GridView& /*belief*/, const ObservationBuilder& observation,
-                           int* next_node) {
+                                int* next_node) {
   ARIADNE_ENSURE(next_node != nullptr, kInvalidArgument, "next_node must not be null");
   PlanResult result;
   ARIADNE_RETURN_IF_ERROR(Plan(observation, &result));

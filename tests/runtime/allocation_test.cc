@@ -97,8 +97,7 @@ TEST(AllocationTest, ObservationAndGraphPlannersAllocateNothingAfterInit) {
   ASSERT_TRUE(tare.Init(config.max_nodes, config.k, /*seed=*/1).ok());
   std::vector<float> features(size_t(config.max_nodes) * kNodeFeatureDim);
 
-  for (GraphPlanner* planner :
-       std::initializer_list<GraphPlanner*>{&nearest, &utility, &tare}) {
+  for (GraphPlanner* planner : std::initializer_list<GraphPlanner*>{&nearest, &utility, &tare}) {
     const long before = g_allocations.load();
     int steps = 0;
     for (int episode = 0; episode < 2; ++episode) {

@@ -20,8 +20,8 @@
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/map_generator.h"
 #include "model_io/model_writer.h"
-#include "tests/runtime/planner_test_support.h"
 #include "tests/emulation.h"
+#include "tests/runtime/planner_test_support.h"
 #include "tests/test_paths.h"
 
 namespace ariadne {

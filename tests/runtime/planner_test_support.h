@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "ariadne/cell_values.h"
-#include "ariadne/graph_planner.h"
 #include "ariadne/geometry.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/grid_view.h"
 #include "ariadne/line_of_sight.h"
 #include "ariadne/observation_builder.h"

@@ -13,8 +13,7 @@ std::vector<std::string> AllPlannerNames() {
 }
 
 std::unique_ptr<GraphPlanner> MakePlanner(const std::string& name, const Model* model,
-                                                int max_nodes, int k, uint64_t seed,
-                                                std::string* error) {
+                                          int max_nodes, int k, uint64_t seed, std::string* error) {
   std::unique_ptr<GraphPlanner> planner;
   Status status;
   if (name == "nearest") {

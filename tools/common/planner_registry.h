@@ -24,8 +24,7 @@ std::vector<std::string> AllPlannerNames();
 // (loaded, outliving the planner) and runs it greedily; the others ignore it.
 // nullptr with a message for an unknown name, a missing model or a failed Init().
 std::unique_ptr<GraphPlanner> MakePlanner(const std::string& name, const Model* model,
-                                                int max_nodes, int k, uint64_t seed,
-                                                std::string* error);
+                                          int max_nodes, int k, uint64_t seed, std::string* error);
 
 }  // namespace ariadne::tools
 

@@ -68,8 +68,8 @@
 #include <memory>
 #include <span>
 
-#include "ariadne/graph_planner.h"
 #include "ariadne/geometry.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/grid_view.h"
 #include "ariadne/observation_builder.h"
 #include "ariadne/status.h"

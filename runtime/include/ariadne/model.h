@@ -78,12 +78,15 @@ class Model {
  public:
   Model() = default;
 
-  // Verifies `bytes` and, when ok, keeps pointers into them: every TensorView from tensor() and
-  // every AttentionNetwork bound to this Model read `bytes` in place, so the caller must keep them
-  // alive, unchanged and 4-byte aligned until this Model is destroyed or loaded again and no bound
-  // network is used any more. Copying the Model copies the pointers, not the bytes. A failed Load()
-  // leaves the Model unloaded, holding no pointer into `bytes` (nor into a previously loaded
-  // buffer); `bytes` is then only read during the call. Load() allocates nothing.
+  // Verifies `bytes` and, when ok, keeps pointers into them: every TensorView
+  // from tensor() and every AttentionNetwork bound to this Model read `bytes`
+  // in place, so the caller must keep them alive, unchanged and 4-byte
+  // aligned until this Model is destroyed or loaded again and no bound
+  // network is used any more (tools read the verified bytes' provenance with
+  // the schema's own accessor, schema::GetModel). Copying the Model copies
+  // the pointers, not the bytes. A failed Load() leaves the Model unloaded,
+  // holding no pointer into `bytes` (nor into a previously loaded buffer);
+  // `bytes` is then only read during the call. Load() allocates nothing.
   Status Load(std::span<const uint8_t> bytes);
 
   bool loaded() const { return model_ != nullptr; }

@@ -12,8 +12,8 @@
 #include <span>
 
 #include "ariadne/attention_network.h"
-#include "ariadne/graph_planner.h"
 #include "ariadne/geometry.h"
+#include "ariadne/graph_planner.h"
 #include "ariadne/model.h"
 #include "ariadne/observation_builder.h"
 #include "ariadne/oscillation_guard.h"

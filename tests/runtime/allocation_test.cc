@@ -255,6 +255,33 @@ TEST(AllocationTest, NbvpPlannerAllocatesNothingAfterInit) {
   EXPECT_GT(steps, 20);
 }
 
+// graph_planner.h's contract: given a caller's arena, Init() takes nothing
+// else (the builder's and the baselines' alike).
+TEST(AllocationTest, InitInACallersArenaAllocatesNothing) {
+  const ObservationConfig config;
+  const int n = config.max_nodes, k = config.k;
+  const size_t sizes[] = {ObservationBuilder::RequiredArenaBytes(config),
+                          NearestFrontierPlanner::RequiredArenaBytes(n, k),
+                          UtilityPlanner::RequiredArenaBytes(n, k),
+                          NbvpPlanner::RequiredArenaBytes(n),
+                          TareLocalPlanner::RequiredArenaBytes(n, k)};
+  std::vector<std::vector<std::byte>> arenas;
+  for (const size_t bytes : sizes) arenas.emplace_back(bytes);
+  ObservationBuilder builder;
+  NearestFrontierPlanner nearest;
+  UtilityPlanner utility(10.0, "utility10");
+  NbvpPlanner nbvp;
+  TareLocalPlanner tare;
+
+  const long before = g_allocations.load();
+  EXPECT_TRUE(builder.Init(config, arenas[0]).ok());
+  EXPECT_TRUE(nearest.Init(n, k, arenas[1]).ok());
+  EXPECT_TRUE(utility.Init(n, k, arenas[2]).ok());
+  EXPECT_TRUE(nbvp.Init(n, /*seed=*/1, {}, arenas[3]).ok());
+  EXPECT_TRUE(tare.Init(n, k, /*seed=*/1, {}, arenas[4]).ok());
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
 TEST(AllocationTest, EpisodeCopyBetweenEpisodesResetOnOneMapAllocatesNothing) {
   const sim::GroundTruth truth =
       sim::GenerateDungeonMap({.level = sim::MapLevel::kComplex, .seed = 4});

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <new>
 
-#include "arena.h"
 #include "graph_search.h"
 
 namespace ariadne {
@@ -12,24 +11,15 @@ UtilityPlanner::UtilityPlanner(double lambda, const char* name) : lambda_(lambda
 UtilityPlanner::~UtilityPlanner() { internal::DestroyPlacedGraphSearch(&search_); }
 
 size_t UtilityPlanner::RequiredArenaBytes(int max_nodes, int k) {
-  const size_t search = internal::PlacedGraphSearchBytes(max_nodes, k);
-  return search == 0 ? 0 : internal::ArenaBytesFor(search);
+  return internal::SearchOnlyArenaBytes(max_nodes, k);
 }
 
 Status UtilityPlanner::Init(int max_nodes, int k, std::span<std::byte> arena) {
   ARIADNE_ENSURE(std::isfinite(lambda_) && lambda_ >= 0.0, kInvalidArgument,
                  "lambda must be finite and >= 0");
-  const size_t need = RequiredArenaBytes(max_nodes, k);
-  ARIADNE_ENSURE(need > 0, kInvalidArgument, "max_nodes and k must be >= 1");
-  internal::DestroyPlacedGraphSearch(&search_);  // A second Init() starts over.
-  owned_arena_.reset();
-  internal::ArenaCursor cursor;
-  ARIADNE_RETURN_IF_ERROR(
-      internal::AcquireArena(need, arena, &owned_arena_,
-                             "arena smaller than UtilityPlanner::RequiredArenaBytes()", &cursor));
-  const Status s = internal::PlaceGraphSearch(cursor, max_nodes, k, &search_);
-  if (!s.ok()) internal::DestroyPlacedGraphSearch(&search_);
-  return s;
+  return internal::InitSearchOnlyArena(max_nodes, k, arena, &owned_arena_,
+                                       "arena smaller than UtilityPlanner::RequiredArenaBytes()",
+                                       &search_);
 }
 
 Status UtilityPlanner::Plan(const GridView& /*belief*/, const ObservationBuilder& observation,

@@ -61,12 +61,31 @@ Status PlaceGraphSearch(ArenaCursor& cursor, int max_nodes, int k, GraphSearch**
   const size_t buffers = GraphSearch::RequiredArenaBytes(max_nodes, k);
   ARIADNE_ENSURE(buffers > 0, kInvalidArgument, "max_nodes and k must be >= 1");
   *out = new (cursor.Take(sizeof(GraphSearch))) GraphSearch;
-  return (*out)->Init(max_nodes, k, {cursor.Take(buffers), buffers});
+  const Status s = (*out)->Init(max_nodes, k, {cursor.Take(buffers), buffers});
+  if (!s.ok()) DestroyPlacedGraphSearch(out);
+  return s;
 }
 
 void DestroyPlacedGraphSearch(GraphSearch** search) {
   if (*search != nullptr) (*search)->~GraphSearch();
   *search = nullptr;
+}
+
+size_t SearchOnlyArenaBytes(int max_nodes, int k) {
+  const size_t search = PlacedGraphSearchBytes(max_nodes, k);
+  return search == 0 ? 0 : ArenaBytesFor(search);
+}
+
+Status InitSearchOnlyArena(int max_nodes, int k, std::span<std::byte> arena,
+                           std::unique_ptr<std::byte[]>* owned, const char* too_small,
+                           GraphSearch** search) {
+  const size_t need = SearchOnlyArenaBytes(max_nodes, k);
+  ARIADNE_ENSURE(need > 0, kInvalidArgument, "max_nodes and k must be >= 1");
+  DestroyPlacedGraphSearch(search);  // A second Init() starts over.
+  owned->reset();
+  ArenaCursor cursor;
+  ARIADNE_RETURN_IF_ERROR(AcquireArena(need, arena, owned, too_small, &cursor));
+  return PlaceGraphSearch(cursor, max_nodes, k, search);
 }
 
 bool GraphSearch::HeapLess(int a, int b) const {

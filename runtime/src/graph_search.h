@@ -80,11 +80,21 @@ class ArenaCursor;
 
 // A GraphSearch constructed in an arena with its buffers behind it, as the
 // planners keep theirs: PlacedGraphSearchBytes() to carve (0 for invalid
-// sizes), PlaceGraphSearch() to construct and Init() it at `cursor`. The
-// owner calls ~GraphSearch() (DestroyPlacedGraphSearch) before the arena goes.
+// sizes), PlaceGraphSearch() to construct and Init() it at `cursor` (*out
+// stays null when that fails). The owner calls ~GraphSearch()
+// (DestroyPlacedGraphSearch) before the arena goes.
 size_t PlacedGraphSearchBytes(int max_nodes, int k);
 Status PlaceGraphSearch(ArenaCursor& cursor, int max_nodes, int k, GraphSearch** out);
 void DestroyPlacedGraphSearch(GraphSearch** search);
+
+// For a planner whose arena holds one search and nothing else (nearest,
+// utility): its RequiredArenaBytes(), and its Init(): ends any earlier
+// search, takes `arena` (or one block into `owned`; `too_small` is the
+// message for a smaller arena) and places the search there.
+size_t SearchOnlyArenaBytes(int max_nodes, int k);
+Status InitSearchOnlyArena(int max_nodes, int k, std::span<std::byte> arena,
+                           std::unique_ptr<std::byte[]>* owned, const char* too_small,
+                           GraphSearch** search);
 
 // Nearest-frontier step (nearest_frontier_planner.h): runs `search` from the
 // robot's node, writes the node with utility > 0 nearest along the graph

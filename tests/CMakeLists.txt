@@ -10,7 +10,7 @@ else()
 endif()
 include(GoogleTest)
 
-# The runtime, the baselines, the simulator's core and the model writer:
+# The runtime, the baselines, the simulator's core, the model writer and the ROS map adapter:
 # neither OpenCV nor zlib, so these run in a runtime-only or cross build too.
 set(ARIADNE_RUNTIME_TEST_SOURCES
   runtime/attention_network_test.cc

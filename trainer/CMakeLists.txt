@@ -12,6 +12,7 @@ add_library(ariadne_trainer
   discrete_sac.cc
   episode_collector.cc
   episode_record.cc
+  data_parallel_network.cc
   graph_batch.cc
   learning_curve.cc
   map_source.cc

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 #include "trainer/parameters.h"
 #include "trainer/sac_losses.h"
 
@@ -30,14 +32,19 @@ DiscreteSac::DiscreteSac(const NetworkConfig& network, const SacConfig& config, 
 
 double DiscreteSac::alpha() const { return std::exp(double(state_.log_alpha[0])); }
 
-void DiscreteSac::CriticStep(TrainableNetwork<float>& net, std::vector<float>& params, Adam& adam,
+void DiscreteSac::SplitStates(const GraphBatch& states, const GraphBatch* next_states) {
+  const int parts = omp_get_max_threads();
+  Split(states, parts, &states_);
+  if (next_states != nullptr) Split(*next_states, parts, &next_states_);
+}
+
+void DiscreteSac::CriticStep(DataParallelNetwork& net, std::vector<float>& params, Adam& adam,
                              std::span<const float> q, std::span<const float> target,
-                             std::span<const uint8_t> use, const GraphBatch& states,
-                             SacStats* stats) {
+                             std::span<const uint8_t> use, SacStats* stats) {
   d_out_.resize(q.size());
   stats->critic_loss += 0.5 * CriticLoss<float>(q, target, use, d_out_);
   grad_.assign(params.size(), 0.0f);
-  net.Backward(params, states, d_out_, grad_);
+  net.Backward(params, states_, d_out_, grad_);
   stats->critic_grad_norm =
       std::max(stats->critic_grad_norm, ClipGradientNorm(grad_, config_.critic_clip_norm));
   adam.Step(params, grad_);
@@ -52,9 +59,10 @@ SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
   logp_.resize(outputs);
   q1_.resize(outputs);
   q2_.resize(outputs);
-  policy_net_.Forward(state_.policy, batch.state, logp_);
-  critic1_net_.Forward(state_.critic1, batch.state, q1_);
-  critic2_net_.Forward(state_.critic2, batch.state, q2_);
+  SplitStates(batch.state, &batch.next_state);
+  policy_net_.Forward(state_.policy, states_, logp_);
+  critic1_net_.Forward(state_.critic1, states_, q1_);
+  critic2_net_.Forward(state_.critic2, states_, q2_);
   // The state's mask: the critics run on the state alone (the policy's own
   // mask is overwritten by its next-state pass below).
   const std::vector<uint8_t>& mask = critic1_net_.mask();
@@ -78,7 +86,7 @@ SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
   }
   if (update_policy) {
     grad_.assign(state_.policy.size(), 0.0f);
-    policy_net_.Backward(state_.policy, batch.state, d_out_, grad_);
+    policy_net_.Backward(state_.policy, states_, d_out_, grad_);
     stats.policy_grad_norm = ClipGradientNorm(grad_, config_.policy_clip_norm);
     state_.policy_adam.Step(state_.policy, grad_);
   }
@@ -94,9 +102,9 @@ SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
   next_logp_.resize(outputs);
   next_q1_.resize(outputs);
   next_q2_.resize(outputs);
-  policy_net_.Forward(state_.policy, batch.next_state, next_logp_);
-  target_net_.Forward(state_.target1, batch.next_state, next_q1_);
-  target_net_.Forward(state_.target2, batch.next_state, next_q2_);
+  policy_net_.Forward(state_.policy, next_states_, next_logp_);
+  target_net_.Forward(state_.target1, next_states_, next_q1_);
+  target_net_.Forward(state_.target2, next_states_, next_q2_);
   stats.flops += policy_net_.forward_flops() + 2.0 * target_net_.forward_flops();
   const std::vector<uint8_t>& next_mask = policy_net_.mask();
   std::vector<float>& target = target_;
@@ -126,10 +134,8 @@ SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
     use_[row + batch.action[b]] = 1;
   }
   stats.mean_q = taken_q / graphs;
-  CriticStep(critic1_net_, state_.critic1, state_.critic1_adam, q1_, target, use_, batch.state,
-             &stats);
-  CriticStep(critic2_net_, state_.critic2, state_.critic2_adam, q2_, target, use_, batch.state,
-             &stats);
+  CriticStep(critic1_net_, state_.critic1, state_.critic1_adam, q1_, target, use_, &stats);
+  CriticStep(critic2_net_, state_.critic2, state_.critic2_adam, q2_, target, use_, &stats);
 
   // Temperature: -log_alpha (sum pi log pi + target entropy), before the policy step's pi.
   const double target_entropy = config_.target_entropy_scale * std::log(double(k));
@@ -149,10 +155,11 @@ double DiscreteSac::CloneStep(const GraphBatch& states, std::span<const int32_t>
   const size_t outputs = size_t(states.graphs()) * network_.k;
   logp_.resize(outputs);
   d_out_.resize(outputs);
-  policy_net_.Forward(state_.policy, states, logp_);
+  SplitStates(states, nullptr);
+  policy_net_.Forward(state_.policy, states_, logp_);
   const double loss = CloneLoss<float>(logp_, expert_actions, network_.k, d_out_);
   grad_.assign(state_.policy.size(), 0.0f);
-  policy_net_.Backward(state_.policy, states, d_out_, grad_);
+  policy_net_.Backward(state_.policy, states_, d_out_, grad_);
   ClipGradientNorm(grad_, config_.policy_clip_norm);
   state_.clone_adam.Step(state_.policy, grad_);
   return loss;
@@ -164,7 +171,8 @@ SacStats DiscreteSac::ImitationStep(const TransitionBatch& batch) {
   const int graphs = batch.state.graphs();
   const size_t outputs = size_t(graphs) * k;
   logp_.resize(outputs);
-  policy_net_.Forward(state_.policy, batch.state, logp_);
+  SplitStates(batch.state, nullptr);
+  policy_net_.Forward(state_.policy, states_, logp_);
   stats.flops = 3.0 * policy_net_.forward_flops();
   const std::vector<uint8_t>& mask = policy_net_.mask();
   d_out_.assign(outputs, 0.0f);
@@ -180,7 +188,7 @@ SacStats DiscreteSac::ImitationStep(const TransitionBatch& batch) {
   }
   stats.entropy = -negative_entropy / graphs;
   grad_.assign(state_.policy.size(), 0.0f);
-  policy_net_.Backward(state_.policy, batch.state, d_out_, grad_);
+  policy_net_.Backward(state_.policy, states_, d_out_, grad_);
   stats.policy_grad_norm = ClipGradientNorm(grad_, config_.policy_clip_norm);
   state_.policy_adam.Step(state_.policy, grad_);
   stats.alpha = alpha();

@@ -18,6 +18,7 @@
 
 #include "ariadne/model.h"
 #include "trainer/adam.h"
+#include "trainer/data_parallel_network.h"
 #include "trainer/replay_buffer.h"
 #include "trainer/trainable_network.h"
 
@@ -86,16 +87,19 @@ class DiscreteSac {
   void set_iterations(int64_t iterations) { iterations_ = iterations; }
 
  private:
-  void CriticStep(TrainableNetwork<float>& net, std::vector<float>& params, Adam& adam,
+  void CriticStep(DataParallelNetwork& net, std::vector<float>& params, Adam& adam,
                   std::span<const float> q, std::span<const float> target,
-                  std::span<const uint8_t> use, const GraphBatch& states, SacStats* stats);
+                  std::span<const uint8_t> use, SacStats* stats);
+  // Cuts the batch's states (and next states) into one part an OpenMP thread.
+  void SplitStates(const GraphBatch& states, const GraphBatch* next_states);
 
   NetworkConfig network_;
   SacConfig config_;
   State state_;
   int64_t iterations_ = 0;
-  TrainableNetwork<float> policy_net_, critic1_net_, critic2_net_, target_net_;
+  DataParallelNetwork policy_net_, critic1_net_, critic2_net_, target_net_;
   // Per-iteration scratch, reused.
+  SplitBatch states_, next_states_;
   std::vector<float> logp_, q1_, q2_, q_min_, next_logp_, next_q1_, next_q2_, grad_, d_out_,
       target_;
   std::vector<uint8_t> use_;

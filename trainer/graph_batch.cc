@@ -24,6 +24,20 @@ void GraphBatch::Add(int node_count, const float* features, const int16_t* neigh
   AddGraph(node_count, features, neighbors, counts, neighbor_stride, current);
 }
 
+void GraphBatch::AddFrom(const GraphBatch& other, int graph) {
+  const int first = other.node_offset_[graph], count = other.node_offset_[graph + 1] - first;
+  const int shift = total_nodes() - first;
+  features_.insert(features_.end(), other.features_.begin() + size_t(first) * input_dim_,
+                   other.features_.begin() + size_t(first + count) * input_dim_);
+  for (size_t i = size_t(first) * stride_; i < size_t(first + count) * stride_; ++i) {
+    neighbors_.push_back(other.neighbors_[i] + shift);
+  }
+  neighbor_counts_.insert(neighbor_counts_.end(), other.neighbor_counts_.begin() + first,
+                          other.neighbor_counts_.begin() + first + count);
+  current_.push_back(other.current_[graph] + shift);
+  node_offset_.push_back(total_nodes() + count);
+}
+
 template <typename Index>
 void GraphBatch::AddGraph(int node_count, const float* features, const Index* neighbors,
                           const uint8_t* counts, int neighbor_stride, int current) {

@@ -21,6 +21,8 @@ class GraphBatch {
   // The same from compact storage (node indices as int16, as the replay buffer keeps them).
   void Add(int node_count, const float* features, const int16_t* neighbors,
            const uint8_t* counts, int neighbor_stride, int current);
+  // Appends graph `graph` of `other`, which must have this batch's input_dim() and stride().
+  void AddFrom(const GraphBatch& other, int graph);
 
   int graphs() const { return int(current_.size()); }
   int total_nodes() const { return node_offset_.back(); }

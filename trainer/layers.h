@@ -109,21 +109,18 @@ void UnpackHeadsAdd(const T* packed, int heads, int d, T* w) {
 template <typename T>
 void LayerNormForward(const T* x, int n, int d, const T* gamma, const T* beta, T* xhat, T* rstd,
                       T* y) {
+  using Row = Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>>;
+  using ConstRow = Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>;
+  const ConstRow g(gamma, d), b(beta, d);
   for (int i = 0; i < n; ++i) {
-    const T* xi = x + size_t(i) * d;
-    double mean = 0.0;
-    for (int e = 0; e < d; ++e) mean += xi[e];
-    mean /= d;
-    double var = 0.0;
-    for (int e = 0; e < d; ++e) var += (xi[e] - mean) * (xi[e] - mean);
-    const double inv = 1.0 / std::sqrt(var / d + kLayerNormEps);
-    rstd[i] = T(inv);
-    T* hi = xhat + size_t(i) * d;
-    T* yi = y + size_t(i) * d;
-    for (int e = 0; e < d; ++e) {
-      hi[e] = T((xi[e] - mean) * inv);
-      yi[e] = hi[e] * gamma[e] + beta[e];
-    }
+    const ConstRow xi(x + size_t(i) * d, d);
+    Row hi(xhat + size_t(i) * d, d);
+    const T mean = xi.sum() / T(d);
+    hi = xi - mean;
+    const T inv = T(1) / std::sqrt(hi.square().sum() / T(d) + T(kLayerNormEps));
+    rstd[i] = inv;
+    hi *= inv;
+    Row(y + size_t(i) * d, d) = hi * g + b;
   }
 }
 
@@ -132,32 +129,27 @@ void LayerNormForward(const T* x, int n, int d, const T* gamma, const T* beta, T
 template <typename T>
 void LayerNormBackward(const T* xhat, const T* rstd, int n, int d, const T* gamma, const T* dy,
                        T* dx, T* dgamma, T* dbeta) {
+  using Row = Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>>;
+  using ConstRow = Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>;
+  const ConstRow gam(gamma, d);
+  Row dgam(dgamma, d), dbet(dbeta, d);
   for (int i = 0; i < n; ++i) {
-    const T* hi = xhat + size_t(i) * d;
-    const T* gi = dy + size_t(i) * d;
-    T mean_g = 0, mean_gh = 0;
-    for (int e = 0; e < d; ++e) {
-      const T g = gi[e] * gamma[e];
-      mean_g += g;
-      mean_gh += g * hi[e];
-      dgamma[e] += gi[e] * hi[e];
-      dbeta[e] += gi[e];
-    }
-    mean_g /= d;
-    mean_gh /= d;
-    T* xi = dx + size_t(i) * d;
-    for (int e = 0; e < d; ++e) xi[e] += rstd[i] * (gi[e] * gamma[e] - mean_g - hi[e] * mean_gh);
+    const ConstRow hi(xhat + size_t(i) * d, d);
+    const ConstRow gi(dy + size_t(i) * d, d);
+    const T mean_g = (gi * gam).sum() / T(d);
+    const T mean_gh = (gi * gam * hi).sum() / T(d);
+    dgam += gi * hi;
+    dbet += gi;
+    Row(dx + size_t(i) * d, d) += rstd[i] * (gi * gam - mean_g - hi * mean_gh);
   }
 }
 
-// Softmax of `count` scores in place.
+// Softmax of `count` scores in place (Eigen's vectorised exp).
 template <typename T>
 void SoftmaxInPlace(T* s, int count) {
-  T top = -std::numeric_limits<T>::infinity();
-  for (int j = 0; j < count; ++j) top = std::max(top, s[j]);
-  T sum = 0;
-  for (int j = 0; j < count; ++j) sum += (s[j] = std::exp(s[j] - top));
-  for (int j = 0; j < count; ++j) s[j] /= sum;
+  Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>> a(s, count);
+  a = (a - a.maxCoeff()).exp();
+  a /= a.sum();
 }
 
 // Multi-head attention of nodes [begin, end) over their neighbour lists (the
@@ -166,32 +158,37 @@ void SoftmaxInPlace(T* s, int count) {
 // lists hold `stride` node indices a row, counts[i] of them used; probs keeps
 // heads x stride weights a node.
 // The bodies take the head dimension as a template argument when it is
-// known (kHeadDim > 0): with 16, the published one, the compiler turns each
-// head's dot product and update into single vector operations.
+// known (kHeadDim > 0; 16 is the published one).
+// One head's slice of a node-major row, as an Eigen vector: fixed-size when
+// the head dimension is known, so that dot products reduce in vector
+// registers (a plain loop's float sum stays a serial chain without
+// -ffast-math).
+template <int kHeadDim, typename T>
+using HeadSlice = Eigen::Map<Eigen::Matrix<T, (kHeadDim > 0 ? kHeadDim : Eigen::Dynamic), 1>>;
+template <int kHeadDim, typename T>
+using ConstHeadSlice =
+    Eigen::Map<const Eigen::Matrix<T, (kHeadDim > 0 ? kHeadDim : Eigen::Dynamic), 1>>;
+
 template <int kHeadDim, typename T>
 void NeighbourAttentionForwardImpl(const T* q, const T* k, const T* v, int begin, int end, int d,
                                    int heads, const int32_t* lists, const uint8_t* counts,
                                    int stride, T scale, T* probs, T* out) {
+  using Slice = HeadSlice<kHeadDim, T>;
+  using ConstSlice = ConstHeadSlice<kHeadDim, T>;
   const int dh = kHeadDim > 0 ? kHeadDim : d / heads;
   for (int i = begin; i < end; ++i) {
     const int32_t* list = lists + size_t(i) * stride;
     const int count = counts[i];
     for (int h = 0; h < heads; ++h) {
-      const T* qi = q + size_t(i) * d + h * dh;
+      const ConstSlice qi(q + size_t(i) * d + h * dh, dh);
       T* a = probs + (size_t(i) * heads + h) * stride;
       for (int j = 0; j < count; ++j) {
-        const T* kj = k + size_t(list[j]) * d + h * dh;
-        T s = 0;
-        for (int t = 0; t < dh; ++t) s += qi[t] * kj[t];
-        a[j] = scale * s;
+        a[j] = scale * qi.dot(ConstSlice(k + size_t(list[j]) * d + h * dh, dh));
       }
       SoftmaxInPlace(a, count);
-      T* oi = out + size_t(i) * d + h * dh;
-      for (int t = 0; t < dh; ++t) oi[t] = 0;
-      for (int j = 0; j < count; ++j) {
-        const T* vj = v + size_t(list[j]) * d + h * dh;
-        for (int t = 0; t < dh; ++t) oi[t] += a[j] * vj[t];
-      }
+      Slice oi(out + size_t(i) * d + h * dh, dh);
+      oi.setZero();
+      for (int j = 0; j < count; ++j) oi += a[j] * ConstSlice(v + size_t(list[j]) * d + h * dh, dh);
     }
   }
 }
@@ -214,6 +211,8 @@ void NeighbourAttentionBackwardImpl(const T* q, const T* k, const T* v, int begi
                                     int heads, const int32_t* lists, const uint8_t* counts,
                                     int stride, T scale, const T* probs, const T* dout, T* dq,
                                     T* dk, T* dv) {
+  using Slice = HeadSlice<kHeadDim, T>;
+  using ConstSlice = ConstHeadSlice<kHeadDim, T>;
   const int dh = kHeadDim > 0 ? kHeadDim : d / heads;
   T da[256];
   for (int i = begin; i < end; ++i) {
@@ -221,29 +220,21 @@ void NeighbourAttentionBackwardImpl(const T* q, const T* k, const T* v, int begi
     const int count = counts[i];
     for (int h = 0; h < heads; ++h) {
       const T* a = probs + (size_t(i) * heads + h) * stride;
-      const T* go = dout + size_t(i) * d + h * dh;
+      const ConstSlice go(dout + size_t(i) * d + h * dh, dh);
       T weighted = 0;
       for (int j = 0; j < count; ++j) {
-        const T* vj = v + size_t(list[j]) * d + h * dh;
-        T* dvj = dv + size_t(list[j]) * d + h * dh;
-        T s = 0;
-        for (int t = 0; t < dh; ++t) {
-          s += go[t] * vj[t];
-          dvj[t] += a[j] * go[t];
-        }
-        da[j] = s;
-        weighted += a[j] * s;
+        const size_t row = size_t(list[j]) * d + h * dh;
+        da[j] = go.dot(ConstSlice(v + row, dh));
+        Slice(dv + row, dh) += a[j] * go;
+        weighted += a[j] * da[j];
       }
-      const T* qi = q + size_t(i) * d + h * dh;
-      T* dqi = dq + size_t(i) * d + h * dh;
+      const ConstSlice qi(q + size_t(i) * d + h * dh, dh);
+      Slice dqi(dq + size_t(i) * d + h * dh, dh);
       for (int j = 0; j < count; ++j) {
         const T ds = scale * a[j] * (da[j] - weighted);
-        const T* kj = k + size_t(list[j]) * d + h * dh;
-        T* dkj = dk + size_t(list[j]) * d + h * dh;
-        for (int t = 0; t < dh; ++t) {
-          dqi[t] += ds * kj[t];
-          dkj[t] += ds * qi[t];
-        }
+        const size_t row = size_t(list[j]) * d + h * dh;
+        dqi += ds * ConstSlice(k + row, dh);
+        Slice(dk + row, dh) += ds * qi;
       }
     }
   }

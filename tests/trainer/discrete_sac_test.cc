@@ -1,6 +1,7 @@
 #include "trainer/discrete_sac.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <random>
@@ -246,6 +247,49 @@ TEST(DiscreteSacTest, LearnsRolloutLabelsAndThePolicyFollowsTheCritic) {
     for (int a = 1; a < config.k; ++a) EXPECT_NEAR(q[a], labels[a], 0.3) << a;
   }
   EXPECT_EQ(sac.iterations(), 300);
+}
+
+// The same iterations with the batch split over two threads
+// (DataParallelNetwork) learn the same weights, up to the order of the sums.
+TEST(DiscreteSacTest, UpdateOnTwoThreadsMatchesOneThread) {
+  const NetworkConfig config = TinyConfig();
+  SacConfig sac_config;
+  sac_config.batch_size = 8;
+  sac_config.policy_learning_rate = 3e-3;
+  sac_config.critic_learning_rate = 3e-3;
+  ReplayBuffer replay(32, 16, config.k);
+  // Unlabelled: the critics learn the bootstrapped target, which needs the
+  // policy's and the target critics' next-state passes too.
+  FillReplay(config, LineGraph(8, config.k, 4, 0.0f), std::vector<float>(config.k, NAN), &replay);
+  const int threads = omp_get_max_threads();
+  std::vector<DiscreteSac::State> learnt;
+  for (const int n : {1, 2}) {
+    omp_set_num_threads(n);
+    DiscreteSac sac(config, sac_config, 9);
+    std::mt19937_64 rng(1);
+    TransitionBatch batch;
+    for (int i = 0; i < 5; ++i) {
+      replay.Sample(sac_config.batch_size, rng, &batch);
+      sac.Update(batch);
+    }
+    learnt.push_back(sac.state());
+  }
+  omp_set_num_threads(threads);
+  const auto expect_close = [](const std::vector<float>& a, const std::vector<float>& b,
+                               const std::vector<float>& start) {
+    ASSERT_EQ(a.size(), b.size());
+    double moved = 0.0, worst = 0.0;
+    for (size_t i = 0; i < a.size(); ++i) {
+      moved = std::max(moved, double(std::abs(a[i] - start[i])));
+      worst = std::max(worst, double(std::abs(a[i] - b[i])));
+    }
+    EXPECT_GT(moved, 1e-3);  // The weights learnt something to compare.
+    EXPECT_LT(worst, 1e-3 * moved);
+  };
+  const DiscreteSac fresh(config, sac_config, 9);
+  expect_close(learnt[0].policy, learnt[1].policy, fresh.state().policy);
+  expect_close(learnt[0].critic1, learnt[1].critic1, fresh.state().critic1);
+  expect_close(learnt[0].critic2, learnt[1].critic2, fresh.state().critic2);
 }
 
 // Label imitation alone moves the policy to softmax(label / temperature) and

@@ -5,6 +5,7 @@
 add_library(ariadne_baselines
   src/nbvp_planner.cc
   src/nearest_frontier_planner.cc
+  src/planner_registry.cc
   src/tare_local_planner.cc
   src/utility_planner.cc
 )

@@ -4,7 +4,6 @@ find_package(CLI11 CONFIG REQUIRED)
 
 add_library(ariadne_tools_common
   common/cli.cc
-  common/planner_registry.cc
   common/render.cc
   common/trace_json.cc
 )

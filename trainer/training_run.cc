@@ -19,9 +19,9 @@
 #include <sstream>
 #include <thread>
 
+#include "ariadne/planner_registry.h"
 #include "ariadne/sim/episode_runner.h"
 #include "model_io/model_writer.h"
-#include "tools/common/planner_registry.h"
 #include "trainer/checkpoint.h"
 #include "trainer/episode_collector.h"
 #include "trainer/heap_settings.h"
@@ -243,17 +243,16 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
   std::unique_ptr<RolloutLabeler> labeler;
   if (config_.label_fraction > 0.0) {
     const ObservationConfig& obs = train_episode_.observation;
-    base =
-        config_.base_planner == "policy"
-            ? std::unique_ptr<GraphPlanner>(snapshot.MakePlanner(true, 0, error))
-            : tools::MakePlanner(config_.base_planner, nullptr, obs.max_nodes, obs.k, rng(), error);
+    base = config_.base_planner == "policy"
+               ? std::unique_ptr<GraphPlanner>(snapshot.MakePlanner(true, 0, error))
+               : MakePlanner(config_.base_planner, nullptr, obs.max_nodes, obs.k, rng(), error);
     if (base == nullptr) return false;
     labeler = std::make_unique<RolloutLabeler>(base.get(), config_.network.k);
   }
   std::unique_ptr<GraphPlanner> expert;
   if (config_.dagger) {
     const ObservationConfig& obs = train_episode_.observation;
-    expert = tools::MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng(), error);
+    expert = MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng(), error);
     if (expert == nullptr) return false;
   }
   CollectOptions collect;
@@ -379,7 +378,7 @@ bool Trainer::WarmStart(std::string* error) {
   double lengths = 0.0;
   const Clock::time_point start = Clock::now();
   for (int e = 0; e < config_.clone_episodes; ++e) {
-    auto expert = tools::MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng_(), error);
+    auto expert = MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng_(), error);
     if (expert == nullptr) return false;
     EpisodeRecord episode;
     if (!CollectEpisode(*maps_.Draw(rng_), *expert, collect, nullptr, rng_(), &episode, error)) {

@@ -7,8 +7,8 @@
 #include <system_error>
 #include <utility>
 
+#include "ariadne/planner_registry.h"
 #include "ariadne/sim/map_generator.h"
-#include "tools/common/planner_registry.h"
 #include "tools/common/tool_main.h"
 
 namespace ariadne::tools {

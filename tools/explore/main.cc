@@ -18,6 +18,7 @@
 
 #include "ariadne/graph_planner.h"
 #include "ariadne/model.h"
+#include "ariadne/planner_registry.h"
 #include "ariadne/policy_graph_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
@@ -26,7 +27,6 @@
 #include "ariadne/sim/map_png.h"
 #include "model_io/model_writer.h"
 #include "tools/common/cli.h"
-#include "tools/common/planner_registry.h"
 #include "tools/common/render.h"
 #include "tools/common/tool_main.h"
 #include "tools/common/trace_json.h"

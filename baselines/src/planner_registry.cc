@@ -1,4 +1,4 @@
-#include "tools/common/planner_registry.h"
+#include "ariadne/planner_registry.h"
 
 #include "ariadne/nbvp_planner.h"
 #include "ariadne/nearest_frontier_planner.h"
@@ -6,7 +6,7 @@
 #include "ariadne/tare_local_planner.h"
 #include "ariadne/utility_planner.h"
 
-namespace ariadne::tools {
+namespace ariadne {
 
 std::vector<std::string> AllPlannerNames() {
   return {"nearest", "utility1", "utility10", "utility25", "nbvp", "tare_local", "ariadne"};
@@ -56,4 +56,4 @@ std::unique_ptr<GraphPlanner> MakePlanner(const std::string& name, const Model* 
   return planner;
 }
 
-}  // namespace ariadne::tools
+}  // namespace ariadne

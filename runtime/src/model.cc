@@ -321,6 +321,7 @@ Status Model::Load(std::span<const uint8_t> bytes) {
   model_ = model;
   network_ = network;
   observation_ = observation;
+  sensor_range_ = o.sensor_range();
   has_critic_ = has_critic;
   return Status::Ok();
 }

@@ -106,6 +106,7 @@ TEST(ModelTest, LoadsThePublishedSizesAndReadsWeightsInPlace) {
   EXPECT_TRUE(model.loaded());
   EXPECT_EQ(model.network(), config);
   EXPECT_EQ(model.observation_config(), ObservationConfig{});
+  EXPECT_EQ(model.sensor_range(), 80);
   EXPECT_TRUE(model.has_critic());
   const schema::Model* fb = schema::GetModel(bytes.data());  // Verified by Load().
   EXPECT_EQ(fb->schema_version(), kModelSchemaVersion);

@@ -93,6 +93,9 @@ class Model {
   const NetworkConfig& network() const { return network_; }
   // The observation settings the model was trained with.
   const ObservationConfig& observation_config() const { return observation_; }
+  // The lidar range in cells the belief was built with in training: a robot
+  // with another sensor scales its map so that its range spans this many cells.
+  int sensor_range() const { return sensor_range_; }
   bool has_critic() const { return has_critic_; }
   // The tensor called `name` (state_dict name) of `role`; data null if absent
   // or not loaded. A linear scan with string compares: for binding weights at
@@ -106,6 +109,7 @@ class Model {
   const schema::Model* model_ = nullptr;
   NetworkConfig network_;
   ObservationConfig observation_;
+  int sensor_range_ = 0;
   bool has_critic_ = false;
   char failed_tensor_[kMaxTensorName] = {};
 };

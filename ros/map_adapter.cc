@@ -9,11 +9,13 @@ namespace ariadne::ros {
 namespace {
 
 // Grid cells [*begin, *end) that window cells [start, start + size) metres
-// cover along one axis, clipped to the grid's `count` cells. The epsilon keeps
-// a window edge that falls on a grid edge from taking the neighbour's cell.
+// cover along one axis, clipped to the grid's `count` cells. A window edge
+// within kEdge grid cells of a grid edge counts as on it, so that it does not
+// take the neighbour's cell: the message's resolution is a float32 (0.1 m
+// arrives as 0.10000000149), which moves the 640th edge by 1e-5 cells.
 void Cover(double start, double size, double origin, double resolution, int count, int* begin,
            int* end, int* full) {
-  constexpr double kEdge = 1e-9;
+  constexpr double kEdge = 1e-4;
   const double first = std::floor((start - origin) / resolution + kEdge);
   const double last = std::ceil((start + size - origin) / resolution - kEdge);
   *full = int(std::max(1.0, last - first));
@@ -83,12 +85,18 @@ Status MapAdapter::Update(const OccupancyGridView& grid, Window* changed) {
   const double known_y0 = grid.origin_y + ky0 * r, known_y1 = grid.origin_y + (ky1 + 1) * r;
   const double width_m = config_.window_width * cell_size_;
   const double height_m = config_.window_height * cell_size_;
+  const double slack = 1e-4 * cell_size_;  // As kEdge: float32 resolutions.
   if (!placed_) {
-    window_x_ = 0.5 * (known_x0 + known_x1 - width_m);
-    window_y_ = 0.5 * (known_y0 + known_y1 - height_m);
+    // Along an axis the whole grid fits, the window centres the grid (a map
+    // of the model's size at its scale then maps cell for cell); along one it
+    // does not, the known area.
+    const double grid_w = grid.width * r, grid_h = grid.height * r;
+    window_x_ = grid_w <= width_m + slack ? grid.origin_x + 0.5 * (grid_w - width_m)
+                                          : 0.5 * (known_x0 + known_x1 - width_m);
+    window_y_ = grid_h <= height_m + slack ? grid.origin_y + 0.5 * (grid_h - height_m)
+                                           : 0.5 * (known_y0 + known_y1 - height_m);
     placed_ = true;
   }
-  const double slack = 1e-6 * cell_size_;
   if (known_x0 < window_x_ - slack || known_x1 > window_x_ + width_m + slack ||
       known_y0 < window_y_ - slack || known_y1 > window_y_ + height_m + slack) {
     outgrown_ = true;

@@ -1,8 +1,9 @@
 // Brings a robot's nav_msgs/OccupancyGrid (any resolution, size and origin,
 // in metres) to the model's setting: cells of the trained scale, so that the
 // model's sensor range in cells equals the robot's range in metres, in the
-// model's fixed window (map_width x map_height cells), placed once so that the
-// known area is centred and kept there while it fits. Written for the ROS
+// model's fixed window (map_width x map_height cells), placed once and kept
+// there while the known area fits: centred on the grid along an axis the
+// whole grid fits, on the known area along one it does not. Written for the ROS
 // node, which is to pass every map message through it; it needs no ROS
 // itself, so the default build tests it.
 //

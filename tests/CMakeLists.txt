@@ -33,6 +33,7 @@ set(ARIADNE_RUNTIME_TEST_SOURCES
   sim/lidar_test.cc
   sim/map_generator_test.cc
   model_io/model_writer_test.cc
+  ros/exploration_core_test.cc
   ros/map_adapter_test.cc
   integration/incremental_vs_full_test.cc
 )
@@ -68,7 +69,7 @@ endif()
 # runtime/src for the private kernel headers that tests check directly.
 target_include_directories(ariadne_tests PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/runtime/src)
 target_link_libraries(ariadne_tests PRIVATE ariadne::baselines ariadne::model_io ariadne::sim
-                                            ariadne::ros_map GTest::gtest GTest::gtest_main)
+                                            ariadne::ros_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(ariadne_tests PRIVATE
   ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}"
   ARIADNE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/default.ariadne"
@@ -182,4 +183,24 @@ if(ARIADNE_BUILD_TOOLS)
   set_tests_properties(robustness_full PROPERTIES
     ENVIRONMENT "ARIADNE_ROBUSTNESS_MAPS=1000;ARIADNE_ROBUSTNESS_REPORT=${CMAKE_CURRENT_BINARY_DIR}/robustness.md"
     LABELS "slow" TIMEOUT 7200)
+endif()
+
+# The closed-loop ROS test (tests/ros/ros_closed_loop_test.sh): ariadne_node
+# against a real rosmaster on the loopback address and a replay of dev maps.
+# Needs the node (ROS found) and the tools (ariadne-explore, map PNGs).
+if(ARIADNE_ROS_FOUND AND ARIADNE_BUILD_TOOLS)
+  add_library(ariadne_ros_replay_world STATIC ros/replay_world.cc)
+  target_include_directories(ariadne_ros_replay_world PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(ariadne_ros_replay_world PRIVATE ariadne::sim)
+  add_executable(ariadne_ros_replay ros/replay_node.cc)
+  # ROS 1's headers need C++17 (ros/node_bridge.h says why).
+  set_target_properties(ariadne_ros_replay PROPERTIES CXX_STANDARD 17)
+  target_include_directories(ariadne_ros_replay PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(ariadne_ros_replay PRIVATE ariadne_ros_replay_world PkgConfig::ROS1)
+  target_compile_options(ariadne_ros_replay PRIVATE -Wall -Wextra)
+  add_test(NAME ros_closed_loop
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_closed_loop_test.sh
+                   ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_BINARY_DIR}/ros_package
+                   ${ARIADNE_SHARED_DIR})
+  set_tests_properties(ros_closed_loop PROPERTIES LABELS "ros" SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()

@@ -64,7 +64,8 @@ TEST(MapAdapterTest, CellsOfTheModelsScaleCentredOnTheKnownArea) {
   MapAdapter a;
   ASSERT_TRUE(a.Init(Config()).ok());
   EXPECT_DOUBLE_EQ(a.cell_size(), 0.125);
-  const Grid g = Room(0.125);
+  // A 14 m x 10 m grid, larger than the 8 m x 6 m window both ways.
+  const Grid g = Room(0.125, -6.0, -4.0, 112, 80);
   Window changed;
   ASSERT_TRUE(a.Update(g.view(), &changed).ok());
   EXPECT_TRUE(a.placed());
@@ -88,6 +89,59 @@ TEST(MapAdapterTest, CellsOfTheModelsScaleCentredOnTheKnownArea) {
   EXPECT_NEAR(x, 1.0625, 1e-9);
   EXPECT_NEAR(y, 1.1875, 1e-9);
   EXPECT_FALSE(changed.empty());
+}
+
+// A grid that fits the window is centred on it, whatever is known: one of
+// the window's size and scale maps cell for cell (as the closed-loop ROS test
+// relies on).
+TEST(MapAdapterTest, AGridThatFitsTheWindowIsCentredOnIt) {
+  MapAdapter a;
+  ASSERT_TRUE(a.Init(Config()).ok());
+  Grid g(64, 48, 0.125, 10.0, 20.0);
+  g.Fill(10.0, 20.0, 11.0, 21.0, 0);  // Known only in one corner.
+  g.data[size_t(5) * 64 + 3] = 100;
+  Window changed;
+  ASSERT_TRUE(a.Update(g.view(), &changed).ok());
+  for (int y = 0; y < 48; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const int8_t v = g.data[size_t(y) * 64 + x];
+      const uint8_t expected = v < 0 ? kCellUnknown : v >= 65 ? kCellOccupied : kCellFree;
+      ASSERT_EQ(a.view().cells[size_t(y) * 64 + x], expected) << x << ", " << y;
+    }
+  }
+  Point cell;
+  ASSERT_TRUE(a.ToCell(10.0 + 3.5 * 0.125, 20.0 + 5.5 * 0.125, &cell));
+  EXPECT_EQ(cell, (Point{3, 5}));
+  // A smaller grid is centred too: 4 m x 2 m in the 8 m x 6 m window.
+  MapAdapter b;
+  ASSERT_TRUE(b.Init(Config()).ok());
+  Grid small(32, 16, 0.125, 0.0, 0.0);
+  small.Fill(0.0, 0.0, 0.5, 0.5, 0);
+  ASSERT_TRUE(b.Update(small.view(), &changed).ok());
+  ASSERT_TRUE(b.ToCell(0.01, 0.01, &cell));
+  EXPECT_EQ(cell, (Point{16, 16}));
+}
+
+// OccupancyGrid's resolution is a float32: 0.1 m arrives as 0.10000000149.
+// A 640 x 480 grid of it still maps cell for cell onto a window of 0.1 m cells.
+TEST(MapAdapterTest, AFloat32ResolutionStillMapsCellForCell) {
+  MapAdapter a;
+  ASSERT_TRUE(a.Init({.sensor_range_m = 8.0,
+                      .model_sensor_range = 80,
+                      .window_width = 640,
+                      .window_height = 480})
+                  .ok());
+  Grid g(640, 480, double(0.1f), 0.0, 0.0);
+  for (size_t i = 0; i < g.data.size(); ++i)
+    g.data[i] = int8_t(i % 7 == 0 ? 100 : i % 3 == 0 ? -1 : 0);
+  Window changed;
+  ASSERT_TRUE(a.Update(g.view(), &changed).ok());
+  for (size_t i = 0; i < g.data.size(); ++i) {
+    const uint8_t expected = g.data[i] < 0      ? kCellUnknown
+                             : g.data[i] == 100 ? kCellOccupied
+                                                : kCellFree;
+    ASSERT_EQ(a.view().cells[i], expected) << i % 640 << ", " << i / 640;
+  }
 }
 
 TEST(MapAdapterTest, FinerAndCoarserGridsGiveTheSameRoom) {

@@ -1,0 +1,95 @@
+// What the ROS node does between a map message and a waypoint, with no ROS in
+// it (so the default build tests it): the map through MapAdapter, the
+// observation and a planner of the registry (the learned "ariadne" or a
+// classical one) as ariadne-explore runs them, and the answer in metres.
+//
+// The graph API moves the robot from node to node; a robot drives there
+// and is somewhere in between while it does. So Plan() says where the robot
+// stands in graph terms: at the target of the last plan (it reached it), or
+// still at the node it left (a periodic replan on a newer map, from there).
+//
+// When the known area outgrows the model's window the core says so and plans
+// with the nearest-frontier planner on the part that fits, which keeps the
+// robot going to the closest unknown space instead of acting on a learned
+// policy fed a cropped map.
+#ifndef ARIADNE_ROS_EXPLORATION_CORE_H_
+#define ARIADNE_ROS_EXPLORATION_CORE_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "ariadne/graph_planner.h"
+#include "ariadne/model.h"
+#include "ariadne/observation_builder.h"
+#include "ariadne/status.h"
+#include "ros/map_adapter.h"
+
+namespace ariadne::ros {
+
+struct ExplorationCoreConfig {
+  std::string planner = "ariadne";  // A registry name (planner_registry.h).
+  double sensor_range_m = 8.0;      // The robot's sensor range in metres.
+  uint64_t seed = 1;                // The randomised planners' (nbvp, tare_local).
+  int occupied_threshold = 65;      // OccupancyGrid values at or above it are occupied.
+};
+
+enum class CorePlanKind : uint8_t {
+  kTarget = 0,  // Drive to (x, y).
+  kDone = 1,    // Exploration is over; `reason` says why.
+};
+
+struct CorePlan {
+  CorePlanKind kind = CorePlanKind::kDone;
+  double x = 0.0, y = 0.0;  // Map-frame metres, the centre of the target cell.
+  Point cell;               // The target in window cells.
+  const char* reason = "";  // For kDone, a static message.
+  bool fallback = false;    // The nearest-frontier planner chose: the map outgrew the window.
+};
+
+class ExplorationCore {
+ public:
+  ExplorationCore() = default;
+  ExplorationCore(const ExplorationCore&) = delete;
+  ExplorationCore& operator=(const ExplorationCore&) = delete;
+
+  // `model` gives the observation setting (and the policy for "ariadne"); it
+  // must be loaded and outlive the core. Takes all memory here; once per
+  // core. On error *error says what is wrong.
+  Status Init(const Model& model, const ExplorationCoreConfig& config, std::string* error);
+
+  // A map message. Bad messages change nothing (MapAdapter::Update). kOutOfRange
+  // when the known area no longer fits the window: planning goes on, on the
+  // part that does, with the fallback.
+  Status OnMap(const OccupancyGridView& grid);
+
+  // The next target for the robot at map-frame (x, y). The first call starts
+  // the exploration there (a known free cell). Later calls take the robot to
+  // be at the last plan's target when `reached`, else still at the node it
+  // left; either way the observation catches up with every map since. On
+  // error nothing changes and the caller may retry with a newer map or pose.
+  Status Plan(double x, double y, bool reached, CorePlan* plan);
+
+  // Forgets the exploration and the map (a new run).
+  void Reset();
+
+  bool started() const { return started_; }
+  const MapAdapter& map() const { return adapter_; }
+  const ObservationBuilder& observation() const { return builder_; }
+  const char* planner_name() const { return planner_->name(); }
+
+ private:
+  ExplorationCoreConfig config_;
+  MapAdapter adapter_;
+  ObservationBuilder builder_;
+  std::unique_ptr<GraphPlanner> planner_;
+  std::unique_ptr<GraphPlanner> fallback_;  // Nearest frontier, for an outgrown map.
+  Window pending_ =
+      Window::Empty();  // Window cells changed since the observation last saw the map.
+  bool started_ = false;
+  int target_node_ = -1;  // The last plan's target.
+};
+
+}  // namespace ariadne::ros
+
+#endif  // ARIADNE_ROS_EXPLORATION_CORE_H_

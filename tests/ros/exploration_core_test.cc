@@ -1,0 +1,188 @@
+// ros/exploration_core.h: the node's planning without ROS. Driven by the
+// simulator through OccupancyGrids of another resolution and origin, it
+// makes the same moves as sim::RunEpisode; an outgrown map plans with the
+// nearest-frontier fallback; bad calls fail with a status.
+#include "ros/exploration_core.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "ariadne/cell_values.h"
+#include "ariadne/planner_registry.h"
+#include "ariadne/sim/episode.h"
+#include "ariadne/sim/episode_runner.h"
+#include "ariadne/sim/map_generator.h"
+#include "model_io/model_writer.h"
+
+namespace ariadne::ros {
+namespace {
+
+// An untrained small policy over the published observation (k 20, 640 x 480).
+class ExplorationCoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    NetworkConfig network;
+    network.embedding_dim = 16;
+    network.heads = 2;
+    network.encoder_layers = 1;
+    network.feed_forward_dim = 32;
+    std::string error;
+    ASSERT_TRUE(model_io::BuildModelFile(network, ObservationConfig{}, 80,
+                                         model_io::InitTensors(network, NetworkRole::kPolicy, 5),
+                                         {}, model_io::Provenance{}, &bytes_, &error))
+        << error;
+    ASSERT_TRUE(model_.Load(bytes_).ok());
+  }
+
+  std::vector<uint8_t> bytes_;
+  Model model_;
+};
+
+// The belief as a ROS grid: -1 / 0 / 100, `resolution` metres a cell, its
+// corner at (origin_x, origin_y).
+struct RosGrid {
+  std::vector<int8_t> data;
+  int width = 0, height = 0;
+  double resolution = 0.0, origin_x = 0.0, origin_y = 0.0;
+  OccupancyGridView view() const {
+    return {data.data(), data.size(), width, height, resolution, origin_x, origin_y, 0.0};
+  }
+};
+
+RosGrid ToRos(const GridView& belief, double resolution, double origin_x, double origin_y) {
+  RosGrid g{{}, belief.width, belief.height, resolution, origin_x, origin_y};
+  for (int y = 0; y < belief.height; ++y) {
+    for (int x = 0; x < belief.width; ++x) {
+      const uint8_t v = belief.cells[size_t(y) * belief.stride + x];
+      g.data.push_back(v == kCellFree ? 0 : v == kCellOccupied ? 100 : int8_t(-1));
+    }
+  }
+  return g;
+}
+
+// The node of `obs` at `cell`, or -1.
+int NodeAt(const ObservationBuilder& obs, Point cell) {
+  for (int i = 0; i < obs.node_count(); ++i) {
+    if (obs.node_coords()[i] == cell) return i;
+  }
+  return -1;
+}
+
+TEST_F(ExplorationCoreTest, MakesTheSimulatorsMovesThroughRosGridsOfAnotherScaleAndOrigin) {
+  sim::EpisodeConfig config;
+  config.done_rule = sim::DoneRule::kTraining;
+  config.max_steps = 400;
+  // A 4 m lidar over 5 cm cells: the model's 80 cells. The map's corner off the origin.
+  constexpr double kResolution = 0.05, kOriginX = -3.2, kOriginY = 1.7;
+  for (const char* name : {"utility10", "ariadne"}) {
+    SCOPED_TRACE(name);
+    const sim::GroundTruth truth =
+        sim::GenerateDungeonMap({.level = sim::MapLevel::kMedium, .seed = 21});
+    // The reference: the planner in the simulator's own loop.
+    sim::Episode reference;
+    ASSERT_TRUE(reference.Reset(truth, config).ok());
+    std::string error;
+    auto planner =
+        MakePlanner(name, &model_, config.observation.max_nodes, config.observation.k, 1, &error);
+    ASSERT_NE(planner, nullptr) << error;
+    sim::RunReport report;
+    (void)sim::RunEpisode(reference, *planner, {}, nullptr, &report);
+    ASSERT_GT(reference.steps(), 5);
+
+    // The core, fed the same world as a robot would feed it.
+    ExplorationCore core;
+    ASSERT_TRUE(core.Init(model_, {.planner = name, .sensor_range_m = 4.0}, &error).ok()) << error;
+    sim::Episode world;
+    ASSERT_TRUE(world.Reset(truth, config).ok());
+    std::vector<Point> path{world.robot()};
+    bool done = false;
+    for (int step = 0; step < config.max_steps && !done; ++step) {
+      const RosGrid grid = ToRos(world.belief(), kResolution, kOriginX, kOriginY);
+      ASSERT_TRUE(core.OnMap(grid.view()).ok());
+      const double x = kOriginX + (world.robot().x + 0.5) * kResolution;
+      const double y = kOriginY + (world.robot().y + 0.5) * kResolution;
+      CorePlan plan;
+      const Status s = core.Plan(x, y, /*reached=*/step > 0, &plan);
+      ASSERT_TRUE(s.ok()) << s.message();
+      if (plan.kind == CorePlanKind::kDone) {
+        done = true;
+        break;
+      }
+      EXPECT_FALSE(plan.fallback);
+      // Metres out are the target cell's centre in the map frame.
+      const Point cell{int(std::floor((plan.x - kOriginX) / kResolution)),
+                       int(std::floor((plan.y - kOriginY) / kResolution))};
+      ASSERT_EQ(cell, plan.cell);
+      const int node = NodeAt(world.observation(), cell);
+      ASSERT_GE(node, 0) << "target (" << cell.x << ", " << cell.y << ") is not a node";
+      sim::StepResult result;
+      ASSERT_TRUE(world.Step(node, &result, sim::MoveRule::kAlongClearLine).ok());
+      path.push_back(world.robot());
+    }
+    EXPECT_TRUE(done);
+    EXPECT_EQ(path, reference.trajectory());
+    EXPECT_EQ(world.done(), reference.done());
+  }
+}
+
+TEST_F(ExplorationCoreTest, AnOutgrownMapPlansWithTheNearestFrontierFallback) {
+  ExplorationCore core;
+  std::string error;
+  ASSERT_TRUE(core.Init(model_, {.planner = "ariadne", .sensor_range_m = 8.0}, &error).ok());
+  // 0.1 m cells: the window is 64 m x 48 m. A known corridor 100 m long and
+  // 3 m wide (wide enough for a row of the node lattice).
+  RosGrid grid{std::vector<int8_t>(size_t(1000) * 100, -1), 1000, 100, 0.1, 0.0, 0.0};
+  for (int y = 35; y < 65; ++y) {
+    for (int x = 0; x < 1000; ++x) grid.data[size_t(y) * 1000 + x] = 0;
+  }
+  const Status fed = core.OnMap(grid.view());
+  EXPECT_EQ(fed.code(), StatusCode::kOutOfRange) << fed.message();
+  EXPECT_TRUE(core.map().outgrown());
+  CorePlan plan;
+  const Status s = core.Plan(50.05, 5.05, false, &plan);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_EQ(plan.kind, CorePlanKind::kTarget) << plan.reason;
+  EXPECT_TRUE(plan.fallback);
+  // The nearest-frontier planner's choice on the same observation.
+  auto nearest = MakePlanner("nearest", nullptr, ObservationConfig{}.max_nodes,
+                             ObservationConfig{}.k, 1, &error);
+  ASSERT_NE(nearest, nullptr) << error;
+  int next = -1;
+  ASSERT_TRUE(nearest->Plan(core.map().view(), core.observation(), &next).ok());
+  EXPECT_EQ(plan.cell, core.observation().node_coords()[next]);
+}
+
+TEST_F(ExplorationCoreTest, BadCallsFailWithAStatusAndChangeNothing) {
+  std::string error;
+  ExplorationCore unknown, negative;
+  EXPECT_FALSE(unknown.Init(model_, {.planner = "no_such_planner"}, &error).ok());
+  EXPECT_NE(error.find("unknown planner"), std::string::npos) << error;
+  EXPECT_FALSE(negative.Init(model_, {.planner = "nearest", .sensor_range_m = -1.0}, &error).ok());
+  EXPECT_NE(error.find("sensor range"), std::string::npos) << error;
+  ExplorationCore core;
+  ASSERT_TRUE(core.Init(model_, {.planner = "nearest", .sensor_range_m = 8.0}, &error).ok())
+      << error;
+  CorePlan plan;
+  EXPECT_EQ(core.Plan(1.0, 1.0, false, &plan).code(), StatusCode::kFailedPrecondition);
+  // A room of known free space at 0.1 m, unknown around it.
+  RosGrid grid{std::vector<int8_t>(size_t(640) * 480, -1), 640, 480, 0.1, 0.0, 0.0};
+  for (int y = 100; y < 200; ++y) {
+    for (int x = 100; x < 200; ++x) grid.data[size_t(y) * 640 + x] = 0;
+  }
+  ASSERT_TRUE(core.OnMap(grid.view()).ok());
+  EXPECT_EQ(core.Plan(-5.0, 1.0, false, &plan).code(), StatusCode::kOutOfRange);
+  EXPECT_EQ(core.Plan(std::nan(""), 1.0, false, &plan).code(), StatusCode::kOutOfRange);
+  EXPECT_EQ(core.Plan(30.05, 30.05, false, &plan).code(),
+            StatusCode::kInvalidArgument);  // Unknown.
+  EXPECT_FALSE(core.started());
+  const Status started = core.Plan(15.05, 15.05, false, &plan);
+  ASSERT_TRUE(started.ok()) << started.message();
+  EXPECT_TRUE(core.started());
+  EXPECT_EQ(plan.kind, CorePlanKind::kTarget);
+}
+
+}  // namespace
+}  // namespace ariadne::ros

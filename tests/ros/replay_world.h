@@ -1,0 +1,48 @@
+// The world of the closed-loop ROS test (replay_node.cc): a DungeonMaps
+// ground truth explored by the simulator as ariadne-explore does (the
+// training done rule, no step limit worth the name), its belief handed out as
+// an OccupancyGrid at a real resolution, the robot moved to each waypoint
+// along a straight line. A C++17 interface of standard types, for the same
+// reason as ros/node_bridge.h.
+#ifndef ARIADNE_TESTS_ROS_REPLAY_WORLD_H_
+#define ARIADNE_TESTS_ROS_REPLAY_WORLD_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ariadne::ros::testing {
+
+class ReplayWorld {
+ public:
+  ReplayWorld();
+  ~ReplayWorld();
+
+  // Loads the map and senses from its start; "" or what went wrong.
+  // `resolution`: metres per map cell.
+  std::string Load(const std::string& map_path, double resolution);
+  int width() const;
+  int height() const;
+  double resolution() const { return resolution_; }
+  // The belief as OccupancyGrid data: -1 unknown, 0 free, 100 occupied,
+  // row-major from the map-frame origin (0, 0).
+  void Belief(std::vector<int8_t>* data) const;
+  // The robot, map-frame metres (the centre of its cell).
+  void Robot(double* x, double* y) const;
+  // Drives to the graph node under map-frame (x, y) and senses there; "" or
+  // what went wrong (no node there, no clear line to it).
+  std::string MoveTo(double x, double y);
+  int steps() const;
+  double trajectory_length() const;  // In map cells, as ariadne-explore reports it.
+  bool done() const;                 // The training done rule: no utility left.
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  double resolution_ = 0.1;
+};
+
+}  // namespace ariadne::ros::testing
+
+#endif  // ARIADNE_TESTS_ROS_REPLAY_WORLD_H_

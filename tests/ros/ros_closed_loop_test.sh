@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# The closed-loop test of ariadne_node (issue 10): a rosmaster of its own on
+# the loopback address, the node, and ariadne_ros_replay feeding it dev maps'
+# beliefs at 0.1 m a cell and driving the robot to every waypoint. Passes when
+# the node says done on every map with a trajectory within 2 % of
+# ariadne-explore's with the same planner on the same map (the training done
+# rule: done when no node sees a frontier, as the node decides), and answers
+# the replay's bad messages (first run) with error statuses without dying.
+# The first run starts the node through roslaunch and the launch file.
+#   usage: ros_closed_loop_test.sh BIN_DIR ROS_PACKAGE_DIR SHARED_DIR [PLANNER:MAP ...]
+# Exit 77 (skipped) without the dev maps.
+set -euo pipefail
+bin=$1
+package=$2
+shared=$3
+shift 3
+dev="$shared/maps/dungeon-dev"
+if [ ! -d "$dev" ]; then
+  echo "SKIP: $dev is missing (the closed-loop test replays dev maps)"
+  exit 77
+fi
+runs=("$@")
+[ ${#runs[@]} -gt 0 ] || runs=(utility10:img_10000 utility10:img_10001 ariadne:img_10002 ariadne:img_10003)
+
+work=$(mktemp -d)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI="http://127.0.0.1:$port" ROS_IP=127.0.0.1 ROS_HOME="$work/ros" ROS_LOG_DIR="$work/log"
+export ROS_PACKAGE_PATH="$package${ROS_PACKAGE_PATH:+:$ROS_PACKAGE_PATH}"
+rosmaster --core -p "$port" > "$work/master.log" 2>&1 &
+pids+=($!)
+python3 - "$ROS_MASTER_URI" <<'PY'
+import sys, time, xmlrpc.client
+for _ in range(200):
+    try:
+        xmlrpc.client.ServerProxy(sys.argv[1]).getSystemState("/test")
+        sys.exit(0)
+    except OSError:
+        time.sleep(0.05)
+sys.exit("rosmaster did not start")
+PY
+
+failed=0
+first=1
+for run in "${runs[@]}"; do
+  planner=${run%%:*}
+  map="$dev/${run#*:}.png"
+  expected=$("$bin/ariadne-explore" --map "$map" --planner "$planner" --done-rule train \
+    --max-steps 100000 --out "$work/explore.png" --quiet | sed -n 's/^trajectory length: //p')
+  bad=()
+  if [ $first -eq 1 ]; then
+    roslaunch ariadne ariadne.launch planner:="$planner" sensor_range:=8.0 > "$work/node.log" 2>&1 &
+    bad=(--bad-messages)
+  else
+    "$bin/ariadne_node" __name:=ariadne_node _planner:="$planner" _sensor_range:=8.0 \
+      > "$work/node.log" 2>&1 &
+  fi
+  node=$!
+  pids+=($node)
+  first=0
+  if ! "$bin/ariadne_ros_replay" --map "$map" --resolution 0.1 --timeout 300 "${bad[@]}" \
+      > "$work/replay.log" 2>&1; then
+    echo "FAIL $run: the replay failed"
+    cat "$work/replay.log"
+    tail -20 "$work/node.log"
+    failed=1
+  elif ! kill -0 "$node" 2>/dev/null; then
+    echo "FAIL $run: ariadne_node died"
+    tail -20 "$work/node.log"
+    failed=1
+  else
+    cat "$work/replay.log"
+    length=$(sed -n 's/^replay: steps [0-9]* length \([0-9.]*\).*/\1/p' "$work/replay.log")
+    if python3 -c "import sys; a, b = float(sys.argv[1]), float(sys.argv[2]); sys.exit(abs(a - b) > 0.02 * b)" \
+        "$length" "$expected"; then
+      echo "ok   $run: trajectory $length through ariadne_node, $expected in ariadne-explore"
+    else
+      echo "FAIL $run: trajectory $length through ariadne_node, $expected in ariadne-explore (over 2 %)"
+      failed=1
+    fi
+  fi
+  kill "$node" 2>/dev/null || true
+  wait "$node" 2>/dev/null || true
+done
+exit $failed

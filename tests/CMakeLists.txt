@@ -50,6 +50,7 @@ set(ARIADNE_TOOL_TEST_SOURCES
   trainer/data_parallel_network_test.cc
   trainer/discrete_sac_test.cc
   trainer/layers_test.cc
+  trainer/privileged_features_test.cc
   trainer/replay_buffer_test.cc
   trainer/train_cli_test.cc
   trainer/trainable_network_test.cc

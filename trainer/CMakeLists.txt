@@ -17,6 +17,7 @@ add_library(ariadne_trainer
   learning_curve.cc
   map_source.cc
   parameters.cc
+  privileged_features.cc
   replay_buffer.cc
   rollout_labeler.cc
   train_config.cc

@@ -6,20 +6,32 @@
 #include <omp.h>
 
 #include "trainer/parameters.h"
+#include "trainer/privileged_features.h"
 #include "trainer/sac_losses.h"
 
 namespace ariadne::trainer {
 
+namespace {
+
+NetworkConfig CriticNetwork(NetworkConfig network, const SacConfig& config) {
+  if (config.privileged_critic) network.input_dim += kPrivilegedFeatureDim;
+  return network;
+}
+
+}  // namespace
+
 DiscreteSac::DiscreteSac(const NetworkConfig& network, const SacConfig& config, uint64_t seed)
     : network_(network),
+      critic_network_(CriticNetwork(network, config)),
       config_(config),
       policy_net_(network, NetworkRole::kPolicy),
-      critic1_net_(network, NetworkRole::kCritic),
-      critic2_net_(network, NetworkRole::kCritic),
-      target_net_(network, NetworkRole::kCritic) {
+      critic1_net_(critic_network_, NetworkRole::kCritic),
+      critic2_net_(critic_network_, NetworkRole::kCritic),
+      target_net_(critic_network_, NetworkRole::kCritic) {
   state_.policy = InitParameters(network, NetworkRole::kPolicy, seed);
-  state_.critic1 = InitParameters(network, NetworkRole::kCritic, seed);
-  state_.critic2 = InitParameters(network, NetworkRole::kCritic, seed + 0x9e3779b97f4a7c15ull);
+  state_.critic1 = InitParameters(critic_network_, NetworkRole::kCritic, seed);
+  state_.critic2 =
+      InitParameters(critic_network_, NetworkRole::kCritic, seed + 0x9e3779b97f4a7c15ull);
   state_.target1 = state_.critic1;
   state_.target2 = state_.critic2;
   state_.policy_adam = Adam(state_.policy.size(), config.policy_learning_rate);

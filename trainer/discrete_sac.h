@@ -43,6 +43,10 @@ struct SacConfig {
   // temperature) over the labelled actions, in place of the SAC policy loss:
   // approximate policy iteration with the rollouts as the improvement step.
   double label_imitation_temperature = 0.0;
+  // Privileged critic (not published; Cao et al., RAL 2024): the critics take
+  // kPrivilegedFeatureDim ground-truth features per node after the
+  // observation's (batches then carry both; the policy reads the first ones).
+  bool privileged_critic = false;
 };
 
 struct SacStats {
@@ -72,6 +76,8 @@ class DiscreteSac {
   SacStats ImitationStep(const TransitionBatch& batch);
 
   const NetworkConfig& network() const { return network_; }
+  // The critics' network: network() with the privileged features' input columns added.
+  const NetworkConfig& critic_network() const { return critic_network_; }
   const SacConfig& config() const { return config_; }
   int64_t iterations() const { return iterations_; }
   double alpha() const;
@@ -94,6 +100,7 @@ class DiscreteSac {
   void SplitStates(const GraphBatch& states, const GraphBatch* next_states);
 
   NetworkConfig network_;
+  NetworkConfig critic_network_;
   SacConfig config_;
   State state_;
   int64_t iterations_ = 0;

@@ -7,6 +7,7 @@
 
 #include "model_io/model_writer.h"
 #include "trainer/parameters.h"
+#include "trainer/privileged_features.h"
 #include "trainer/rollout_labeler.h"
 
 namespace ariadne::trainer {
@@ -54,6 +55,12 @@ int ActionIndex(const ObservationBuilder& observation, int node) {
 
 namespace {
 
+GraphRecord RecordState(const sim::Episode& episode, const CollectOptions& options) {
+  GraphRecord record = GraphRecord::FromObservation(episode.observation());
+  if (options.privileged) AppendPrivilegedFeatures(episode, &record.privileged);
+  return record;
+}
+
 // Records each decision's action (and labels) and each step's reward and new state.
 class RecordingObserver final : public sim::EpisodeObserver {
  public:
@@ -76,7 +83,7 @@ class RecordingObserver final : public sim::EpisodeObserver {
     out_->steps.back().reward = float(result.reward);
     out_->steps.back().done = result.done;
     out_->episode_return += result.reward;
-    out_->states.push_back(GraphRecord::FromObservation(episode.observation()));
+    out_->states.push_back(RecordState(episode, options_));
     return true;
   }
   std::string error;
@@ -118,7 +125,7 @@ bool CollectEpisode(const sim::GroundTruth& truth, GraphPlanner& actor,
   }
   *out = EpisodeRecord{};
   out->map = truth.name;
-  out->states.push_back(GraphRecord::FromObservation(episode.observation()));
+  out->states.push_back(RecordState(episode, options));
   RecordingObserver observer(options, labeler, seed, out);
   sim::RunReport report;
   const Status s = sim::RunEpisode(episode, actor, {}, &observer, &report);

@@ -55,6 +55,8 @@ struct CollectOptions {
   // choice becomes the label: 0 for its action, NaN for the others, which
   // label imitation turns into cloning on the actor's own states. Null: off.
   GraphPlanner* expert = nullptr;
+  // Record every state's privileged (ground-truth) features for the critic.
+  bool privileged = false;
 };
 
 // Runs one episode on `truth` with `actor` and records it. `labeler` may be

@@ -20,6 +20,9 @@ struct GraphRecord {
   std::vector<float> features;     // node_count x kNodeFeatureDim.
   std::vector<int16_t> neighbors;  // node_count x k.
   std::vector<uint8_t> counts;     // node_count.
+  // node_count x kPrivilegedFeatureDim ground-truth features for the critic
+  // (privileged_features.h) when collected with them; else empty.
+  std::vector<float> privileged;
 
   // Copies the observation's graph (k = its config's k). Graphs are at most
   // 32767 nodes, far above any observation's capacity.

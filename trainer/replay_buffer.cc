@@ -4,14 +4,21 @@
 #include <cmath>
 #include <limits>
 
+#include <cstdio>
+#include <cstdlib>
+
 #include "ariadne/observation_builder.h"
+#include "trainer/privileged_features.h"
 
 namespace ariadne::trainer {
 
-ReplayBuffer::ReplayBuffer(int capacity, int max_nodes, int k)
-    : capacity_(capacity), max_nodes_(max_nodes), k_(k) {
+ReplayBuffer::ReplayBuffer(int capacity, int max_nodes, int k, bool privileged)
+    : capacity_(capacity),
+      max_nodes_(max_nodes),
+      k_(k),
+      feature_dim_(kNodeFeatureDim + (privileged ? kPrivilegedFeatureDim : 0)) {
   const size_t slots = size_t(capacity) * 2;
-  features_.assign(slots * max_nodes * kNodeFeatureDim, 0.0f);
+  features_.assign(slots * max_nodes * feature_dim_, 0.0f);
   neighbors_.assign(slots * max_nodes * k, 0);
   counts_.assign(slots * max_nodes, 0);
   node_count_.assign(slots, 0);
@@ -30,8 +37,20 @@ size_t ReplayBuffer::memory_bytes() const {
 
 void ReplayBuffer::Store(int slot, const GraphRecord& graph) {
   const int n = graph.node_count;
-  std::copy_n(graph.features.data(), size_t(n) * kNodeFeatureDim,
-              features_.data() + size_t(slot) * max_nodes_ * kNodeFeatureDim);
+  float* features = features_.data() + size_t(slot) * max_nodes_ * feature_dim_;
+  const bool privileged = feature_dim_ > kNodeFeatureDim;
+  if (privileged && graph.privileged.size() != size_t(n) * kPrivilegedFeatureDim) {
+    std::fprintf(stderr, "ReplayBuffer: a state without privileged features\n");  // A bug.
+    std::abort();
+  }
+  for (int i = 0; i < n; ++i) {
+    float* row = features + size_t(i) * feature_dim_;
+    std::copy_n(graph.features.data() + size_t(i) * kNodeFeatureDim, kNodeFeatureDim, row);
+    if (privileged) {
+      std::copy_n(graph.privileged.data() + size_t(i) * kPrivilegedFeatureDim,
+                  kPrivilegedFeatureDim, row + kNodeFeatureDim);
+    }
+  }
   std::copy_n(graph.neighbors.data(), size_t(n) * k_,
               neighbors_.data() + size_t(slot) * max_nodes_ * k_);
   std::copy_n(graph.counts.data(), n, counts_.data() + size_t(slot) * max_nodes_);
@@ -66,14 +85,14 @@ int ReplayBuffer::Add(const EpisodeRecord& episode) {
 }
 
 void ReplayBuffer::AppendGraph(int slot, GraphBatch* batch) const {
-  batch->Add(node_count_[slot], features_.data() + size_t(slot) * max_nodes_ * kNodeFeatureDim,
+  batch->Add(node_count_[slot], features_.data() + size_t(slot) * max_nodes_ * feature_dim_,
              neighbors_.data() + size_t(slot) * max_nodes_ * k_,
              counts_.data() + size_t(slot) * max_nodes_, k_, current_[slot]);
 }
 
 void ReplayBuffer::Sample(int count, std::mt19937_64& rng, TransitionBatch* out) const {
-  out->state.Clear(kNodeFeatureDim, k_);
-  out->next_state.Clear(kNodeFeatureDim, k_);
+  out->state.Clear(feature_dim_, k_);
+  out->next_state.Clear(feature_dim_, k_);
   out->action.clear();
   out->reward.clear();
   out->done.clear();

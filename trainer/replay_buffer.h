@@ -28,7 +28,12 @@ struct TransitionBatch {
 
 class ReplayBuffer {
  public:
-  ReplayBuffer(int capacity, int max_nodes, int k);
+  // With `privileged`, every node also keeps its privileged features
+  // (privileged_features.h) after the observation's, and sampled batches have
+  // kNodeFeatureDim + kPrivilegedFeatureDim columns; the episodes added must
+  // carry them.
+  ReplayBuffer(int capacity, int max_nodes, int k, bool privileged = false);
+  int feature_dim() const { return feature_dim_; }
 
   // Adds every transition of `episode` whose action the networks can take and
   // whose graphs fit max_nodes; returns how many.
@@ -43,7 +48,7 @@ class ReplayBuffer {
   void Store(int slot, const GraphRecord& graph);
   void AppendGraph(int slot, GraphBatch* batch) const;
 
-  int capacity_, max_nodes_, k_;
+  int capacity_, max_nodes_, k_, feature_dim_;
   int size_ = 0;
   int next_ = 0;
   // Graph slot 2 t holds transition t's state, 2 t + 1 its next state.

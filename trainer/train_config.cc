@@ -31,7 +31,8 @@ std::string TrainConfig::ToJson() const {
         {"policy_clip_norm", sac.policy_clip_norm},
         {"critic_clip_norm", sac.critic_clip_norm},
         {"clone_learning_rate", sac.clone_learning_rate},
-        {"label_imitation_temperature", sac.label_imitation_temperature}}},
+        {"label_imitation_temperature", sac.label_imitation_temperature},
+        {"privileged_critic", sac.privileged_critic}}},
       {"replay_capacity", replay_capacity},
       {"warmup_steps", warmup_steps},
       {"updates_per_episode", updates_per_episode},
@@ -52,14 +53,16 @@ std::string TrainConfig::ToJson() const {
   return j.dump();
 }
 
-std::vector<std::string> TrainConfigNames() { return {"paper", "fast", "fast-pi", "fast-dagger", "fast-dagger-ft", "smoke"}; }
+std::vector<std::string> TrainConfigNames() {
+  return {"paper", "fast", "fast-pc", "fast-pi", "fast-dagger", "fast-dagger-ft", "smoke"};
+}
 
 bool TrainConfigByName(const std::string& name, TrainConfig* out) {
   TrainConfig c;
   c.name = name;
   if (name == "paper") {
     // Everything as published; the levers off.
-  } else if (name == "fast" || name == "fast-pi" || name == "fast-dagger" ||
+  } else if (name == "fast" || name == "fast-pc" || name == "fast-pi" || name == "fast-dagger" ||
              name == "fast-dagger-ft") {
     c.network.embedding_dim = 64;
     c.network.heads = 4;  // Head dim 16, the runtime's fast attention path.
@@ -79,6 +82,8 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
     c.eval_interval_episodes = 25;
     c.eval_maps = 20;
     c.default_hours = 4.0;
+    // fast with the privileged critic: the critics also see ground truth.
+    c.sac.privileged_critic = name == "fast-pc";
     if (name == "fast-pi" || name == "fast-dagger" || name == "fast-dagger-ft") {
       // The policy learns only by imitation: of the expert, then of the soft
       // argmax of rollout labels over utility10 on the states it visits
@@ -129,6 +134,7 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
     c.clone_episodes = 4;
     c.clone_iterations = 20;
     c.label_fraction = 0.05;
+    c.sac.privileged_critic = true;
     c.eval_interval_episodes = 10;
     c.eval_maps = 3;
     c.checkpoint_interval_seconds = 20;

@@ -202,7 +202,13 @@ void TrainableNetwork<T>::EncoderForward(const T* p, const GraphBatch& batch) {
   const size_t nd = size_t(n) * d;
   const T scale = T(1.0 / std::sqrt(double(d / heads)));
   T* features = Grow(c.features, size_t(n) * in);
-  std::copy(batch.features().begin(), batch.features().begin() + size_t(n) * in, features);
+  // A batch may carry more columns than this network reads: the privileged
+  // critic's features follow the observation's, and the policy takes the first ones.
+  const int columns = batch.input_dim();
+  for (int i = 0; i < n; ++i) {
+    const float* row = batch.features().data() + size_t(i) * columns;
+    std::copy(row, row + in, features + size_t(i) * in);
+  }
   T* h = Grow(c.h, nd);
   LinearForward(features, n, in, p + embed_weight_, p + embed_bias_, d, h);
   MatrixView<T> H(h, n, d);

@@ -56,7 +56,8 @@ class TrainableNetwork {
   size_t parameter_count() const { return layout_.total(); }
 
   // out: graphs x k. Policy: log-probabilities, masked actions kMaskedLogit
-  // (as the runtime); critic: Q values, masked actions 0.
+  // (as the runtime); critic: Q values, masked actions 0. The batch's
+  // input_dim() may exceed the config's: the network reads the first columns.
   void Forward(std::span<const T> params, const GraphBatch& batch, std::span<T> out);
   // grad += d loss / d params for d_out = d loss / d out (entries of masked
   // actions are ignored). Needs the Forward() just before it.

@@ -90,7 +90,8 @@ class Trainer {
       : options_(options),
         config_(options.config),
         sac_(config_.network, config_.sac, options.seed),
-        replay_(config_.replay_capacity, config_.network.max_nodes, config_.network.k),
+        replay_(config_.replay_capacity, config_.network.max_nodes, config_.network.k,
+                config_.sac.privileged_critic),
         rng_(options.seed) {}
 
   TrainOutcome Run(std::string* error);
@@ -159,14 +160,16 @@ TrainOutcome Trainer::Setup(std::string* error) {
     // Fine-tuning: both networks from a model file; the optimisers and
     // counters start afresh, and the warm start runs as configured.
     DiscreteSac::State& st = sac_.state();
+    // A privileged critic has inputs no model file's critic has: it starts afresh.
     if (!ReadModelParameters(options_.init_model, config_.network, NetworkRole::kPolicy,
                              &st.policy, error) ||
-        !ReadModelParameters(options_.init_model, config_.network, NetworkRole::kCritic,
-                             &st.critic1, error)) {
+        (!config_.sac.privileged_critic &&
+         !ReadModelParameters(options_.init_model, config_.network, NetworkRole::kCritic,
+                              &st.critic1, error))) {
       *error = "--init: " + *error;
       return TrainOutcome::kBadInput;
     }
-    st.critic2 = st.target1 = st.target2 = st.critic1;
+    if (!config_.sac.privileged_critic) st.critic2 = st.target1 = st.target2 = st.critic1;
   }
   // The log goes on where the checkpoint left it; rows after the checkpoint
   // (work that was lost) are dropped so that the curve does not double back.
@@ -259,6 +262,7 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
   collect.episode = train_episode_;
   collect.label_fraction = config_.label_fraction;
   collect.expert = expert.get();
+  collect.privileged = config_.sac.privileged_critic;
   if (!CollectEpisode(*truth, *actor, collect, labeler.get(), rng(), out, error)) return false;
   out->weights_version = snapshot.version();
   return true;
@@ -375,6 +379,7 @@ bool Trainer::WarmStart(std::string* error) {
   const ObservationConfig& obs = train_episode_.observation;
   CollectOptions collect;
   collect.episode = train_episode_;
+  collect.privileged = config_.sac.privileged_critic;
   double lengths = 0.0;
   const Clock::time_point start = Clock::now();
   for (int e = 0; e < config_.clone_episodes; ++e) {
@@ -554,7 +559,10 @@ bool Trainer::WriteModel(const std::string& path, std::string* error) {
   if (!model_io::BuildModelFile(
           n, train_episode_.observation, kSensorRange,
           ToNamedTensors(ParameterLayout(n, NetworkRole::kPolicy), sac_.state().policy),
-          ToNamedTensors(ParameterLayout(n, NetworkRole::kCritic), sac_.state().critic1),
+          // A privileged critic needs inputs the runtime does not make: not in the file.
+          config_.sac.privileged_critic
+              ? std::vector<model_io::NamedTensor>{}
+              : ToNamedTensors(ParameterLayout(n, NetworkRole::kCritic), sac_.state().critic1),
           provenance, &bytes, error)) {
     return false;
   }

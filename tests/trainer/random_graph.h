@@ -24,15 +24,16 @@ struct Graph {
   }
 };
 
-// n nodes with random features; each lists itself, then distinct random nodes
-// (node 0 among them sometimes, to exercise the published mask).
-inline Graph RandomGraph(int n, int k, int current, std::mt19937_64& rng) {
+// n nodes with `features` random features each; each lists itself, then
+// distinct random nodes (node 0 among them sometimes, to exercise the
+// published mask).
+inline Graph RandomGraph(int n, int k, int current, std::mt19937_64& rng, int features = 4) {
   Graph g;
   g.n = n;
   g.k = k;
   g.current = current;
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  for (int i = 0; i < n * 4; ++i) g.features.push_back(u(rng));
+  for (int i = 0; i < n * features; ++i) g.features.push_back(u(rng));
   g.neighbors.assign(size_t(n) * k, 0);
   for (int i = 0; i < n; ++i) {
     std::vector<int> others;

@@ -76,5 +76,28 @@ TEST(ReplayBufferTest, SkipsActionsTheNetworksCannotTakeAndGraphsTooLarge) {
   EXPECT_EQ(batch.q_label[3], -1.0f);
 }
 
+TEST(ReplayBufferTest, APrivilegedBufferKeepsTheGroundTruthColumnsAfterTheObservations) {
+  ReplayBuffer replay(8, 16, 4, /*privileged=*/true);
+  EXPECT_EQ(replay.feature_dim(), 6);
+  EpisodeRecord e = Episode(2, 4, 4, 100.0f);
+  for (GraphRecord& g : e.states) {
+    for (int i = 0; i < g.node_count; ++i) g.privileged.insert(g.privileged.end(), {-1.0f * i, 7.0f});
+  }
+  ASSERT_EQ(replay.Add(e), 2);
+  std::mt19937_64 rng(3);
+  TransitionBatch batch;
+  replay.Sample(8, rng, &batch);
+  for (const GraphBatch* b : {&batch.state, &batch.next_state}) {
+    ASSERT_EQ(b->input_dim(), 6);
+    for (int node = 0; node < b->total_nodes(); ++node) {
+      const float* row = b->features().data() + size_t(node) * 6;
+      const int local = int(row[1]);  // Graph() puts the node's index in column 1.
+      EXPECT_GE(row[0], 100.0f);
+      EXPECT_EQ(row[4], -1.0f * local);
+      EXPECT_EQ(row[5], 7.0f);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ariadne::trainer

@@ -59,12 +59,14 @@ TEST_F(TrainCliTest, SmokeRunWritesAModelTheRuntimeAccepts) {
   ASSERT_TRUE(model_io::ReadFileBytes(Path("m.ariadne"), &bytes, &error)) << error;
   Model model;
   ASSERT_TRUE(model.Load(bytes).ok());
-  EXPECT_TRUE(model.has_critic());
+  // smoke trains a privileged critic, whose ground-truth inputs no model file holds.
+  EXPECT_FALSE(model.has_critic());
   EXPECT_EQ(model.network().embedding_dim, 16);
   const auto* provenance = schema::GetModel(bytes.data())->provenance();
   ASSERT_NE(provenance, nullptr);
   EXPECT_TRUE(Contains(provenance->source()->str(), "--config smoke"));
   EXPECT_TRUE(Contains(provenance->config()->str(), "\"name\":\"smoke\""));
+  EXPECT_TRUE(Contains(provenance->config()->str(), "\"privileged_critic\":true"));
   EXPECT_EQ(provenance->seed(), 1u);
   const auto validate = std::system(("'" + (ariadne::testing::BinDir() / "ariadne-model").string() +
                                      "' validate '" + Path("m.ariadne") + "' > /dev/null")

@@ -48,8 +48,9 @@ void CheckNetworkGradients(NetworkRole role, const NetworkConfig& config = TinyC
   for (double& p : params) p = p * weight_scale + jitter(rng);
   GraphBatch batch;
   batch.Clear(config.input_dim, config.k);
-  const Graph graphs[] = {RandomGraph(9, config.k, 4, rng), RandomGraph(6, config.k, 0, rng),
-                          RandomGraph(11, config.k, 10, rng)};
+  const int in = config.input_dim;
+  const Graph graphs[] = {RandomGraph(9, config.k, 4, rng, in), RandomGraph(6, config.k, 0, rng, in),
+                          RandomGraph(11, config.k, 10, rng, in)};
   for (const Graph& g : graphs) batch.Add(g.input());
   const auto r = testing::RandomVector(size_t(batch.graphs()) * config.k, rng);
   std::vector<double> out(r.size());
@@ -105,6 +106,41 @@ TEST(TrainableNetworkTest, GradientsMatchWithTwoDecoderLayersAndFourHeads) {
   config.heads = 4;
   CheckNetworkGradients(NetworkRole::kPolicy, config, 1.0);
   CheckNetworkGradients(NetworkRole::kCritic, config, 1.0);
+}
+
+// The privileged critic's extra input columns (discrete_sac.h) carry gradient too.
+TEST(TrainableNetworkTest, CriticGradientsMatchWithPrivilegedInputs) {
+  NetworkConfig config = TinyConfig();
+  config.input_dim = 6;
+  CheckNetworkGradients(NetworkRole::kCritic, config);
+}
+
+// A batch with more columns than a network's input_dim: the network reads the
+// first ones, so the policy gives the same outputs on the privileged critic's
+// batches as on its own.
+TEST(TrainableNetworkTest, APolicyReadsTheFirstColumnsOfAWiderBatch) {
+  const NetworkConfig config = TinyConfig();
+  std::mt19937_64 rng(9);
+  const std::vector<float> params = InitParameters(config, NetworkRole::kPolicy, 2);
+  GraphBatch narrow, wide;
+  narrow.Clear(4, config.k);
+  wide.Clear(6, config.k);
+  for (const int n : {7, 12}) {
+    const Graph g = RandomGraph(n, config.k, n / 2, rng, 6);
+    Graph first = g;
+    first.features.clear();
+    for (int i = 0; i < n; ++i) {
+      first.features.insert(first.features.end(), g.features.begin() + 6 * i,
+                            g.features.begin() + 6 * i + 4);
+    }
+    wide.Add(g.input());
+    narrow.Add(first.input());
+  }
+  TrainableNetwork<float> net(config, NetworkRole::kPolicy);
+  std::vector<float> a(size_t(narrow.graphs()) * config.k), b(a.size());
+  net.Forward(params, narrow, a);
+  net.Forward(params, wide, b);
+  EXPECT_EQ(a, b);
 }
 
 std::vector<uint8_t> ModelBytes(const NetworkConfig& config, const std::vector<float>& policy,

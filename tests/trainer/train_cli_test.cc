@@ -125,6 +125,27 @@ float PolicyDistance(const std::string& a, const std::string& b) {
   return most;
 }
 
+// Determinism: with one thread a run is a function of its seed and config,
+// so the same seed gives the same weights and another seed others.
+TEST_F(TrainCliTest, TheSameSeedGivesTheSameWeights) {
+  std::vector<uint64_t> checksums;
+  for (const char* run :
+       {"--seed 5 --out a.ariadne", "--seed 5 --out b.ariadne", "--seed 6 --out c.ariadne"}) {
+    const auto r = Run(std::string(kQuick) + "--max-episodes 4 --threads 1 " + run);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  for (const char* file : {"a.ariadne", "b.ariadne", "c.ariadne"}) {
+    std::vector<uint8_t> bytes;
+    std::string error;
+    ASSERT_TRUE(model_io::ReadFileBytes(Path(file), &bytes, &error)) << error;
+    Model model;
+    ASSERT_TRUE(model.Load(bytes).ok()) << file;
+    checksums.push_back(schema::GetModel(bytes.data())->checksum());
+  }
+  EXPECT_EQ(checksums[0], checksums[1]);
+  EXPECT_NE(checksums[0], checksums[2]);
+}
+
 TEST_F(TrainCliTest, InitStartsFromAModelsWeights) {
   auto r = Run(std::string(kQuick) + "--max-episodes 1 --out a.ariadne --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -9,29 +9,20 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/test_paths.h"
 #include "model_io/model_writer.h"
+#include "tests/test_graph.h"
+#include "tests/test_paths.h"
 
 namespace ariadne {
 namespace {
 
-// A graph as the tests feed it: features and k-strided neighbour lists.
-struct Graph {
-  int n = 0;
-  int k = 20;
-  std::vector<float> features;
-  std::vector<int32_t> neighbors;
-  std::vector<uint8_t> counts;
-  int current = 0;
-  GraphInput input() const {
-    return {n, features.data(), neighbors.data(), counts.data(), k, current};
-  }
-};
+using testing::Graph;
 
 // Nodes on a 6-wide grid, each linked to itself and its 4-neighbours.
 Graph GridGraph(int n) {
   Graph g;
   g.n = n;
+  g.k = 20;
   g.features.resize(size_t(n) * 4);
   g.neighbors.assign(size_t(n) * g.k, 0);
   g.counts.resize(n);
@@ -169,6 +160,7 @@ TEST(AttentionNetworkParityTest, MatchesThePublishedNetwork) {
   double worst_q_relative = 0.0;
   for (const auto& c : cases) {
     Graph g;
+    g.k = 20;
     g.n = c["n_nodes"];
     g.current = c["current_index"];
     for (const auto& row : c["node_inputs"]) {

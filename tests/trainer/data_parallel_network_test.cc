@@ -8,14 +8,14 @@
 #include <random>
 #include <vector>
 
-#include "tests/trainer/random_graph.h"
+#include "tests/test_graph.h"
 #include "trainer/parameters.h"
 
 namespace ariadne::trainer {
 namespace {
 
-using testing::Graph;
-using testing::RandomGraph;
+using ariadne::testing::Graph;
+using ariadne::testing::RandomGraph;
 
 NetworkConfig SmallConfig() {
   NetworkConfig c;

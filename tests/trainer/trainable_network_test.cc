@@ -12,16 +12,16 @@
 
 #include "ariadne/attention_network.h"
 #include "model_io/model_writer.h"
+#include "tests/test_graph.h"
 #include "tests/test_paths.h"
 #include "tests/trainer/gradient_check.h"
-#include "tests/trainer/random_graph.h"
 #include "trainer/parameters.h"
 
 namespace ariadne::trainer {
 namespace {
 
-using testing::Graph;
-using testing::RandomGraph;
+using ariadne::testing::Graph;
+using ariadne::testing::RandomGraph;
 
 NetworkConfig TinyConfig() {
   NetworkConfig c;

@@ -1,6 +1,6 @@
-// Random graphs for the trainer's network tests.
-#ifndef ARIADNE_TESTS_TRAINER_RANDOM_GRAPH_H_
-#define ARIADNE_TESTS_TRAINER_RANDOM_GRAPH_H_
+// Graphs the network tests own (the runtime's and the trainer's), and random ones.
+#ifndef ARIADNE_TESTS_TEST_GRAPH_H_
+#define ARIADNE_TESTS_TEST_GRAPH_H_
 
 #include <algorithm>
 #include <cstdint>
@@ -9,7 +9,7 @@
 
 #include "ariadne/attention_network.h"
 
-namespace ariadne::trainer::testing {
+namespace ariadne::testing {
 
 // A graph the tests own: features and k-strided neighbour lists.
 struct Graph {
@@ -50,6 +50,6 @@ inline Graph RandomGraph(int n, int k, int current, std::mt19937_64& rng, int fe
   return g;
 }
 
-}  // namespace ariadne::trainer::testing
+}  // namespace ariadne::testing
 
-#endif  // ARIADNE_TESTS_TRAINER_RANDOM_GRAPH_H_
+#endif  // ARIADNE_TESTS_TEST_GRAPH_H_

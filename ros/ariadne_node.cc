@@ -96,16 +96,25 @@ class Node {
   }
 
   void OnOdometry(const nav_msgs::Odometry::ConstPtr& odom) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    odom_ = odom;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      odom_ = odom;
+    }
+    odom_arrived_.notify_all();
   }
 
   // The robot in the map frame at `stamp`; false with the reason in *why.
   bool RobotPose(const ::ros::Time& stamp, double* x, double* y, std::string* why) {
     if (!odom_topic_.empty()) {
+      // The newest odometry, waiting up to 0.5 s for one of the map's time
+      // or later (as the TF lookup waits), so that a map and the pose it was
+      // built at go together when they arrive on separate connections.
       nav_msgs::Odometry::ConstPtr odom;
       {
-        std::lock_guard<std::mutex> lock(mutex_);
+        std::unique_lock<std::mutex> lock(mutex_);
+        odom_arrived_.wait_for(lock, std::chrono::milliseconds(500), [&] {
+          return stop_ || (odom_ != nullptr && odom_->header.stamp >= stamp);
+        });
         odom = odom_;
       }
       if (odom == nullptr) {
@@ -331,7 +340,7 @@ class Node {
 
   // Shared with the callbacks.
   std::mutex mutex_;
-  std::condition_variable wake_;
+  std::condition_variable wake_, odom_arrived_;
   nav_msgs::OccupancyGrid::ConstPtr map_;
   nav_msgs::Odometry::ConstPtr odom_;
   uint64_t map_seq_ = 0;

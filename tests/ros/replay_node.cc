@@ -2,20 +2,25 @@
 // (ros_closed_loop_test.sh). Publishes a DungeonMaps map's growing belief on
 // /map at a real resolution and the robot on TF (map -> base_link), moves the
 // robot to every /way_point ariadne_node sends and senses there, until the
-// node's status says done. With --bad-messages it first sends, at the third
-// waypoint, an empty map, a map of zero resolution, a NaN pose, a map with no
-// pose and a map that shrank, and checks that the node answers each with an
-// error status (the shrunk map with none) and goes on.
+// node's status says done; the pose also goes out as nav_msgs/Odometry on
+// /odom. With --bad-messages it first sends, at the third waypoint, an empty
+// map, a map of zero resolution, a map whose data size is wrong, a NaN pose,
+// a map with no pose and a map that shrank, and checks that the node answers
+// each of the first five with an error status and goes on after all six. With
+// --odom the node reads the pose from /odom: the NaN pose then reaches it
+// (tf2 refuses one) and there is no "no pose" case.
 //
 // Prints "replay: steps S length L world_done D" and exits 0 when the node
 // said done, the world agrees and every bad message was answered.
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -36,6 +41,7 @@ struct Args {
   double resolution = 0.1;
   double timeout = 300.0;
   bool bad_messages = false;
+  bool odom = false;
 };
 
 bool WaitFor(const std::function<bool()>& ready, double seconds) {
@@ -59,10 +65,14 @@ class Replay {
     }
     ros::NodeHandle nh;
     map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 10);
     waypoint_sub_ = nh.subscribe("way_point", 10, &Replay::OnWaypoint, this);
     status_sub_ = nh.subscribe("ariadne_node/status", 100, &Replay::OnStatus, this);
     if (!WaitFor(
-            [&] { return map_pub_.getNumSubscribers() > 0 && status_sub_.getNumPublishers() > 0; },
+            [&] {
+              return map_pub_.getNumSubscribers() > 0 && status_sub_.getNumPublishers() > 0 &&
+                     (!args_.odom || odom_pub_.getNumSubscribers() > 0);
+            },
             30.0)) {
       return Fail("ariadne_node did not connect");
     }
@@ -131,6 +141,13 @@ class Replay {
     t.transform.translation.y = y;
     t.transform.rotation.w = 1.0;
     tf_.sendTransform(t);
+    nav_msgs::Odometry odom;
+    odom.header = t.header;
+    odom.child_frame_id = "base_link";
+    odom.pose.pose.position.x = x;
+    odom.pose.pose.position.y = y;
+    odom.pose.pose.orientation.w = 1.0;
+    odom_pub_.publish(odom);
   }
 
   // TF first, then the map of the same time: the node looks the pose up at the map's stamp.
@@ -190,50 +207,49 @@ class Replay {
                      [](nav_msgs::OccupancyGrid* g) { g->data.resize(10); })) {
       return false;
     }
-    // A NaN pose: tf2 refuses it, so the node finds no pose at the map's time.
+    // A NaN pose. Over TF, tf2 refuses it, so the node finds no pose at the
+    // map's time; over odometry it reaches the node.
     SendPose(ros::Time::now(), nan, 1.0);
     if (!ExpectError(
-            "NaN pose", "no robot pose", [](nav_msgs::OccupancyGrid*) {}, /*pose=*/false)) {
+            "NaN pose", args_.odom ? "not finite" : "no robot pose",
+            [](nav_msgs::OccupancyGrid*) {}, /*pose=*/false)) {
       return false;
     }
-    if (!ExpectError(
-            "missing TF", "no robot pose", [](nav_msgs::OccupancyGrid*) {}, /*pose=*/false)) {
+    if (!args_.odom && !ExpectError(
+                           "missing TF", "no robot pose", [](nav_msgs::OccupancyGrid*) {},
+                           /*pose=*/false)) {
       return false;
     }
-    // A map that shrank to its lower left quarter: taken (the rest reads
-    // unknown), no plan (the robot has not moved), no error.
+    // A map that shrank to its lower left quarter. Taken when some of the
+    // known area is in it (the rest reads unknown; no plan, as the robot has
+    // not moved); refused with an error status when none is, since a map
+    // with nothing known would lose the robot's. Either way the node goes on:
+    // the run must still finish.
     const size_t mark = statuses_.size();
-    {
-      const ros::Time stamp = ros::Time::now();
-      double x, y;
-      world_.Robot(&x, &y);
-      SendPose(stamp, x, y);
-      nav_msgs::OccupancyGrid grid = Grid(stamp);
-      const int w = world_.width() / 2, h = world_.height() / 2;
-      std::vector<int8_t> quarter(size_t(w) * h);
-      for (int r = 0; r < h; ++r) {
-        for (int c = 0; c < w; ++c)
-          quarter[size_t(r) * w + c] = grid.data[size_t(r) * world_.width() + c];
-      }
-      grid.info.width = uint32_t(w);
-      grid.info.height = uint32_t(h);
-      grid.data = quarter;
-      map_pub_.publish(grid);
-      WaitFor([] { return false; }, 1.0);
+    const ros::Time stamp = ros::Time::now();
+    double x, y;
+    world_.Robot(&x, &y);
+    SendPose(stamp, x, y);
+    nav_msgs::OccupancyGrid grid = Grid(stamp);
+    const int w = world_.width() / 2, h = world_.height() / 2;
+    std::vector<int8_t> quarter(size_t(w) * h);
+    for (int r = 0; r < h; ++r) {
+      std::copy_n(grid.data.begin() + size_t(r) * world_.width(), w,
+                  quarter.begin() + size_t(r) * w);
     }
-    for (size_t i = mark; i < statuses_.size(); ++i) {
-      if (statuses_[i].rfind("error", 0) == 0) {
-        std::fprintf(stderr, "replay: FAILED: the shrunk map gave \"%s\"\n", statuses_[i].c_str());
-        return false;
-      }
-    }
-    std::printf("replay: shrunk map -> no error\n");
+    grid.info.width = uint32_t(w);
+    grid.info.height = uint32_t(h);
+    grid.data = quarter;
+    map_pub_.publish(grid);
+    WaitFor([] { return false; }, 1.0);
+    std::printf("replay: shrunk map -> %s\n",
+                statuses_.size() > mark ? ("\"" + statuses_.back() + "\"").c_str() : "no status");
     return true;
   }
 
   Args args_;
   ReplayWorld world_;
-  ros::Publisher map_pub_;
+  ros::Publisher map_pub_, odom_pub_;
   ros::Subscriber waypoint_sub_, status_sub_;
   tf2_ros::TransformBroadcaster tf_;
   std::vector<std::string> statuses_{""};
@@ -256,10 +272,12 @@ int main(int argc, char** argv) {
       args.timeout = std::stod(argv[++i]);
     } else if (a == "--bad-messages") {
       args.bad_messages = true;
+    } else if (a == "--odom") {
+      args.odom = true;
     } else {
       std::fprintf(stderr,
                    "usage: ariadne_ros_replay --map FILE.png [--resolution M] "
-                   "[--timeout S] [--bad-messages]\n");
+                   "[--timeout S] [--bad-messages] [--odom]\n");
       return 2;
     }
   }

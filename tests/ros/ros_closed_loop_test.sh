@@ -5,8 +5,9 @@
 # the node says done on every map with a trajectory within 2 % of
 # ariadne-explore's with the same planner on the same map (the training done
 # rule: done when no node sees a frontier, as the node decides), and answers
-# the replay's bad messages (first run) with error statuses without dying.
-# The first run starts the node through roslaunch and the launch file.
+# the replay's bad messages (first two runs) with error statuses without dying.
+# The first run starts the node through roslaunch and the launch file and
+# takes the pose from TF; the second takes it from odometry.
 #   usage: ros_closed_loop_test.sh BIN_DIR ROS_PACKAGE_DIR SHARED_DIR [PLANNER:MAP ...]
 # Exit 77 (skipped) without the dev maps.
 set -euo pipefail
@@ -48,24 +49,28 @@ sys.exit("rosmaster did not start")
 PY
 
 failed=0
-first=1
+index=0
 for run in "${runs[@]}"; do
   planner=${run%%:*}
   map="$dev/${run#*:}.png"
   expected=$("$bin/ariadne-explore" --map "$map" --planner "$planner" --done-rule train \
     --max-steps 100000 --out "$work/explore.png" --quiet | sed -n 's/^trajectory length: //p')
-  bad=()
-  if [ $first -eq 1 ]; then
+  extra=()
+  if [ $index -eq 0 ]; then
     roslaunch ariadne ariadne.launch planner:="$planner" sensor_range:=8.0 > "$work/node.log" 2>&1 &
-    bad=(--bad-messages)
+    extra=(--bad-messages)
+  elif [ $index -eq 1 ]; then
+    "$bin/ariadne_node" __name:=ariadne_node _planner:="$planner" _sensor_range:=8.0 \
+      _odom_topic:=odom > "$work/node.log" 2>&1 &
+    extra=(--bad-messages --odom)
   else
     "$bin/ariadne_node" __name:=ariadne_node _planner:="$planner" _sensor_range:=8.0 \
       > "$work/node.log" 2>&1 &
   fi
   node=$!
   pids+=($node)
-  first=0
-  if ! "$bin/ariadne_ros_replay" --map "$map" --resolution 0.1 --timeout 300 "${bad[@]}" \
+  index=$((index + 1))
+  if ! "$bin/ariadne_ros_replay" --map "$map" --resolution 0.1 --timeout 300 "${extra[@]}" \
       > "$work/replay.log" 2>&1; then
     echo "FAIL $run: the replay failed"
     cat "$work/replay.log"

@@ -13,7 +13,7 @@
 set -euo pipefail
 bin=$1
 package=$2
-shared=$3
+shared=${ARIADNE_SHARED_DIR:-$3}  # The environment wins, as for the other tests (tests/test_paths.h).
 shift 3
 dev="$shared/maps/dungeon-dev"
 if [ ! -d "$dev" ]; then

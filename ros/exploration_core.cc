@@ -30,7 +30,6 @@ Status ExplorationCore::Init(const Model& model, const ExplorationCoreConfig& co
   fallback_ =
       MakePlanner("nearest", &model, observation.max_nodes, observation.k, config.seed, error);
   if (fallback_ == nullptr) return Status(StatusCode::kInvalidArgument, "fallback set-up failed");
-  config_ = config;
   Reset();
   return Status::Ok();
 }

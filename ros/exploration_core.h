@@ -79,7 +79,6 @@ class ExplorationCore {
   const char* planner_name() const { return planner_->name(); }
 
  private:
-  ExplorationCoreConfig config_;
   MapAdapter adapter_;
   ObservationBuilder builder_;
   std::unique_ptr<GraphPlanner> planner_;

@@ -76,8 +76,6 @@ class DiscreteSac {
   SacStats ImitationStep(const TransitionBatch& batch);
 
   const NetworkConfig& network() const { return network_; }
-  // The critics' network: network() with the privileged features' input columns added.
-  const NetworkConfig& critic_network() const { return critic_network_; }
   const SacConfig& config() const { return config_; }
   int64_t iterations() const { return iterations_; }
   double alpha() const;
@@ -100,7 +98,7 @@ class DiscreteSac {
   void SplitStates(const GraphBatch& states, const GraphBatch* next_states);
 
   NetworkConfig network_;
-  NetworkConfig critic_network_;
+  NetworkConfig critic_network_;  // network_ with the privileged features' input columns added.
   SacConfig config_;
   State state_;
   int64_t iterations_ = 0;

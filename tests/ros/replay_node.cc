@@ -82,6 +82,14 @@ class Replay {
       if (ros::WallTime::now() > deadline) return Fail("timed out before the node said done");
       ros::spinOnce();
       if (!has_waypoint_) {
+        // As SLAM republishes its map: a node that missed this state's pose
+        // (TF connects on its own, after the map) gets it again instead of
+        // waiting for ever. A step takes milliseconds, so a normal run never
+        // comes here.
+        if (ros::WallTime::now() - last_published_ > ros::WallDuration(2.0)) {
+          std::fprintf(stderr, "replay: no waypoint for 2 s, the world again\n");
+          PublishWorld();
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         continue;
       }
@@ -157,6 +165,7 @@ class Replay {
     world_.Robot(&x, &y);
     SendPose(stamp, x, y);
     map_pub_.publish(Grid(stamp));
+    last_published_ = ros::WallTime::now();
   }
 
   // Publishes `grid` (after `before`, if any) and waits for a status that
@@ -253,6 +262,7 @@ class Replay {
   ros::Subscriber waypoint_sub_, status_sub_;
   tf2_ros::TransformBroadcaster tf_;
   std::vector<std::string> statuses_{""};
+  ros::WallTime last_published_;
   double waypoint_x_ = 0.0, waypoint_y_ = 0.0;
   bool has_waypoint_ = false, node_done_ = false, bad_sent_ = false;
 };

@@ -49,6 +49,7 @@ set(ARIADNE_TOOL_TEST_SOURCES
   trainer/checkpoint_test.cc
   trainer/data_parallel_network_test.cc
   trainer/discrete_sac_test.cc
+  trainer/episode_collector_test.cc
   trainer/layers_test.cc
   trainer/privileged_features_test.cc
   trainer/replay_buffer_test.cc

@@ -1,5 +1,7 @@
 #include "trainer/episode_collector.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <random>
 
@@ -73,6 +75,7 @@ class RecordingObserver final : public sim::EpisodeObserver {
     step.action = ActionIndex(episode.observation(), decision.target);
     if (labeler_ != nullptr && step.action > 0 && uniform_(rng_) < options_.label_fraction) {
       if (!labeler_->Label(episode, &step.q_label, &error)) return false;
+      KeepActionUnlessBeaten(step.action, &step.q_label);
     }
     if (options_.expert != nullptr && !LabelWithExpert(episode, &step)) return false;
     out_->steps.push_back(std::move(step));
@@ -89,6 +92,18 @@ class RecordingObserver final : public sim::EpisodeObserver {
   std::string error;
 
  private:
+  void KeepActionUnlessBeaten(int action, std::vector<float>* q) const {
+    if (options_.label_margin <= 0.0 || std::isnan((*q)[action])) return;
+    float best = (*q)[action];
+    for (const float v : *q) {
+      if (!std::isnan(v)) best = std::max(best, v);
+    }
+    if (best - (*q)[action] >= float(options_.label_margin)) return;
+    for (size_t a = 0; a < q->size(); ++a) {
+      if (int(a) != action) (*q)[a] = std::numeric_limits<float>::quiet_NaN();
+    }
+  }
+
   bool LabelWithExpert(const sim::Episode& episode, StepRecord* step) {
     int node = -1;
     const Status s = options_.expert->Plan(episode.belief(), episode.observation(), &node);

@@ -50,6 +50,12 @@ struct CollectOptions {
   sim::EpisodeConfig episode;
   // Share of decisions whose actions are all rollout-labelled (needs a labeler).
   double label_fraction = 0.0;
+  // Conservative improvement: a labelled decision keeps only its taken
+  // action's label (imitation then keeps the actor's choice) unless another
+  // action's rollout return beats it by at least this much (0: off). Most
+  // decisions are near-ties under the true map; a soft target over the tied
+  // actions would spread the policy where the rollouts show no gain.
+  double label_margin = 0.0;
   // DAgger (Ross et al., AISTATS 2011): at every decision of the actor's
   // episode this planner (which must outlive the call) is asked too, and its
   // choice becomes the label: 0 for its action, NaN for the others, which

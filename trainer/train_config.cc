@@ -43,6 +43,7 @@ std::string TrainConfig::ToJson() const {
       {"clone_iterations", clone_iterations},
       {"label_fraction", label_fraction},
       {"base_planner", base_planner},
+      {"label_margin", label_margin},
       {"collect_greedy", collect_greedy},
       {"dagger", dagger},
       {"imitation_only", imitation_only},
@@ -54,7 +55,8 @@ std::string TrainConfig::ToJson() const {
 }
 
 std::vector<std::string> TrainConfigNames() {
-  return {"paper", "fast", "fast-pc", "fast-pi", "fast-dagger", "fast-dagger-ft", "smoke"};
+  return {"paper",       "fast",           "fast-pc",    "fast-pi",
+          "fast-dagger", "fast-dagger-ft", "fast-pi-ft", "smoke"};
 }
 
 bool TrainConfigByName(const std::string& name, TrainConfig* out) {
@@ -63,7 +65,7 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
   if (name == "paper") {
     // Everything as published; the levers off.
   } else if (name == "fast" || name == "fast-pc" || name == "fast-pi" || name == "fast-dagger" ||
-             name == "fast-dagger-ft") {
+             name == "fast-dagger-ft" || name == "fast-pi-ft") {
     c.network.embedding_dim = 64;
     c.network.heads = 4;  // Head dim 16, the runtime's fast attention path.
     c.network.encoder_layers = 3;
@@ -84,7 +86,8 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
     c.default_hours = 4.0;
     // fast with the privileged critic: the critics also see ground truth.
     c.sac.privileged_critic = name == "fast-pc";
-    if (name == "fast-pi" || name == "fast-dagger" || name == "fast-dagger-ft") {
+    if (name == "fast-pi" || name == "fast-dagger" || name == "fast-dagger-ft" ||
+        name == "fast-pi-ft") {
       // The policy learns only by imitation: of the expert, then of the soft
       // argmax of rollout labels over utility10 on the states it visits
       // greedily. No critic is trained.
@@ -117,6 +120,24 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
       c.warmup_steps = 2000;
       c.eval_maps = 100;
       c.eval_interval_episodes = 50;
+    }
+    if (name == "fast-pi-ft") {
+      // A round of policy iteration on a DAgger model (--init): the model is
+      // its own base planner, so each label is one step of improvement over
+      // it (rollout_labeler.h), taken where it beats the model's own choice.
+      // The expert's episodes stay in the replay as an anchor; no cloning
+      // step; fine-tuning's learning rate.
+      c.base_planner = "policy";
+      // Hard targets: most actions' returns lie within a few pixels of
+      // each other, and a soft argmax over them spreads the policy.
+      c.label_margin = 0.05;  // 3.2 pixels of trajectory.
+      c.sac.label_imitation_temperature = 0.01;
+      c.clone_episodes = 300;
+      c.clone_iterations = 0;
+      c.sac.policy_learning_rate = 2e-5;
+      c.updates_per_episode = 32;
+      c.warmup_steps = 2000;
+      c.eval_maps = 100;
     }
   } else if (name == "smoke") {
     c.network.embedding_dim = 16;

@@ -3,7 +3,9 @@
 // learning rates, with the levers on, sized to learn in hours on 2 cores) and
 // `fast-pi` (the `fast` network trained by approximate policy iteration:
 // a longer clone, every decision rollout-labelled, greedy collection),
-// `fast-dagger` (the same clone, then DAgger with the expert) and
+// `fast-dagger` (the same clone, then DAgger with the expert), the
+// fine-tuning rounds on a model given with --init, `fast-dagger-ft` (DAgger)
+// and `fast-pi-ft` (rollouts with the model as its own base planner), and
 // `smoke` (a tiny run that exercises everything in under 5 minutes).
 #ifndef ARIADNE_TRAINER_TRAIN_CONFIG_H_
 #define ARIADNE_TRAINER_TRAIN_CONFIG_H_
@@ -42,6 +44,9 @@ struct TrainConfig {
   // classical planner by name.
   double label_fraction = 0.0;
   std::string base_planner = "utility10";
+  // Rollout labels keep only the taken action's unless another action beats
+  // it by this return (CollectOptions::label_margin; 0: off).
+  double label_margin = 0.0;
   // Collection acts greedily (argmax) in place of sampling the policy: the
   // labelled states are then the states the evaluated policy visits (DAgger).
   bool collect_greedy = false;

@@ -261,6 +261,7 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
   CollectOptions collect;
   collect.episode = train_episode_;
   collect.label_fraction = config_.label_fraction;
+  collect.label_margin = config_.label_margin;
   collect.expert = expert.get();
   collect.privileged = config_.sac.privileged_critic;
   if (!CollectEpisode(*truth, *actor, collect, labeler.get(), rng(), out, error)) return false;

@@ -1,0 +1,90 @@
+#include "trainer/episode_collector.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ariadne/planner_registry.h"
+#include "ariadne/sim/map_generator.h"
+#include "trainer/rollout_labeler.h"
+
+namespace ariadne::trainer {
+namespace {
+
+// A utility10 episode on a generated map, every decision rollout-labelled
+// over utility10, with `margin`.
+EpisodeRecord CollectWithMargin(double margin) {
+  const sim::GroundTruth truth =
+      sim::GenerateDungeonMap({.level = sim::MapLevel::kMedium, .seed = 11});
+  CollectOptions options;
+  options.label_fraction = 1.0;
+  options.label_margin = margin;
+  const ObservationConfig& obs = options.episode.observation;
+  std::string error;
+  auto actor = MakePlanner("utility10", nullptr, obs.max_nodes, obs.k, 1, &error);
+  auto base = MakePlanner("utility10", nullptr, obs.max_nodes, obs.k, 1, &error);
+  EXPECT_NE(actor, nullptr) << error;
+  EXPECT_NE(base, nullptr) << error;
+  RolloutLabeler labeler(base.get(), obs.k);
+  EpisodeRecord record;
+  EXPECT_TRUE(CollectEpisode(truth, *actor, options, &labeler, 5, &record, &error)) << error;
+  return record;
+}
+
+int FiniteCount(const std::vector<float>& q) {
+  return int(std::count_if(q.begin(), q.end(), [](float v) { return !std::isnan(v); }));
+}
+
+// How much the best action's return beats the taken one's.
+float Gap(const StepRecord& step) {
+  float best = step.q_label[step.action];
+  for (const float v : step.q_label) {
+    if (!std::isnan(v)) best = std::max(best, v);
+  }
+  return best - step.q_label[step.action];
+}
+
+// The margin keeps only the actor's own label where no action beats it by
+// that much, and every label where one does.
+TEST(EpisodeCollectorTest, LabelMarginKeepsTheTakenActionUnlessBeatenByTheMargin) {
+  constexpr double kMargin = 0.05;
+  const EpisodeRecord all = CollectWithMargin(0.0);
+  const EpisodeRecord some = CollectWithMargin(kMargin);
+  // The labels do not steer the actor: the same decisions each time.
+  ASSERT_EQ(some.steps.size(), all.steps.size());
+  int labelled = 0, beaten = 0;
+  for (size_t i = 0; i < all.steps.size(); ++i) {
+    const StepRecord& full = all.steps[i];
+    const StepRecord& kept = some.steps[i];
+    ASSERT_EQ(kept.action, full.action);
+    ASSERT_EQ(kept.q_label.size(), full.q_label.size());
+    if (full.q_label.empty()) continue;
+    ++labelled;
+    ASSERT_FALSE(std::isnan(full.q_label[full.action]));
+    EXPECT_EQ(kept.q_label[kept.action], full.q_label[full.action]);
+    if (Gap(full) >= kMargin) {
+      ++beaten;
+      for (size_t a = 0; a < full.q_label.size(); ++a) {
+        EXPECT_EQ(std::isnan(kept.q_label[a]), std::isnan(full.q_label[a])) << i << " " << a;
+        if (!std::isnan(full.q_label[a])) {
+          EXPECT_EQ(kept.q_label[a], full.q_label[a]);
+        }
+      }
+    } else {
+      EXPECT_EQ(FiniteCount(kept.q_label), 1) << i;
+    }
+  }
+  // Both cases occur, and without the margin a label has more than one action.
+  ASSERT_GT(labelled, 10);
+  EXPECT_GT(beaten, 0);
+  EXPECT_LT(beaten, labelled);
+  EXPECT_TRUE(std::any_of(all.steps.begin(), all.steps.end(),
+                          [](const StepRecord& s) { return FiniteCount(s.q_label) > 1; }));
+}
+
+}  // namespace
+}  // namespace ariadne::trainer

@@ -13,7 +13,10 @@
 namespace {
 
 constexpr char kUsage[] =
-    "usage: ariadne-train --config paper|fast|fast-pi|fast-dagger|fast-dagger-ft|smoke --out MODEL.ariadne [options]\n"
+    "usage: ariadne-train --config NAME --out MODEL.ariadne [options]\n"
+    "  --config NAME        paper, fast, fast-pc, fast-pi, fast-dagger, or smoke; fine-tuning a\n"
+    "                       model given with --init: fast-dagger-ft, fast-pi-ft, fast-pc-ft\n"
+    "                       (trainer/README.md)\n"
     "  --resume CKPT        go on from a checkpoint (written to OUT.ckpt by default)\n"
     "  --init MODEL         start from MODEL's weights, not the initialisation (fine-tuning;\n"
     "                       the network must be the config's; ignored with --resume)\n"

@@ -55,8 +55,8 @@ std::string TrainConfig::ToJson() const {
 }
 
 std::vector<std::string> TrainConfigNames() {
-  return {"paper",       "fast",           "fast-pc",    "fast-pi",
-          "fast-dagger", "fast-dagger-ft", "fast-pi-ft", "smoke"};
+  return {"paper",          "fast",       "fast-pc",    "fast-pi", "fast-dagger",
+          "fast-dagger-ft", "fast-pi-ft", "fast-pc-ft", "smoke"};
 }
 
 bool TrainConfigByName(const std::string& name, TrainConfig* out) {
@@ -65,7 +65,7 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
   if (name == "paper") {
     // Everything as published; the levers off.
   } else if (name == "fast" || name == "fast-pc" || name == "fast-pi" || name == "fast-dagger" ||
-             name == "fast-dagger-ft" || name == "fast-pi-ft") {
+             name == "fast-dagger-ft" || name == "fast-pi-ft" || name == "fast-pc-ft") {
     c.network.embedding_dim = 64;
     c.network.heads = 4;  // Head dim 16, the runtime's fast attention path.
     c.network.encoder_layers = 3;
@@ -85,7 +85,7 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
     c.eval_maps = 20;
     c.default_hours = 4.0;
     // fast with the privileged critic: the critics also see ground truth.
-    c.sac.privileged_critic = name == "fast-pc";
+    c.sac.privileged_critic = name == "fast-pc" || name == "fast-pc-ft";
     if (name == "fast-pi" || name == "fast-dagger" || name == "fast-dagger-ft" ||
         name == "fast-pi-ft") {
       // The policy learns only by imitation: of the expert, then of the soft
@@ -138,6 +138,19 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
       c.updates_per_episode = 32;
       c.warmup_steps = 2000;
       c.eval_maps = 100;
+    }
+    if (name == "fast-pc-ft") {
+      // SAC fine-tuning of a DAgger model (--init) with the privileged
+      // critic: the warm start fits the fresh critics to the expert's returns
+      // and holds the policy (clone learning rate 0); then SAC at
+      // fine-tuning's policy learning rate, the rollout labels over utility10
+      // as critic targets only (no label imitation).
+      c.sac.clone_learning_rate = 0.0;
+      c.sac.policy_learning_rate = 1e-5;
+      c.sac.label_imitation_temperature = 0.0;
+      c.warmup_steps = 2000;
+      c.eval_maps = 100;
+      c.eval_interval_episodes = 50;
     }
   } else if (name == "smoke") {
     c.network.embedding_dim = 16;

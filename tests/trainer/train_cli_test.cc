@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -169,6 +170,25 @@ TEST_F(TrainCliTest, InitStartsFromAModelsWeights) {
   r = Run(std::string(kQuick) + "--init junk.ariadne --out m.ariadne");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(Contains(r.err, "--init: ")) << r.err;
+}
+
+// The usage names every configuration the command takes.
+TEST_F(TrainCliTest, HelpNamesEveryConfig) {
+  const auto r = Run("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  std::vector<std::string> words;
+  std::string word;
+  for (const char c : r.out + r.err + " ") {
+    if (std::islower(static_cast<unsigned char>(c)) || c == '-') {
+      word += c;
+    } else if (!word.empty()) {
+      words.push_back(word);
+      word.clear();
+    }
+  }
+  for (const std::string& name : TrainConfigNames()) {
+    EXPECT_NE(std::find(words.begin(), words.end(), name), words.end()) << name;
+  }
 }
 
 TEST_F(TrainCliTest, BadInputGetsAMessageAndExitTwo) {

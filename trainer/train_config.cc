@@ -148,8 +148,9 @@ bool TrainConfigByName(const std::string& name, TrainConfig* out) {
       c.sac.clone_learning_rate = 0.0;
       // fast's alpha (0.135) against a policy of entropy 0.35 and critics
       // that barely tell actions apart spread the policy to entropy 2 and
-      // the dev length from 1184.3 to 1656.8 in 150 episodes; a fiftieth of
-      // it keeps the entropy term below the critics' differences.
+      // the dev length from 1184.3 to 1656.8 in 150 episodes; at a fiftieth
+      // of it the entropy stays low, though the dev length still grew (to
+      // 1374.5 in 150 episodes, docs/training.md).
       c.sac.initial_log_alpha = -6.0;
       c.sac.policy_learning_rate = 1e-5;
       c.sac.label_imitation_temperature = 0.0;

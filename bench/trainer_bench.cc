@@ -1,4 +1,4 @@
-// Throughput of the trainer (issue #7, "Throughput"): simulated decisions per
+// Throughput of the trainer: simulated decisions per
 // second with a classical planner and with the policy acting, rollout-labelled
 // states per second, and SAC iterations per second with the learner's
 // GFLOP/s, for the `paper` and `fast` networks. Compare GFLOP/s with BM_Gemm
@@ -114,7 +114,7 @@ void BM_RolloutLabels(benchmark::State& state) {
       state.SkipWithError(error.c_str());
       break;
     }
-    for (const StepRecord& s : episode.steps) labelled += !s.q_label.empty();
+    for (const StepRecord& s : episode.steps) labelled += !s.critic_target.empty();
   }
   state.counters["states/s"] = benchmark::Counter(double(labelled), benchmark::Counter::kIsRate);
   state.counters["rollout_steps/s"] =

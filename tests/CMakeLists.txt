@@ -54,6 +54,7 @@ set(ARIADNE_TOOL_TEST_SOURCES
   trainer/privileged_features_test.cc
   trainer/replay_buffer_test.cc
   trainer/train_cli_test.cc
+  trainer/train_config_test.cc
   trainer/trainable_network_test.cc
   model_io/pth_reader_test.cc
   integration/published_baselines_test.cc
@@ -75,7 +76,8 @@ target_link_libraries(ariadne_tests PRIVATE ariadne::baselines ariadne::model_io
 target_compile_definitions(ariadne_tests PRIVATE
   ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}"
   ARIADNE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/default.ariadne"
-  ARIADNE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  ARIADNE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  ARIADNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(ariadne_tests PRIVATE -Wall -Wextra)
 if(ARIADNE_NATIVE)
   target_compile_definitions(ariadne_tests PRIVATE ARIADNE_TEST_NATIVE_KERNELS)

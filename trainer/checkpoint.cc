@@ -1,9 +1,12 @@
 #include "trainer/checkpoint.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
+#include <sstream>
 #include <vector>
 
 #include "model_io/model_writer.h"
@@ -11,9 +14,12 @@
 namespace ariadne::trainer {
 namespace {
 
-// Format 2 added best_eval_length; format 1 files are still read (older or equal).
-constexpr char kMagic[] = "ARIADNE-CHECKPOINT 2\n";
-constexpr char kMagicVersion1[] = "ARIADNE-CHECKPOINT 1\n";
+// Format 3: the whole configuration is compared on resume, every counter is
+// range-checked and the file ends with a checksum of all bytes before it
+// (WeightsChecksum, as model files). Older formats are refused: they carry
+// no checksum, so nothing proves they are whole.
+constexpr char kMagic[] = "ARIADNE-CHECKPOINT 3\n";
+constexpr size_t kMagicPrefix = sizeof("ARIADNE-CHECKPOINT ") - 1;
 
 class Writer {
  public:
@@ -85,6 +91,30 @@ class Reader {
   bool ok_ = true;
 };
 
+// Empty when every counter is in range; else the first field that is not.
+std::string CheckProgress(const TrainingProgress& p, uint64_t clone_done, int64_t sac_iterations,
+                          const DiscreteSac::State& s) {
+  constexpr int64_t kMaxCount = int64_t(1) << 48;  // Far past any run, far below overflow.
+  auto count = [&](const char* name, int64_t v) {
+    return v >= 0 && v <= kMaxCount ? std::string() : std::string(name) + " is out of range";
+  };
+  for (const std::string& m :
+       {count("episodes", p.episodes), count("decisions", p.decisions),
+        count("iterations", p.iterations), count("SAC iterations", sac_iterations)}) {
+    if (!m.empty()) return m;
+  }
+  if (!(p.seconds >= 0.0 && p.seconds < 1e10)) return "the training time is out of range";
+  if (clone_done > 1) return "the warm start's flag is neither 0 nor 1";
+  if (!(p.best_eval_length > 0.0)) return "the best evaluation length is not positive";
+  for (const Adam* a :
+       {&s.policy_adam, &s.critic1_adam, &s.critic2_adam, &s.alpha_adam, &s.clone_adam}) {
+    if (a->steps() < 0 || a->steps() > kMaxCount)
+      return "an optimiser's step count is out of range";
+  }
+  if (!std::isfinite(s.log_alpha[0])) return "the temperature is not finite";
+  return {};
+}
+
 void WriteAdam(Writer& w, const Adam& adam) {
   w.U64(uint64_t(adam.steps()));
   w.Floats(adam.first_moment());
@@ -124,6 +154,7 @@ bool WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint, cons
                         &s.clone_adam}) {
     WriteAdam(w, *a);
   }
+  w.U64(WeightsChecksum(w.bytes()));
   const std::string temporary = path + ".tmp";
   if (!model_io::WriteFileBytes(temporary, w.bytes(), error)) return false;
   std::error_code ec;
@@ -135,34 +166,59 @@ bool WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint, cons
   return true;
 }
 
-bool ReadCheckpoint(const std::string& path, const std::string& config_name,
-                    Checkpoint* checkpoint, DiscreteSac* sac, std::string* error) {
+bool ReadCheckpoint(const std::string& path, const TrainConfig& config, Checkpoint* checkpoint,
+                    DiscreteSac* sac, std::string* error) {
   std::vector<uint8_t> bytes;
   if (!model_io::ReadFileBytes(path, &bytes, error)) return false;
-  Reader r(bytes);
-  char magic[sizeof kMagic - 1];
-  if (!r.Bytes(magic, sizeof magic) || (std::memcmp(magic, kMagic, sizeof magic) != 0 &&
-                                         std::memcmp(magic, kMagicVersion1, sizeof magic) != 0)) {
-    *error = path + " is not an ariadne-train checkpoint (or of a newer format)";
+  if (bytes.size() < kMagicPrefix || std::memcmp(bytes.data(), kMagic, kMagicPrefix) != 0) {
+    *error = path + " is not an ariadne-train checkpoint";
     return false;
   }
-  const bool version1 = std::memcmp(magic, kMagicVersion1, sizeof magic) == 0;
+  if (bytes.size() < sizeof kMagic - 1 + sizeof(uint64_t) ||
+      std::memcmp(bytes.data(), kMagic, sizeof kMagic - 1) != 0) {
+    *error = path + " is a checkpoint of another format (this trainer reads format 3)";
+    return false;
+  }
+  const size_t body = bytes.size() - sizeof(uint64_t);
+  uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + body, sizeof stored);
+  if (stored != WeightsChecksum(std::span<const uint8_t>(bytes.data(), body))) {
+    *error = path + " is corrupt: its checksum does not match its contents";
+    return false;
+  }
+  bytes.resize(body);
+  Reader r(bytes);
+  char magic[sizeof kMagic - 1];
+  r.Bytes(magic, sizeof magic);
   Checkpoint c;
   c.config_name = r.String();
-  if (r.ok() && c.config_name != config_name) {
+  if (r.ok() && c.config_name != config.name) {
     *error = "checkpoint " + path + " was made with config '" + c.config_name + "', not '" +
-             config_name + "'";
+             config.name + "'";
     return false;
   }
   c.config_json = r.String();
+  if (r.ok()) {
+    const std::vector<std::string> diff = ConfigDifferences(c.config_json, config.ToJson());
+    if (!diff.empty()) {
+      std::string list;
+      for (const std::string& d : diff) list += "\n  " + d;
+      *error = "checkpoint " + path +
+               " was made with another configuration (checkpoint -> "
+               "command line):" +
+               list;
+      return false;
+    }
+  }
   c.seed = r.U64();
   c.progress.episodes = int64_t(r.U64());
   c.progress.decisions = int64_t(r.U64());
   c.progress.iterations = int64_t(r.U64());
   c.progress.seconds = r.F64();
-  c.progress.clone_done = r.U64() != 0;
+  const uint64_t clone_done = r.U64();
+  c.progress.clone_done = clone_done != 0;
   const int64_t sac_iterations = int64_t(r.U64());
-  if (!version1) c.progress.best_eval_length = r.F64();
+  c.progress.best_eval_length = r.F64();
   c.rng = r.String();
   DiscreteSac::State& s = sac->state();
   for (auto* v : {&s.policy, &s.critic1, &s.critic2, &s.target1, &s.target2, &s.log_alpha}) {
@@ -174,6 +230,18 @@ bool ReadCheckpoint(const std::string& path, const std::string& config_name,
   }
   if (!r.ok() || !r.at_end()) {
     *error = path + " is truncated or does not match this configuration's network sizes";
+    return false;
+  }
+  // The checksum proves the file whole, not that a writer was sane.
+  const std::string field = CheckProgress(c.progress, clone_done, sac_iterations, s);
+  if (!field.empty()) {
+    *error = path + ": " + field;
+    return false;
+  }
+  std::istringstream rng_text(c.rng);
+  std::mt19937_64 rng;
+  if (!(rng_text >> rng)) {
+    *error = path + ": the random generator's state does not parse";
     return false;
   }
   sac->set_iterations(sac_iterations);

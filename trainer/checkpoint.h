@@ -1,7 +1,7 @@
 // Training checkpoints: the learnt state (weights of the policy, both critics
 // and their targets, every optimiser's moments, the temperature), the
 // counters and the random generator, but not the replay buffer, so that a
-// checkpoint stays small (issue #8: committed at most once a day). Written
+// checkpoint stays small enough to commit now and then. Written
 // atomically (a temporary file renamed over the old one), so a run killed at
 // any moment leaves the previous checkpoint or the new one, never half of one.
 #ifndef ARIADNE_TRAINER_CHECKPOINT_H_
@@ -11,6 +11,7 @@
 #include <string>
 
 #include "trainer/discrete_sac.h"
+#include "trainer/train_config.h"
 
 namespace ariadne::trainer {
 
@@ -36,12 +37,14 @@ struct Checkpoint {
 bool WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint, const DiscreteSac& sac,
                      std::string* error);
 
-// Reads a checkpoint of the configuration called `config_name` into
-// `checkpoint` and `sac`, whose network must have the checkpoint's sizes.
-// False with a message for an unreadable, truncated or foreign file, one of
-// another configuration, or one whose sizes do not match `sac`.
-bool ReadCheckpoint(const std::string& path, const std::string& config_name,
-                    Checkpoint* checkpoint, DiscreteSac* sac, std::string* error);
+// Reads a checkpoint of `config` into `checkpoint` and `sac`, whose network
+// must have the checkpoint's sizes. False with a message for an unreadable,
+// truncated, corrupt (checksum) or foreign file, one of another format, one
+// whose configuration differs from `config` in any field (the message lists
+// them), one whose counters are out of range, or one whose sizes do not
+// match `sac`.
+bool ReadCheckpoint(const std::string& path, const TrainConfig& config, Checkpoint* checkpoint,
+                    DiscreteSac* sac, std::string* error);
 
 }  // namespace ariadne::trainer
 

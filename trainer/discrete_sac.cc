@@ -14,7 +14,7 @@ namespace ariadne::trainer {
 namespace {
 
 NetworkConfig CriticNetwork(NetworkConfig network, const SacConfig& config) {
-  if (config.privileged_critic) network.input_dim += kPrivilegedFeatureDim;
+  if (config.privileged_critic()) network.input_dim += kPrivilegedFeatureDim;
   return network;
 }
 
@@ -62,6 +62,11 @@ void DiscreteSac::CriticStep(DataParallelNetwork& net, std::vector<float>& param
   adam.Step(params, grad_);
 }
 
+SacStats DiscreteSac::Learn(const TransitionBatch& batch) {
+  return config_.policy_objective == PolicyObjective::kImitationOnly ? ImitationStep(batch)
+                                                                     : Update(batch);
+}
+
 SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
   SacStats stats;
   const int k = network_.k;
@@ -86,11 +91,12 @@ SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
   for (size_t i = 0; i < outputs; ++i) q_min_[i] = std::min(q1_[i], q2_[i]);
   d_out_.resize(outputs);
   stats.policy_loss = PolicyLoss<float>(logp_, q_min_, mask, k, alpha, d_out_);
-  if (config_.label_imitation_temperature > 0.0 && batch.any_labelled) {
+  if (config_.policy_objective == PolicyObjective::kSacAndLabelImitation &&
+      batch.any_policy_target) {
     const float temperature = float(config_.label_imitation_temperature);
     for (int b = 0; b < graphs; ++b) {
       const size_t row = size_t(b) * k;
-      const float* label = batch.q_label.data() + row;
+      const float* label = batch.policy_target.data() + row;
       if (std::all_of(label, label + k, [](float v) { return std::isnan(v); })) continue;
       LabelImitationLoss<float>(logp_.data() + row, label, k, temperature, size_t(graphs),
                                 d_out_.data() + row);
@@ -126,7 +132,7 @@ SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
   for (int b = 0; b < graphs; ++b) {
     const size_t row = size_t(b) * k;
     taken_q += q1_[row + batch.action[b]];
-    const float* label = batch.q_label.data() + row;
+    const float* label = batch.critic_target.data() + row;
     bool labelled = false;
     for (int a = 0; a < k; ++a) {
       if (!mask[row + a] && !std::isnan(label[a])) {
@@ -193,7 +199,7 @@ SacStats DiscreteSac::ImitationStep(const TransitionBatch& batch) {
   for (int b = 0; b < graphs; ++b) {
     const size_t row = size_t(b) * k;
     negative_entropy += NegativeEntropy(logp_.data() + row, mask.data() + row, k);
-    const float* label = batch.q_label.data() + row;
+    const float* label = batch.policy_target.data() + row;
     if (std::all_of(label, label + k, [](float v) { return std::isnan(v); })) continue;
     stats.policy_loss += LabelImitationLoss<float>(logp_.data() + row, label, k, temperature,
                                                    size_t(graphs), d_out_.data() + row);

@@ -1,14 +1,15 @@
 // Discrete soft actor-critic as the published ARiADNE trainer runs it
-// (reference-setting.md, "Training"; Christodoulou, "Soft Actor-Critic for
+// (../shared/docs/reference-setting.md, "Training"; Christodoulou, "Soft Actor-Critic for
 // Discrete Action Settings", 2019): a policy, two critics with target copies
 // refreshed every `target_update_interval` iterations, an auto-tuned
 // temperature, Adam and gradient clipping by norm. One Update() is one
 // gradient iteration on one sampled batch, in the published order: policy,
 // critics, temperature.
 //
-// Rollout-labelled transitions (trainer/rollout_labeler.h) replace the
-// bootstrapped target: the critics regress onto the labelled cost-to-go of
-// every labelled action, and the policy follows the critics as in SAC.
+// A transition's critic targets (rollout returns, an expert's return-to-go)
+// replace the bootstrapped target of the actions they cover; its policy
+// targets are read only by label imitation (TransitionBatch keeps the two
+// apart, so neither reaches the other's loss).
 #ifndef ARIADNE_TRAINER_DISCRETE_SAC_H_
 #define ARIADNE_TRAINER_DISCRETE_SAC_H_
 
@@ -24,6 +25,26 @@
 
 namespace ariadne::trainer {
 
+// What the policy learns from.
+enum class PolicyObjective {
+  kSac,  // The published SAC policy loss: follow min(Q1, Q2).
+  // SAC's loss, plus on transitions with policy targets the soft argmax of
+  // those targets at label_imitation_temperature (not published).
+  kSacAndLabelImitation,
+  // Label imitation alone (ImitationStep): no critic or temperature is
+  // trained; the model file's critic stays at its initialisation.
+  kImitationOnly,
+};
+
+// What the critics see.
+enum class CriticInput {
+  kObservation,  // The policy's node features, as published.
+  // Privileged (Cao et al., RAL 2024): kPrivilegedFeatureDim ground-truth
+  // features per node after the observation's (privileged_features.h);
+  // batches then carry both, and the policy reads the first ones.
+  kObservationAndPrivileged,
+};
+
 struct SacConfig {
   int batch_size = 128;  // 256 in the paper's text, 128 in its code.
   double policy_learning_rate = 1e-5;
@@ -38,15 +59,13 @@ struct SacConfig {
   double critic_clip_norm = 20000.0;
   // Behaviour cloning (not published): its own Adam, faster than the SAC policy's.
   double clone_learning_rate = 1e-4;
-  // Label imitation (not published; 0: off): on rollout-labelled transitions
-  // the policy learns -sum_a p*_a log pi_a with p* = softmax(label / this
-  // temperature) over the labelled actions, in place of the SAC policy loss:
-  // approximate policy iteration with the rollouts as the improvement step.
+  PolicyObjective policy_objective = PolicyObjective::kSac;
+  // Label imitation (kSacAndLabelImitation, kImitationOnly): on transitions
+  // with policy targets the policy learns -sum_a p*_a log pi_a with
+  // p* = softmax(target / this temperature) over the targeted actions.
   double label_imitation_temperature = 0.0;
-  // Privileged critic (not published; Cao et al., RAL 2024): the critics take
-  // kPrivilegedFeatureDim ground-truth features per node after the
-  // observation's (batches then carry both; the policy reads the first ones).
-  bool privileged_critic = false;
+  CriticInput critic_input = CriticInput::kObservation;
+  bool privileged_critic() const { return critic_input == CriticInput::kObservationAndPrivileged; }
 };
 
 struct SacStats {
@@ -64,6 +83,9 @@ class DiscreteSac {
  public:
   DiscreteSac(const NetworkConfig& network, const SacConfig& config, uint64_t seed);
 
+  // One iteration of the configured policy objective: Update() for the SAC
+  // objectives, ImitationStep() for kImitationOnly.
+  SacStats Learn(const TransitionBatch& batch);
   // With update_policy false only the critics learn (the warm start fits them
   // to the expert's returns while the policy clones the expert).
   SacStats Update(const TransitionBatch& batch, bool update_policy = true);
@@ -71,7 +93,7 @@ class DiscreteSac {
   // Returns the loss.
   double CloneStep(const GraphBatch& states, std::span<const int32_t> expert_actions);
   // Label imitation alone: one Adam step of the policy (its SAC optimiser) on
-  // the label imitation loss of the batch's labelled transitions, the critics
+  // the label imitation loss of the batch's policy targets, the critics
   // and the temperature untouched. Returns the loss and the entropy.
   SacStats ImitationStep(const TransitionBatch& batch);
 

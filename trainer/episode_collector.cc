@@ -74,8 +74,9 @@ class RecordingObserver final : public sim::EpisodeObserver {
     StepRecord step;
     step.action = ActionIndex(episode.observation(), decision.target);
     if (labeler_ != nullptr && step.action > 0 && uniform_(rng_) < options_.label_fraction) {
-      if (!labeler_->Label(episode, &step.q_label, &error)) return false;
-      KeepActionUnlessBeaten(step.action, &step.q_label);
+      if (!labeler_->Label(episode, &step.critic_target, &error)) return false;
+      KeepActionUnlessBeaten(step.action, &step.critic_target);
+      if (options_.rollouts_teach_policy) step.policy_target = step.critic_target;
     }
     if (options_.expert != nullptr && !LabelWithExpert(episode, &step)) return false;
     out_->steps.push_back(std::move(step));
@@ -116,8 +117,8 @@ class RecordingObserver final : public sim::EpisodeObserver {
     const int action = ActionIndex(episode.observation(), node);
     if (action <= 0) return true;
     const int k = episode.observation().config().k;
-    step->q_label.assign(k, std::numeric_limits<float>::quiet_NaN());
-    step->q_label[action] = 0.0f;
+    step->policy_target.assign(k, std::numeric_limits<float>::quiet_NaN());
+    step->policy_target[action] = 0.0f;
     return true;
   }
 

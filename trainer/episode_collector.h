@@ -48,8 +48,11 @@ int ActionIndex(const ObservationBuilder& observation, int node);
 
 struct CollectOptions {
   sim::EpisodeConfig episode;
-  // Share of decisions whose actions are all rollout-labelled (needs a labeler).
+  // Share of decisions whose actions are all rollout-labelled (needs a
+  // labeler): their critic targets, and their policy targets too when
+  // rollouts_teach_policy.
   double label_fraction = 0.0;
+  bool rollouts_teach_policy = false;
   // Conservative improvement: a labelled decision keeps only its taken
   // action's label (imitation then keeps the actor's choice) unless another
   // action's rollout return beats it by at least this much (0: off). Most
@@ -58,8 +61,9 @@ struct CollectOptions {
   double label_margin = 0.0;
   // DAgger (Ross et al., AISTATS 2011): at every decision of the actor's
   // episode this planner (which must outlive the call) is asked too, and its
-  // choice becomes the label: 0 for its action, NaN for the others, which
-  // label imitation turns into cloning on the actor's own states. Null: off.
+  // choice becomes the policy target: 0 for its action, NaN for the others,
+  // which label imitation turns into cloning on the actor's own states.
+  // Null: off.
   GraphPlanner* expert = nullptr;
   // Record every state's privileged (ground-truth) features for the critic.
   bool privileged = false;

@@ -33,9 +33,13 @@ struct StepRecord {
   int action = 0;      // Index in the current node's neighbour list, in [1, k).
   float reward = 0.0f;
   bool done = false;   // Terminal: the done rule fired (not a step-limit cut).
-  // Rollout-labelled Q of every action (k values, NaN where not labelled);
-  // empty when the step was not labelled.
-  std::vector<float> q_label;
+  // What the critics regress onto in place of the bootstrapped target: k
+  // values (a rollout's return, an expert's return-to-go; NaN where none), or
+  // empty for none.
+  std::vector<float> critic_target;
+  // What label imitation moves the policy towards: k scores whose soft argmax
+  // is the target distribution (NaN: an action left out), or empty for none.
+  std::vector<float> policy_target;
 };
 
 struct EpisodeRecord {

@@ -6,7 +6,7 @@
 //
 // Activations are node-major: a matrix of n rows (nodes) by d features,
 // row-major. Weights keep the PyTorch layout of the model file
-// (reference-setting.md, "Network"), so a trained tensor is written as it is.
+// (../shared/docs/reference-setting.md, "Network"), so a trained tensor is written as it is.
 // Every Backward *adds* to its gradient outputs; callers clear them first.
 #ifndef ARIADNE_TRAINER_LAYERS_H_
 #define ARIADNE_TRAINER_LAYERS_H_

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "tools/common/cli.h"
 #include "tools/common/tool_main.h"
@@ -12,12 +13,12 @@
 
 namespace {
 
-constexpr char kUsage[] =
-    "usage: ariadne-train --config NAME --out MODEL.ariadne [options]\n"
-    "  --config NAME        paper, fast, fast-pc, fast-pi, fast-dagger, or smoke; fine-tuning a\n"
-    "                       model given with --init: fast-dagger-ft, fast-pi-ft, fast-pc-ft\n"
-    "                       (trainer/README.md)\n"
-    "  --resume CKPT        go on from a checkpoint (written to OUT.ckpt by default)\n"
+constexpr char kOptions[] =
+    "  --set FIELD=VALUE    change one field of the config (repeatable), e.g.\n"
+    "                       --set sac.critic_input=privileged; the fields: --show-config\n"
+    "  --show-config        print the config (after --set) as JSON and exit\n"
+    "  --resume CKPT        go on from a checkpoint (written to OUT.ckpt by default); the\n"
+    "                       config must be the checkpoint's, field for field\n"
     "  --init MODEL         start from MODEL's weights, not the initialisation (fine-tuning;\n"
     "                       the network must be the config's; ignored with --resume)\n"
     "  --hours H            wall-time budget of this run (default: the config's)\n"
@@ -36,6 +37,20 @@ constexpr char kUsage[] =
     "  --quiet              no progress lines\n"
     "exit status: 0 done, 1 training failed, 2 bad command line or input\n";
 
+// The usage: the options and every configuration of the table with its summary.
+std::string Usage() {
+  std::string usage =
+      "usage: ariadne-train --config NAME --out MODEL.ariadne [options]\n"
+      "  --config NAME        one of the configurations below (trainer/README.md)\n";
+  usage += kOptions;
+  usage += "configurations (each derives from another and changes what it says):\n";
+  for (const ariadne::trainer::NamedTrainConfig& entry : ariadne::trainer::TrainConfigTable()) {
+    usage += std::string("  ") + entry.name + " (from " + (*entry.base ? entry.base : "defaults") +
+             "): " + entry.summary + "\n";
+  }
+  return usage;
+}
+
 // ../shared beside the checkout (or $ARIADNE_SHARED_DIR)/maps/`set`, if it exists.
 std::string SharedMaps(const char* set) {
   const char* env = std::getenv("ARIADNE_SHARED_DIR");
@@ -48,7 +63,8 @@ std::string SharedMaps(const char* set) {
 
 int main(int argc, char** argv) {
   using namespace ariadne;
-  return tools::ToolMain("ariadne-train", kUsage, [&] {
+  const std::string usage = Usage();
+  return tools::ToolMain("ariadne-train", usage.c_str(), [&] {
     CLI::App app{"ariadne-train"};
     tools::SetUpApp(app, tools::RepeatedOption::kLastWins);  // A resume line may repeat options.
     trainer::TrainOptions options;
@@ -58,7 +74,13 @@ int main(int argc, char** argv) {
     app.add_option("--config", config_name)
         ->required()
         ->check(CLI::IsMember(trainer::TrainConfigNames()));
-    app.add_option("--out", options.out_model)->required()->check(tools::NonEmpty());
+    std::vector<std::string> overrides;
+    app.add_option("--set", overrides)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->allow_extra_args(false);
+    bool show_config = false;
+    app.add_flag("--show-config", show_config);
+    CLI::Option* out = app.add_option("--out", options.out_model)->check(tools::NonEmpty());
     app.add_option("--resume", options.resume)->check(CLI::ExistingFile);
     app.add_option("--init", options.init_model)->check(CLI::ExistingFile);
     app.add_option("--hours", options.hours)->check(CLI::Range(0.0, 10000.0));
@@ -73,11 +95,22 @@ int main(int argc, char** argv) {
     app.add_option("--curve", options.curve_png);
     app.add_flag("--quiet", options.quiet);
     if (!tools::ParseCommandLine(app, argc, argv)) {
-      std::fputs(kUsage, stdout);
+      std::fputs(usage.c_str(), stdout);
       return 0;
     }
     trainer::TrainConfigByName(config_name, &options.config);
     std::string error;
+    for (const std::string& assignment : overrides) {
+      if (!trainer::ApplyOverride(assignment, &options.config, &error)) {
+        throw tools::UsageError(error);
+      }
+    }
+    if (!options.config.Validate(&error)) throw tools::UsageError(error);
+    if (show_config) {
+      std::printf("%s\n", options.config.ToJson().c_str());
+      return 0;
+    }
+    if (out->count() == 0) throw tools::UsageError("--out is required");
     const trainer::TrainOutcome outcome = trainer::RunTraining(options, &error);
     if (outcome != trainer::TrainOutcome::kOk) {
       std::fprintf(stderr, "ariadne-train: error: %s\n", error.c_str());

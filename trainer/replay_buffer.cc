@@ -26,13 +26,14 @@ ReplayBuffer::ReplayBuffer(int capacity, int max_nodes, int k, bool privileged)
   action_.assign(capacity, 0);
   reward_.assign(capacity, 0.0f);
   done_.assign(capacity, 0);
-  q_label_.assign(size_t(capacity) * k, 0.0f);
-  labelled_.assign(capacity, 0);
+  critic_target_.assign(size_t(capacity) * k, 0.0f);
+  policy_target_.assign(size_t(capacity) * k, 0.0f);
+  has_policy_target_.assign(capacity, 0);
 }
 
 size_t ReplayBuffer::memory_bytes() const {
   return features_.size() * sizeof(float) + neighbors_.size() * sizeof(int16_t) + counts_.size() +
-         q_label_.size() * sizeof(float) + size_t(capacity_) * 32;
+         (critic_target_.size() + policy_target_.size()) * sizeof(float) + size_t(capacity_) * 32;
 }
 
 void ReplayBuffer::Store(int slot, const GraphRecord& graph) {
@@ -72,16 +73,20 @@ int ReplayBuffer::Add(const EpisodeRecord& episode) {
     action_[next_] = step.action;
     reward_[next_] = step.reward;
     done_[next_] = step.done;
-    labelled_[next_] = !step.q_label.empty();
-    float* label = q_label_.data() + size_t(next_) * k_;
-    for (int a = 0; a < k_; ++a) {
-      label[a] = step.q_label.empty() ? std::numeric_limits<float>::quiet_NaN() : step.q_label[a];
-    }
+    has_policy_target_[next_] = !step.policy_target.empty();
+    CopyTargets(step.critic_target, critic_target_.data() + size_t(next_) * k_);
+    CopyTargets(step.policy_target, policy_target_.data() + size_t(next_) * k_);
     next_ = (next_ + 1) % capacity_;
     size_ = std::min(size_ + 1, capacity_);
     ++added;
   }
   return added;
+}
+
+void ReplayBuffer::CopyTargets(const std::vector<float>& from, float* to) const {
+  for (int a = 0; a < k_; ++a) {
+    to[a] = size_t(a) < from.size() ? from[size_t(a)] : std::numeric_limits<float>::quiet_NaN();
+  }
 }
 
 void ReplayBuffer::AppendGraph(int slot, GraphBatch* batch) const {
@@ -96,8 +101,9 @@ void ReplayBuffer::Sample(int count, std::mt19937_64& rng, TransitionBatch* out)
   out->action.clear();
   out->reward.clear();
   out->done.clear();
-  out->q_label.clear();
-  out->any_labelled = false;
+  out->critic_target.clear();
+  out->policy_target.clear();
+  out->any_policy_target = false;
   std::uniform_int_distribution<int> pick(0, size_ - 1);
   for (int i = 0; i < count; ++i) {
     const int t = pick(rng);
@@ -106,9 +112,11 @@ void ReplayBuffer::Sample(int count, std::mt19937_64& rng, TransitionBatch* out)
     out->action.push_back(action_[t]);
     out->reward.push_back(reward_[t]);
     out->done.push_back(done_[t]);
-    const float* label = q_label_.data() + size_t(t) * k_;
-    out->q_label.insert(out->q_label.end(), label, label + k_);
-    out->any_labelled |= labelled_[t] != 0;
+    const float* critic = critic_target_.data() + size_t(t) * k_;
+    out->critic_target.insert(out->critic_target.end(), critic, critic + k_);
+    const float* policy = policy_target_.data() + size_t(t) * k_;
+    out->policy_target.insert(out->policy_target.end(), policy, policy + k_);
+    out->any_policy_target |= has_policy_target_[t] != 0;
   }
 }
 

@@ -20,10 +20,11 @@ struct TransitionBatch {
   std::vector<int32_t> action;
   std::vector<float> reward;
   std::vector<uint8_t> done;
-  // graphs x k rollout-labelled Q (NaN where not labelled); all NaN when no
-  // transition of the batch was labelled.
-  std::vector<float> q_label;
-  bool any_labelled = false;
+  // graphs x k each, NaN where a transition has none (StepRecord's): the
+  // critic targets reach only the critics, the policy targets only imitation.
+  std::vector<float> critic_target;
+  std::vector<float> policy_target;
+  bool any_policy_target = false;
 };
 
 class ReplayBuffer {
@@ -47,6 +48,8 @@ class ReplayBuffer {
  private:
   void Store(int slot, const GraphRecord& graph);
   void AppendGraph(int slot, GraphBatch* batch) const;
+  // k values of `from` into `to`, NaN past its end (empty: all NaN).
+  void CopyTargets(const std::vector<float>& from, float* to) const;
 
   int capacity_, max_nodes_, k_, feature_dim_;
   int size_ = 0;
@@ -59,8 +62,8 @@ class ReplayBuffer {
   std::vector<int32_t> action_;
   std::vector<float> reward_;
   std::vector<uint8_t> done_;
-  std::vector<float> q_label_;  // capacity x k.
-  std::vector<uint8_t> labelled_;
+  std::vector<float> critic_target_, policy_target_;  // capacity x k each.
+  std::vector<uint8_t> has_policy_target_;
 };
 
 }  // namespace ariadne::trainer

@@ -1,8 +1,8 @@
-// Critic targets from simulator rollouts (issue #7, "levers"): the simulator
+// Critic targets from simulator rollouts (a lever of trainer/README.md): the simulator
 // knows the ground truth, so each candidate action of a state is scored by
 // cloning the episode, taking the action, and rolling a base planner out to
 // the end of the episode. The label is the return from there (the rewards of
-// reference-setting.md, gamma 1), i.e. the base planner's Q(s, a) under the
+// ../shared/docs/reference-setting.md, gamma 1), i.e. the base planner's Q(s, a) under the
 // true map. A critic that sees only the observation and regresses onto these
 // learns their expectation given the observation: one step of policy
 // improvement over the base planner (see ../shared/docs/training-headroom.md).

@@ -1,5 +1,5 @@
 // The losses of discrete soft actor-critic as the published ARiADNE trainer
-// computes them (reference-setting.md, "Training"; Christodoulou 2019), on
+// computes them (../shared/docs/reference-setting.md, "Training"; Christodoulou 2019), on
 // batches of graphs x k network outputs. Each returns the loss and writes its
 // gradient with respect to the network output it trains; masked actions
 // (mask 1) take no part. Templated so the gradient tests run in double.

@@ -1,12 +1,14 @@
-// Named training configurations: `paper` (the published sizes and values,
-// reference-setting.md "Training"), `fast` (a smaller network and faster
-// learning rates, with the levers on, sized to learn in hours on 2 cores) and
-// `fast-pi` (the `fast` network trained by approximate policy iteration:
-// a longer clone, every decision rollout-labelled, greedy collection),
-// `fast-dagger` (the same clone, then DAgger with the expert), the
-// fine-tuning rounds on a model given with --init, `fast-dagger-ft` (DAgger)
-// and `fast-pi-ft` (rollouts with the model as its own base planner), and
-// `smoke` (a tiny run that exercises everything in under 5 minutes).
+// Training configurations. A TrainConfig names its three choices (what the
+// policy learns from: SacConfig::policy_objective; where labels come from:
+// label_source; what the critics see: SacConfig::critic_input) and the
+// numbers of each; Validate() refuses combinations that make no sense.
+//
+// The named configurations are one table (TrainConfigTable()): each entry
+// derives from another and says what it changes. `paper` is the published
+// setting (../shared/docs/reference-setting.md, "Training"); the others are
+// the ones that made the shipped model, and `smoke`. Experiments that did not
+// help are recorded in docs/training.md as `--set` overrides with their
+// measured outcome, not kept here.
 #ifndef ARIADNE_TRAINER_TRAIN_CONFIG_H_
 #define ARIADNE_TRAINER_TRAIN_CONFIG_H_
 
@@ -18,6 +20,19 @@
 #include "trainer/discrete_sac.h"
 
 namespace ariadne::trainer {
+
+// Where the labels of collected decisions come from (StepRecord's targets).
+enum class LabelSource {
+  kNone,
+  // Simulator rollouts of base_planner after each action (rollout_labeler.h),
+  // on label_fraction of the decisions: critic targets, and policy targets
+  // when the policy objective imitates.
+  kRollouts,
+  // DAgger (Ross, Gordon and Bagnell, AISTATS 2011): `expert` is asked at
+  // every decision of the policy's own episode; its choice is a policy
+  // target only.
+  kExpert,
+};
 
 struct TrainConfig {
   std::string name;
@@ -33,30 +48,24 @@ struct TrainConfig {
   std::vector<sim::MapLevel> levels{sim::MapLevel::kEasy, sim::MapLevel::kMedium,
                                     sim::MapLevel::kComplex};
   double generated_fraction = 0.0;
-  // Lever: behaviour-cloning warm start from a classical planner's episodes
-  // (0 episodes: off). Their transitions also fill the replay buffer, with
-  // the expert's return-to-go as the label of the taken action.
+  // Behaviour-cloning warm start (0 episodes: off): `expert` runs
+  // clone_episodes episodes whose transitions fill the replay, each taken
+  // action a policy target and its return-to-go a critic target; then
+  // clone_iterations steps of -log pi(expert action).
   std::string expert = "tare_local";
   int clone_episodes = 0;
   int clone_iterations = 0;
-  // Lever: rollout-labelled critic targets for this share of decisions (0: off).
-  // base_planner "policy" rolls out the current policy (greedy), else a
-  // classical planner by name.
+  LabelSource label_source = LabelSource::kNone;
+  // kRollouts: the share of decisions labelled, and the planner that rolls
+  // out ("policy": the current policy, greedy; else a classical planner).
   double label_fraction = 0.0;
   std::string base_planner = "utility10";
-  // Rollout labels keep only the taken action's unless another action beats
-  // it by this return (CollectOptions::label_margin; 0: off).
+  // kRollouts: a label keeps only the taken action's value unless another
+  // action beats it by this return (CollectOptions::label_margin; 0: off).
   double label_margin = 0.0;
   // Collection acts greedily (argmax) in place of sampling the policy: the
-  // labelled states are then the states the evaluated policy visits (DAgger).
+  // labelled states are then the states the evaluated (greedy) policy visits.
   bool collect_greedy = false;
-  // Lever DAgger: every collected decision is labelled with the expert's
-  // choice (episode_collector.h), in place of rollout labels.
-  bool dagger = false;
-  // The policy learns by label imitation alone (DiscreteSac::ImitationStep):
-  // no critic or temperature updates, in the warm start nor after it. Needs
-  // label_imitation_temperature > 0; the model file's critic stays untrained.
-  bool imitation_only = false;
   // Operations.
   int eval_interval_episodes = 100;  // Greedy evaluation on the dev maps.
   int eval_maps = 10;
@@ -64,14 +73,38 @@ struct TrainConfig {
   double default_hours = 24.0;
   int max_episodes = 0;  // 0: until the time is up.
 
-  // The config as JSON, for logs and the model file's provenance.
+  // True when the fields make a coherent run; else false with a message that
+  // names the fields.
+  bool Validate(std::string* error) const;
+  // Every field as JSON (the model file's provenance, the checkpoint's record
+  // of the run), and back: FromJson needs every field and refuses unknown ones.
   std::string ToJson() const;
+  static bool FromJson(const std::string& json, TrainConfig* out, std::string* error);
 };
 
-// The names TrainConfigByName() takes.
+// A named configuration: `base`'s (empty: TrainConfig's defaults) with `changes`.
+struct NamedTrainConfig {
+  const char* name;
+  const char* base;
+  const char* summary;  // One line: what it is for and what differs from its base.
+  void (*changes)(TrainConfig&);
+};
+
+// The named configurations, each after the one it derives from.
+const std::vector<NamedTrainConfig>& TrainConfigTable();
+// The table's names, in its order.
 std::vector<std::string> TrainConfigNames();
 // False for an unknown name.
 bool TrainConfigByName(const std::string& name, TrainConfig* out);
+
+// Sets one field from `assignment`, "path=value" with path a ToJson() key
+// ("label_source", "sac.policy_learning_rate", "levels" as a comma list).
+// False with a message for an unknown field or a value of the wrong type.
+bool ApplyOverride(const std::string& assignment, TrainConfig* config, std::string* error);
+
+// The fields (ToJson() paths) whose values differ between two configs'
+// JSON, each as "path: a -> b"; a field only one of them has counts too.
+std::vector<std::string> ConfigDifferences(const std::string& json_a, const std::string& json_b);
 
 }  // namespace ariadne::trainer
 

@@ -1,4 +1,4 @@
-// The published ARiADNE policy and critic (reference-setting.md, "Network";
+// The published ARiADNE policy and critic (../shared/docs/reference-setting.md, "Network";
 // the runtime's AttentionNetwork) with exact gradients, over a batch of
 // graphs of different sizes.
 //

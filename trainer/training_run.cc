@@ -43,7 +43,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr int kSensorRange = 80;  // reference-setting.md, "Belief".
+constexpr int kSensorRange = 80;  // ../shared/docs/reference-setting.md, "Belief".
 constexpr char kCsvHeader[] =
     "kind,episodes,decisions,iterations,hours,return,length,done,alpha,entropy,policy_loss,"
     "critic_loss,mean_q,decisions_per_s,iterations_per_s,clone_loss";
@@ -64,15 +64,18 @@ std::string FormatDuration(double seconds) {
   return text;
 }
 
-// The expert's return-to-go as the label of each taken action (the warm start's critic targets).
-void LabelReturnsToGo(EpisodeRecord* episode, int k) {
+// The warm start's targets: each taken action is the policy's target (its
+// soft argmax is that action alone) and its return-to-go the critics'.
+void LabelExpertEpisode(EpisodeRecord* episode, int k) {
   double to_go = 0.0;
   for (int t = int(episode->steps.size()) - 1; t >= 0; --t) {
     StepRecord& step = episode->steps[t];
     to_go += step.reward;
     if (step.action <= 0) continue;
-    step.q_label.assign(k, std::numeric_limits<float>::quiet_NaN());
-    step.q_label[step.action] = float(to_go);
+    step.critic_target.assign(k, std::numeric_limits<float>::quiet_NaN());
+    step.critic_target[step.action] = float(to_go);
+    step.policy_target.assign(k, std::numeric_limits<float>::quiet_NaN());
+    step.policy_target[step.action] = float(to_go);
   }
 }
 
@@ -91,7 +94,7 @@ class Trainer {
         config_(options.config),
         sac_(config_.network, config_.sac, options.seed),
         replay_(config_.replay_capacity, config_.network.max_nodes, config_.network.k,
-                config_.sac.privileged_critic),
+                config_.sac.privileged_critic()),
         rng_(options.seed) {}
 
   TrainOutcome Run(std::string* error);
@@ -150,7 +153,7 @@ TrainOutcome Trainer::Setup(std::string* error) {
   eval_episode_.done_rule = sim::DoneRule::kTesting;
   if (!options_.resume.empty()) {
     Checkpoint checkpoint;
-    if (!ReadCheckpoint(options_.resume, config_.name, &checkpoint, &sac_, error)) {
+    if (!ReadCheckpoint(options_.resume, config_, &checkpoint, &sac_, error)) {
       return TrainOutcome::kBadInput;
     }
     std::istringstream(checkpoint.rng) >> rng_;
@@ -161,15 +164,15 @@ TrainOutcome Trainer::Setup(std::string* error) {
     // counters start afresh, and the warm start runs as configured.
     DiscreteSac::State& st = sac_.state();
     // A privileged critic has inputs no model file's critic has: it starts afresh.
-    if (!ReadModelParameters(options_.init_model, config_.network, NetworkRole::kPolicy,
-                             &st.policy, error) ||
-        (!config_.sac.privileged_critic &&
+    if (!ReadModelParameters(options_.init_model, config_.network, NetworkRole::kPolicy, &st.policy,
+                             error) ||
+        (!config_.sac.privileged_critic() &&
          !ReadModelParameters(options_.init_model, config_.network, NetworkRole::kCritic,
                               &st.critic1, error))) {
       *error = "--init: " + *error;
       return TrainOutcome::kBadInput;
     }
-    if (!config_.sac.privileged_critic) st.critic2 = st.target1 = st.target2 = st.critic1;
+    if (!config_.sac.privileged_critic()) st.critic2 = st.target1 = st.target2 = st.critic1;
   }
   // The log goes on where the checkpoint left it; rows after the checkpoint
   // (work that was lost) are dropped so that the curve does not double back.
@@ -244,7 +247,7 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
   actor->set_oscillation_guard(false);
   std::unique_ptr<GraphPlanner> base;
   std::unique_ptr<RolloutLabeler> labeler;
-  if (config_.label_fraction > 0.0) {
+  if (config_.label_source == LabelSource::kRollouts) {
     const ObservationConfig& obs = train_episode_.observation;
     base = config_.base_planner == "policy"
                ? std::unique_ptr<GraphPlanner>(snapshot.MakePlanner(true, 0, error))
@@ -253,7 +256,7 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
     labeler = std::make_unique<RolloutLabeler>(base.get(), config_.network.k);
   }
   std::unique_ptr<GraphPlanner> expert;
-  if (config_.dagger) {
+  if (config_.label_source == LabelSource::kExpert) {
     const ObservationConfig& obs = train_episode_.observation;
     expert = MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng(), error);
     if (expert == nullptr) return false;
@@ -261,9 +264,10 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
   CollectOptions collect;
   collect.episode = train_episode_;
   collect.label_fraction = config_.label_fraction;
+  collect.rollouts_teach_policy = config_.sac.policy_objective != PolicyObjective::kSac;
   collect.label_margin = config_.label_margin;
   collect.expert = expert.get();
-  collect.privileged = config_.sac.privileged_critic;
+  collect.privileged = config_.sac.privileged_critic();
   if (!CollectEpisode(*truth, *actor, collect, labeler.get(), rng(), out, error)) return false;
   out->weights_version = snapshot.version();
   return true;
@@ -282,7 +286,7 @@ void Trainer::Learn(const EpisodeRecord& episode) {
   const Clock::time_point start = Clock::now();
   for (int i = 0; i < config_.updates_per_episode; ++i) {
     replay_.Sample(config_.sac.batch_size, rng_, &batch_);
-    window_.stats = config_.imitation_only ? sac_.ImitationStep(batch_) : sac_.Update(batch_);
+    window_.stats = sac_.Learn(batch_);
     ++progress_.iterations;
   }
   window_.iterations += config_.updates_per_episode;
@@ -380,7 +384,7 @@ bool Trainer::WarmStart(std::string* error) {
   const ObservationConfig& obs = train_episode_.observation;
   CollectOptions collect;
   collect.episode = train_episode_;
-  collect.privileged = config_.sac.privileged_critic;
+  collect.privileged = config_.sac.privileged_critic();
   double lengths = 0.0;
   const Clock::time_point start = Clock::now();
   for (int e = 0; e < config_.clone_episodes; ++e) {
@@ -390,7 +394,7 @@ bool Trainer::WarmStart(std::string* error) {
     if (!CollectEpisode(*maps_.Draw(rng_), *expert, collect, nullptr, rng_(), &episode, error)) {
       return false;
     }
-    LabelReturnsToGo(&episode, config_.network.k);
+    LabelExpertEpisode(&episode, config_.network.k);
     dropped_ += int64_t(episode.steps.size()) - replay_.Add(episode);
     lengths += episode.length;
   }
@@ -406,17 +410,18 @@ bool Trainer::WarmStart(std::string* error) {
     std::fflush(stdout);
   }
   double clone_loss = 0.0;
+  const bool trains_critics = config_.sac.policy_objective != PolicyObjective::kImitationOnly;
   for (int i = 1; i <= config_.clone_iterations; ++i) {
     replay_.Sample(config_.sac.batch_size, rng_, &batch_);
     clone_loss = sac_.CloneStep(batch_.state, batch_.action);
-    if (!config_.imitation_only) window_.stats = sac_.Update(batch_, /*update_policy=*/false);
+    if (trains_critics) window_.stats = sac_.Update(batch_, /*update_policy=*/false);
     if (i % 100 == 0 || i == config_.clone_iterations) {
       LogRow("clone", 0.0, lengths / config_.clone_episodes, 0.0, clone_loss);
       if (!options_.quiet) {
         std::printf("[%s] clone %d/%d | -log pi(expert) %.4f",
                     FormatDuration(SecondsSince(start_)).c_str(), i, config_.clone_iterations,
                     clone_loss);
-        if (!config_.imitation_only) std::printf(" | critic loss %.4f", window_.stats.critic_loss);
+        if (trains_critics) std::printf(" | critic loss %.4f", window_.stats.critic_loss);
         std::printf("\n");
         std::fflush(stdout);
       }
@@ -561,7 +566,7 @@ bool Trainer::WriteModel(const std::string& path, std::string* error) {
           n, train_episode_.observation, kSensorRange,
           ToNamedTensors(ParameterLayout(n, NetworkRole::kPolicy), sac_.state().policy),
           // A privileged critic needs inputs the runtime does not make: not in the file.
-          config_.sac.privileged_critic
+          config_.sac.privileged_critic()
               ? std::vector<model_io::NamedTensor>{}
               : ToNamedTensors(ParameterLayout(n, NetworkRole::kCritic), sac_.state().critic1),
           provenance, &bytes, error)) {
@@ -617,6 +622,7 @@ TrainOutcome RunTraining(const TrainOptions& options, std::string* error) {
     *error = "threads must be at least 1";
     return TrainOutcome::kBadInput;
   }
+  if (!resolved.config.Validate(error)) return TrainOutcome::kBadInput;
   Trainer trainer(resolved);
   return trainer.Run(error);
 }

@@ -179,18 +179,23 @@ GraphRecord Record(const LineGraph& graph) {
   return record;
 }
 
-// Six transitions out of `graph`, each with the rollout labels `labels`.
-// Next states with a shorter list at the robot's node than the state's:
-// the labels belong to the state's actions, whatever the next state's mask.
+enum class Target { kCritic, kPolicy };
+
+// Six transitions out of `graph`, each with `labels` as its critic or its
+// policy target. Next states with a shorter list at the robot's node than
+// the state's: the labels belong to the state's actions, whatever the next
+// state's mask.
 void FillReplay(const NetworkConfig& config, const LineGraph& graph,
-                const std::vector<float>& labels, ReplayBuffer* replay) {
+                const std::vector<float>& labels, ReplayBuffer* replay,
+                Target target = Target::kCritic, bool done = false) {
   const GraphRecord record = Record(graph);
   const GraphRecord next_record = Record(LineGraph(3, config.k, 0, 0.1f));
   for (int t = 0; t < 6; ++t) {
     StepRecord step;
     step.action = 1 + t % 4;
     step.reward = -1.0f;
-    step.q_label = labels;
+    step.done = done;
+    (target == Target::kCritic ? step.critic_target : step.policy_target) = labels;
     EpisodeRecord pair;
     pair.states = {record, next_record};
     pair.steps = {step};
@@ -226,7 +231,6 @@ TEST(DiscreteSacTest, LearnsRolloutLabelsAndThePolicyFollowsTheCritic) {
   double first_loss = 0.0, last_loss = 0.0;
   for (int i = 0; i < 300; ++i) {
     replay.Sample(sac_config.batch_size, rng, &batch);
-    ASSERT_TRUE(batch.any_labelled);
     const SacStats stats = sac.Update(batch);
     if (i == 0) first_loss = stats.critic_loss;
     last_loss = stats.critic_loss;
@@ -305,7 +309,7 @@ TEST(DiscreteSacTest, ImitationStepLearnsTheSoftArgmaxOfTheLabelsAlone) {
   ReplayBuffer replay(32, 16, config.k);
   const LineGraph graph(8, config.k, 4, 0.0f);
   const std::vector<float> labels = {NAN, -3.0f, -1.0f, -4.0f, -1.5f};
-  FillReplay(config, graph, labels, &replay);
+  FillReplay(config, graph, labels, &replay, Target::kPolicy);
   std::mt19937_64 rng(1);
   TransitionBatch batch;
   double first_loss = 0.0, last_loss = 0.0;
@@ -327,6 +331,63 @@ TEST(DiscreteSacTest, ImitationStepLearnsTheSoftArgmaxOfTheLabelsAlone) {
   EXPECT_EQ(sac.state().log_alpha, before.log_alpha);
   EXPECT_NE(sac.state().policy, before.policy);
   EXPECT_EQ(sac.iterations(), 400);
+}
+
+// A policy target (DAgger's 0 at the expert's action) never reaches the
+// critics: with SAC and label imitation they learn the terminal reward, -1,
+// and the policy learns the targeted action.
+TEST(DiscreteSacTest, PolicyTargetsDoNotReachTheCritics) {
+  const NetworkConfig config = TinyConfig();
+  SacConfig sac_config;
+  sac_config.batch_size = 8;
+  sac_config.policy_learning_rate = 3e-3;
+  sac_config.critic_learning_rate = 3e-3;
+  sac_config.policy_objective = PolicyObjective::kSacAndLabelImitation;
+  sac_config.label_imitation_temperature = 1.0;
+  DiscreteSac sac(config, sac_config, 9);
+  ReplayBuffer replay(32, 16, config.k);
+  const LineGraph graph(8, config.k, 4, 0.0f);
+  FillReplay(config, graph, {NAN, NAN, NAN, 0.0f, NAN}, &replay, Target::kPolicy, /*done=*/true);
+  std::mt19937_64 rng(1);
+  TransitionBatch batch;
+  for (int i = 0; i < 300; ++i) {
+    replay.Sample(sac_config.batch_size, rng, &batch);
+    sac.Learn(batch);
+  }
+  // FillReplay's actions are 1 to 4, each with reward -1 and done.
+  TrainableNetwork<float> critic(config, NetworkRole::kCritic);
+  std::vector<float> q(config.k);
+  GraphBatch one;
+  one.Clear(config.input_dim, config.k);
+  one.Add(graph.input());
+  critic.Forward(sac.state().critic1, one, q);
+  for (int a = 1; a < config.k; ++a) EXPECT_NEAR(q[a], -1.0f, 0.2) << a;
+  const std::vector<float> logp = PolicyLogProbs(config, sac.state().policy, graph);
+  EXPECT_EQ(std::max_element(logp.begin() + 1, logp.end()) - logp.begin(), 3);
+}
+
+// Learn() runs the configured objective: imitation only trains no critic.
+TEST(DiscreteSacTest, LearnFollowsThePolicyObjective) {
+  const NetworkConfig config = TinyConfig();
+  SacConfig sac_config;
+  sac_config.batch_size = 8;
+  sac_config.label_imitation_temperature = 1.0;
+  ReplayBuffer replay(32, 16, config.k);
+  FillReplay(config, LineGraph(8, config.k, 4, 0.0f), {NAN, 0.0f, NAN, NAN, NAN}, &replay,
+             Target::kPolicy);
+  std::mt19937_64 rng(1);
+  TransitionBatch batch;
+  replay.Sample(sac_config.batch_size, rng, &batch);
+  for (const PolicyObjective objective :
+       {PolicyObjective::kSac, PolicyObjective::kSacAndLabelImitation,
+        PolicyObjective::kImitationOnly}) {
+    sac_config.policy_objective = objective;
+    DiscreteSac sac(config, sac_config, 9);
+    const DiscreteSac::State before = sac.state();
+    sac.Learn(batch);
+    EXPECT_EQ(sac.state().critic1 == before.critic1, objective == PolicyObjective::kImitationOnly);
+    EXPECT_NE(sac.state().policy, before.policy);
+  }
 }
 
 }  // namespace

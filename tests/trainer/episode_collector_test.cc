@@ -17,12 +17,13 @@ namespace {
 
 // A utility10 episode on a generated map, every decision rollout-labelled
 // over utility10, with `margin`.
-EpisodeRecord CollectWithMargin(double margin) {
+EpisodeRecord CollectWithMargin(double margin, bool teach_policy = false) {
   const sim::GroundTruth truth =
       sim::GenerateDungeonMap({.level = sim::MapLevel::kMedium, .seed = 11});
   CollectOptions options;
   options.label_fraction = 1.0;
   options.label_margin = margin;
+  options.rollouts_teach_policy = teach_policy;
   const ObservationConfig& obs = options.episode.observation;
   std::string error;
   auto actor = MakePlanner("utility10", nullptr, obs.max_nodes, obs.k, 1, &error);
@@ -41,11 +42,11 @@ int FiniteCount(const std::vector<float>& q) {
 
 // How much the best action's return beats the taken one's.
 float Gap(const StepRecord& step) {
-  float best = step.q_label[step.action];
-  for (const float v : step.q_label) {
+  float best = step.critic_target[step.action];
+  for (const float v : step.critic_target) {
     if (!std::isnan(v)) best = std::max(best, v);
   }
-  return best - step.q_label[step.action];
+  return best - step.critic_target[step.action];
 }
 
 // The margin keeps only the actor's own label where no action beats it by
@@ -61,21 +62,22 @@ TEST(EpisodeCollectorTest, LabelMarginKeepsTheTakenActionUnlessBeatenByTheMargin
     const StepRecord& full = all.steps[i];
     const StepRecord& kept = some.steps[i];
     ASSERT_EQ(kept.action, full.action);
-    ASSERT_EQ(kept.q_label.size(), full.q_label.size());
-    if (full.q_label.empty()) continue;
+    ASSERT_EQ(kept.critic_target.size(), full.critic_target.size());
+    if (full.critic_target.empty()) continue;
     ++labelled;
-    ASSERT_FALSE(std::isnan(full.q_label[full.action]));
-    EXPECT_EQ(kept.q_label[kept.action], full.q_label[full.action]);
+    ASSERT_FALSE(std::isnan(full.critic_target[full.action]));
+    EXPECT_EQ(kept.critic_target[kept.action], full.critic_target[full.action]);
     if (Gap(full) >= kMargin) {
       ++beaten;
-      for (size_t a = 0; a < full.q_label.size(); ++a) {
-        EXPECT_EQ(std::isnan(kept.q_label[a]), std::isnan(full.q_label[a])) << i << " " << a;
-        if (!std::isnan(full.q_label[a])) {
-          EXPECT_EQ(kept.q_label[a], full.q_label[a]);
+      for (size_t a = 0; a < full.critic_target.size(); ++a) {
+        EXPECT_EQ(std::isnan(kept.critic_target[a]), std::isnan(full.critic_target[a]))
+            << i << " " << a;
+        if (!std::isnan(full.critic_target[a])) {
+          EXPECT_EQ(kept.critic_target[a], full.critic_target[a]);
         }
       }
     } else {
-      EXPECT_EQ(FiniteCount(kept.q_label), 1) << i;
+      EXPECT_EQ(FiniteCount(kept.critic_target), 1) << i;
     }
   }
   // Both cases occur, and without the margin a label has more than one action.
@@ -83,7 +85,28 @@ TEST(EpisodeCollectorTest, LabelMarginKeepsTheTakenActionUnlessBeatenByTheMargin
   EXPECT_GT(beaten, 0);
   EXPECT_LT(beaten, labelled);
   EXPECT_TRUE(std::any_of(all.steps.begin(), all.steps.end(),
-                          [](const StepRecord& s) { return FiniteCount(s.q_label) > 1; }));
+                          [](const StepRecord& s) { return FiniteCount(s.critic_target) > 1; }));
+}
+
+// Rollout labels are critic targets; they are policy targets too only when
+// the policy imitates them.
+TEST(EpisodeCollectorTest, RolloutsTeachThePolicyOnlyWhenAsked) {
+  const EpisodeRecord critic_only = CollectWithMargin(0.0);
+  const EpisodeRecord both = CollectWithMargin(0.0, /*teach_policy=*/true);
+  ASSERT_EQ(critic_only.steps.size(), both.steps.size());
+  int labelled = 0;
+  for (size_t i = 0; i < both.steps.size(); ++i) {
+    EXPECT_TRUE(critic_only.steps[i].policy_target.empty()) << i;
+    EXPECT_EQ(critic_only.steps[i].critic_target.empty(), both.steps[i].critic_target.empty());
+    const std::vector<float>& c = both.steps[i].critic_target;
+    const std::vector<float>& p = both.steps[i].policy_target;
+    ASSERT_EQ(c.size(), p.size()) << i;
+    for (size_t a = 0; a < c.size(); ++a) {
+      EXPECT_TRUE(std::isnan(c[a]) ? std::isnan(p[a]) : c[a] == p[a]) << i << " " << a;
+    }
+    labelled += !c.empty();
+  }
+  EXPECT_GT(labelled, 0);
 }
 
 }  // namespace

@@ -42,7 +42,7 @@ TEST(ReplayBufferTest, KeepsTheNewestTransitionsAndSamplesThemWhole) {
   TransitionBatch batch;
   replay.Sample(64, rng, &batch);
   ASSERT_EQ(batch.state.graphs(), 64);
-  EXPECT_FALSE(batch.any_labelled);
+  EXPECT_FALSE(batch.any_policy_target);
   for (int b = 0; b < 64; ++b) {
     const int first = batch.state.node_offset()[b];
     const float tag = batch.state.features()[size_t(first) * 4];
@@ -53,7 +53,8 @@ TEST(ReplayBufferTest, KeepsTheNewestTransitionsAndSamplesThemWhole) {
     EXPECT_EQ(batch.next_state.features()[size_t(batch.next_state.node_offset()[b]) * 4], tag + 1);
     EXPECT_EQ(batch.reward[b], -float(step));
     EXPECT_EQ(batch.action[b], 1 + step % 3);
-    EXPECT_TRUE(std::isnan(batch.q_label[size_t(b) * 4]));
+    EXPECT_TRUE(std::isnan(batch.critic_target[size_t(b) * 4]));
+    EXPECT_TRUE(std::isnan(batch.policy_target[size_t(b) * 4]));
     // Neighbour lists are rewritten to batch-wide indices.
     EXPECT_EQ(batch.state.neighbors()[size_t(first) * 4], first);
     EXPECT_EQ(batch.state.current()[b], first + 4 + step - 1);
@@ -66,14 +67,34 @@ TEST(ReplayBufferTest, SkipsActionsTheNetworksCannotTakeAndGraphsTooLarge) {
   e.steps[0].action = -1;
   EXPECT_EQ(replay.Add(e), 0);  // Step 0 masked; steps 1 and 2 reach graphs over 5 nodes.
   EpisodeRecord labelled = Episode(1, 3, 4, 0.0f);
-  labelled.steps[0].q_label = {NAN, -2.0f, NAN, -1.0f};
+  labelled.steps[0].critic_target = {NAN, -2.0f, NAN, -1.0f};
   EXPECT_EQ(replay.Add(labelled), 1);
   std::mt19937_64 rng(2);
   TransitionBatch batch;
   replay.Sample(3, rng, &batch);
-  EXPECT_TRUE(batch.any_labelled);
-  EXPECT_EQ(batch.q_label[1], -2.0f);
-  EXPECT_EQ(batch.q_label[3], -1.0f);
+  // A critic target is no policy target: the two never mix.
+  EXPECT_FALSE(batch.any_policy_target);
+  EXPECT_EQ(batch.critic_target[1], -2.0f);
+  EXPECT_EQ(batch.critic_target[3], -1.0f);
+  EXPECT_TRUE(std::isnan(batch.policy_target[1]));
+}
+
+// Each kind of target comes back where it went in, and only there.
+TEST(ReplayBufferTest, CriticAndPolicyTargetsStayApart) {
+  ReplayBuffer replay(4, 5, 4);
+  EpisodeRecord expert = Episode(1, 3, 4, 0.0f);
+  expert.steps[0].policy_target = {NAN, 0.0f, NAN, NAN};
+  EXPECT_EQ(replay.Add(expert), 1);
+  std::mt19937_64 rng(2);
+  TransitionBatch batch;
+  replay.Sample(2, rng, &batch);
+  EXPECT_TRUE(batch.any_policy_target);
+  for (int b = 0; b < 2; ++b) {
+    for (int a = 0; a < 4; ++a) {
+      EXPECT_TRUE(std::isnan(batch.critic_target[size_t(b) * 4 + a])) << a;
+      EXPECT_EQ(std::isnan(batch.policy_target[size_t(b) * 4 + a]), a != 1) << a;
+    }
+  }
 }
 
 TEST(ReplayBufferTest, APrivilegedBufferKeepsTheGroundTruthColumnsAfterTheObservations) {

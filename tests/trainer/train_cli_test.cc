@@ -67,7 +67,7 @@ TEST_F(TrainCliTest, SmokeRunWritesAModelTheRuntimeAccepts) {
   ASSERT_NE(provenance, nullptr);
   EXPECT_TRUE(Contains(provenance->source()->str(), "--config smoke"));
   EXPECT_TRUE(Contains(provenance->config()->str(), "\"name\":\"smoke\""));
-  EXPECT_TRUE(Contains(provenance->config()->str(), "\"privileged_critic\":true"));
+  EXPECT_TRUE(Contains(provenance->config()->str(), "\"critic_input\":\"privileged\""));
   EXPECT_EQ(provenance->seed(), 1u);
   const auto validate = std::system(("'" + (ariadne::testing::BinDir() / "ariadne-model").string() +
                                      "' validate '" + Path("m.ariadne") + "' > /dev/null")
@@ -170,6 +170,36 @@ TEST_F(TrainCliTest, InitStartsFromAModelsWeights) {
   r = Run(std::string(kQuick) + "--init junk.ariadne --out m.ariadne");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(Contains(r.err, "--init: ")) << r.err;
+}
+
+// --set changes a field, --show-config prints the result; an incoherent
+// combination is refused before any work, naming its fields; a resumed run
+// with another field names it.
+TEST_F(TrainCliTest, SetChangesAFieldAndResumeNamesTheFieldsThatDiffer) {
+  auto r = Run(std::string(kQuick) +
+               "--set sac.batch_size=8 --set label_fraction=0.2 "
+               "--show-config");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  TrainConfig shown;
+  std::string error;
+  ASSERT_TRUE(TrainConfig::FromJson(r.out, &shown, &error)) << error << r.out;
+  EXPECT_EQ(shown.sac.batch_size, 8);
+  EXPECT_EQ(shown.label_fraction, 0.2);
+  r = Run(std::string(kQuick) + "--set label_source=none --out n.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "label_fraction is set but label_source")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(Path("n.ariadne.ckpt")));
+  r = Run(std::string(kQuick) + "--set sac.gamma=nan --out n.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  r = Run(std::string(kQuick) + "--set nothing=1 --out n.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "no such config field")) << r.err;
+
+  r = Run(std::string(kQuick) + "--max-episodes 1 --out s.ariadne --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = Run(std::string(kQuick) + "--set sac.batch_size=8 --out s.ariadne --resume s.ariadne.ckpt");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "sac.batch_size: 16 -> 8")) << r.err;
 }
 
 // The usage names every configuration the command takes.

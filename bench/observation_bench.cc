@@ -1,5 +1,5 @@
 // Observation building along a recorded exploration episode: the incremental
-// update per step (the figure of issue #2: median over the episode's steps),
+// update per step (the median over the episode's steps),
 // the full rebuild beside it, and the lidar scan.
 //
 // The episode is the nearest-frontier run on a real DungeonMaps validation map

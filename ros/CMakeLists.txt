@@ -1,4 +1,4 @@
-# The ROS side (issue 10). The map adapter and the exploration core need no
+# The ROS side. The map adapter and the exploration core need no
 # ROS and link the runtime and the classical planners only, so every build has
 # them and the tests cover them; the node itself comes with Debian's ROS 1
 # development packages (found through their pkg-config files, no catkin).

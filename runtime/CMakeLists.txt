@@ -28,6 +28,7 @@ target_sources(ariadne_runtime PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/ariadne/observation_config.h
   include/ariadne/oscillation_guard.h
   include/ariadne/planner.h
+  include/ariadne/planning/line_walk.h
   include/ariadne/policy_graph_planner.h
   include/ariadne/status.h
 )

@@ -5,7 +5,7 @@
 #include <new>
 
 #include "arena.h"
-#include "line_walk.h"
+#include "ariadne/planning/line_walk.h"
 #include "split_mix64.h"
 
 namespace ariadne {
@@ -92,7 +92,7 @@ int NbvpPlanner::VisibleFrontiers(Point p, const GridView& belief, const CellCla
                              [](Point f, int x) { return f.x < x; });
   int count = 0;
   for (; it != frontiers.end() && it->x < p.x + r; ++it) {
-    if (SquaredDistance(*it, p) < r2 && !internal::LineBlocked(belief, classify, p, *it)) ++count;
+    if (SquaredDistance(*it, p) < r2 && !planning::LineBlocked(belief, classify, p, *it)) ++count;
   }
   return count;
 }
@@ -132,7 +132,7 @@ void NbvpPlanner::Extend(const GridView& belief, const CellClassifier& classify,
     p = {q.x + int(std::lround((sample.x - q.x) * t)),
          q.y + int(std::lround((sample.y - q.y) * t))};
   }
-  if (p == q || !CellFree(belief, classify, p) || internal::LineBlocked(belief, classify, q, p)) {
+  if (p == q || !CellFree(belief, classify, p) || planning::LineBlocked(belief, classify, q, p)) {
     return;
   }
   AddVertex(p, nearest, belief, classify, observation);
@@ -149,7 +149,7 @@ int NbvpPlanner::NearestVisibleNode(Point p, Point robot, int current, const Gri
   std::sort(node_key_, node_key_ + count);  // Nearest first, ties by index.
   for (int j = 0; j < count; ++j) {
     const int node = int(node_key_[j] & 0xffffffffu);
-    if (!internal::LineBlocked(belief, classify, robot, coords[node])) return node;
+    if (!planning::LineBlocked(belief, classify, robot, coords[node])) return node;
   }
   return -1;
 }
@@ -178,7 +178,7 @@ Status NbvpPlanner::Plan(const GridView& belief, const ObservationBuilder& obser
   for (int i = 0, parent = 0; i < kept_count_ && vertex_count_ <= config_.iterations; ++i) {
     const Point p = kept_[i];
     const Point q = position_[parent];
-    if (p == q || !CellFree(belief, classify, p) || internal::LineBlocked(belief, classify, q, p)) {
+    if (p == q || !CellFree(belief, classify, p) || planning::LineBlocked(belief, classify, q, p)) {
       break;
     }
     parent = AddVertex(p, parent, belief, classify, observation);

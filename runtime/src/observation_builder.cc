@@ -6,7 +6,7 @@
 #include <cstring>
 
 #include "arena.h"
-#include "line_walk.h"
+#include "ariadne/planning/line_walk.h"
 
 namespace ariadne {
 namespace {
@@ -336,7 +336,7 @@ void ObservationBuilder::ComputeNeighbors(const GridView& grid, const CellClassi
   int count = 0;
   for (int i = 0; i < take; ++i) {
     const int j = int(keys[i] & 0xFFFFFF);
-    if (j == node || !internal::LineBlocked(grid, classify, p, coords_[j])) out[count++] = j;
+    if (j == node || !planning::LineBlocked(grid, classify, p, coords_[j])) out[count++] = j;
   }
   neighbor_count_[node] = uint8_t(count);
 }
@@ -381,7 +381,7 @@ int ObservationBuilder::CountObservable(const GridView& grid, const CellClassifi
       const int cx = ox + bx;
       if (cx < 0 || cx >= down_width_ || !is_frontier_[cy * down_width_ + cx]) continue;
       const Point f = {cx * s, cy * s};
-      if (SquaredDistance(f, v) >= range2 || internal::LineBlocked(grid, classify, v, f)) continue;
+      if (SquaredDistance(f, v) >= range2 || planning::LineBlocked(grid, classify, v, f)) continue;
       const int bit = by * bitset_side_ + bx;
       bits[bit >> 6] |= uint64_t(1) << (bit & 63);
       ++count;
@@ -432,7 +432,7 @@ void ObservationBuilder::UpdateUtilities(const GridView& grid, Window changed, i
       const int bit = bit_of(added_[a]);
       if (bit < 0) continue;
       const Point f = {added_[a] % down_width_ * s, added_[a] / down_width_ * s};
-      if (SquaredDistance(f, v) >= range2 || internal::LineBlocked(grid, classify, v, f)) continue;
+      if (SquaredDistance(f, v) >= range2 || planning::LineBlocked(grid, classify, v, f)) continue;
       bits[bit >> 6] |= uint64_t(1) << (bit & 63);
     }
     int count = 0;

@@ -3,30 +3,25 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "ariadne/planning/line_walk.h"
+
 namespace ariadne::sim {
 namespace {
 
-// One ray of the published sensor (sensor.py, collision_check).
+// One ray of the published sensor (sensor.py, collision_check): it passes
+// free cells and up to max_wall_cells wall cells, and stops at the first
+// free cell after a wall or at `to`.
 void CastRay(const GroundTruth& truth, Point from, Point to, int max_wall_cells, uint8_t* belief,
              ScanResult* result) {
-  int x = from.x;
-  int y = from.y;
-  int dx = std::abs(to.x - from.x);
-  int dy = std::abs(to.y - from.y);
-  int error = dx - dy;
-  const int x_inc = to.x > from.x ? 1 : -1;
-  const int y_inc = to.y > from.y ? 1 : -1;
-  dx *= 2;
-  dy *= 2;
   int wall_cells = 0;
-  while (x >= 0 && x < truth.width && y >= 0 && y < truth.height) {
+  planning::WalkLine(from, to, truth.width, truth.height, [&](int x, int y) {
     const uint8_t value = truth.at(x, y);
     if (value == kCellOccupied) {
-      if (++wall_cells > max_wall_cells) break;
+      if (++wall_cells > max_wall_cells) return false;
     } else if (wall_cells > 0) {
-      break;
+      return false;
     }
-    if (x == to.x && y == to.y) break;
+    if (x == to.x && y == to.y) return false;
     uint8_t& cell = belief[size_t(y) * truth.width + x];
     if (cell != value) {
       result->newly_free += value == kCellFree;
@@ -34,14 +29,8 @@ void CastRay(const GroundTruth& truth, Point from, Point to, int max_wall_cells,
       result->changed.Include({x, y});
       cell = value;
     }
-    if (error > 0) {
-      x += x_inc;
-      error -= dy;
-    } else {
-      y += y_inc;
-      error += dx;
-    }
-  }
+    return true;
+  });
 }
 
 }  // namespace

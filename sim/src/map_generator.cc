@@ -6,7 +6,7 @@
 // rooms and 2-block corridors out of solid wall, then maps blocks to cells.
 //
 // 32 px corridors also matter to the planner: the viewpoint lattice is spaced
-// about 22 x 16.5 px (reference-setting.md, "Viewpoint graph"), so every 2 x 2
+// about 22 x 16.5 px (../shared/docs/reference-setting.md, "Viewpoint graph"), so every 2 x 2
 // block of free space holds a candidate viewpoint and no corridor is a gap in
 // the graph.
 //
@@ -32,7 +32,7 @@ constexpr int kRoomGap = 2;    // Blocks of wall between two rooms before corrid
 constexpr int kPlacementTries = 200;
 constexpr int kMinSide = 64;  // Smallest map side: a margin, a corridor, a margin.
 // The start square's top-left is (start.x - 15, start.y - 7)
-// (reference-setting.md, "Maps").
+// (../shared/docs/reference-setting.md, "Maps").
 constexpr int kStartDx = 15;
 constexpr int kStartDy = 7;
 

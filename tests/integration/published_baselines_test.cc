@@ -3,7 +3,7 @@
 // defaults), compared with the trajectory lengths the same planners reach in
 // the published Python environment
 // (../shared/fixtures/reference/published_env_baselines_dev.json, whose "note"
-// defines both planners). Issue #4 asks for means within 3 %; single maps may
+// defines both planners): means within 3 %; single maps may
 // differ where two targets or two paths tie in length and the two
 // implementations break the tie differently, which then changes the episode.
 #include <gtest/gtest.h>

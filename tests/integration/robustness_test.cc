@@ -1,4 +1,4 @@
-// The robustness suite (issue #9): generated maps of every level, each
+// The robustness suite: generated maps of every level, each
 // explored by every planner of ariadne-eval (the learned one on the shipped
 // model). No run may fail or crash; every move must be a straight line
 // through known free space (and free in the ground truth); every episode

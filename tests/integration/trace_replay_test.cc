@@ -1,7 +1,7 @@
 // Replays the published implementation's episode traces
 // (../shared/fixtures/reference/trace_*.json) with
 // `ariadne-explore --map MAP --actions ... --dump OURS.json` and compares every
-// step of the dump with the trace (acceptance criteria of issue #2).
+// step of the dump with the trace.
 #include <gtest/gtest.h>
 
 #include <cstdio>

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The closed-loop test of ariadne_node (issue 10): a rosmaster of its own on
+# The closed-loop test of ariadne_node: a rosmaster of its own on
 # the loopback address, the node, and ariadne_ros_replay feeding it dev maps'
 # beliefs at 0.1 m a cell and driving the robot to every waypoint. Passes when
 # the node says done on every map with a trajectory within 2 % of

@@ -1,4 +1,4 @@
-// Memory budgets of the runtime at the published sizes (issue #9): the arena
+// Memory budgets of the runtime at the published sizes: the arena
 // a Planner takes, and the deepest stack a Plan() call can reach. Each is
 // pinned to its measured value; the test fails when it grows by more than 3 %
 // (a regression to look at) or shrinks by more than 3 % (a pin to update).

@@ -1,6 +1,6 @@
 // Shared by the graph planners' tests: small beliefs drawn from rectangles,
 // and whole episodes on generated maps with the checks every graph planner
-// must pass (issue #4, "Tests").
+// must pass.
 #ifndef ARIADNE_TESTS_RUNTIME_PLANNER_TEST_SUPPORT_H_
 #define ARIADNE_TESTS_RUNTIME_PLANNER_TEST_SUPPORT_H_
 

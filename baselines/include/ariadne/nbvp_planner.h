@@ -28,7 +28,7 @@
 // current frontiers (ObservationBuilder::frontiers()) strictly within
 // `gain_range` pixels of v with a clear line of sight from v: the 2D analogue
 // of NBVP's visible unmapped volume, counted like a node's utility
-// (reference-setting.md, "Utility and features") but at the sampled vertex
+// (../shared/docs/reference-setting.md, "Utility and features") but at the sampled vertex
 // itself. It is not read off the nearest graph node: vertices lie between
 // nodes, and node utilities carry the published update quirks (visited nodes
 // at 0, counts of 2 or less dropped, nodes far from the robot not updated),

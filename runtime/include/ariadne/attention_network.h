@@ -57,7 +57,7 @@ class AttentionNetwork {
 
   // Runs the network. The current node's neighbour list, padded to k with
   // node 0 as in the published code, gives the k actions; action 0 (the node
-  // itself) and every padded or node-0 entry are masked (reference-setting.md,
+  // itself) and every padded or node-0 entry are masked (../shared/docs/reference-setting.md,
   // "Network", quirk). Results stay valid until the next Forward().
   Status Forward(const GraphInput& input);
 

@@ -1,4 +1,4 @@
-// The one definition of occupancy cell values (reference-setting.md, "Belief").
+// The one definition of occupancy cell values (../shared/docs/reference-setting.md, "Belief").
 //
 // The belief the published code keeps, and the value every internal grid of the
 // runtime stores, use these three values. They are ordered so that the minimum

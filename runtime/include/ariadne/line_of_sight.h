@@ -1,4 +1,4 @@
-// The line test every part of the observation uses (reference-setting.md,
+// The line test every part of the observation uses (../shared/docs/reference-setting.md,
 // "Viewpoint graph"): the published 4-connected Bresenham walk from `a` to `b`.
 #ifndef ARIADNE_LINE_OF_SIGHT_H_
 #define ARIADNE_LINE_OF_SIGHT_H_

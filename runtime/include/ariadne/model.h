@@ -26,7 +26,7 @@ struct Model;
 // Files with a schema_version above this are rejected; older or equal are read.
 inline constexpr uint32_t kModelSchemaVersion = 1;
 
-// Sizes of the published network (reference-setting.md, "Network").
+// Sizes of the published network (../shared/docs/reference-setting.md, "Network").
 struct NetworkConfig {
   int input_dim = 4;
   int embedding_dim = 128;  // d.

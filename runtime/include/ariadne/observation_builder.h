@@ -1,6 +1,6 @@
 // Builds the policy's observation from a partial occupancy map: frontiers,
 // the collision-free viewpoint graph, node utilities and guideposts
-// (Cao et al., "ARiADNE", ICRA 2023, Sec. III-B; reference-setting.md).
+// (Cao et al., "ARiADNE", ICRA 2023, Sec. III-B; ../shared/docs/reference-setting.md).
 //
 // Two phases, as in TFLite Micro:
 //   Init()   sizes every buffer from the config and takes its memory, once;

@@ -1,5 +1,5 @@
 // Settings of the observation the policy sees. The defaults are the published
-// setting (reference-setting.md, "Frontiers", "Viewpoint graph", "Utility and
+// setting (../shared/docs/reference-setting.md, "Frontiers", "Viewpoint graph", "Utility and
 // features"); a model file records the values it was trained with.
 #ifndef ARIADNE_OBSERVATION_CONFIG_H_
 #define ARIADNE_OBSERVATION_CONFIG_H_

@@ -29,7 +29,7 @@ class GraphSearch;
 enum class ExplorationState : uint8_t {
   kExploring = 0,  // The plan has a target.
   // Done: no node sees a frontier, the total utility is 0 (the published done
-  // rule, reference-setting.md, "Episode, reward, done").
+  // rule, ../shared/docs/reference-setting.md, "Episode, reward, done").
   kDoneNoFrontiers = 1,
   // Done: nodes see frontiers, but the graph reaches none of them from the
   // robot's node, and the robot's own node sees none.

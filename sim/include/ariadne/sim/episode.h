@@ -1,4 +1,4 @@
-// One exploration episode in the published setting (reference-setting.md,
+// One exploration episode in the published setting (../shared/docs/reference-setting.md,
 // "Episode, reward, done"): the robot starts on the map's start cell, senses,
 // and at every decision moves in a straight line to a neighbouring viewpoint,
 // where it senses again.

@@ -1,4 +1,4 @@
-// The published 2-D lidar (reference-setting.md, "Belief"): rays every
+// The published 2-D lidar (../shared/docs/reference-setting.md, "Belief"): rays every
 // `angle_step_deg` from angle 0 up to 2 pi, each a 4-connected Bresenham walk
 // from the rounded robot position to the rounded end point, copying ground
 // truth cells into the belief. Quirk kept: a ray passes through up to

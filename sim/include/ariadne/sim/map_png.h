@@ -1,5 +1,5 @@
 // Reads and writes maps in the DungeonMaps PNG encoding
-// (reference-setting.md, "Maps"): walls (127, 127, 127), free (195, 195, 194),
+// (../shared/docs/reference-setting.md, "Maps"): walls (127, 127, 127), free (195, 195, 194),
 // a 16 x 16 start square (255, 216, 0).
 #ifndef ARIADNE_SIM_MAP_PNG_H_
 #define ARIADNE_SIM_MAP_PNG_H_

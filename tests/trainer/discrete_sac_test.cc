@@ -203,24 +203,36 @@ void FillReplay(const NetworkConfig& config, const LineGraph& graph,
   }
 }
 
-// The policy's k log-probabilities on `graph` alone.
-std::vector<float> PolicyLogProbs(const NetworkConfig& config, const std::vector<float>& params,
-                                  const LineGraph& graph) {
-  TrainableNetwork<float> policy(config, NetworkRole::kPolicy);
+// A `role` network's k outputs on `graph` alone.
+std::vector<float> Outputs(const NetworkConfig& config, NetworkRole role,
+                           const std::vector<float>& params, const LineGraph& graph) {
+  TrainableNetwork<float> network(config, role);
   GraphBatch one;
   one.Clear(config.input_dim, config.k);
   one.Add(graph.input());
-  std::vector<float> logp(config.k);
-  policy.Forward(params, one, logp);
-  return logp;
+  std::vector<float> out(config.k);
+  network.Forward(params, one, out);
+  return out;
+}
+
+// The policy's k log-probabilities on `graph` alone.
+std::vector<float> PolicyLogProbs(const NetworkConfig& config, const std::vector<float>& params,
+                                  const LineGraph& graph) {
+  return Outputs(config, NetworkRole::kPolicy, params, graph);
+}
+
+// The "sac" objective alone, at the learning rates that make the tests quick.
+SacConfig QuickSac() {
+  SacConfig c;
+  c.batch_size = 8;
+  c.policy_learning_rate = 3e-3;
+  c.critic_learning_rate = 3e-3;
+  return c;
 }
 
 TEST(DiscreteSacTest, LearnsRolloutLabelsAndThePolicyFollowsTheCritic) {
   const NetworkConfig config = TinyConfig();
-  SacConfig sac_config;
-  sac_config.batch_size = 8;
-  sac_config.policy_learning_rate = 3e-3;
-  sac_config.critic_learning_rate = 3e-3;
+  const SacConfig sac_config = QuickSac();
   DiscreteSac sac(config, sac_config, 9);
   ReplayBuffer replay(32, 16, config.k);
   const LineGraph graph(8, config.k, 4, 0.0f);
@@ -240,14 +252,9 @@ TEST(DiscreteSacTest, LearnsRolloutLabelsAndThePolicyFollowsTheCritic) {
   const std::vector<float> logp = PolicyLogProbs(config, sac.state().policy, graph);
   EXPECT_EQ(std::max_element(logp.begin() + 1, logp.end()) - logp.begin(), 2);
   // Both critics learnt every label.
-  TrainableNetwork<float> critic(config, NetworkRole::kCritic);
-  std::vector<float> q(config.k);
   const float labels[] = {0.0f, -3.0f, -1.0f, -4.0f, -5.0f};
-  GraphBatch one;
-  one.Clear(config.input_dim, config.k);
-  one.Add(graph.input());
   for (const auto* params : {&sac.state().critic1, &sac.state().critic2}) {
-    critic.Forward(*params, one, q);
+    const std::vector<float> q = Outputs(config, NetworkRole::kCritic, *params, graph);
     for (int a = 1; a < config.k; ++a) EXPECT_NEAR(q[a], labels[a], 0.3) << a;
   }
   EXPECT_EQ(sac.iterations(), 300);
@@ -257,10 +264,7 @@ TEST(DiscreteSacTest, LearnsRolloutLabelsAndThePolicyFollowsTheCritic) {
 // (DataParallelNetwork) learn the same weights, up to the order of the sums.
 TEST(DiscreteSacTest, UpdateOnTwoThreadsMatchesOneThread) {
   const NetworkConfig config = TinyConfig();
-  SacConfig sac_config;
-  sac_config.batch_size = 8;
-  sac_config.policy_learning_rate = 3e-3;
-  sac_config.critic_learning_rate = 3e-3;
+  const SacConfig sac_config = QuickSac();
   ReplayBuffer replay(32, 16, config.k);
   // Unlabelled: the critics learn the bootstrapped target, which needs the
   // policy's and the target critics' next-state passes too.
@@ -338,10 +342,7 @@ TEST(DiscreteSacTest, ImitationStepLearnsTheSoftArgmaxOfTheLabelsAlone) {
 // and the policy learns the targeted action.
 TEST(DiscreteSacTest, PolicyTargetsDoNotReachTheCritics) {
   const NetworkConfig config = TinyConfig();
-  SacConfig sac_config;
-  sac_config.batch_size = 8;
-  sac_config.policy_learning_rate = 3e-3;
-  sac_config.critic_learning_rate = 3e-3;
+  SacConfig sac_config = QuickSac();
   sac_config.policy_objective = PolicyObjective::kSacAndLabelImitation;
   sac_config.label_imitation_temperature = 1.0;
   DiscreteSac sac(config, sac_config, 9);
@@ -355,12 +356,7 @@ TEST(DiscreteSacTest, PolicyTargetsDoNotReachTheCritics) {
     sac.Learn(batch);
   }
   // FillReplay's actions are 1 to 4, each with reward -1 and done.
-  TrainableNetwork<float> critic(config, NetworkRole::kCritic);
-  std::vector<float> q(config.k);
-  GraphBatch one;
-  one.Clear(config.input_dim, config.k);
-  one.Add(graph.input());
-  critic.Forward(sac.state().critic1, one, q);
+  const std::vector<float> q = Outputs(config, NetworkRole::kCritic, sac.state().critic1, graph);
   for (int a = 1; a < config.k; ++a) EXPECT_NEAR(q[a], -1.0f, 0.2) << a;
   const std::vector<float> logp = PolicyLogProbs(config, sac.state().policy, graph);
   EXPECT_EQ(std::max_element(logp.begin() + 1, logp.end()) - logp.begin(), 3);

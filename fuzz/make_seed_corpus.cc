@@ -93,6 +93,28 @@ bool ObservationSeeds(const fs::path& dir) {
   return Write(dir / "corridor.bin", start_and_steps) && Write(dir / "corridor_ros.bin", ros);
 }
 
+// Inputs in weights_manifest_fuzzer.cc's format: the manifest, a NUL byte,
+// then the .bin. Two tensors over five floats; the same with a total whose
+// byte size wraps around to the .bin's (refused); and one with a shape.
+bool ManifestSeeds(const fs::path& dir) {
+  const auto seed = [](const std::string& manifest, int floats) {
+    std::string bytes = manifest + '\0';
+    const float value = 0.25f;
+    for (int i = 0; i < floats; ++i) bytes.append(reinterpret_cast<const char*>(&value), 4);
+    return bytes;
+  };
+  const std::string two = R"({"dtype": "float32 little-endian", "total_floats": 5, "tensors": [)"
+                          R"({"name": "w", "shape": [2, 2], "offset_floats": 0},)"
+                          R"( {"name": "b", "shape": [1], "offset_floats": 4}]})";
+  const std::string wraps =
+      R"({"dtype": "float32", "total_floats": 4611686018427387906, "tensors": [)"
+      R"({"name": "w", "shape": [2], "offset_floats": 4611686018427387904}]})";
+  const std::string scalar = R"({"dtype": "float32", "total_floats": 1, "tensors": [)"
+                             R"({"name": "s", "shape": [], "offset_floats": 0}]})";
+  return Write(dir / "two_tensors.bin", seed(two, 5)) && Write(dir / "wraps.bin", seed(wraps, 2)) &&
+         Write(dir / "scalar.bin", seed(scalar, 1));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -103,7 +125,8 @@ int main(int argc, char** argv) {
   const fs::path out = argv[1];
   std::string error;
   if (!ModelSeeds(out / "model_loader", &error) || !PthSeeds(out / "pth_reader") ||
-      !MapSeeds(out / "map_png", &error) || !ObservationSeeds(out / "observation")) {
+      !MapSeeds(out / "map_png", &error) || !ObservationSeeds(out / "observation") ||
+      !ManifestSeeds(out / "weights_manifest")) {
     std::fprintf(stderr, "ariadne_fuzz_seeds: %s\n", error.empty() ? "cannot write" : error.c_str());
     return 1;
   }

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ariadne/cell_values.h"
+#include "ariadne/checked_size.h"
 #include "ariadne/schema/model_generated.h"
 #include "schema/config_fields.h"
 
@@ -80,9 +81,10 @@ bool CollectTensors(const NetworkConfig& config, NetworkRole role,
                ", the network needs " + ShapeText(shape);
       return false;
     }
-    size_t values = 1;
-    for (const int64_t dim : shape) values *= static_cast<size_t>(dim);
-    if (t.data.size() != values) {
+    // The spec's dimensions are validated sizes, but they are products of a
+    // config read from outside: checked, as every size product is.
+    size_t values = 0;
+    if (!CheckedRangeProduct(shape, &values) || t.data.size() != values) {
       *error = role_name + " tensor '" + t.name + "' has " + std::to_string(t.data.size()) +
                " values, its shape needs " + std::to_string(values);
       return false;
@@ -133,6 +135,37 @@ int CountLayers(const std::vector<NamedTensor>& tensors, const std::string& pref
     layers = std::max(layers, std::stoi(index) + 1);
   }
   return layers;
+}
+
+// One entry of a weights manifest's "tensors": its shape, whose product must
+// fit, and its values, which must lie inside the `total` floats of `bin`.
+// Throws nlohmann::json::exception for a missing key or a wrong type.
+bool ReadManifestTensor(const nlohmann::json& entry, std::span<const uint8_t> bin, uint64_t total,
+                        const std::string& json_name, const std::string& bin_name, NamedTensor* out,
+                        std::string* error) {
+  out->name = entry.at("name").get<std::string>();
+  for (const nlohmann::json& dim : entry.at("shape")) {
+    const int64_t d = dim.get<int64_t>();
+    if (d < 0 || d > (int64_t{1} << 31)) {
+      *error = json_name + ": tensor '" + out->name + "' has a bad dimension";
+      return false;
+    }
+    out->shape.push_back(d);
+  }
+  uint64_t values = 0;
+  if (!CheckedRangeProduct(out->shape, &values)) {
+    *error = json_name + ": tensor '" + out->name + "' has a shape whose size overflows";
+    return false;
+  }
+  const uint64_t offset = entry.at("offset_floats").get<uint64_t>();
+  if (offset > total || values > total - offset) {
+    *error = json_name + ": tensor '" + out->name + "' reaches past the end of " + bin_name;
+    return false;
+  }
+  // offset + values <= total, whose byte size fits: so do these.
+  out->data.resize(values);
+  std::memcpy(out->data.data(), bin.data() + offset * sizeof(float), values * sizeof(float));
+  return true;
 }
 
 }  // namespace
@@ -203,62 +236,59 @@ bool BuildModelFile(const NetworkConfig& network, const ObservationConfig& obser
   return true;
 }
 
-bool ReadWeightsManifest(const std::string& json_path, std::vector<NamedTensor>* out,
-                         std::string* error) {
+bool ReadWeightsManifest(std::span<const uint8_t> json, std::span<const uint8_t> bin,
+                         const std::string& json_name, const std::string& bin_name,
+                         std::vector<NamedTensor>* out, std::string* error) {
   out->clear();
-  std::vector<uint8_t> text;
-  if (!ReadFileBytes(json_path, &text, error)) return false;
-  const nlohmann::json manifest = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  const nlohmann::json manifest = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
   if (manifest.is_discarded()) {
-    *error = json_path + " is not valid JSON";
+    *error = json_name + " is not valid JSON";
     return false;
   }
-  const std::string bin_path = std::filesystem::path(json_path).replace_extension(".bin").string();
-  std::vector<uint8_t> bytes;
-  if (!ReadFileBytes(bin_path, &bytes, error)) return false;
   try {
     const std::string dtype = manifest.at("dtype").get<std::string>();
     if (dtype != "float32 little-endian" && dtype != "float32") {
-      *error = json_path + ": dtype '" + dtype + "' is not float32 little-endian";
+      *error = json_name + ": dtype '" + dtype + "' is not float32 little-endian";
       return false;
     }
+    // A count whose byte size wraps around to the file's size must not pass:
+    // the copies below trust `total` as the file's float count.
     const uint64_t total = manifest.at("total_floats").get<uint64_t>();
-    if (bytes.size() != total * sizeof(float)) {
-      *error = bin_path + " has " + std::to_string(bytes.size()) + " bytes, the manifest says " +
+    uint64_t total_bytes = 0;
+    if (!CheckedMul(total, sizeof(float), &total_bytes) || bin.size() != total_bytes) {
+      *error = bin_name + " has " + std::to_string(bin.size()) + " bytes, the manifest says " +
                std::to_string(total) + " floats";
       return false;
     }
     for (const nlohmann::json& entry : manifest.at("tensors")) {
       NamedTensor t;
-      t.name = entry.at("name").get<std::string>();
-      uint64_t values = 1;
-      for (const nlohmann::json& dim : entry.at("shape")) {
-        const int64_t d = dim.get<int64_t>();
-        if (d < 0 || d > (int64_t{1} << 31)) {
-          *error = json_path + ": tensor '" + t.name + "' has a bad dimension";
-          return false;
-        }
-        t.shape.push_back(d);
-        if (__builtin_mul_overflow(values, static_cast<uint64_t>(d), &values)) {
-          *error = json_path + ": tensor '" + t.name + "' has a shape whose size overflows";
-          return false;
-        }
-      }
-      const uint64_t offset = entry.at("offset_floats").get<uint64_t>();
-      if (offset > total || values > total - offset) {
-        *error = json_path + ": tensor '" + t.name + "' reaches past the end of " + bin_path;
+      if (!ReadManifestTensor(entry, bin, total, json_name, bin_name, &t, error)) {
+        out->clear();
         return false;
       }
-      t.data.resize(values);
-      std::memcpy(t.data.data(), bytes.data() + offset * sizeof(float), values * sizeof(float));
       out->push_back(std::move(t));
     }
   } catch (const nlohmann::json::exception& e) {
     out->clear();
-    *error = json_path + ": not a weights manifest (" + e.what() + ")";
+    *error = json_name + ": not a weights manifest (" + e.what() + ")";
     return false;
   }
   return true;
+}
+
+std::string WeightsBinPath(const std::string& json_path) {
+  return std::filesystem::path(json_path).replace_extension(".bin").string();
+}
+
+bool ReadWeightsManifest(const std::string& json_path, std::vector<NamedTensor>* out,
+                         std::string* error) {
+  out->clear();
+  std::vector<uint8_t> text;
+  if (!ReadFileBytes(json_path, &text, error)) return false;
+  const std::string bin_path = WeightsBinPath(json_path);
+  std::vector<uint8_t> bytes;
+  if (!ReadFileBytes(bin_path, &bytes, error)) return false;
+  return ReadWeightsManifest(text, bytes, json_path, bin_path, out, error);
 }
 
 bool InferNetworkConfig(const std::vector<NamedTensor>& tensors, NetworkConfig* out,

@@ -45,9 +45,21 @@ bool BuildModelFile(const NetworkConfig& network, const ObservationConfig& obser
 //   {"dtype": "float32 little-endian" (or "float32"), "total_floats": N,
 //    "tensors": [{"name", "shape", "offset_floats"}, ...]}
 // with the values, float32 little-endian, in the file beside it with the
-// extension .bin. Tensors come out in the manifest's order.
+// extension .bin. Tensors come out in the manifest's order. Fails, with
+// nothing in `out`, when total_floats is not the .bin file's size (however
+// large the count) or a tensor's shape overflows or reaches past it.
 bool ReadWeightsManifest(const std::string& json_path, std::vector<NamedTensor>* out,
                          std::string* error);
+
+// The .bin file beside the manifest `json_path`: its extension made .bin.
+std::string WeightsBinPath(const std::string& json_path);
+
+// The same from the two files' bytes, already read (the file version reads
+// them and calls this; the fuzzer calls it directly); `json_name` and
+// `bin_name` name them in messages.
+bool ReadWeightsManifest(std::span<const uint8_t> json, std::span<const uint8_t> bin,
+                         const std::string& json_name, const std::string& bin_name,
+                         std::vector<NamedTensor>* out, std::string* error);
 
 // The sizes a PolicyNet or QNet state_dict implies: input_dim, embedding_dim,
 // heads, feed_forward_dim and the encoder and decoder layer counts come from
@@ -57,7 +69,7 @@ bool ReadWeightsManifest(const std::string& json_path, std::vector<NamedTensor>*
 bool InferNetworkConfig(const std::vector<NamedTensor>& tensors, NetworkConfig* out,
                         std::string* error);
 
-// The published initialisation of a `role` network (reference-setting.md,
+// The published initialisation of a `role` network (../shared/docs/reference-setting.md,
 // "Network"): attention parameters (multiHeadAttention.*, pointer.*) uniform in
 // [-1/sqrt(n), 1/sqrt(n)] with n their last dimension; nn.Linear weights [out,
 // in] and biases uniform in [-1/sqrt(in), 1/sqrt(in)] (PyTorch's default,

@@ -14,6 +14,7 @@
 #include <unordered_set>
 #include <utility>
 
+#include "ariadne/checked_size.h"
 #include "model_io/model_writer.h"
 
 namespace ariadne::model_io {
@@ -817,8 +818,7 @@ bool ReadTensor(const Unpickler& unpickler, const Tensor& t, const std::string& 
                 where + "storage '" + storage.key + "' (" + entry_name + ") is not in the archive");
   }
   uint64_t storage_bytes = 0;
-  if (__builtin_mul_overflow(static_cast<uint64_t>(storage.numel), type->element_size,
-                             &storage_bytes) ||
+  if (!CheckedMul(storage.numel, type->element_size, &storage_bytes) ||
       entry->size != storage_bytes) {
     return Fail(error, where + "storage '" + storage.key + "' has " + std::to_string(entry->size) +
                            " bytes, not " + std::to_string(storage.numel) + " elements of " +
@@ -827,19 +827,17 @@ bool ReadTensor(const Unpickler& unpickler, const Tensor& t, const std::string& 
 
   // Dimensions of size 1 take no stride; the others must stay inside the storage.
   std::vector<int64_t> stride = t.stride;
-  int64_t numel = 1;
-  int64_t last = t.offset;
-  bool overflow = false;
   for (size_t d = 0; d < t.size.size(); ++d) {
-    overflow |= __builtin_mul_overflow(numel, t.size[d], &numel);
     if (t.size[d] == 1) stride[d] = 0;
   }
-  for (size_t d = 0; numel > 0 && d < t.size.size(); ++d) {
+  int64_t numel = 1;
+  int64_t last = t.offset;
+  bool fits = CheckedRangeProduct(t.size, &numel);
+  for (size_t d = 0; fits && numel > 0 && d < t.size.size(); ++d) {
     int64_t reach = 0;
-    overflow |= __builtin_mul_overflow(t.size[d] - 1, stride[d], &reach);
-    overflow |= __builtin_add_overflow(last, reach, &last);
+    fits = CheckedMul(t.size[d] - 1, stride[d], &reach) && CheckedAdd(last, reach, &last);
   }
-  if (overflow || numel > storage.numel || (numel > 0 && last >= storage.numel)) {
+  if (!fits || numel > storage.numel || (numel > 0 && last >= storage.numel)) {
     return Fail(error, where + "size " + Dims(t.size) + ", stride " + Dims(t.stride) +
                            " and offset " + std::to_string(t.offset) + " exceed storage '" +
                            storage.key + "' of " + std::to_string(storage.numel) + " elements");

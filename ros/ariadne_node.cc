@@ -55,6 +55,14 @@ class Node {
     private_.param<std::string>("map_frame", map_frame_, "map");
     private_.param<std::string>("robot_frame", robot_frame_, "base_link");
     private_.param<std::string>("odom_topic", odom_topic_, "");
+    // Written so that a NaN parameter fails too: every comparison with it is false.
+    if (!(tolerance_ > 0.0 && tolerance_ <= 1e3) ||
+        !(replan_period_ >= 0.0 && replan_period_ <= 3600.0)) {
+      ROS_FATAL(
+          "ariadne_node: waypoint_tolerance must be in (0, 1000] m and replan_period in "
+          "[0, 3600] s");
+      return false;
+    }
 
     if (const std::string error = core_.Init(config_); !error.empty()) {
       ROS_FATAL("ariadne_node: %s", error.c_str());

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ariadne/cell_values.h"
+#include "ariadne/checked_size.h"
 
 namespace ariadne::ros {
 namespace {
@@ -58,8 +59,10 @@ Status MapAdapter::Update(const OccupancyGridView& grid, Window* changed) {
   *changed = Window::Empty();
   ARIADNE_ENSURE(grid.data != nullptr && grid.width > 0 && grid.height > 0, kInvalidArgument,
                  "map is empty");
+  // 2^20 x 2^20 cells wrap around a 32-bit size_t: the product is checked.
+  size_t cells = 0;
   ARIADNE_ENSURE(grid.width <= 1 << 20 && grid.height <= 1 << 20 &&
-                     grid.size == size_t(grid.width) * size_t(grid.height),
+                     CheckedMul(grid.width, grid.height, &cells) && grid.size == cells,
                  kInvalidArgument, "map data size differs from width x height");
   ARIADNE_ENSURE(std::isfinite(grid.resolution) && grid.resolution > 0.0, kInvalidArgument,
                  "map resolution must be a positive number");

@@ -19,6 +19,7 @@ target_sources(ariadne_runtime PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/ariadne/ariadne.h
   include/ariadne/attention_network.h
   include/ariadne/cell_values.h
+  include/ariadne/checked_size.h
   include/ariadne/graph_planner.h
   include/ariadne/geometry.h
   include/ariadne/grid_view.h

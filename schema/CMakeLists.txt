@@ -35,5 +35,10 @@ target_include_directories(ariadne_schema INTERFACE $<BUILD_INTERFACE:${PROJECT_
 # target comes from find_dependency(FlatBuffers) in ariadneConfig.cmake.
 target_include_directories(ariadne_schema SYSTEM INTERFACE
   $<TARGET_PROPERTY:flatbuffers::flatbuffers,INTERFACE_INCLUDE_DIRECTORIES>)
+# The verifier then records how far into the buffer the file reaches, so that
+# Model::Load() can refuse bytes after its end. It changes the inline
+# Verifier's code, so every target that includes the schema must agree on it
+# (one definition rule): it is set here, for all of them and the installed package.
+target_compile_definitions(ariadne_schema INTERFACE FLATBUFFERS_TRACK_VERIFIER_BUFFER_SIZE)
 set_target_properties(ariadne_schema PROPERTIES EXPORT_NAME schema)
 install(TARGETS ariadne_schema EXPORT ariadneTargets FILE_SET HEADERS COMPONENT runtime)

@@ -16,6 +16,7 @@ set(ARIADNE_RUNTIME_TEST_SOURCES
   runtime/attention_network_test.cc
   runtime/baseline_arena_test.cc
   runtime/budgets_test.cc
+  runtime/checked_size_test.cc
   runtime/dense_kernels_test.cc
   runtime/graph_search_test.cc
   runtime/grid_view_test.cc

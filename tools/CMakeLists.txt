@@ -4,6 +4,7 @@ find_package(CLI11 CONFIG REQUIRED)
 
 add_library(ariadne_tools_common
   common/cli.cc
+  common/output_paths.cc
   common/render.cc
   common/trace_json.cc
 )

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "tools/common/cli.h"
+#include "tools/common/output_paths.h"
 #include "tools/common/tool_main.h"
 #include "trainer/training_run.h"
 
@@ -59,6 +60,24 @@ std::string SharedMaps(const char* set) {
   return std::filesystem::is_directory(folder) ? folder.string() : std::string();
 }
 
+// Every output can be written, no two are one file and none is an input,
+// before any work. A resumed run goes on writing its checkpoint and its log:
+// the checkpoint output may be the --resume input.
+void CheckPaths(const ariadne::trainer::TrainOptions& given) {
+  using ariadne::tools::CommandOutput;
+  const ariadne::trainer::TrainOptions o = ariadne::trainer::WithDefaultPaths(given);
+  std::error_code ec;
+  const bool resumes_in_place = !o.resume.empty() && std::filesystem::exists(o.checkpoint, ec) &&
+                                std::filesystem::equivalent(o.resume, o.checkpoint, ec);
+  ariadne::tools::CheckOutputPaths(
+      {{"--init", o.init_model}, {"--resume", resumes_in_place ? std::string() : o.resume}},
+      {{"--out", o.out_model},
+       {"--out (best model)", ariadne::trainer::BestModelPath(o.out_model)},
+       {"--checkpoint", o.checkpoint},
+       {"--log", o.log_csv},
+       {"--curve", o.curve_png}});
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,7 +102,7 @@ int main(int argc, char** argv) {
     CLI::Option* out = app.add_option("--out", options.out_model)->check(tools::NonEmpty());
     app.add_option("--resume", options.resume)->check(CLI::ExistingFile);
     app.add_option("--init", options.init_model)->check(CLI::ExistingFile);
-    app.add_option("--hours", options.hours)->check(CLI::Range(0.0, 10000.0));
+    tools::AddDoubleOption(app, "--hours", &options.hours, 0.0, 10000.0);
     tools::AddIntOption(app, "--max-episodes", &options.max_episodes, 0, 100000000);
     tools::AddSeedOption(app, "--seed", &options.seed);
     tools::AddIntOption(app, "--threads", &options.threads, 1, 64);
@@ -111,6 +130,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (out->count() == 0) throw tools::UsageError("--out is required");
+    CheckPaths(options);
     const trainer::TrainOutcome outcome = trainer::RunTraining(options, &error);
     if (outcome != trainer::TrainOutcome::kOk) {
       std::fprintf(stderr, "ariadne-train: error: %s\n", error.c_str());

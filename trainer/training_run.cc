@@ -360,7 +360,7 @@ bool Trainer::Evaluate(std::string* error) {
   // unfinished episode counts with its whole length) is kept beside OUT.
   if (length < progress_.best_eval_length) {
     progress_.best_eval_length = length;
-    if (!WriteModel(WithExtension(options_.out_model, ".best.ariadne"), error)) return false;
+    if (!WriteModel(BestModelPath(options_.out_model), error)) return false;
   }
   return true;
 }
@@ -612,12 +612,21 @@ TrainOutcome Trainer::Run(std::string* error) {
 
 }  // namespace
 
-TrainOutcome RunTraining(const TrainOptions& options, std::string* error) {
-  KeepFreedMemory();
+TrainOptions WithDefaultPaths(const TrainOptions& options) {
   TrainOptions resolved = options;
   if (resolved.checkpoint.empty()) resolved.checkpoint = resolved.out_model + ".ckpt";
   if (resolved.log_csv.empty()) resolved.log_csv = WithExtension(resolved.out_model, ".csv");
   if (resolved.curve_png.empty()) resolved.curve_png = WithExtension(resolved.out_model, ".png");
+  return resolved;
+}
+
+std::string BestModelPath(const std::string& out_model) {
+  return WithExtension(out_model, ".best.ariadne");
+}
+
+TrainOutcome RunTraining(const TrainOptions& options, std::string* error) {
+  KeepFreedMemory();
+  const TrainOptions resolved = WithDefaultPaths(options);
   if (resolved.threads < 1) {
     *error = "threads must be at least 1";
     return TrainOutcome::kBadInput;

@@ -37,6 +37,12 @@ struct TrainOptions {
 
 enum class TrainOutcome { kOk = 0, kFailed = 1, kBadInput = 2 };
 
+// `options` with the empty output paths set to their defaults (checkpoint,
+// log, curve beside out_model).
+TrainOptions WithDefaultPaths(const TrainOptions& options);
+// The model of the best dev evaluation, written beside out_model.
+std::string BestModelPath(const std::string& out_model);
+
 // Runs the training; a message in `error` for anything but kOk.
 TrainOutcome RunTraining(const TrainOptions& options, std::string* error);
 

@@ -8,17 +8,37 @@
 
 #include "arena.h"
 #include "ariadne/cell_values.h"
+#include "ariadne/checked_size.h"
 #include "ariadne/grid_view.h"
 #include "ariadne/model.h"
 #include "ariadne/planner.h"
 #include "ariadne/status.h"
 
+namespace ariadne::internal {
+
+// What a live handle holds: destroyed by ariadne_planner_destroy().
+struct PlannerCore {
+  Model model;
+  Planner planner;
+};
+
+// Written at create and at destroy, checked by every call: a destroyed
+// handle keeps kDeadHandle in memory that is still the caller's arena.
+inline constexpr uint64_t kLiveHandle = 0x41524944'4e45'4c56ull;  // "ARIDNELV"
+inline constexpr uint64_t kDeadHandle = 0x41524944'4e45'4444ull;  // "ARIDNEDD"
+
+}  // namespace ariadne::internal
+
 // The handle, at the caller's arena's first 64-byte aligned byte; the
-// Planner's own arena follows it (the picture in ariadne.h).
+// Planner's own arena follows it (the picture in ariadne.h). Trivially
+// destructible, so that its `magic` outlives the core it guards: destroy ends
+// only the core's lifetime, and later calls read a live object.
 struct ariadne_planner {
-  ariadne::Model model;
-  ariadne::Planner planner;
+  uint64_t magic = ariadne::internal::kLiveHandle;
   const char* last_error = "ok";
+  ariadne::internal::PlannerCore* core = nullptr;
+  alignas(ariadne::internal::PlannerCore) std::byte
+      core_storage[sizeof(ariadne::internal::PlannerCore)];
 };
 
 namespace ariadne {
@@ -40,8 +60,21 @@ static_assert(ARIADNE_EXPLORING == int(ExplorationState::kExploring) &&
                   int(ExplorationState::kDoneNoReachableFrontier) &&
               ARIADNE_STUCK == int(ExplorationState::kStuck));
 static_assert(alignof(ariadne_planner) <= internal::kArenaAlign);
+static_assert(std::is_trivially_destructible_v<ariadne_planner>);
 
 constexpr const char* kNullPlanner = "planner is null";
+constexpr const char* kDestroyedPlanner = "planner was destroyed";
+constexpr const char* kNotPlanner = "planner is not a handle from ariadne_planner_create()";
+
+// Whether `planner` may be used: not null, and live rather than destroyed
+// (ariadne.h states how far a destroyed handle can be told).
+Status CheckHandle(const ariadne_planner* planner) {
+  ARIADNE_ENSURE(planner != nullptr, kInvalidArgument, kNullPlanner);
+  ARIADNE_ENSURE(planner->magic != internal::kDeadHandle, kFailedPrecondition, kDestroyedPlanner);
+  ARIADNE_ENSURE(planner->magic == internal::kLiveHandle && planner->core != nullptr,
+                 kInvalidArgument, kNotPlanner);
+  return Status::Ok();
+}
 constexpr const char* kArenaTooSmall = "arena smaller than ariadne_planner_arena_size()";
 
 ariadne_status Code(const Status& status) { return static_cast<ariadne_status>(status.code()); }
@@ -78,6 +111,18 @@ Status ToGridView(const ariadne_grid* grid, GridView* out) {
   std::memcpy(&encoding, &grid->encoding, sizeof encoding);
   ARIADNE_ENSURE(encoding == ARIADNE_CELLS_PUBLISHED || encoding == ARIADNE_CELLS_ROS_OCCUPANCY,
                  kInvalidArgument, "grid cell encoding is not a known encoding");
+  ARIADNE_ENSURE(grid->width >= 1 && grid->height >= 1, kInvalidArgument,
+                 "grid width and height must be >= 1");
+  ARIADNE_ENSURE(grid->stride >= grid->width, kInvalidArgument, "grid stride is below its width");
+  // The last row needs only `width` bytes; the sizes are the caller's, so the
+  // arithmetic must not wrap into a small length.
+  size_t rows = 0;
+  size_t reach = 0;
+  ARIADNE_ENSURE(CheckedMul(grid->height - 1, grid->stride, &rows) &&
+                     CheckedAdd(rows, grid->width, &reach) && reach <= grid->cells_bytes,
+                 kInvalidArgument,
+                 "grid cells_bytes is below (height - 1) * stride + width: the rows reach past "
+                 "the cells");
   *out = {grid->cells,
           grid->width,
           grid->height,
@@ -104,12 +149,20 @@ size_t ArenaBytes(const Model& model, const PlannerConfig& config) {
 // of the arena, which starts HandleBytes() after the handle.
 Status Init(const void* model_bytes, size_t model_size, const PlannerConfig& config,
             size_t arena_bytes, size_t padding, ariadne_planner* handle) {
-  ARIADNE_RETURN_IF_ERROR(LoadModel(model_bytes, model_size, &handle->model));
-  const size_t need = ArenaBytes(handle->model, config);
+  internal::PlannerCore& core = *handle->core;
+  ARIADNE_RETURN_IF_ERROR(LoadModel(model_bytes, model_size, &core.model));
+  const size_t need = ArenaBytes(core.model, config);
   ARIADNE_ENSURE(need > 0, kInvalidArgument, "model or planner config is invalid");
   ARIADNE_ENSURE(arena_bytes >= need, kCapacityExceeded, kArenaTooSmall);
   std::byte* rest = reinterpret_cast<std::byte*>(handle) + HandleBytes();
-  return handle->planner.Init(handle->model, config, {rest, arena_bytes - padding - HandleBytes()});
+  return core.planner.Init(core.model, config, {rest, arena_bytes - padding - HandleBytes()});
+}
+
+// Ends the core's lifetime and marks the handle, which stays readable.
+void Kill(ariadne_planner* handle) {
+  handle->core->~PlannerCore();
+  handle->core = nullptr;
+  handle->magic = internal::kDeadHandle;
 }
 
 Status ArenaSize(const void* model_bytes, size_t model_size, const ariadne_config* config,
@@ -138,9 +191,10 @@ Status Create(const void* model_bytes, size_t model_size, const ariadne_config* 
   const auto base = reinterpret_cast<uintptr_t>(arena);
   const size_t padding = internal::AlignUp(base) - base;
   auto* handle = new (static_cast<std::byte*>(arena) + padding) ariadne_planner();
+  handle->core = new (handle->core_storage) internal::PlannerCore();
   const Status status = Init(model_bytes, model_size, planner_config, arena_bytes, padding, handle);
   if (!status.ok()) {
-    handle->~ariadne_planner();
+    Kill(handle);
     return status;
   }
   *out = handle;
@@ -184,46 +238,50 @@ ariadne_status ariadne_planner_create(const void* model_bytes, size_t model_size
                          error);
 }
 
-void ariadne_planner_destroy(ariadne_planner* planner) {
-  if (planner != nullptr) planner->~ariadne_planner();
+ariadne_status ariadne_planner_destroy(ariadne_planner* planner) {
+  if (planner == nullptr) return ARIADNE_OK;
+  if (const ariadne::Status s = ariadne::CheckHandle(planner); !s.ok()) return ariadne::Code(s);
+  ariadne::Kill(planner);
+  return ARIADNE_OK;
 }
 
 ariadne_status ariadne_planner_map_size(const ariadne_planner* planner, int* width, int* height) {
-  if (planner == nullptr || width == nullptr || height == nullptr) return ARIADNE_INVALID_ARGUMENT;
-  *width = planner->model.observation_config().map_width;
-  *height = planner->model.observation_config().map_height;
+  if (const ariadne::Status s = ariadne::CheckHandle(planner); !s.ok()) return ariadne::Code(s);
+  if (width == nullptr || height == nullptr) return ARIADNE_INVALID_ARGUMENT;
+  *width = planner->core->model.observation_config().map_width;
+  *height = planner->core->model.observation_config().map_height;
   return ARIADNE_OK;
 }
 
 ariadne_status ariadne_planner_reset(ariadne_planner* planner, const ariadne_grid* grid,
                                      ariadne_point start) {
   using namespace ariadne;
-  if (planner == nullptr) return ARIADNE_INVALID_ARGUMENT;
+  if (const Status s = CheckHandle(planner); !s.ok()) return Code(s);
   GridView view;
   Status status = ToGridView(grid, &view);
-  if (status.ok()) status = planner->planner.Reset(view, {start.x, start.y});
+  if (status.ok()) status = planner->core->planner.Reset(view, {start.x, start.y});
   return Record(planner, status);
 }
 
 ariadne_status ariadne_planner_update(ariadne_planner* planner, const ariadne_grid* grid,
                                       ariadne_point robot, ariadne_window changed) {
   using namespace ariadne;
-  if (planner == nullptr) return ARIADNE_INVALID_ARGUMENT;
+  if (const Status s = CheckHandle(planner); !s.ok()) return Code(s);
   GridView view;
   Status status = ToGridView(grid, &view);
   if (status.ok()) {
-    status = planner->planner.Update(view, {robot.x, robot.y},
-                                     {changed.x0, changed.y0, changed.x1, changed.y1});
+    status = planner->core->planner.Update(view, {robot.x, robot.y},
+                                           {changed.x0, changed.y0, changed.x1, changed.y1});
   }
   return Record(planner, status);
 }
 
 ariadne_status ariadne_planner_plan(ariadne_planner* planner, ariadne_plan* out) {
   using namespace ariadne;
-  if (planner == nullptr) return ARIADNE_INVALID_ARGUMENT;
+  if (const Status s = CheckHandle(planner); !s.ok()) return Code(s);
   if (out == nullptr) return Record(planner, Status(StatusCode::kInvalidArgument, "out is null"));
   PlanResult result;
-  const Status status = planner->planner.Plan(&result);
+  const Status status = planner->core->planner.Plan(&result);
   *out = {.target = {result.target.x, result.target.y},
           .node = result.node,
           .action = result.action,
@@ -236,7 +294,8 @@ ariadne_status ariadne_planner_plan(ariadne_planner* planner, ariadne_plan* out)
 }
 
 const char* ariadne_planner_last_error(const ariadne_planner* planner) {
-  return planner != nullptr ? planner->last_error : ariadne::kNullPlanner;
+  if (const ariadne::Status s = ariadne::CheckHandle(planner); !s.ok()) return s.message();
+  return planner->last_error;
 }
 
 }  // extern "C"

@@ -10,8 +10,27 @@
 #include "ariadne/schema/model_generated.h"
 #include "schema/config_fields.h"
 
+// Load() refuses trailing bytes by the extent the verifier tracks.
+#ifndef FLATBUFFERS_TRACK_VERIFIER_BUFFER_SIZE
+#error "build with FLATBUFFERS_TRACK_VERIFIER_BUFFER_SIZE (ariadne::schema sets it)"
+#endif
+
 namespace ariadne {
 namespace {
+
+constexpr size_t kLargestAlignment = 16;  // schema/model.fbs: Tensor.data's force_align.
+
+bool TrailingBytesArePadding(std::span<const uint8_t> bytes, size_t extent) {
+  if (extent > bytes.size()) return false;
+  if (extent == bytes.size()) return true;
+  if (bytes.size() - extent >= kLargestAlignment || bytes.size() % kLargestAlignment != 0) {
+    return false;
+  }
+  for (size_t i = extent; i < bytes.size(); ++i) {
+    if (bytes[i] != 0) return false;
+  }
+  return true;
+}
 
 // Weights are read in place as float, so the file's little-endian values must be native.
 static_assert(std::endian::native == std::endian::little,
@@ -277,6 +296,14 @@ Status Model::Load(std::span<const uint8_t> bytes) {
   flatbuffers::Verifier verifier(bytes.data(), bytes.size());
   ARIADNE_ENSURE(schema::VerifyModelBuffer(verifier), kDataLoss,
                  "model file is not a valid ariadne model (flatbuffers verification failed)");
+  // The verifier records the furthest byte a table, vector or string reaches
+  // (rounded up to 4; schema/CMakeLists.txt turns the tracking on). Past it a
+  // writer may leave only the zero padding that ends the buffer on its
+  // largest alignment (16, the tensor data's): anything else is bytes no
+  // field accounts for, a file appended to or two files joined, which must
+  // not pass as one model.
+  ARIADNE_ENSURE(TrailingBytesArePadding(bytes, verifier.GetComputedSize()), kDataLoss,
+                 "model file has trailing bytes after the end of its flatbuffer");
   const schema::Model* model = schema::GetModel(bytes.data());
   ARIADNE_ENSURE(model->schema_version() <= kModelSchemaVersion, kInvalidArgument,
                  "model schema_version is newer than this runtime supports");

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "ariadne/checked_size.h"
 #include "ariadne/line_of_sight.h"
 
 namespace ariadne::sim {
@@ -20,8 +21,9 @@ Status Episode::Reset(const GroundTruth& truth, const EpisodeConfig& config) {
   ARIADNE_ENSURE(truth.width == config.observation.map_width &&
                      truth.height == config.observation.map_height,
                  kInvalidArgument, "map size differs from the configured map size");
-  ARIADNE_ENSURE(truth.cells.size() == size_t(truth.width) * truth.height, kInvalidArgument,
-                 "ground truth cell count differs from width x height");
+  size_t cells = 0;
+  ARIADNE_ENSURE(CheckedMul(truth.width, truth.height, &cells) && truth.cells.size() == cells,
+                 kInvalidArgument, "ground truth cell count differs from width x height");
   ARIADNE_ENSURE(truth.start.x >= 0 && truth.start.x < truth.width && truth.start.y >= 0 &&
                      truth.start.y < truth.height,
                  kOutOfRange, "start position is outside the map");

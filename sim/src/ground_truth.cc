@@ -5,6 +5,8 @@
 #include <utility>
 #include <vector>
 
+#include "ariadne/checked_size.h"
+
 namespace ariadne::sim {
 namespace {
 
@@ -21,8 +23,8 @@ bool MakeGroundTruth(int width, int height, std::vector<uint8_t> cells, Point st
     return Fail(error, name + ": map size " + std::to_string(width) + "x" + std::to_string(height) +
                            " is not positive");
   }
-  const size_t expected = size_t(width) * size_t(height);
-  if (cells.size() != expected) {
+  size_t expected = 0;
+  if (!CheckedMul(width, height, &expected) || cells.size() != expected) {
     return Fail(error, name + ": " + std::to_string(cells.size()) + " cells for a " +
                            std::to_string(width) + "x" + std::to_string(height) + " map");
   }

@@ -1,4 +1,4 @@
-// The DungeonMaps PNG encoding (reference-setting.md, "Maps"). The published
+// The DungeonMaps PNG encoding (../shared/docs/reference-setting.md, "Maps"). The published
 // loader is skimage's io.imread(path, as_gray=True) * 255, truncated to int:
 // RGBA is first composited over white (rgba2rgb), then luma = 0.2125 R +
 // 0.7154 G + 0.0721 B. On the colours of the real maps that gives 194.93
@@ -22,6 +22,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "ariadne/cell_values.h"
+#include "ariadne/checked_size.h"
 #include "ariadne/geometry.h"
 #include "ariadne/sim/ground_truth.h"
 
@@ -118,8 +119,9 @@ bool CheckPngHeader(const std::string& path, const std::vector<uint8_t>& bytes,
     }
     return true;
   }
+  uint64_t pixels = 0;
   if (width == 0 || height == 0 || width > kMaxMapSide || height > kMaxMapSide ||
-      uint64_t{width} * height > kMaxMapPixels) {
+      !CheckedMul(width, height, &pixels) || pixels > kMaxMapPixels) {
     return Fail(error, path + ": image is " + size + ", beyond the largest map (sides up to " +
                            std::to_string(kMaxMapSide) + ", " + std::to_string(kMaxMapPixels) +
                            " pixels)");
@@ -208,8 +210,9 @@ bool DecodeDungeonMap(const std::vector<uint8_t>& bytes, const std::string& path
 }
 
 bool SaveDungeonMap(const GroundTruth& truth, const std::string& path, std::string* error) {
-  if (truth.width <= 0 || truth.height <= 0 ||
-      truth.cells.size() != size_t(truth.width) * size_t(truth.height)) {
+  size_t cells = 0;
+  if (truth.width <= 0 || truth.height <= 0 || !CheckedMul(truth.width, truth.height, &cells) ||
+      truth.cells.size() != cells) {
     return Fail(error, path + ": ground truth '" + truth.name + "' has inconsistent sizes");
   }
   // The loader only finds the same start if the whole square is drawn, and

@@ -77,6 +77,7 @@ static Map MakeMap(int width, int height) {
   map.grid.stride = width;
   map.grid.encoding = ARIADNE_CELLS_PUBLISHED;
   map.grid.occupied_threshold = 65;
+  map.grid.cells_bytes = (size_t)width * height;
   return map;
 }
 
@@ -216,7 +217,29 @@ static void TestNullPlanner(const Map* map) {
   CHECK_STATUS(ariadne_planner_plan(NULL, &plan), ARIADNE_INVALID_ARGUMENT);
   CHECK_STATUS(ariadne_planner_map_size(NULL, &width, &height), ARIADNE_INVALID_ARGUMENT);
   CHECK(strcmp(ariadne_planner_last_error(NULL), "planner is null") == 0);
-  ariadne_planner_destroy(NULL);
+  CHECK_STATUS(ariadne_planner_destroy(NULL), ARIADNE_OK);
+}
+
+/* A grid whose rows reach past cells_bytes is refused before a cell is read. */
+static void TestGridBytes(ariadne_planner* planner, const Map* map) {
+  ariadne_grid grid = map->grid;
+  grid.cells_bytes = 0;
+  CHECK_STATUS(ariadne_planner_reset(planner, &grid, kStart), ARIADNE_INVALID_ARGUMENT);
+  CHECK(strstr(ariadne_planner_last_error(planner), "cells_bytes") != NULL);
+  /* The last row needs only `width` bytes: one fewer reaches past the end. */
+  grid.cells_bytes = map->grid.cells_bytes - 1;
+  CHECK_STATUS(ariadne_planner_reset(planner, &grid, kStart), ARIADNE_INVALID_ARGUMENT);
+  /* A stride past the buffer: the same bytes, read as longer rows. */
+  grid = map->grid;
+  grid.stride = grid.width + 1;
+  CHECK_STATUS(ariadne_planner_reset(planner, &grid, kStart), ARIADNE_INVALID_ARGUMENT);
+  CHECK(strstr(ariadne_planner_last_error(planner), "cells_bytes") != NULL);
+  grid.stride = 0x7fffffff;
+  CHECK_STATUS(ariadne_planner_reset(planner, &grid, kStart), ARIADNE_INVALID_ARGUMENT);
+  /* Exactly enough is enough. */
+  grid = map->grid;
+  grid.cells_bytes = (size_t)(grid.height - 1) * grid.stride + grid.width;
+  CHECK_STATUS(ariadne_planner_reset(planner, &grid, kStart), ARIADNE_OK);
 }
 
 /* Reset's checks of the grid and the start; none may start an episode. */
@@ -333,6 +356,36 @@ static ariadne_planner* Create(const Buffer* model, const ariadne_config* config
       ARIADNE_OK);
   if (planner == NULL) fprintf(stderr, "create: %s\n", error != NULL ? error : "(no message)");
   return planner;
+}
+
+/* Every call on a destroyed planner, whose arena is still held, is refused
+ * and says why; a new planner in the same arena is live again. */
+static void TestDestroyedPlanner(const Buffer* model, size_t need, const Map* map) {
+  const ariadne_config config = ariadne_default_config();
+  const ariadne_window all = {0, 0, 639, 479};
+  void* arena = malloc(need);
+  ariadne_planner* planner = Create(model, &config, arena, need);
+  ariadne_plan plan;
+  int width = 0;
+  int height = 0;
+
+  if (planner != NULL) {
+    CHECK_STATUS(ariadne_planner_reset(planner, &map->grid, kStart), ARIADNE_OK);
+    CHECK_STATUS(ariadne_planner_destroy(planner), ARIADNE_OK);
+    CHECK_STATUS(ariadne_planner_destroy(planner), ARIADNE_FAILED_PRECONDITION);
+    CHECK_STATUS(ariadne_planner_reset(planner, &map->grid, kStart), ARIADNE_FAILED_PRECONDITION);
+    CHECK_STATUS(ariadne_planner_update(planner, &map->grid, kStart, all),
+                 ARIADNE_FAILED_PRECONDITION);
+    CHECK_STATUS(ariadne_planner_plan(planner, &plan), ARIADNE_FAILED_PRECONDITION);
+    CHECK_STATUS(ariadne_planner_map_size(planner, &width, &height), ARIADNE_FAILED_PRECONDITION);
+    CHECK(strcmp(ariadne_planner_last_error(planner), "planner was destroyed") == 0);
+  }
+  planner = Create(model, &config, arena, need);
+  if (planner != NULL) {
+    CHECK_STATUS(ariadne_planner_reset(planner, &map->grid, kStart), ARIADNE_OK);
+    CHECK_STATUS(ariadne_planner_destroy(planner), ARIADNE_OK);
+  }
+  free(arena);
 }
 
 /* The same plan from an arena at an odd address, and from the ROS encoding of
@@ -464,8 +517,10 @@ int main(int argc, char** argv) {
   map = MakeMap(width, height);
   TestNullPlanner(&map);
   TestResetErrors(planner, &map);
+  TestGridBytes(planner, &map);
   TestCycle(planner, &map, &first);
-  ariadne_planner_destroy(planner);
+  CHECK_STATUS(ariadne_planner_destroy(planner), ARIADNE_OK);
+  TestDestroyedPlanner(&model, need, &map);
   TestArenasAndEncodings(&model, need, &map, &first);
   TestDoneOnAKnownMap(&model, need, &map);
 

@@ -291,5 +291,47 @@ TEST(ModelWriterTest, ManifestReaderRefusesFoldersAndOverflowingShapes) {
   EXPECT_TRUE(tensors.empty());
 }
 
+// total_floats = 2^62 + 2: times 4 it wraps to the .bin's 8 bytes, so an
+// unchecked size check passes and the copy of the tensor at offset 2^62
+// reads far outside the file.
+TEST(ModelWriterTest, ManifestReaderRefusesATotalWhoseByteSizeWraps) {
+  const std::string manifest =
+      R"({"dtype": "float32", "total_floats": 4611686018427387906, "tensors": [)"
+      R"({"name": "w", "shape": [2], "offset_floats": 4611686018427387904}]})";
+  const std::vector<uint8_t> json(manifest.begin(), manifest.end());
+  const std::vector<uint8_t> bin(8, 0);
+  std::vector<NamedTensor> tensors;
+  std::string error;
+  EXPECT_FALSE(ReadWeightsManifest(json, bin, "w.json", "w.bin", &tensors, &error));
+  EXPECT_EQ(error, "w.bin has 8 bytes, the manifest says 4611686018427387906 floats");
+  EXPECT_TRUE(tensors.empty());
+
+  // The file version reads the same bytes and says the same.
+  const std::string path = TempPath("wrap.json");
+  std::ofstream(path) << manifest;
+  std::ofstream(TempPath("wrap.bin"), std::ios::binary).write("\0\0\0\0\0\0\0\0", 8);
+  EXPECT_FALSE(ReadWeightsManifest(path, &tensors, &error));
+  EXPECT_EQ(error,
+            TempPath("wrap.bin") + " has 8 bytes, the manifest says 4611686018427387906 floats");
+}
+
+// The in-memory reader takes what the file reader does.
+TEST(ModelWriterTest, ManifestReaderReadsBytesInMemory) {
+  const std::string manifest =
+      R"({"dtype": "float32 little-endian", "total_floats": 3, "tensors": [)"
+      R"({"name": "a", "shape": [2], "offset_floats": 0},)"
+      R"( {"name": "b", "shape": [], "offset_floats": 2}]})";
+  const std::vector<uint8_t> json(manifest.begin(), manifest.end());
+  const float values[3] = {1.5f, -2.0f, 4.0f};
+  const auto* raw = reinterpret_cast<const uint8_t*>(values);
+  const std::vector<uint8_t> bin(raw, raw + sizeof values);
+  std::vector<NamedTensor> tensors;
+  std::string error;
+  ASSERT_TRUE(ReadWeightsManifest(json, bin, "m.json", "m.bin", &tensors, &error)) << error;
+  ASSERT_EQ(tensors.size(), 2u);
+  EXPECT_EQ(tensors[0].data, (std::vector<float>{1.5f, -2.0f}));
+  EXPECT_EQ(tensors[1].data, (std::vector<float>{4.0f}));
+}
+
 }  // namespace
 }  // namespace ariadne::model_io

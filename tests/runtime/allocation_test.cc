@@ -189,8 +189,8 @@ TEST(AllocationTest, CApiAllocatesNothingFromArenaSizeToDestroy) {
   std::vector<uint8_t> bytes;
   ASSERT_NO_FATAL_FAILURE(BuildInitModel(&bytes));
   std::vector<uint8_t> belief(truth.cells.size(), kCellUnknown);
-  const ariadne_grid grid{belief.data(), truth.width, truth.height, truth.width,
-                          ARIADNE_CELLS_PUBLISHED, 65};
+  const ariadne_grid grid{belief.data(),           truth.width, truth.height, truth.width,
+                          ARIADNE_CELLS_PUBLISHED, 65,          belief.size()};
   // Bigger than needed: its size is only known once counting has begun.
   std::vector<std::byte> arena(16 << 20);
   const ariadne_config config = ariadne_default_config();
@@ -219,7 +219,7 @@ TEST(AllocationTest, CApiAllocatesNothingFromArenaSizeToDestroy) {
                                      {changed.x0, changed.y0, changed.x1, changed.y1}),
               ARIADNE_OK);
   }
-  ariadne_planner_destroy(planner);
+  ASSERT_EQ(ariadne_planner_destroy(planner), ARIADNE_OK);
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_TRUE(done);
   EXPECT_GT(steps, 10);

@@ -251,6 +251,19 @@ TEST(ModelTest, RejectsTruncatedFiles) {
   }
 }
 
+TEST(ModelTest, RejectsTrailingBytesAndLoadsThePlainFile) {
+  const std::vector<uint8_t> bytes = BuildModel(SmallConfig());
+  Model model;
+  EXPECT_TRUE(model.Load(bytes).ok());
+  // One byte, a word, and a second model file joined to the first.
+  for (const size_t extra : {size_t{1}, size_t{4}, bytes.size()}) {
+    SCOPED_TRACE(extra);
+    std::vector<uint8_t> longer = bytes;
+    longer.insert(longer.end(), bytes.begin(), bytes.begin() + extra);
+    ExpectRejected(longer, "model file has trailing bytes after the end of its flatbuffer");
+  }
+}
+
 TEST(ModelTest, RejectsAFlippedWeightByteByChecksum) {
   std::vector<uint8_t> bytes = BuildModel(SmallConfig());
   // The lowest mantissa byte of a float: the value stays finite.

@@ -40,6 +40,7 @@ struct TestApp {
     AddIntOption(app, "--threads", &threads, 1, 256);
     AddIntOption(app, "--max-maps", &max_maps, 1, INT_MAX);
     AddIndexListOption(app, "--actions", &actions);
+    AddDoubleOption(app, "--hours", &hours, 0.0, 100.0);
     app.add_option("--planner", planner)->check(PlannerName());
     app.add_option("--level", level)->check(MapLevelName());
     app.add_option("--out", out)->check(NonEmpty());
@@ -65,6 +66,7 @@ struct TestApp {
   std::string level;
   std::string out;
   bool quiet = false;
+  double hours = 1.0;
 };
 
 TEST(CliTest, ParsesValuesInBothForms) {
@@ -81,6 +83,16 @@ TEST(CliTest, ParsesValuesInBothForms) {
   EXPECT_EQ(t.level, "complex");
   EXPECT_EQ(t.out, "x.png");
   EXPECT_TRUE(t.quiet);
+}
+
+TEST(CliTest, FiniteRangeTakesTheWholeRange) {
+  for (const char* text : {"0", "100", "2.5", "1e1"}) {
+    TestApp t;
+    EXPECT_EQ(t.Parse({"--hours", text}), "ok") << text;
+  }
+  TestApp t;
+  ASSERT_EQ(t.Parse({"--hours=2.5"}), "ok");
+  EXPECT_EQ(t.hours, 2.5);
 }
 
 TEST(CliTest, HelpIsNotAnError) {
@@ -119,6 +131,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadLine{{"--threads", "99999999999"}, "--threads: Value 99999999999 not in range"},
         BadLine{{"--threads", "x"}, "--threads: 'x' is not a non-negative integer"},
         BadLine{{"--max-maps", "0"}, "--max-maps: Value 0 not in range 1 to"},
+        // Floating-point ranges: CLI::Range alone passes NaN, whose comparisons are all false.
+        BadLine{{"--hours", "nan"}, "--hours: Value nan not in range"},
+        BadLine{{"--hours", "NaN"}, "--hours: Value NaN not in range"},
+        BadLine{{"--hours", "-nan"}, "--hours: Value -nan not in range"},
+        BadLine{{"--hours", "inf"}, "--hours: Value inf not in range"},
+        BadLine{{"--hours", "-1"}, "--hours: Value -1 not in range"},
+        BadLine{{"--hours", "100.5"}, "--hours: Value 100.5 not in range"},
+        BadLine{{"--hours", "x"}, "--hours: 'x' is not a number"},
         // Index lists.
         BadLine{{"--actions", ""}, "--actions: the list is empty"},
         BadLine{{"--actions", "   "}, "--actions: the list is empty"},

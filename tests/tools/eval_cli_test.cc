@@ -114,6 +114,25 @@ TEST_F(EvalCliTest, UsageErrorsExitWithTwo) {
   }
 }
 
+// Outputs are checked before any episode runs: exit 2, and the other output
+// is not written.
+TEST_F(EvalCliTest, OutputPathsAreCheckedBeforeTheEpisodes) {
+  CliResult r = Run("--maps maps --planner nearest --plot plot.png --csv absent/results.csv");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--csv: cannot write absent/results.csv: no folder absent")) << r.err;
+  EXPECT_FALSE(fs::exists(Path("plot.png")));
+  EXPECT_FALSE(Contains(r.out, "nearest")) << r.out;  // No table: no episode ran.
+
+  r = Run("--maps maps --planner nearest --csv out.png --plot maps/../out.png");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--csv and --plot name the same file maps/../out.png")) << r.err;
+  EXPECT_FALSE(fs::exists(Path("out.png")));
+
+  r = Run("--maps maps --planner nearest --csv maps");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--csv would replace the input --maps maps")) << r.err;
+}
+
 TEST_F(EvalCliTest, MissingOrEmptyFolderIsARuntimeError) {
   const CliResult missing = Run("--maps no_such_dir --planner nearest");
   EXPECT_EQ(missing.exit_code, 1);

@@ -28,7 +28,7 @@ using testing::ReadText;
 
 namespace fs = std::filesystem;
 
-// DungeonMaps colours (reference-setting.md, "Maps"), BGR.
+// DungeonMaps colours (../shared/docs/reference-setting.md, "Maps"), BGR.
 const cv::Scalar kFreeBgr(194, 195, 195);
 const cv::Scalar kWallBgr(127, 127, 127);
 const cv::Scalar kStartBgr(0, 216, 255);
@@ -113,6 +113,41 @@ TEST_F(ExploreCliTest, MapWithoutStartSquareIsARuntimeError) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_TRUE(Contains(r.err, "ariadne-explore: error: "));
   EXPECT_TRUE(Contains(r.err, "start"));
+}
+
+// Outputs are checked before the episode runs: an unwritable one, two that
+// are one file, or one that is the input map is a usage error, and no other
+// output is written.
+TEST_F(ExploreCliTest, OutputPathsAreCheckedBeforeTheRun) {
+  CliResult r =
+      Run("--generate easy --seed 3 --max-steps 5 --quiet --dump trace.json "
+          "--out absent/run.png");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--out: cannot write absent/run.png: no folder absent")) << r.err;
+  EXPECT_FALSE(Contains(r.out, "trajectory length")) << r.out;
+  EXPECT_FALSE(fs::exists(Path("trace.json")));
+
+  std::ofstream(Path("plain_file")) << "x";
+  r = Run("--generate easy --seed 3 --quiet --out run.png --dump plain_file/trace.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(
+      Contains(r.err, "--dump: cannot write plain_file/trace.json: plain_file is not a folder"))
+      << r.err;
+  EXPECT_FALSE(fs::exists(Path("run.png")));
+
+  r = Run("--generate easy --seed 3 --quiet --out same.png --dump ./same.png");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--out and --dump name the same file ./same.png")) << r.err;
+  EXPECT_FALSE(fs::exists(Path("same.png")));
+
+  cv::Mat image(480, 640, CV_8UC3, kFreeBgr);
+  cv::rectangle(image, cv::Rect(40, 40, 16, 16), kStartBgr, cv::FILLED);
+  ASSERT_TRUE(cv::imwrite(Path("map.png"), image));
+  const std::string before = ReadText(Path("map.png"));
+  r = Run("--map map.png --quiet --out map.png");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--out would replace the input --map map.png")) << r.err;
+  EXPECT_EQ(ReadText(Path("map.png")), before);
 }
 
 TEST_F(ExploreCliTest, ActionToMissingNodeIsARuntimeError) {

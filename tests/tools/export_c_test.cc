@@ -170,6 +170,17 @@ TEST_F(ModelToolExportCTest, DefaultNameIsAnIdentifier) {
   EXPECT_TRUE(Contains(ReadText(Path("a.h")), "extern const unsigned char model_2_run_ariadne[];"));
   ASSERT_EQ(Run("export-c int --out b.c").exit_code, 0);
   EXPECT_TRUE(Contains(ReadText(Path("b.h")), "extern const unsigned char int_model[];"));
+  // A standard name, the C API's namespace and a run of odd characters.
+  WriteSmallModel("stdin");
+  WriteSmallModel("ariadne.ariadne");
+  WriteSmallModel("my--model.ariadne");
+  ASSERT_EQ(Run("export-c stdin --out c.c").exit_code, 0);
+  EXPECT_TRUE(Contains(ReadText(Path("c.h")), "extern const unsigned char stdin_model[];"));
+  ASSERT_EQ(Run("export-c ariadne.ariadne --out d.c").exit_code, 0);
+  EXPECT_TRUE(
+      Contains(ReadText(Path("d.h")), "extern const unsigned char model_ariadne_ariadne_model[];"));
+  ASSERT_EQ(Run("export-c my--model.ariadne --out e.c").exit_code, 0);
+  EXPECT_TRUE(Contains(ReadText(Path("e.h")), "extern const unsigned char my_model_ariadne[];"));
 }
 
 TEST_F(ModelToolExportCTest, RefusesBadInputs) {
@@ -190,10 +201,11 @@ TEST_F(ModelToolExportCTest, RefusesBadInputs) {
   EXPECT_FALSE(fs::exists(Path("model_data.c")));
   EXPECT_FALSE(fs::exists(Path("model_data.h")));
 
-  // An output folder that does not exist: exit 1.
-  r = Run("export-c small.ariadne --out absent/model_data.c");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_TRUE(Contains(r.err, "cannot create absent/model_data.h"));
+  // An output folder that does not exist: exit 2, before the model is read.
+  r = Run("export-c cut.ariadne --out absent/model_data.c");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--out: cannot write absent/model_data.c: no folder absent"))
+      << r.err;
 
   // Bad command lines: exit 2.
   for (const char* name : {"1model", "my-model", "int", "_model", "__model", "''"}) {
@@ -202,6 +214,63 @@ TEST_F(ModelToolExportCTest, RefusesBadInputs) {
   }
   r = Run("export-c small.ariadne --out model_data.c --name my-model");
   EXPECT_TRUE(Contains(r.err, "'my-model' is not a C identifier"));
+  EXPECT_FALSE(fs::exists(Path("model_data.c")));
+}
+
+// A name that would not compile beside the standard headers or ariadne.h is
+// refused, each class with its own message, before anything is written.
+TEST_F(ModelToolExportCTest, RefusesNamesThatWouldNotCompile) {
+  WriteSmallModel("small.ariadne");
+  const struct {
+    const char* name;
+    const char* message;
+  } kCases[] = {
+      // Keywords of C11, C23 and C++.
+      {"for", "'for' is a C or C++ keyword"},
+      {"static", "'static' is a C or C++ keyword"},
+      {"restrict", "'restrict' is a C or C++ keyword"},
+      {"typeof", "'typeof' is a C or C++ keyword"},
+      {"nullptr", "'nullptr' is a C or C++ keyword"},
+      // Standard macros, types, objects and functions.
+      {"NULL", "'NULL' is a name of the C standard library"},
+      {"EOF", "'EOF' is a name of the C standard library"},
+      {"assert", "'assert' is a name of the C standard library"},
+      {"errno", "'errno' is a name of the C standard library"},
+      {"stdin", "'stdin' is a name of the C standard library"},
+      {"offsetof", "'offsetof' is a name of the C standard library"},
+      {"malloc", "'malloc' is a name of the C standard library"},
+      {"main", "'main' is a name of the C standard library"},
+      // Reserved patterns.
+      {"_Model", "'_Model' is reserved: it starts with _"},
+      {"__model", "'__model' is reserved: it starts with _"},
+      {"my__model", "'my__model' is reserved: it holds __"},
+      {"model_t", "'model_t' is reserved: it ends in _t"},
+      {"EMODEL", "'EMODEL' is reserved: it is E and a capital"},
+      {"strmodel", "'strmodel' is reserved: it is str, mem or wcs"},
+      {"SIGMODEL", "'SIGMODEL' is reserved: it is SIG"},
+      {"INT_MODEL_MAX", "'INT_MODEL_MAX' is reserved: it is an INT or UINT limit"},
+      // The C API's own names and namespace.
+      {"ariadne_planner", "'ariadne_planner' is in the ariadne_/ARIADNE_ namespace"},
+      {"ariadne_planner_create", "'ariadne_planner_create' is in the ariadne_/ARIADNE_ namespace"},
+      {"ARIADNE_OK", "'ARIADNE_OK' is in the ariadne_/ARIADNE_ namespace"},
+      {"ARIADNE_MODEL_ALIGN", "'ARIADNE_MODEL_ALIGN' is in the ariadne_/ARIADNE_ namespace"},
+  };
+  for (const auto& c : kCases) {
+    const CliResult r =
+        Run(std::string("export-c small.ariadne --out model_data.c --name ") + c.name);
+    EXPECT_EQ(r.exit_code, 2) << c.name;
+    EXPECT_TRUE(Contains(r.err, c.message)) << c.name << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(Path("model_data.c")));
+  // Near misses are names like any other.
+  EXPECT_EQ(Run("export-c small.ariadne --out model_data.c --name Null_model").exit_code, 0);
+  EXPECT_EQ(Run("export-c small.ariadne --out model_data.c --name ariadne2_model").exit_code, 0);
+}
+
+TEST_F(ModelToolExportCTest, RefusesOutputsThatReplaceTheModel) {
+  WriteSmallModel("small.ariadne");
+  const std::string bytes = ReadText(Path("small.ariadne"));
+  std::string error;
   EXPECT_EQ(Run("export-c small.ariadne --out model_data.txt").exit_code, 2);
   EXPECT_EQ(Run("export-c small.ariadne --out .c").exit_code, 2);
   EXPECT_EQ(Run("export-c small.ariadne").exit_code, 2);
@@ -209,7 +278,9 @@ TEST_F(ModelToolExportCTest, RefusesBadInputs) {
   // The header beside the .c would replace the model.
   ASSERT_TRUE(model_io::WriteFileBytes(
       Path("small.h"), {reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}, &error));
-  EXPECT_EQ(Run("export-c small.h --out small.c").exit_code, 2);
+  const CliResult r = Run("export-c small.h --out small.c");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--out's header would replace the input M.ariadne small.h")) << r.err;
   EXPECT_FALSE(fs::exists(Path("model_data.c")));
 }
 

@@ -1,6 +1,7 @@
 // Runs the ariadne-mapgen binary as a user would and checks its exit status,
 // error messages and the maps it writes.
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -55,6 +56,20 @@ TEST_F(MapgenCliTest, UsageErrorsExitWithTwo) {
     EXPECT_TRUE(Contains(r.err, "usage: ariadne-mapgen")) << c.args;
     EXPECT_FALSE(fs::exists(Path("m.png"))) << c.args;
   }
+}
+
+// The output is checked before a map is generated: exit 2.
+TEST_F(MapgenCliTest, UnwritableOutputIsRefusedBeforeTheMaps) {
+  CliResult r = Run("--level easy --seed 1 --out absent/m.png");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--out: cannot write absent/m.png: no folder absent")) << r.err;
+  EXPECT_FALSE(fs::exists(Path("absent")));
+
+  std::ofstream(Path("plain_file")) << "x";
+  r = Run("--level easy --seed 1 --count 2 --out plain_file/maps");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "plain_file is not a folder")) << r.err;
+  EXPECT_FALSE(Contains(r.out, "easy_1.png")) << r.out;
 }
 
 TEST_F(MapgenCliTest, WritesOneFileOrAFolderOfMaps) {

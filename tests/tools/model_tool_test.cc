@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "ariadne/model.h"
 #include "ariadne/schema/model_generated.h"
@@ -126,6 +127,25 @@ TEST_F(ModelToolTest, BadCommandLinesExitWith2) {
   EXPECT_EQ(Run("--help").exit_code, 0);
 }
 
+// Outputs are checked before the work: an unwritable --out, and an --out
+// that is one of the inputs, are usage errors that leave every file as it was.
+TEST_F(ModelToolTest, OutputPathsAreCheckedBeforeTheWork) {
+  CliResult r = Run("init --seed 3 --out absent/m.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--out: cannot write absent/m.ariadne: no folder absent")) << r.err;
+
+  std::ofstream(Path("p.json")) << R"({"dtype": "float32", "total_floats": 0, "tensors": []})";
+  std::ofstream(Path("p.bin")) << "";
+  r = Run("import --policy-weights p.json --out p.bin");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--out would replace the input --policy-weights' .bin p.bin"))
+      << r.err;
+  r = Run("import --policy-weights p.json --out ./p.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--out would replace the input --policy-weights p.json")) << r.err;
+  EXPECT_EQ(ReadText(Path("p.bin")), "");
+}
+
 // A cases file of one case on a 3-node graph for a k = 20 network: node 1 is
 // current, its neighbour list [1, 2, 0, ...] leaves one action (node 2)
 // unmasked; `first_node` is node 0's input row.
@@ -139,6 +159,52 @@ std::string OneCase(const std::string& first_node) {
     "node_neighbors": [[0, 1], [1, 2, 0], [2, 1]], "current_index": 1,
     "neighbor_list": [)" + neighbor_list + R"(],
     "expected_policy_logp": [)" + zeros + R"(], "expected_q": [)" + zeros + "]}]}";
+}
+
+// Each field that disagrees with the others is refused before any forward
+// pass, by name: exit 1, no case line printed.
+TEST_F(ModelToolTest, RunRefusesInconsistentCases) {
+  ASSERT_EQ(Run("init --seed 3 --out m.ariadne").exit_code, 0);
+  const nlohmann::json good = nlohmann::json::parse(OneCase("1, 1, 0, 0"));
+  const struct {
+    const char* what;
+    void (*edit)(nlohmann::json* c);
+    const char* message;
+  } kCases[] = {
+      {"n_nodes", [](nlohmann::json* c) { (*c)["n_nodes"] = 4; },
+       "n_nodes is 4, node_inputs has 3 nodes"},
+      {"padded_to", [](nlohmann::json* c) { (*c)["padded_to"] = 2; },
+       "padded_to 2 is below the 3 nodes"},
+      {"current_index", [](nlohmann::json* c) { (*c)["current_index"] = 3; },
+       "current_index names no node"},
+      {"node_neighbors past the graph", [](nlohmann::json* c) { (*c)["node_neighbors"][1][1] = 7; },
+       "a neighbour names no node"},
+      {"node_neighbors self", [](nlohmann::json* c) { (*c)["node_neighbors"][2][0] = 1; },
+       "node_neighbors[2] does not start with node 2 itself"},
+      {"node_neighbors length", [](nlohmann::json* c) { (*c)["node_neighbors"].erase(2); },
+       "node_neighbors and node_inputs differ in length"},
+      {"neighbor_list past the graph", [](nlohmann::json* c) { (*c)["neighbor_list"][5] = 9; },
+       "neighbor_list[5] is node 9, past the 3 nodes"},
+      {"neighbor_list vs node_neighbors", [](nlohmann::json* c) { (*c)["neighbor_list"][1] = 0; },
+       "neighbor_list is not node_neighbors[current_index] padded with 0"},
+      {"expected_q length", [](nlohmann::json* c) { (*c)["expected_q"].erase(0); },
+       "neighbor_list, expected_policy_logp and expected_q must have k entries"},
+  };
+  for (const auto& c : kCases) {
+    nlohmann::json doc = good;
+    c.edit(&doc["cases"][0]);
+    std::ofstream(Path("bad.json")) << doc.dump();
+    const CliResult r = Run("run --model m.ariadne --cases bad.json");
+    EXPECT_EQ(r.exit_code, 1) << c.what;
+    EXPECT_TRUE(Contains(r.err, c.message)) << c.what << ": " << r.err;
+    EXPECT_FALSE(Contains(r.out, "max_abs_error")) << c.what;
+  }
+  // The case as written, with the recorded count and a padding, still runs.
+  nlohmann::json doc = good;
+  doc["cases"][0]["n_nodes"] = 3;
+  doc["cases"][0]["padded_to"] = 360;
+  std::ofstream(Path("good.json")) << doc.dump();
+  EXPECT_EQ(Run("run --model m.ariadne --cases good.json").exit_code, 0);
 }
 
 // A NaN output is a failure: std::max(error, NaN) would have reported it as 0,
@@ -178,7 +244,7 @@ TEST_F(ModelToolTest, RunTreatsNaNAsAFailure) {
   EXPECT_TRUE(Contains(r.err, "cases_dir.json: not a regular file")) << r.err;
 }
 
-// The parity test of issue #3: the fixture weights imported, the published
+// The parity test: the fixture weights imported, the published
 // network's cases reproduced within 1e-4 (log-probabilities) and 1e-5 of the
 // case's largest |Q| (Q values), padded and unpadded cases alike.
 TEST_F(ModelToolTest, ImportedFixtureReproducesThePublishedNetwork) {

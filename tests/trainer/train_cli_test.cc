@@ -189,6 +189,8 @@ TEST_F(TrainCliTest, SetChangesAFieldAndResumeNamesTheFieldsThatDiffer) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(Contains(r.err, "label_fraction is set but label_source")) << r.err;
   EXPECT_FALSE(std::filesystem::exists(Path("n.ariadne.ckpt")));
+  r = Run(std::string(kQuick) + "--hours nan --out n.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
   r = Run(std::string(kQuick) + "--set sac.gamma=nan --out n.ariadne");
   EXPECT_EQ(r.exit_code, 2);
   r = Run(std::string(kQuick) + "--set nothing=1 --out n.ariadne");
@@ -246,6 +248,20 @@ TEST_F(TrainCliTest, BadInputGetsAMessageAndExitTwo) {
   r = Run("--config fast --train-maps '' --eval-maps '' --out f.ariadne --resume s.ariadne.ckpt");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(Contains(r.err, "was made with config 'smoke'")) << r.err;
+
+  // Outputs are checked before any work: an unwritable folder, two outputs
+  // that are one file, an output that is an input.
+  r = Run(std::string(kQuick) + "--out u.ariadne --log " + Path("missing/dir/u.csv"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--log")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(Path("u.ariadne.ckpt")));
+  r = Run(std::string(kQuick) + "--out u.ariadne --log same.txt --curve same.txt");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--curve")) << r.err;
+  r = Run(std::string(kQuick) + "--init s.ariadne --out s.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "--init")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(Path("u.ariadne.ckpt")));
 }
 
 }  // namespace

@@ -82,6 +82,21 @@ CLI::Option* AddIntOption(CLI::App& app, const std::string& name, std::optional<
   return app.add_option(name, *value)->transform(Decimal())->check(CLI::Range(min, max));
 }
 
+CLI::Validator FiniteRange(double min, double max) {
+  const std::string range = " not in range " + std::to_string(min) + " to " + std::to_string(max);
+  return MakeValidator("FINITE", [min, max, range](const std::string& text) {
+    double value = 0.0;
+    if (!CLI::detail::lexical_cast(text, value)) return Quoted(text) + " is not a number";
+    // Written so that NaN fails too.
+    return value >= min && value <= max ? std::string() : "Value " + text + range;
+  });
+}
+
+CLI::Option* AddDoubleOption(CLI::App& app, const std::string& name, double* value, double min,
+                             double max) {
+  return app.add_option(name, *value)->check(FiniteRange(min, max));
+}
+
 CLI::Option* AddIndexListOption(CLI::App& app, const std::string& name,
                                 std::optional<std::vector<int>>* list) {
   const auto parse = [name, list](const std::string& text) {

@@ -8,7 +8,8 @@
 //
 // Range checks use CLI::Range; every integer option first goes through
 // Decimal(), because CLI11 2.1 reads "010" as octal, "0x10" as hex and wraps
-// "-1" into an unsigned type.
+// "-1" into an unsigned type. Floating-point options use FiniteRange(), not
+// CLI::Range, which lets "nan" through (every comparison with NaN is false).
 #ifndef ARIADNE_TOOLS_COMMON_CLI_H_
 #define ARIADNE_TOOLS_COMMON_CLI_H_
 
@@ -47,6 +48,13 @@ CLI::Option* AddSeedOption(CLI::App& app, const std::string& name, uint64_t* see
 CLI::Option* AddIntOption(CLI::App& app, const std::string& name, int* value, int min, int max);
 CLI::Option* AddIntOption(CLI::App& app, const std::string& name, std::optional<int>* value,
                           int min, int max);
+
+// A finite number in [min, max]: refuses "nan" and "inf" as well as a
+// number outside, with CLI::Range's message ("Value x not in range a to b").
+CLI::Validator FiniteRange(double min, double max);
+// A floating-point option in [min, max]: FiniteRange(min, max).
+CLI::Option* AddDoubleOption(CLI::App& app, const std::string& name, double* value, double min,
+                             double max);
 
 // A comma-separated list of node indices ("12,40,7"; blanks around an item
 // allowed): each a non-negative decimal int. Rejects an empty list and empty

@@ -19,7 +19,7 @@ namespace ariadne::tools {
 struct RenderOptions {
   int scale = 2;         // Output pixels per map cell; values below 1 count as 1.
   int utility_max = 50;  // Utility at the top of the colour scale (the feature
-                         // normalisation, reference-setting.md); higher ones saturate;
+                         // normalisation, ../shared/docs/reference-setting.md); higher ones saturate;
                          // values below 1 count as 1.
   bool draw_edges = true;
 };

@@ -1,5 +1,5 @@
 // ariadne-eval: runs exploration planners on every DungeonMaps PNG of a folder
-// in the published test setting (reference-setting.md, "Episode, reward,
+// in the published test setting (../shared/docs/reference-setting.md, "Episode, reward,
 // done": the test-time done rule, at most 128 decisions) and reports the
 // comparison of the ARiADNE paper's Table 1 (Cao et al., ICRA 2023): the
 // trajectory length per planner, the success rate and the planning time per
@@ -44,6 +44,7 @@
 #include "ariadne/sim/map_png.h"
 #include "model_io/model_writer.h"
 #include "tools/common/cli.h"
+#include "tools/common/output_paths.h"
 #include "tools/common/render.h"
 #include "tools/common/tool_main.h"
 
@@ -136,6 +137,8 @@ Options ParseArgs(int argc, char** argv) {
   const bool uses_model = std::find(options.planners.begin(), options.planners.end(), "ariadne") !=
                           options.planners.end();
   ResolveModelForPlanner(uses_model, &options.episode);
+  CheckOutputPaths({{"--maps", options.maps_dir}, {"--model", options.episode.model_path}},
+                   {{"--csv", options.csv_path}, {"--plot", options.plot_path}});
   if (app.count("--threads") == 0) {
     options.threads = std::clamp(int(std::thread::hardware_concurrency()), 1, kMaxThreads);
   }

@@ -1,5 +1,5 @@
 // ariadne-explore: runs one exploration episode in the published setting
-// (reference-setting.md) on a DungeonMaps PNG or a generated map, driven by
+// (../shared/docs/reference-setting.md) on a DungeonMaps PNG or a generated map, driven by
 // any planner of the registry (tools/common/planner_registry.h: the baselines
 // or the learned policy of a model file) or by a fixed list of actions, and
 // writes pictures, a video or a trace of it.
@@ -27,6 +27,7 @@
 #include "ariadne/sim/map_png.h"
 #include "model_io/model_writer.h"
 #include "tools/common/cli.h"
+#include "tools/common/output_paths.h"
 #include "tools/common/render.h"
 #include "tools/common/tool_main.h"
 #include "tools/common/trace_json.h"
@@ -143,6 +144,11 @@ Options ParseArgs(int argc, char** argv) {
     throw UsageError("--frames and --video exclude each other");
   }
   if (options.out_path.empty()) throw UsageError("--out needs a file name");
+  CheckOutputPaths({{"--map", options.map_path}, {"--model", options.episode.model_path}},
+                   {{"--out", options.out_path},
+                    {"--dump", options.dump_path},
+                    {"--video", options.video_path},
+                    {"--frames", options.frames_dir, OutputKind::kFolder}});
   return options;
 }
 

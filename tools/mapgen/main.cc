@@ -16,6 +16,7 @@
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/sim/map_png.h"
 #include "tools/common/cli.h"
+#include "tools/common/output_paths.h"
 #include "tools/common/tool_main.h"
 
 namespace ariadne::tools {
@@ -69,6 +70,8 @@ Options ParseArgs(int argc, char** argv) {
     throw UsageError("--out names one file but --count is " + std::to_string(options.count) +
                      "; give a directory");
   }
+  CheckOutputPaths({}, {{"--out", options.out,
+                         EndsWithPng(options.out) ? OutputKind::kFile : OutputKind::kFolder}});
   return options;
 }
 

@@ -33,6 +33,7 @@
 #include "model_io/model_writer.h"
 #include "model_io/pth_reader.h"
 #include "tools/common/cli.h"
+#include "tools/common/output_paths.h"
 #include "tools/common/tool_main.h"
 
 namespace ariadne::tools {
@@ -63,8 +64,10 @@ constexpr char kUsage[] =
     "      for a firmware image without a file system: MODEL_DATA.c and beside it\n"
     "      MODEL_DATA.h, declaring SYMBOL[] and SYMBOL_size for\n"
     "      ariadne_planner_create() (ariadne/ariadne.h). SYMBOL, a C identifier\n"
-    "      starting with a letter, defaults to the model's file name with each\n"
-    "      character that cannot be in one made '_' (m.ariadne: m_ariadne).\n"
+    "      starting with a letter, neither a keyword, a standard library name, a\n"
+    "      reserved name (_X, a__b, x_t, E1, strx, ...) nor in the C API's\n"
+    "      ariadne_ namespace, defaults to the model's file name with each run\n"
+    "      of characters that cannot be in one made '_' (m.ariadne: m_ariadne).\n"
     "      See docs/firmware.md\n"
     "\n"
     "Networks are sized from the weights; k, max_nodes, tanh_clip and the\n"
@@ -130,6 +133,11 @@ int WriteModel(const NetworkConfig& network, const std::vector<NamedTensor>& pol
   return 0;
 }
 
+// The .bin file beside a weights manifest; empty for none.
+std::string BinPath(const std::string& manifest) {
+  return manifest.empty() ? "" : WeightsBinPath(manifest);
+}
+
 int Import(const ImportArgs& args) {
   const bool manifests = !args.policy_weights.empty();
   const bool pth = !args.pth.empty();
@@ -140,6 +148,13 @@ int Import(const ImportArgs& args) {
   if (pth && !args.critic_weights.empty()) {
     throw UsageError("import: --critic-weights goes with --policy-weights (use --critic-pth)");
   }
+  CheckOutputPaths({{"--policy-weights", args.policy_weights},
+                    {"--policy-weights' .bin", BinPath(args.policy_weights)},
+                    {"--critic-weights", args.critic_weights},
+                    {"--critic-weights' .bin", BinPath(args.critic_weights)},
+                    {"--pth", args.pth},
+                    {"--critic-pth", args.critic_pth}},
+                   {{"--out", args.out}});
 
   std::vector<NamedTensor> policy;
   std::vector<NamedTensor> critic;
@@ -176,6 +191,7 @@ int Import(const ImportArgs& args) {
 }
 
 int Init(const InitArgs& args) {
+  CheckOutputPaths({}, {{"--out", args.out}});
   const uint64_t seed = args.seed;
   const NetworkConfig network;
   Provenance provenance;
@@ -424,38 +440,131 @@ constexpr std::string_view kCKeywords[] = {
     "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq"};
 // clang-format on
 
+// Names a firmware's C code already has or may get from the standard headers
+// (C11 7.1.3: identifiers of the library with external linkage are reserved,
+// and the array has external linkage): <stddef.h>, which the exported header
+// includes, and what the headers a firmware most often includes with it
+// define. The reserved patterns are in ReservedPatternProblem().
+// clang-format off
+constexpr std::string_view kStandardNames[] = {
+    // <stddef.h> (C23's nullptr_t and unreachable included).
+    "NULL", "offsetof", "size_t", "ptrdiff_t", "max_align_t", "nullptr_t", "unreachable",
+    // <stdio.h>, <errno.h>, <assert.h>, <stdlib.h>, <limits.h>, <math.h>, <stdarg.h>, <setjmp.h>.
+    "EOF", "FILE", "BUFSIZ", "FILENAME_MAX", "FOPEN_MAX", "L_tmpnam", "SEEK_CUR", "SEEK_END",
+    "SEEK_SET", "TMP_MAX", "stdin", "stdout", "stderr", "errno", "assert", "EXIT_SUCCESS",
+    "EXIT_FAILURE", "RAND_MAX", "MB_CUR_MAX", "CHAR_BIT", "CHAR_MAX", "CHAR_MIN", "NAN",
+    "INFINITY", "HUGE_VAL", "va_list", "va_start", "va_arg", "va_end", "va_copy", "jmp_buf",
+    "setjmp", "longjmp", "main",
+    // Functions with external linkage that the patterns do not cover.
+    "abort", "abs", "atexit", "atof", "atoi", "atol", "atoll", "bsearch", "calloc", "div", "exit",
+    "free", "getenv", "labs", "ldiv", "llabs", "malloc", "qsort", "rand", "realloc", "srand",
+    "system", "clearerr", "fclose", "feof", "ferror", "fflush", "fgetc", "fgets", "fopen",
+    "fprintf", "fputc", "fputs", "fread", "freopen", "fscanf", "fseek", "ftell", "fwrite", "getc",
+    "getchar", "perror", "printf", "putc", "putchar", "puts", "remove", "rename", "rewind",
+    "scanf", "setbuf", "setvbuf", "snprintf", "sprintf", "sscanf", "tmpfile", "tmpnam", "ungetc",
+    "vfprintf", "vprintf", "vsnprintf", "vsprintf", "acos", "asin", "atan", "atan2", "cbrt",
+    "ceil", "cos", "cosh", "exp", "exp2", "fabs", "floor", "fma", "fmax", "fmin", "fmod", "frexp",
+    "hypot", "ldexp", "log", "log10", "log2", "modf", "nan", "pow", "round", "sin", "sinh", "sqrt",
+    "tan", "tanh", "trunc", "clock", "difftime", "gmtime", "localtime", "mktime", "time",
+    "raise", "signal", "localeconv", "setlocale"};
+// clang-format on
+
 bool IsIdentifierChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 
-// Empty if `name` can name the array in C and C++: letters, digits and '_',
-// a letter first (C reserves names with a leading '_' at file scope), not a
-// keyword; else what is wrong.
+// Whether `name` is `prefix` followed by a character `next` accepts.
+template <typename Next>
+bool PrefixThen(std::string_view name, std::string_view prefix, Next next) {
+  return name.size() > prefix.size() && name.starts_with(prefix) &&
+         next(static_cast<unsigned char>(name[prefix.size()]));
+}
+
+// Empty unless `name` matches a pattern that C or C++ reserves; else which.
+std::string ReservedPatternProblem(std::string_view name) {
+  const auto upper = [](int c) { return std::isupper(c) != 0; };
+  const auto lower = [](int c) { return std::islower(c) != 0; };
+  const auto upper_or_digit = [](int c) { return std::isupper(c) || std::isdigit(c); };
+  const auto lower_or_x = [](int c) { return std::islower(c) || c == 'X'; };
+  if (name[0] == '_') return "starts with _, which C reserves for names at file scope";
+  if (name.find("__") != std::string_view::npos) return "holds __, which C++ reserves";
+  if (name.ends_with("_t")) return "ends in _t, which POSIX reserves for types";
+  // C11 7.31, future library directions: names the standard headers may add.
+  if (PrefixThen(name, "E", upper_or_digit)) return "is E and a capital or digit (errno.h)";
+  if (PrefixThen(name, "is", lower) || PrefixThen(name, "to", lower)) {
+    return "is is or to and a lower-case letter (ctype.h)";
+  }
+  for (const std::string_view prefix : {"str", "mem", "wcs"}) {
+    if (PrefixThen(name, prefix, lower)) return "is str, mem or wcs and a lower-case letter";
+  }
+  for (const std::string_view prefix : {"SIG", "LC_", "FE_", "TIME_"}) {
+    if (PrefixThen(name, prefix, upper)) return "is SIG, LC_, FE_ or TIME_ and a capital";
+  }
+  if (PrefixThen(name, "PRI", lower_or_x) || PrefixThen(name, "SCN", lower_or_x)) {
+    return "is PRI or SCN and a lower-case letter or X (inttypes.h)";
+  }
+  for (const std::string_view prefix :
+       {"atomic_", "memory_order_", "cnd_", "mtx_", "thrd_", "tss_"}) {
+    if (name.starts_with(prefix)) return "starts with a prefix of stdatomic.h or threads.h";
+  }
+  const bool int_limit = name.starts_with("INT") || name.starts_with("UINT");
+  if (int_limit && (name.ends_with("_MAX") || name.ends_with("_MIN") || name.ends_with("_C"))) {
+    return "is an INT or UINT limit or constant macro (stdint.h)";
+  }
+  return "";
+}
+
+// Whether `name` is in the C API's namespace: ariadne.h declares ariadne_*
+// and ARIADNE_* names, and the exported files define ARIADNE_* macros.
+bool InApiNamespace(std::string_view name) {
+  std::string lower(name.substr(0, 8));
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return lower == "ariadne_";
+}
+
+// Empty if `name` can name the array in C and C++ beside the standard
+// headers and ariadne.h: letters, digits and '_', a letter first, not a
+// keyword, not a standard library name or reserved pattern, not in the C
+// API's namespace; else what is wrong.
 std::string IdentifierProblem(const std::string& name) {
   if (name.empty()) return "needs a value";
+  const std::string quoted = "'" + name + "'";
   if (!std::all_of(name.begin(), name.end(), IsIdentifierChar) ||
       std::isdigit(static_cast<unsigned char>(name[0]))) {
-    return "'" + name + "' is not a C identifier (letters, digits and _, not a digit first)";
+    return quoted + " is not a C identifier (letters, digits and _, not a digit first)";
   }
   if (std::find(std::begin(kCKeywords), std::end(kCKeywords), name) != std::end(kCKeywords)) {
-    return "'" + name + "' is a C or C++ keyword";
+    return quoted + " is a C or C++ keyword";
   }
-  if (name[0] == '_') {
-    return "'" + name + "' starts with _, which C reserves for names at file scope";
+  if (std::find(std::begin(kStandardNames), std::end(kStandardNames), name) !=
+      std::end(kStandardNames)) {
+    return quoted + " is a name of the C standard library (a macro, type, object or function)";
+  }
+  if (const std::string problem = ReservedPatternProblem(name); !problem.empty()) {
+    return quoted + " is reserved: it " + problem;
+  }
+  if (InApiNamespace(name)) {
+    return quoted + " is in the ariadne_/ARIADNE_ namespace of the C API (ariadne/ariadne.h)";
   }
   return "";
 }
 
 CLI::Validator CIdentifier() { return CLI::Validator(IdentifierProblem, "", "C_IDENTIFIER"); }
 
-// The default array name: the model's file name with every character that
-// cannot be in an identifier made '_' ("default.ariadne": default_ariadne),
-// and "model_" in front if it would not start with a letter.
+// The default array name: the model's file name with every run of
+// characters that cannot be in an identifier made one '_' ("default.ariadne":
+// default_ariadne), "model_" in front if it would not start with a letter,
+// and "_model" behind or "model_" in front when it is still not a name
+// IdentifierProblem() accepts (a file named "int", "stdin" or "ariadne").
 std::string DefaultSymbol(const std::string& model_path) {
-  std::string name = FileName(model_path);
-  for (char& c : name) {
-    if (!IsIdentifierChar(c)) c = '_';
+  std::string name;
+  for (const char c : FileName(model_path)) {
+    const char mapped = IsIdentifierChar(c) ? c : '_';
+    if (mapped != '_' || name.empty() || name.back() != '_') name += mapped;
   }
   if (name.empty() || !std::isalpha(static_cast<unsigned char>(name[0]))) name = "model_" + name;
-  if (!IdentifierProblem(name).empty()) name += "_model";  // A keyword (a file named "int").
+  while (name.find("__") != std::string::npos) name.erase(name.find("__"), 1);
+  if (!IdentifierProblem(name).empty()) name += "_model";
+  if (!IdentifierProblem(name).empty()) name = "model_" + name;
   return name;
 }
 
@@ -638,10 +747,8 @@ int ExportC(const ExportCArgs& args) {
     throw UsageError("export-c: --out must name a .c file (the .h goes beside it)");
   }
   const fs::path header_path = fs::path(source_path).replace_extension(".h");
-  std::error_code ec;
-  if (fs::equivalent(header_path, args.model, ec) || fs::equivalent(source_path, args.model, ec)) {
-    throw UsageError("export-c: the output would replace the model file " + args.model);
-  }
+  CheckOutputPaths({{"M.ariadne", args.model}},
+                   {{"--out", source_path.string()}, {"--out's header", header_path.string()}});
 
   LoadedModel loaded;
   std::string error;
@@ -670,6 +777,43 @@ struct Case {
   std::vector<double> expected_logp;
   std::vector<double> expected_q;
 };
+
+// Empty when the fields of `parsed` (read from `c`) agree with each other,
+// else the first that does not, by name: the recorded node count and
+// padding, each node's neighbour list starting at the node itself (entry 0,
+// which the network masks), and neighbor_list, which must be the current
+// node's list padded with 0, naming nodes of the graph.
+std::string CaseProblem(const nlohmann::json& c, const Case& parsed, int k) {
+  const Graph& g = parsed.graph;
+  const std::string nodes = std::to_string(g.node_count);
+  if (c.contains("n_nodes") && c.at("n_nodes").get<int64_t>() != g.node_count) {
+    return "n_nodes is " + c.at("n_nodes").dump() + ", node_inputs has " + nodes + " nodes";
+  }
+  const nlohmann::json& padded_to = c.at("padded_to");
+  if (!padded_to.is_null() && padded_to.get<int64_t>() < g.node_count) {
+    return "padded_to " + padded_to.dump() + " is below the " + nodes + " nodes";
+  }
+  for (int i = 0; i < g.node_count; ++i) {
+    if (g.neighbors[size_t(i) * k] != i) {
+      return "node_neighbors[" + std::to_string(i) + "] does not start with node " +
+             std::to_string(i) + " itself";
+    }
+  }
+  for (int j = 0; j < k; ++j) {
+    const int node = parsed.neighbor_list[j];
+    if (node < 0 || node >= g.node_count) {
+      return "neighbor_list[" + std::to_string(j) + "] is node " + std::to_string(node) +
+             ", past the " + nodes + " nodes";
+    }
+  }
+  const int32_t* row = g.neighbors.data() + size_t(g.current) * k;
+  std::vector<int> padded(k, 0);
+  std::copy(row, row + g.counts[g.current], padded.begin());
+  if (padded != parsed.neighbor_list) {
+    return "neighbor_list is not node_neighbors[current_index] padded with 0";
+  }
+  return "";
+}
 
 // Reads case `index` of a cases file for a network with `k` actions. The JSON
 // accessors throw nlohmann::json::exception on a missing key or a wrong type;
@@ -718,7 +862,8 @@ bool ParseCase(const nlohmann::json& c, size_t index, int k, Case* out, std::str
       out->expected_q.size() != size_t(k)) {
     return fail("neighbor_list, expected_policy_logp and expected_q must have k entries");
   }
-  return true;
+  const std::string problem = CaseProblem(c, *out, k);
+  return problem.empty() || fail(problem);
 }
 
 bool ReadCases(const std::string& path, int k, std::vector<Case>* cases, std::string* error) {
@@ -786,14 +931,7 @@ int RunCases(const RunArgs& args) {
     // The published mask: entry 0 (the node itself) and every entry naming node 0.
     std::vector<uint8_t> mask(k);
     for (int j = 0; j < k; ++j) mask[j] = j == 0 || c.neighbor_list[j] == 0;
-    std::vector<int> padded(k, 0);
-    const int32_t* row = c.graph.neighbors.data() + size_t(c.graph.current) * k;
-    std::copy(row, row + c.graph.counts[c.graph.current], padded.begin());
-    std::string notes;
-    if (padded != c.neighbor_list) {
-      notes += " [neighbor_list is not node_neighbors[current] padded with 0]";
-      ++inconsistent;
-    }
+    std::string notes;  // ParseCase() checked neighbor_list against node_neighbors.
 
     if (const Status s = policy.Forward(input); !s.ok()) {
       return Fail(c.label + ": policy forward: " + s.message());
@@ -848,8 +986,8 @@ int RunCases(const RunArgs& args) {
   }
   if (inconsistent > 0) {
     std::fprintf(stderr,
-                 "ariadne-model: error: %d inconsistencies between the cases and their neighbour "
-                 "lists or masks (see the case lines)\n",
+                 "ariadne-model: error: %d cases whose mask differs from the network's (see "
+                 "the case lines)\n",
                  inconsistent);
   }
   if (model.has_critic()) {

@@ -89,6 +89,11 @@ typedef struct ariadne_grid {
   int stride;           /* Bytes between the starts of two rows (>= width). */
   ariadne_cell_encoding encoding;
   int occupied_threshold; /* ARIADNE_CELLS_ROS_OCCUPANCY only, in [1, 100]. */
+  /* Bytes readable from `cells`: at least (height - 1) * stride + width, or
+   * the call is refused (ARIADNE_INVALID_ARGUMENT) before it reads a cell. Last,
+   * so that a grid initialised without it reads 0 and is refused, not read
+   * past its end. */
+  size_t cells_bytes;
 } ariadne_grid;
 
 /* ariadne::PlannerConfig (planner.h). Start from ariadne_default_config(). */
@@ -159,9 +164,18 @@ ariadne_status ariadne_planner_create(const void* model_bytes, size_t model_size
                                       const ariadne_config* config, void* arena, size_t arena_bytes,
                                       ariadne_planner** out, const char** error);
 
-/* Runs the planner's destructors; the arena and the model bytes are the
- * caller's again afterwards. NULL is a no-op, as for free(). */
-void ariadne_planner_destroy(ariadne_planner* planner);
+/* Runs the planner's destructors and marks the handle destroyed; the arena
+ * and the model bytes are the caller's again afterwards. NULL is a no-op, as
+ * for free() (ARIADNE_OK).
+ *
+ * Destroy does not free: the handle's memory is the caller's arena. While
+ * the arena is still allocated and not reused, a destroyed handle is
+ * recognised: destroying it again and every other call on it return
+ * ARIADNE_FAILED_PRECONDITION, with "planner was destroyed" from
+ * ariadne_planner_last_error(), and touch nothing else. Once the arena is
+ * freed or reused, the handle must not be passed at all, as for any freed
+ * pointer: no call can tell. */
+ariadne_status ariadne_planner_destroy(ariadne_planner* planner);
 
 /* The map size the model was trained with, in cells: every grid must have it. */
 ariadne_status ariadne_planner_map_size(const ariadne_planner* planner, int* width, int* height);
@@ -192,8 +206,8 @@ ariadne_status ariadne_planner_update(ariadne_planner* planner, const ariadne_gr
 ariadne_status ariadne_planner_plan(ariadne_planner* planner, ariadne_plan* out);
 
 /* The static message of the planner's last reset, update or plan ("ok" when
- * it succeeded); for NULL, "planner is null": what a call with a NULL planner
- * failed on. */
+ * it succeeded); for NULL, "planner is null", and for a destroyed planner,
+ * "planner was destroyed": what a call with such a handle failed on. */
 const char* ariadne_planner_last_error(const ariadne_planner* planner);
 
 #ifdef __cplusplus

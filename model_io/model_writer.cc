@@ -164,7 +164,10 @@ bool ReadManifestTensor(const nlohmann::json& entry, std::span<const uint8_t> bi
   }
   // offset + values <= total, whose byte size fits: so do these.
   out->data.resize(values);
-  std::memcpy(out->data.data(), bin.data() + offset * sizeof(float), values * sizeof(float));
+  // An empty tensor has no data pointer to copy into (memcpy wants non-null).
+  if (values > 0) {
+    std::memcpy(out->data.data(), bin.data() + offset * sizeof(float), values * sizeof(float));
+  }
   return true;
 }
 

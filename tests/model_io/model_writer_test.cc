@@ -333,5 +333,23 @@ TEST(ModelWriterTest, ManifestReaderReadsBytesInMemory) {
   EXPECT_EQ(tensors[1].data, (std::vector<float>{4.0f}));
 }
 
+// A tensor with a zero dimension holds no value (the fuzzer's first find:
+// an empty copy from a null pointer).
+TEST(ModelWriterTest, ManifestReaderTakesAnEmptyTensor) {
+  const std::string manifest = R"({"dtype": "float32", "total_floats": 1, "tensors": [)"
+                               R"({"name": "w", "shape": [1], "offset_floats": 0},)"
+                               R"( {"name": "e", "shape": [0], "offset_floats": 1}]})";
+  const std::vector<uint8_t> json(manifest.begin(), manifest.end());
+  const float value = 0.25f;
+  const auto* raw = reinterpret_cast<const uint8_t*>(&value);
+  const std::vector<uint8_t> bin(raw, raw + sizeof value);
+  std::vector<NamedTensor> tensors;
+  std::string error;
+  ASSERT_TRUE(ReadWeightsManifest(json, bin, "m.json", "m.bin", &tensors, &error)) << error;
+  ASSERT_EQ(tensors.size(), 2u);
+  EXPECT_TRUE(tensors[1].data.empty());
+  EXPECT_EQ(tensors[1].shape, (std::vector<int64_t>{0}));
+}
+
 }  // namespace
 }  // namespace ariadne::model_io

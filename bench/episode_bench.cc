@@ -8,7 +8,7 @@
 // used arena, the belief and the trajectory) and the copy rate.
 #include <benchmark/benchmark.h>
 
-#include "ariadne/nearest_frontier_planner.h"
+#include "ariadne/baselines/nearest_frontier_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
 #include "bench/recorded_episode.h"
@@ -21,7 +21,7 @@ void BM_EpisodeClone(benchmark::State& state) {
   const sim::EpisodeConfig config;
   sim::Episode source;
   sim::Episode target;
-  NearestFrontierPlanner nearest;
+  baselines::NearestFrontierPlanner nearest;
   if (r.positions.empty() || !source.Reset(r.truth, config).ok() ||
       !target.Reset(r.truth, config).ok() ||
       !nearest.Init(config.observation.max_nodes, config.observation.k).ok()) {

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "ariadne/nearest_frontier_planner.h"
+#include "ariadne/baselines/nearest_frontier_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_generator.h"
@@ -40,7 +40,7 @@ const RecordedEpisode& Recorded(int map) {
     r.truth = sim::GenerateDungeonMap({.level = sim::MapLevel::kComplex, .seed = 11u + map});
   }
   sim::Episode episode;
-  NearestFrontierPlanner planner;
+  baselines::NearestFrontierPlanner planner;
   const sim::EpisodeConfig config;
   if (!episode.Reset(r.truth, config).ok() ||
       !planner.Init(config.observation.max_nodes, config.observation.k).ok()) {

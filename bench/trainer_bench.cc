@@ -11,7 +11,7 @@
 #include <memory>
 #include <random>
 
-#include "ariadne/planner_registry.h"
+#include "ariadne/baselines/planner_registry.h"
 #include "ariadne/sim/map_generator.h"
 #include "trainer/discrete_sac.h"
 #include "trainer/episode_collector.h"
@@ -73,7 +73,7 @@ void CollectWhileTiming(benchmark::State& state, GraphPlanner& actor) {
 // Whole training episodes with utility10 acting: decisions per second on one core.
 void BM_CollectClassical(benchmark::State& state) {
   std::string error;
-  auto planner = MakePlanner("utility10", nullptr, 901, 20, 1, &error);
+  auto planner = baselines::MakePlanner("utility10", nullptr, 901, 20, 1, &error);
   CollectWhileTiming(state, *planner);
 }
 BENCHMARK(BM_CollectClassical)->Unit(benchmark::kMillisecond);
@@ -101,8 +101,8 @@ BENCHMARK(BM_CollectPolicy)
 // of the decisions of a utility10 episode labelled. Labelled states per second.
 void BM_RolloutLabels(benchmark::State& state) {
   std::string error;
-  auto actor = MakePlanner("utility10", nullptr, 901, 20, 1, &error);
-  auto base = MakePlanner("utility10", nullptr, 901, 20, 2, &error);
+  auto actor = baselines::MakePlanner("utility10", nullptr, 901, 20, 1, &error);
+  auto base = baselines::MakePlanner("utility10", nullptr, 901, 20, 2, &error);
   RolloutLabeler labeler(base.get(), 20);
   CollectOptions options = TrainingEpisodes();
   options.label_fraction = 0.3;
@@ -132,7 +132,7 @@ void BM_SacIteration(benchmark::State& state) {
   static ReplayBuffer* replay = [] {
     auto* r = new ReplayBuffer(1200, 360, 20);
     std::string error;
-    auto planner = MakePlanner("utility10", nullptr, 901, 20, 1, &error);
+    auto planner = baselines::MakePlanner("utility10", nullptr, 901, 20, 1, &error);
     for (int m = 0; m < 8; ++m) {
       EpisodeRecord episode;
       if (CollectEpisode(BenchMap(m), *planner, TrainingEpisodes(), nullptr, 1, &episode, &error)) {

@@ -1,6 +1,6 @@
 #include "ros/exploration_core.h"
 
-#include "ariadne/planner_registry.h"
+#include "ariadne/baselines/planner_registry.h"
 #include "ariadne/policy_graph_planner.h"
 
 namespace ariadne::ros {
@@ -24,11 +24,11 @@ Status ExplorationCore::Init(const Model& model, const ExplorationCoreConfig& co
   map.occupied_threshold = config.occupied_threshold;
   if (const Status s = adapter_.Init(map); !s.ok()) return fail(s, s.message());
   if (const Status s = builder_.Init(observation); !s.ok()) return fail(s, s.message());
-  planner_ =
-      MakePlanner(config.planner, &model, observation.max_nodes, observation.k, config.seed, error);
+  planner_ = baselines::MakePlanner(config.planner, &model, observation.max_nodes, observation.k,
+                                    config.seed, error);
   if (planner_ == nullptr) return Status(StatusCode::kInvalidArgument, "planner set-up failed");
-  fallback_ =
-      MakePlanner("nearest", &model, observation.max_nodes, observation.k, config.seed, error);
+  fallback_ = baselines::MakePlanner("nearest", &model, observation.max_nodes, observation.k,
+                                     config.seed, error);
   if (fallback_ == nullptr) return Status(StatusCode::kInvalidArgument, "fallback set-up failed");
   Reset();
   return Status::Ok();

@@ -29,7 +29,10 @@ target_sources(ariadne_runtime PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/ariadne/observation_config.h
   include/ariadne/oscillation_guard.h
   include/ariadne/planner.h
+  include/ariadne/planning/arena.h
+  include/ariadne/planning/graph_search.h
   include/ariadne/planning/line_walk.h
+  include/ariadne/planning/split_mix64.h
   include/ariadne/policy_graph_planner.h
   include/ariadne/status.h
 )

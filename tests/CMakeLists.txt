@@ -13,22 +13,22 @@ include(GoogleTest)
 # The runtime, the baselines, the simulator's core, the model writer and the ROS map adapter:
 # neither OpenCV nor zlib, so these run in a runtime-only or cross build too.
 set(ARIADNE_RUNTIME_TEST_SOURCES
+  baselines/baseline_arena_test.cc
+  baselines/nbvp_planner_test.cc
+  baselines/nearest_frontier_planner_test.cc
+  baselines/tare_local_planner_test.cc
+  baselines/utility_planner_test.cc
   runtime/attention_network_test.cc
-  runtime/baseline_arena_test.cc
   runtime/budgets_test.cc
   runtime/checked_size_test.cc
   runtime/dense_kernels_test.cc
   runtime/graph_search_test.cc
   runtime/grid_view_test.cc
   runtime/model_test.cc
-  runtime/nbvp_planner_test.cc
-  runtime/nearest_frontier_planner_test.cc
   runtime/observation_builder_test.cc
   runtime/oscillation_guard_test.cc
   runtime/planner_guards_test.cc
   runtime/planner_test.cc
-  runtime/tare_local_planner_test.cc
-  runtime/utility_planner_test.cc
   sim/episode_runner_test.cc
   sim/episode_test.cc
   sim/lidar_test.cc

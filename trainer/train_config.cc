@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ariadne/planner_registry.h"
+#include "ariadne/baselines/planner_registry.h"
 
 // The JSON field lists, written once: ToJson, FromJson, ApplyOverride and the
 // resume check all go through them. (The macros must sit in each type's own
@@ -143,7 +143,7 @@ const NamedTrainConfig* Find(const std::string& name) {
 }
 
 bool IsPlannerName(const std::string& name) {
-  for (const std::string& known : AllPlannerNames()) {
+  for (const std::string& known : baselines::AllPlannerNames()) {
     if (known == name && known != "ariadne") return true;
   }
   return false;

@@ -19,7 +19,7 @@
 #include <sstream>
 #include <thread>
 
-#include "ariadne/planner_registry.h"
+#include "ariadne/baselines/planner_registry.h"
 #include "ariadne/sim/episode_runner.h"
 #include "model_io/model_writer.h"
 #include "trainer/checkpoint.h"
@@ -251,14 +251,15 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
     const ObservationConfig& obs = train_episode_.observation;
     base = config_.base_planner == "policy"
                ? std::unique_ptr<GraphPlanner>(snapshot.MakePlanner(true, 0, error))
-               : MakePlanner(config_.base_planner, nullptr, obs.max_nodes, obs.k, rng(), error);
+               : baselines::MakePlanner(config_.base_planner, nullptr, obs.max_nodes, obs.k, rng(),
+                                        error);
     if (base == nullptr) return false;
     labeler = std::make_unique<RolloutLabeler>(base.get(), config_.network.k);
   }
   std::unique_ptr<GraphPlanner> expert;
   if (config_.label_source == LabelSource::kExpert) {
     const ObservationConfig& obs = train_episode_.observation;
-    expert = MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng(), error);
+    expert = baselines::MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng(), error);
     if (expert == nullptr) return false;
   }
   CollectOptions collect;
@@ -388,7 +389,8 @@ bool Trainer::WarmStart(std::string* error) {
   double lengths = 0.0;
   const Clock::time_point start = Clock::now();
   for (int e = 0; e < config_.clone_episodes; ++e) {
-    auto expert = MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng_(), error);
+    auto expert =
+        baselines::MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng_(), error);
     if (expert == nullptr) return false;
     EpisodeRecord episode;
     if (!CollectEpisode(*maps_.Draw(rng_), *expert, collect, nullptr, rng_(), &episode, error)) {

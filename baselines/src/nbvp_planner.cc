@@ -1,14 +1,14 @@
-#include "ariadne/nbvp_planner.h"
+#include "ariadne/baselines/nbvp_planner.h"
 
 #include <algorithm>
 #include <cmath>
 #include <new>
 
-#include "arena.h"
+#include "ariadne/planning/arena.h"
 #include "ariadne/planning/line_walk.h"
-#include "split_mix64.h"
+#include "ariadne/planning/split_mix64.h"
 
-namespace ariadne {
+namespace ariadne::baselines {
 namespace {
 
 bool CellFree(const GridView& grid, const CellClassifier& classify, Point p) {
@@ -38,7 +38,7 @@ Status NbvpConfig::Validate() const {
 NbvpPlanner::NbvpPlanner() = default;
 NbvpPlanner::~NbvpPlanner() = default;
 
-size_t NbvpPlanner::Carve(internal::ArenaCursor& cursor, int max_nodes, const NbvpConfig& config) {
+size_t NbvpPlanner::Carve(planning::ArenaCursor& cursor, int max_nodes, const NbvpConfig& config) {
   const size_t vertices = size_t(config.max_iterations) + 1;
   position_ = cursor.Take<Point>(vertices);
   parent_ = cursor.Take<int32_t>(vertices);
@@ -52,8 +52,8 @@ size_t NbvpPlanner::Carve(internal::ArenaCursor& cursor, int max_nodes, const Nb
 size_t NbvpPlanner::RequiredArenaBytes(int max_nodes, const NbvpConfig& config) {
   if (!config.Validate().ok() || max_nodes < 1 || max_nodes > 1 << 20) return 0;
   NbvpPlanner counter;  // Only counts: its buffers stay null.
-  internal::ArenaCursor cursor;
-  return internal::ArenaBytesFor(counter.Carve(cursor, max_nodes, config));
+  planning::ArenaCursor cursor;
+  return planning::ArenaBytesFor(counter.Carve(cursor, max_nodes, config));
 }
 
 Status NbvpPlanner::Init(int max_nodes, uint64_t seed, const NbvpConfig& config,
@@ -63,9 +63,9 @@ Status NbvpPlanner::Init(int max_nodes, uint64_t seed, const NbvpConfig& config,
                  "max_nodes must be in [1, 2^20]");
   max_nodes_ = max_vertices_ = 0;
   owned_arena_.reset();
-  internal::ArenaCursor cursor;
+  planning::ArenaCursor cursor;
   ARIADNE_RETURN_IF_ERROR(
-      internal::AcquireArena(RequiredArenaBytes(max_nodes, config), arena, &owned_arena_,
+      planning::AcquireArena(RequiredArenaBytes(max_nodes, config), arena, &owned_arena_,
                              "arena smaller than NbvpPlanner::RequiredArenaBytes()", &cursor));
   Carve(cursor, max_nodes, config);
   config_ = config;
@@ -112,8 +112,8 @@ int NbvpPlanner::AddVertex(Point p, int parent, const GridView& belief,
 void NbvpPlanner::Extend(const GridView& belief, const CellClassifier& classify,
                          const ObservationBuilder& observation) {
   Point sample;
-  sample.x = internal::UniformBelow(&rng_state_, belief.width);
-  sample.y = internal::UniformBelow(&rng_state_, belief.height);
+  sample.x = planning::UniformBelow(&rng_state_, belief.width);
+  sample.y = planning::UniformBelow(&rng_state_, belief.height);
   int nearest = 0;
   int64_t nearest_d2 = SquaredDistance(position_[0], sample);
   for (int v = 1; v < vertex_count_; ++v) {
@@ -230,4 +230,4 @@ Status NbvpPlanner::Plan(const GridView& belief, const ObservationBuilder& obser
   return Status::Ok();
 }
 
-}  // namespace ariadne
+}  // namespace ariadne::baselines

@@ -1,20 +1,20 @@
-#include "ariadne/nearest_frontier_planner.h"
+#include "ariadne/baselines/nearest_frontier_planner.h"
 
 #include <new>
 
-#include "graph_search.h"
+#include "ariadne/planning/graph_search.h"
 
-namespace ariadne {
+namespace ariadne::baselines {
 
 NearestFrontierPlanner::NearestFrontierPlanner() = default;
-NearestFrontierPlanner::~NearestFrontierPlanner() { internal::DestroyPlacedGraphSearch(&search_); }
+NearestFrontierPlanner::~NearestFrontierPlanner() { planning::DestroyPlacedGraphSearch(&search_); }
 
 size_t NearestFrontierPlanner::RequiredArenaBytes(int max_nodes, int k) {
-  return internal::SearchOnlyArenaBytes(max_nodes, k);
+  return planning::SearchOnlyArenaBytes(max_nodes, k);
 }
 
 Status NearestFrontierPlanner::Init(int max_nodes, int k, std::span<std::byte> arena) {
-  return internal::InitSearchOnlyArena(
+  return planning::InitSearchOnlyArena(
       max_nodes, k, arena, &owned_arena_,
       "arena smaller than NearestFrontierPlanner::RequiredArenaBytes()", &search_);
 }
@@ -26,10 +26,10 @@ Status NearestFrontierPlanner::Plan(const GridView& /*belief*/,
   ARIADNE_ENSURE(next_node != nullptr, kInvalidArgument, "next_node must not be null");
   last_target_ = -1;
   int target = -1;
-  ARIADNE_RETURN_IF_ERROR(internal::NearestFrontierStep(*search_, observation, next_node, &target));
+  ARIADNE_RETURN_IF_ERROR(planning::NearestFrontierStep(*search_, observation, next_node, &target));
   last_target_ = target;
   last_target_distance_ = search_->distance(target);
   return Status::Ok();
 }
 
-}  // namespace ariadne
+}  // namespace ariadne::baselines

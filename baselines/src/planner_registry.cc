@@ -1,12 +1,12 @@
-#include "ariadne/planner_registry.h"
+#include "ariadne/baselines/planner_registry.h"
 
-#include "ariadne/nbvp_planner.h"
-#include "ariadne/nearest_frontier_planner.h"
+#include "ariadne/baselines/nbvp_planner.h"
+#include "ariadne/baselines/nearest_frontier_planner.h"
+#include "ariadne/baselines/tare_local_planner.h"
+#include "ariadne/baselines/utility_planner.h"
 #include "ariadne/policy_graph_planner.h"
-#include "ariadne/tare_local_planner.h"
-#include "ariadne/utility_planner.h"
 
-namespace ariadne {
+namespace ariadne::baselines {
 
 std::vector<std::string> AllPlannerNames() {
   return {"nearest", "utility1", "utility10", "utility25", "nbvp", "tare_local", "ariadne"};
@@ -56,4 +56,4 @@ std::unique_ptr<GraphPlanner> MakePlanner(const std::string& name, const Model* 
   return planner;
 }
 
-}  // namespace ariadne
+}  // namespace ariadne::baselines

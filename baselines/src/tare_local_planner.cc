@@ -1,15 +1,15 @@
-#include "ariadne/tare_local_planner.h"
+#include "ariadne/baselines/tare_local_planner.h"
 
 #include <algorithm>
 #include <cstring>
 #include <limits>
 #include <new>
 
-#include "arena.h"
-#include "graph_search.h"
-#include "split_mix64.h"
+#include "ariadne/planning/arena.h"
+#include "ariadne/planning/graph_search.h"
+#include "ariadne/planning/split_mix64.h"
 
-namespace ariadne {
+namespace ariadne::baselines {
 namespace {
 
 // Stands for "no path" in the distance matrix: longer than any real path, and
@@ -38,11 +38,11 @@ Status TareLocalConfig::Validate() const {
 
 TareLocalPlanner::TareLocalPlanner() = default;
 TareLocalPlanner::~TareLocalPlanner() {
-  internal::DestroyPlacedGraphSearch(&search_);
-  internal::DestroyPlacedGraphSearch(&row_search_);
+  planning::DestroyPlacedGraphSearch(&search_);
+  planning::DestroyPlacedGraphSearch(&row_search_);
 }
 
-size_t TareLocalPlanner::CarveBuffers(internal::ArenaCursor& cursor, int max_nodes,
+size_t TareLocalPlanner::CarveBuffers(planning::ArenaCursor& cursor, int max_nodes,
                                       const TareLocalConfig& config) {
   const size_t nodes = size_t(max_nodes);
   const size_t side = size_t(config.max_viewpoints) + 1;
@@ -78,9 +78,9 @@ size_t TareLocalPlanner::CarveBuffers(internal::ArenaCursor& cursor, int max_nod
 size_t TareLocalPlanner::RequiredArenaBytes(int max_nodes, int k, const TareLocalConfig& config) {
   if (!config.Validate().ok() || max_nodes < 1 || max_nodes > 1 << 24 || k < 1) return 0;
   TareLocalPlanner counter;  // Only counts: its buffers stay null.
-  internal::ArenaCursor cursor;
+  planning::ArenaCursor cursor;
   const size_t buffers = counter.CarveBuffers(cursor, max_nodes, config);
-  return internal::ArenaBytesFor(buffers + 2 * internal::PlacedGraphSearchBytes(max_nodes, k));
+  return planning::ArenaBytesFor(buffers + 2 * planning::PlacedGraphSearchBytes(max_nodes, k));
 }
 
 Status TareLocalPlanner::Init(int max_nodes, int k, uint64_t seed, const TareLocalConfig& config,
@@ -89,16 +89,16 @@ Status TareLocalPlanner::Init(int max_nodes, int k, uint64_t seed, const TareLoc
   ARIADNE_ENSURE(max_nodes >= 1 && max_nodes <= 1 << 24 && k >= 1, kInvalidArgument,
                  "max_nodes must be in [1, 2^24] and k >= 1");
   max_nodes_ = 0;
-  internal::DestroyPlacedGraphSearch(&search_);  // A second Init() starts over.
-  internal::DestroyPlacedGraphSearch(&row_search_);
+  planning::DestroyPlacedGraphSearch(&search_);  // A second Init() starts over.
+  planning::DestroyPlacedGraphSearch(&row_search_);
   owned_arena_.reset();
-  internal::ArenaCursor cursor;
+  planning::ArenaCursor cursor;
   ARIADNE_RETURN_IF_ERROR(
-      internal::AcquireArena(RequiredArenaBytes(max_nodes, k, config), arena, &owned_arena_,
+      planning::AcquireArena(RequiredArenaBytes(max_nodes, k, config), arena, &owned_arena_,
                              "arena smaller than TareLocalPlanner::RequiredArenaBytes()", &cursor));
   CarveBuffers(cursor, max_nodes, config);
-  ARIADNE_RETURN_IF_ERROR(internal::PlaceGraphSearch(cursor, max_nodes, k, &search_));
-  ARIADNE_RETURN_IF_ERROR(internal::PlaceGraphSearch(cursor, max_nodes, k, &row_search_));
+  ARIADNE_RETURN_IF_ERROR(planning::PlaceGraphSearch(cursor, max_nodes, k, &search_));
+  ARIADNE_RETURN_IF_ERROR(planning::PlaceGraphSearch(cursor, max_nodes, k, &row_search_));
   std::fill(row_of_, row_of_ + max_nodes, -1);
   config_ = config;
   max_nodes_ = max_nodes;
@@ -229,7 +229,7 @@ void TareLocalPlanner::SelectCover(bool randomised) {
       capped_ = true;
       break;
     }
-    pick(top[randomised ? internal::UniformBelow(&rng_state_, found) : 0]);
+    pick(top[randomised ? planning::UniformBelow(&rng_state_, found) : 0]);
   }
 }
 
@@ -410,7 +410,7 @@ Status TareLocalPlanner::Plan(const GridView& /*belief*/, const ObservationBuild
       double* out = matrix_ + size_t(j) * matrix_side_;
       for (int x = 0; x <= m; ++x) {
         const double d = row[matrix_node_[x]];
-        out[x] = d == internal::GraphSearch::kUnreachable ? kNoPath : d;
+        out[x] = d == planning::GraphSearch::kUnreachable ? kNoPath : d;
       }
       matrix_[j] = search_->distance(matrix_node_[j]);
     }
@@ -439,4 +439,4 @@ Status TareLocalPlanner::Plan(const GridView& /*belief*/, const ObservationBuild
   return Status::Ok();
 }
 
-}  // namespace ariadne
+}  // namespace ariadne::baselines

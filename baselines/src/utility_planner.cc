@@ -1,23 +1,23 @@
-#include "ariadne/utility_planner.h"
+#include "ariadne/baselines/utility_planner.h"
 
 #include <cmath>
 #include <new>
 
-#include "graph_search.h"
+#include "ariadne/planning/graph_search.h"
 
-namespace ariadne {
+namespace ariadne::baselines {
 
 UtilityPlanner::UtilityPlanner(double lambda, const char* name) : lambda_(lambda), name_(name) {}
-UtilityPlanner::~UtilityPlanner() { internal::DestroyPlacedGraphSearch(&search_); }
+UtilityPlanner::~UtilityPlanner() { planning::DestroyPlacedGraphSearch(&search_); }
 
 size_t UtilityPlanner::RequiredArenaBytes(int max_nodes, int k) {
-  return internal::SearchOnlyArenaBytes(max_nodes, k);
+  return planning::SearchOnlyArenaBytes(max_nodes, k);
 }
 
 Status UtilityPlanner::Init(int max_nodes, int k, std::span<std::byte> arena) {
   ARIADNE_ENSURE(std::isfinite(lambda_) && lambda_ >= 0.0, kInvalidArgument,
                  "lambda must be finite and >= 0");
-  return internal::InitSearchOnlyArena(max_nodes, k, arena, &owned_arena_,
+  return planning::InitSearchOnlyArena(max_nodes, k, arena, &owned_arena_,
                                        "arena smaller than UtilityPlanner::RequiredArenaBytes()",
                                        &search_);
 }
@@ -49,4 +49,4 @@ Status UtilityPlanner::Plan(const GridView& /*belief*/, const ObservationBuilder
   return Status::Ok();
 }
 
-}  // namespace ariadne
+}  // namespace ariadne::baselines

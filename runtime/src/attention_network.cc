@@ -6,7 +6,7 @@
 #include <cstring>
 #include <new>
 
-#include "arena.h"
+#include "ariadne/planning/arena.h"
 #include "dense_kernels.h"
 
 
@@ -62,7 +62,7 @@ AttentionNetwork::~AttentionNetwork() = default;
 size_t AttentionNetwork::RequiredArenaBytes(const NetworkConfig& config, int max_nodes) {
   if (!config.Validate().ok() || max_nodes < 1) return 0;
   const Sizes s = MakeSizes(config, max_nodes);
-  using internal::AlignUp;
+  using planning::AlignUp;
   size_t bytes = 0;
   bytes += 10 * AlignUp(s.node_matrix * sizeof(float));
   bytes += AlignUp(s.hidden * sizeof(float));
@@ -71,7 +71,7 @@ size_t AttentionNetwork::RequiredArenaBytes(const NetworkConfig& config, int max
   bytes += AlignUp(size_t(config.k));                    // mask
   bytes += AlignUp(size_t(config.k) * sizeof(int32_t));  // action nodes
   bytes += AlignUp(sizeof(Weights));
-  return internal::ArenaBytesFor(bytes);
+  return planning::ArenaBytesFor(bytes);
 }
 
 Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_nodes,
@@ -90,10 +90,10 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
                  "max_nodes must be in [1, 2^20]");
 
   const size_t need = RequiredArenaBytes(config, max_nodes);
-  internal::ArenaCursor cursor;
-  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
-      need, arena, &owned_arena_, "arena smaller than AttentionNetwork::RequiredArenaBytes()",
-      &cursor));
+  planning::ArenaCursor cursor;
+  ARIADNE_RETURN_IF_ERROR(
+      planning::AcquireArena(need, arena, &owned_arena_,
+                             "arena smaller than AttentionNetwork::RequiredArenaBytes()", &cursor));
   const Sizes s = MakeSizes(config, max_nodes);
   float* matrices[10];
   for (float*& m : matrices) m = cursor.Take<float>(s.node_matrix);

@@ -6,12 +6,12 @@
 #include <span>
 #include <type_traits>
 
-#include "arena.h"
 #include "ariadne/cell_values.h"
 #include "ariadne/checked_size.h"
 #include "ariadne/grid_view.h"
 #include "ariadne/model.h"
 #include "ariadne/planner.h"
+#include "ariadne/planning/arena.h"
 #include "ariadne/status.h"
 
 namespace ariadne::internal {
@@ -59,7 +59,7 @@ static_assert(ARIADNE_EXPLORING == int(ExplorationState::kExploring) &&
               ARIADNE_DONE_NO_REACHABLE_FRONTIER ==
                   int(ExplorationState::kDoneNoReachableFrontier) &&
               ARIADNE_STUCK == int(ExplorationState::kStuck));
-static_assert(alignof(ariadne_planner) <= internal::kArenaAlign);
+static_assert(alignof(ariadne_planner) <= planning::kArenaAlign);
 static_assert(std::is_trivially_destructible_v<ariadne_planner>);
 
 constexpr const char* kNullPlanner = "planner is null";
@@ -137,12 +137,12 @@ Status LoadModel(const void* bytes, size_t size, Model* model) {
   return model->Load({static_cast<const uint8_t*>(bytes), size});
 }
 
-size_t HandleBytes() { return internal::AlignUp(sizeof(ariadne_planner)); }
+size_t HandleBytes() { return planning::AlignUp(sizeof(ariadne_planner)); }
 
 // The arena the layout of ariadne.h needs; 0 for an invalid model or config.
 size_t ArenaBytes(const Model& model, const PlannerConfig& config) {
   const size_t planner = Planner::RequiredArenaBytes(model, config);
-  return planner == 0 ? 0 : internal::ArenaBytesFor(HandleBytes() + planner);
+  return planner == 0 ? 0 : planning::ArenaBytesFor(HandleBytes() + planner);
 }
 
 // Loads the model into the handle and initialises its planner on the rest
@@ -186,10 +186,10 @@ Status Create(const void* model_bytes, size_t model_size, const ariadne_config* 
   PlannerConfig planner_config;
   ARIADNE_RETURN_IF_ERROR(ToConfig(config, &planner_config));
   // The handle must fit before the model can be loaded into it.
-  ARIADNE_ENSURE(arena_bytes >= internal::ArenaBytesFor(HandleBytes()), kCapacityExceeded,
+  ARIADNE_ENSURE(arena_bytes >= planning::ArenaBytesFor(HandleBytes()), kCapacityExceeded,
                  kArenaTooSmall);
   const auto base = reinterpret_cast<uintptr_t>(arena);
-  const size_t padding = internal::AlignUp(base) - base;
+  const size_t padding = planning::AlignUp(base) - base;
   auto* handle = new (static_cast<std::byte*>(arena) + padding) ariadne_planner();
   handle->core = new (handle->core_storage) internal::PlannerCore();
   const Status status = Init(model_bytes, model_size, planner_config, arena_bytes, padding, handle);

@@ -1,12 +1,12 @@
-#include "graph_search.h"
+#include "ariadne/planning/graph_search.h"
 
 #include <cmath>
 #include <new>
 #include <utility>
 
-#include "arena.h"
+#include "ariadne/planning/arena.h"
 
-namespace ariadne::internal {
+namespace ariadne::planning {
 
 GraphSearch::GraphSearch() = default;
 GraphSearch::~GraphSearch() = default;
@@ -181,4 +181,4 @@ Status NearestFrontierStep(GraphSearch& search, const ObservationBuilder& observ
   return Status::Ok();
 }
 
-}  // namespace ariadne::internal
+}  // namespace ariadne::planning

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "arena.h"
+#include "ariadne/planning/arena.h"
 #include "ariadne/planning/line_walk.h"
 
 namespace ariadne {
@@ -66,9 +66,9 @@ ObservationBuilder::~ObservationBuilder() = default;
 size_t ObservationBuilder::RequiredArenaBytes(const ObservationConfig& config) {
   if (!config.Validate().ok()) return 0;
   const Layout layout = MakeLayout(config);
-  internal::ArenaCursor counter;
+  planning::ArenaCursor counter;
   ForEachBuffer(config, layout, [&]<typename T>(const char*, size_t n) { counter.Take<T>(n); });
-  return internal::ArenaBytesFor(counter.used());
+  return planning::ArenaBytesFor(counter.used());
 }
 
 Status ObservationBuilder::Init(const ObservationConfig& config, std::span<std::byte> arena) {
@@ -76,8 +76,8 @@ Status ObservationBuilder::Init(const ObservationConfig& config, std::span<std::
   ARIADNE_RETURN_IF_ERROR(config.Validate());
   // Node indices share a 24-bit field with the distance in NeighborKey.
   ARIADNE_ENSURE(config.max_nodes < (1 << 24), kInvalidArgument, "max_nodes must be < 2^24");
-  internal::ArenaCursor carver;
-  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
+  planning::ArenaCursor carver;
+  ARIADNE_RETURN_IF_ERROR(planning::AcquireArena(
       RequiredArenaBytes(config), arena, &owned_arena_,
       "arena smaller than ObservationBuilder::RequiredArenaBytes()", &carver));
 

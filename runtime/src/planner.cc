@@ -1,6 +1,6 @@
 #include "ariadne/planner.h"
 
-#include "arena.h"
+#include "ariadne/planning/arena.h"
 
 namespace ariadne {
 namespace {
@@ -33,7 +33,7 @@ size_t Planner::RequiredArenaBytes(const Model& model, const PlannerConfig& conf
   const size_t builder = ObservationBuilder::RequiredArenaBytes(observation);
   const size_t policy = PolicyGraphPlanner::RequiredArenaBytes(model, observation.max_nodes);
   if (builder == 0 || policy == 0) return 0;
-  return internal::ArenaBytesFor(internal::AlignUp(builder) + internal::AlignUp(policy));
+  return planning::ArenaBytesFor(planning::AlignUp(builder) + planning::AlignUp(policy));
 }
 
 Status Planner::Init(const Model& model, const PlannerConfig& config, std::span<std::byte> arena) {
@@ -47,8 +47,8 @@ Status Planner::Init(const Model& model, const PlannerConfig& config, std::span<
                  "model's observation k differs from its network k");
   const size_t need = RequiredArenaBytes(model, config);
   ARIADNE_ENSURE(need > 0, kInvalidArgument, "model or planner config is invalid");
-  internal::ArenaCursor cursor;
-  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
+  planning::ArenaCursor cursor;
+  ARIADNE_RETURN_IF_ERROR(planning::AcquireArena(
       need, arena, &owned_arena_, "arena smaller than Planner::RequiredArenaBytes()", &cursor));
   const size_t builder_bytes = ObservationBuilder::RequiredArenaBytes(observation);
   const size_t policy_bytes = PolicyGraphPlanner::RequiredArenaBytes(model, observation.max_nodes);

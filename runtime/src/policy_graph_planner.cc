@@ -2,9 +2,9 @@
 
 #include <new>
 
-#include "arena.h"
-#include "graph_search.h"
-#include "split_mix64.h"
+#include "ariadne/planning/arena.h"
+#include "ariadne/planning/graph_search.h"
+#include "ariadne/planning/split_mix64.h"
 
 namespace ariadne {
 
@@ -23,17 +23,17 @@ const char* ExplorationStateMessage(ExplorationState state) {
 }
 
 PolicyGraphPlanner::PolicyGraphPlanner() = default;
-PolicyGraphPlanner::~PolicyGraphPlanner() { internal::DestroyPlacedGraphSearch(&fallback_); }
+PolicyGraphPlanner::~PolicyGraphPlanner() { planning::DestroyPlacedGraphSearch(&fallback_); }
 
 size_t PolicyGraphPlanner::RequiredArenaBytes(const Model& model, int max_nodes) {
   if (!model.loaded()) return 0;
   const size_t network = AttentionNetwork::RequiredArenaBytes(model.network(), max_nodes);
   if (network == 0) return 0;
-  const size_t search = internal::PlacedGraphSearchBytes(max_nodes, model.network().k);
+  const size_t search = planning::PlacedGraphSearchBytes(max_nodes, model.network().k);
   if (search == 0) return 0;
-  return internal::ArenaBytesFor(
-      internal::AlignUp(network) +
-      internal::AlignUp(size_t(max_nodes) * kNodeFeatureDim * sizeof(float)) + search);
+  return planning::ArenaBytesFor(
+      planning::AlignUp(network) +
+      planning::AlignUp(size_t(max_nodes) * kNodeFeatureDim * sizeof(float)) + search);
 }
 
 Status PolicyGraphPlanner::Init(const Model& model, int max_nodes, bool greedy, uint64_t seed,
@@ -43,8 +43,8 @@ Status PolicyGraphPlanner::Init(const Model& model, int max_nodes, bool greedy, 
   ARIADNE_ENSURE(model.loaded(), kFailedPrecondition, "model is not loaded");
   const size_t need = RequiredArenaBytes(model, max_nodes);
   ARIADNE_ENSURE(need > 0, kInvalidArgument, "model or max_nodes is invalid");
-  internal::ArenaCursor cursor;
-  ARIADNE_RETURN_IF_ERROR(internal::AcquireArena(
+  planning::ArenaCursor cursor;
+  ARIADNE_RETURN_IF_ERROR(planning::AcquireArena(
       need, arena, &owned_arena_, "arena smaller than PolicyGraphPlanner::RequiredArenaBytes()",
       &cursor));
   const size_t network = AttentionNetwork::RequiredArenaBytes(model.network(), max_nodes);
@@ -52,7 +52,7 @@ Status PolicyGraphPlanner::Init(const Model& model, int max_nodes, bool greedy, 
       policy_.Init(model, NetworkRole::kPolicy, max_nodes, {cursor.Take(network), network}));
   features_ = cursor.Take<float>(size_t(max_nodes) * kNodeFeatureDim);
   ARIADNE_RETURN_IF_ERROR(
-      internal::PlaceGraphSearch(cursor, max_nodes, model.network().k, &fallback_));
+      planning::PlaceGraphSearch(cursor, max_nodes, model.network().k, &fallback_));
   arena_used_ = cursor.used();
   max_nodes_ = max_nodes;
   greedy_ = greedy;
@@ -81,7 +81,7 @@ Status PolicyGraphPlanner::Plan(const ObservationBuilder& observation, PlanResul
   const int action =
       greedy_
           ? policy_.GreedyAction()
-          : policy_.SampleAction(double(internal::NextSplitMix64(&rng_state_) >> 11) * 0x1.0p-53);
+          : policy_.SampleAction(double(planning::NextSplitMix64(&rng_state_) >> 11) * 0x1.0p-53);
   if (action < 0) return PlanMasked(observation, result);
   result->action = action;
   result->node = policy_.action_nodes()[action];
@@ -117,13 +117,13 @@ Status PolicyGraphPlanner::NearestFrontierStep(const ObservationBuilder& observa
                  "PolicyGraphPlanner used before Init()");
   ARIADNE_ENSURE(next_node != nullptr && target != nullptr, kInvalidArgument,
                  "next_node and target must not be null");
-  return internal::NearestFrontierStep(*fallback_, observation, next_node, target);
+  return planning::NearestFrontierStep(*fallback_, observation, next_node, target);
 }
 
 bool PolicyGraphPlanner::MoveToNearestFrontier(const ObservationBuilder& observation,
                                                PlanResult* result) {
   int node = -1, target = -1;
-  if (!internal::NearestFrontierStep(*fallback_, observation, &node, &target).ok() || node < 0) {
+  if (!planning::NearestFrontierStep(*fallback_, observation, &node, &target).ok() || node < 0) {
     return false;
   }
   const auto neighbors = observation.neighbors(observation.current_node());

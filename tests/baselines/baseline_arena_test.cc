@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "ariadne/nbvp_planner.h"
-#include "ariadne/nearest_frontier_planner.h"
+#include "ariadne/baselines/nbvp_planner.h"
+#include "ariadne/baselines/nearest_frontier_planner.h"
+#include "ariadne/baselines/tare_local_planner.h"
+#include "ariadne/baselines/utility_planner.h"
 #include "ariadne/observation_config.h"
 #include "ariadne/sim/map_generator.h"
-#include "ariadne/tare_local_planner.h"
-#include "ariadne/utility_planner.h"
 #include "tests/runtime/planner_test_support.h"
 
 namespace ariadne {
@@ -36,34 +36,39 @@ std::vector<Baseline> Baselines() {
   const int n = kObservation.max_nodes;
   const int k = kObservation.k;
   return {
-      {"nearest", NearestFrontierPlanner::RequiredArenaBytes(n, k),
-       [] { return std::make_unique<NearestFrontierPlanner>(); },
+      {"nearest", baselines::NearestFrontierPlanner::RequiredArenaBytes(n, k),
+       [] { return std::make_unique<baselines::NearestFrontierPlanner>(); },
        [=](GraphPlanner& p, std::span<std::byte> arena) {
-         return static_cast<NearestFrontierPlanner&>(p).Init(n, k, arena);
+         return static_cast<baselines::NearestFrontierPlanner&>(p).Init(n, k, arena);
        }},
-      {"utility10", UtilityPlanner::RequiredArenaBytes(n, k),
-       [] { return std::make_unique<UtilityPlanner>(10.0, "utility10"); },
+      {"utility10", baselines::UtilityPlanner::RequiredArenaBytes(n, k),
+       [] { return std::make_unique<baselines::UtilityPlanner>(10.0, "utility10"); },
        [=](GraphPlanner& p, std::span<std::byte> arena) {
-         return static_cast<UtilityPlanner&>(p).Init(n, k, arena);
+         return static_cast<baselines::UtilityPlanner&>(p).Init(n, k, arena);
        }},
-      {"nbvp", NbvpPlanner::RequiredArenaBytes(n), [] { return std::make_unique<NbvpPlanner>(); },
+      {"nbvp", baselines::NbvpPlanner::RequiredArenaBytes(n),
+       [] { return std::make_unique<baselines::NbvpPlanner>(); },
        [=](GraphPlanner& p, std::span<std::byte> arena) {
-         return static_cast<NbvpPlanner&>(p).Init(n, /*seed=*/3, {}, arena);
+         return static_cast<baselines::NbvpPlanner&>(p).Init(n, /*seed=*/3, {}, arena);
        }},
-      {"tare_local", TareLocalPlanner::RequiredArenaBytes(n, k),
-       [] { return std::make_unique<TareLocalPlanner>(); },
+      {"tare_local", baselines::TareLocalPlanner::RequiredArenaBytes(n, k),
+       [] { return std::make_unique<baselines::TareLocalPlanner>(); },
        [=](GraphPlanner& p, std::span<std::byte> arena) {
-         return static_cast<TareLocalPlanner&>(p).Init(n, k, /*seed=*/3, {}, arena);
+         return static_cast<baselines::TareLocalPlanner&>(p).Init(n, k, /*seed=*/3, {}, arena);
        }},
   };
 }
 
 TEST(BaselineArenaTest, InvalidSizesNeedNoArena) {
-  EXPECT_EQ(NearestFrontierPlanner::RequiredArenaBytes(0, 8), 0u);
-  EXPECT_EQ(UtilityPlanner::RequiredArenaBytes(10, 0), 0u);
-  EXPECT_EQ(NbvpPlanner::RequiredArenaBytes(-1), 0u);
-  EXPECT_EQ(NbvpPlanner::RequiredArenaBytes(10, NbvpConfig{.max_iterations = 0}), 0u);
-  EXPECT_EQ(TareLocalPlanner::RequiredArenaBytes(10, 8, TareLocalConfig{.iterations = 0}), 0u);
+  EXPECT_EQ(baselines::NearestFrontierPlanner::RequiredArenaBytes(0, 8), 0u);
+  EXPECT_EQ(baselines::UtilityPlanner::RequiredArenaBytes(10, 0), 0u);
+  EXPECT_EQ(baselines::NbvpPlanner::RequiredArenaBytes(-1), 0u);
+  EXPECT_EQ(
+      baselines::NbvpPlanner::RequiredArenaBytes(10, baselines::NbvpConfig{.max_iterations = 0}),
+      0u);
+  EXPECT_EQ(baselines::TareLocalPlanner::RequiredArenaBytes(
+                10, 8, baselines::TareLocalConfig{.iterations = 0}),
+            0u);
 }
 
 TEST(BaselineArenaTest, ACallersArenaPlansAsTheirOwn) {

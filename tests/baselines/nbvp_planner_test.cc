@@ -1,4 +1,4 @@
-#include "ariadne/nbvp_planner.h"
+#include "ariadne/baselines/nbvp_planner.h"
 
 #include <gtest/gtest.h>
 
@@ -38,8 +38,8 @@ ObservationConfig StripConfig() {
   return c;
 }
 
-NbvpConfig StripPlannerConfig() {
-  NbvpConfig c;
+baselines::NbvpConfig StripPlannerConfig() {
+  baselines::NbvpConfig c;
   c.max_edge_length = 10;
   c.gain_range = 30;
   return c;
@@ -52,7 +52,7 @@ TEST(NbvpPlannerTest, HeadsTowardsTheFrontiers) {
   ASSERT_TRUE(obs.Reset(strip.view(), {30, 16}).ok());
   ASSERT_FALSE(obs.frontiers().empty());
   for (uint64_t seed = 1; seed <= 10; ++seed) {
-    NbvpPlanner planner;
+    baselines::NbvpPlanner planner;
     ASSERT_TRUE(planner.Init(28, seed, StripPlannerConfig()).ok());
     int next = -1;
     ASSERT_TRUE(planner.Plan(strip.view(), obs, &next).ok()) << seed;
@@ -66,7 +66,7 @@ TEST(NbvpPlannerTest, HeadsTowardsTheFrontiers) {
 }
 
 TEST(NbvpPlannerTest, ReportsItsNameAndMoveRule) {
-  NbvpPlanner planner;
+  baselines::NbvpPlanner planner;
   EXPECT_STREQ(planner.name(), "nbvp");
   EXPECT_FALSE(planner.MovesAlongGraph());
 }
@@ -82,7 +82,7 @@ struct EpisodeRecord {
 // Fills an EpisodeRecord from every decision and move of a run.
 class NbvpChecks : public sim::EpisodeObserver {
  public:
-  NbvpChecks(const NbvpPlanner& planner, EpisodeRecord* record, int start_node)
+  NbvpChecks(const baselines::NbvpPlanner& planner, EpisodeRecord* record, int start_node)
       : planner_(planner), record_(record), nodes_{start_node} {}
 
   bool OnDecision(const sim::Episode& episode, const sim::Decision& d) override {
@@ -104,7 +104,7 @@ class NbvpChecks : public sim::EpisodeObserver {
   }
 
  private:
-  const NbvpPlanner& planner_;
+  const baselines::NbvpPlanner& planner_;
   EpisodeRecord* record_;
   std::vector<int> nodes_;
   int alternating_ = 0;
@@ -112,7 +112,8 @@ class NbvpChecks : public sim::EpisodeObserver {
 
 // One episode in the test setting (at most `max_steps` decisions), moving
 // along clear lines as the simulator allows NBVP to.
-EpisodeRecord RunEpisode(NbvpPlanner& planner, const sim::GroundTruth& truth, int max_steps) {
+EpisodeRecord RunEpisode(baselines::NbvpPlanner& planner, const sim::GroundTruth& truth,
+                         int max_steps) {
   sim::Episode episode;
   sim::EpisodeConfig config;
   config.max_steps = max_steps;
@@ -127,7 +128,7 @@ EpisodeRecord RunEpisode(NbvpPlanner& planner, const sim::GroundTruth& truth, in
 }
 
 TEST(NbvpPlannerTest, ExploresGeneratedMapsAlongClearLines) {
-  NbvpPlanner planner;
+  baselines::NbvpPlanner planner;
   ASSERT_TRUE(planner.Init(901, 5).ok());
   for (const sim::MapLevel level :
        {sim::MapLevel::kEasy, sim::MapLevel::kMedium, sim::MapLevel::kComplex}) {
@@ -144,7 +145,7 @@ TEST(NbvpPlannerTest, ExploresGeneratedMapsAlongClearLines) {
 TEST(NbvpPlannerTest, SameSeedSameDecisions) {
   const sim::GroundTruth truth =
       sim::GenerateDungeonMap({.level = sim::MapLevel::kComplex, .seed = 2});
-  NbvpPlanner a, b, c;
+  baselines::NbvpPlanner a, b, c;
   ASSERT_TRUE(a.Init(901, 7).ok());
   ASSERT_TRUE(b.Init(901, 7).ok());
   ASSERT_TRUE(c.Init(901, 8).ok());
@@ -162,9 +163,9 @@ TEST(NbvpPlannerTest, RejectsBadInput) {
   ASSERT_TRUE(obs.Reset(strip.view(), {30, 16}).ok());
   int next = -1;
 
-  NbvpPlanner planner;
+  baselines::NbvpPlanner planner;
   EXPECT_EQ(planner.Plan(strip.view(), obs, &next).code(), StatusCode::kFailedPrecondition);
-  NbvpConfig bad = StripPlannerConfig();
+  baselines::NbvpConfig bad = StripPlannerConfig();
   bad.iterations = 0;
   EXPECT_EQ(planner.Init(28, 1, bad).code(), StatusCode::kInvalidArgument);
   bad = StripPlannerConfig();
@@ -189,7 +190,7 @@ TEST(NbvpPlannerTest, RejectsBadInput) {
   const GridView no_cells = {nullptr, 160, 32, 160};
   EXPECT_EQ(planner.Plan(no_cells, obs, &next).code(), StatusCode::kInvalidArgument);
 
-  NbvpPlanner small;
+  baselines::NbvpPlanner small;
   ASSERT_TRUE(small.Init(obs.node_count() - 1, 1, StripPlannerConfig()).ok());
   EXPECT_EQ(small.Plan(strip.view(), obs, &next).code(), StatusCode::kCapacityExceeded);
 

@@ -1,4 +1,4 @@
-#include "ariadne/nearest_frontier_planner.h"
+#include "ariadne/baselines/nearest_frontier_planner.h"
 
 #include <gtest/gtest.h>
 
@@ -17,7 +17,7 @@ TEST(NearestFrontierPlannerTest, HeadsForTheNearerEndOfACorridor) {
   ObservationBuilder obs;
   ASSERT_TRUE(obs.Init(CorridorConfig()).ok());
   ASSERT_TRUE(obs.Reset(corridor.view(), {20, 8}).ok());
-  NearestFrontierPlanner planner;
+  baselines::NearestFrontierPlanner planner;
   EXPECT_STREQ(planner.name(), "nearest");
   EXPECT_TRUE(planner.MovesAlongGraph());
   ASSERT_TRUE(planner.Init(19, 4).ok());
@@ -47,7 +47,7 @@ TEST(NearestFrontierPlannerTest, OfTwoEquallyNearTargetsTakesTheLowerIndex) {
   ASSERT_LT(left, right);
   ASSERT_GT(obs.utilities()[left], 0);
   ASSERT_GT(obs.utilities()[right], 0);
-  NearestFrontierPlanner planner;
+  baselines::NearestFrontierPlanner planner;
   ASSERT_TRUE(planner.Init(19, 4).ok());
   int next = -1;
   ASSERT_TRUE(planner.Plan(belief.view(), obs, &next).ok());
@@ -61,7 +61,7 @@ TEST(NearestFrontierPlannerTest, FailsCleanlyWithoutATarget) {
   ObservationBuilder obs;
   ASSERT_TRUE(obs.Init(CorridorConfig()).ok());
   ASSERT_TRUE(obs.Reset(known.view(), {20, 8}).ok());
-  NearestFrontierPlanner planner;
+  baselines::NearestFrontierPlanner planner;
   int next = -1;
   EXPECT_EQ(planner.Plan(known.view(), obs, &next).code(), StatusCode::kFailedPrecondition);
   ASSERT_TRUE(planner.Init(19, 4).ok());
@@ -70,14 +70,14 @@ TEST(NearestFrontierPlannerTest, FailsCleanlyWithoutATarget) {
   EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
   EXPECT_STREQ(s.message(), "no reachable node has utility > 0");
   EXPECT_EQ(planner.last_target(), -1);
-  NearestFrontierPlanner tiny;
+  baselines::NearestFrontierPlanner tiny;
   ASSERT_TRUE(tiny.Init(4, 4).ok());
   EXPECT_EQ(tiny.Plan(known.view(), obs, &next).code(), StatusCode::kCapacityExceeded);
 }
 
 TEST(NearestFrontierPlannerTest, ExploresGeneratedMapsAlongCollisionFreeEdges) {
   const ObservationConfig config;
-  NearestFrontierPlanner planner;
+  baselines::NearestFrontierPlanner planner;
   ASSERT_TRUE(planner.Init(config.max_nodes, config.k).ok());
   testing::CheckOnGeneratedMaps(planner);
 }

@@ -1,4 +1,4 @@
-#include "ariadne/tare_local_planner.h"
+#include "ariadne/baselines/tare_local_planner.h"
 
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <set>
 #include <vector>
 
-#include "ariadne/nearest_frontier_planner.h"
-#include "graph_search.h"
+#include "ariadne/baselines/nearest_frontier_planner.h"
+#include "ariadne/planning/graph_search.h"
 #include "tests/runtime/planner_test_support.h"
 
 namespace ariadne {
@@ -17,7 +17,7 @@ using testing::Belief;
 
 // The frontiers some node other than the robot's covers now.
 std::set<int> CoverableFrontiers(const ObservationBuilder& obs,
-                                 const internal::GraphSearch& search) {
+                                 const planning::GraphSearch& search) {
   std::set<int> all;
   std::vector<int32_t> list(obs.max_observed_frontiers());
   for (int i = 0; i < obs.node_count(); ++i) {
@@ -43,7 +43,7 @@ std::vector<std::vector<double>> TourMatrix(const ObservationBuilder& obs,
                                             std::span<const int32_t> tour) {
   std::vector<int> nodes = {obs.current_node()};
   nodes.insert(nodes.end(), tour.begin(), tour.end());
-  internal::GraphSearch search;
+  planning::GraphSearch search;
   EXPECT_TRUE(search.Init(obs.config().max_nodes, obs.config().k).ok());
   std::vector<std::vector<double>> d(nodes.size(), std::vector<double>(nodes.size()));
   for (size_t a = 0; a < nodes.size(); ++a) {
@@ -64,9 +64,9 @@ TEST(TareLocalPlannerTest, VisitsTheNearerEndOfACorridorFirstAndCoversBothEnds) 
   ObservationBuilder obs;
   ASSERT_TRUE(obs.Init(testing::CorridorConfig()).ok());
   ASSERT_TRUE(obs.Reset(corridor.view(), {20, 8}).ok());
-  TareLocalPlanner planner;
+  baselines::TareLocalPlanner planner;
   EXPECT_STREQ(planner.name(), "tare_local");
-  TareLocalConfig config;
+  baselines::TareLocalConfig config;
   config.min_new_frontiers = 1;  // Every frontier counts.
   ASSERT_TRUE(planner.Init(19, 4, /*seed=*/1, config).ok());
   int next = -1;
@@ -79,7 +79,7 @@ TEST(TareLocalPlannerTest, VisitsTheNearerEndOfACorridorFirstAndCoversBothEnds) 
   EXPECT_LT(coords[tour[0]].x, 20) << "the left end is nearer";
   EXPECT_GT(coords[tour.back()].x, 40) << "then the right end";
   EXPECT_LT(coords[next].x, 20);
-  internal::GraphSearch search;
+  planning::GraphSearch search;
   ASSERT_TRUE(search.Init(19, 4).ok());
   ASSERT_TRUE(search.Run(obs, obs.current_node()).ok());
   EXPECT_EQ(TourCoverage(obs, tour), CoverableFrontiers(obs, search));
@@ -96,13 +96,13 @@ TEST(TareLocalPlannerTest, ToursAreMaximalCoversInLocallyOptimalOrder) {
   // covers every frontier some viewpoint covers), no 2-opt or Or-opt move
   // shortens the path, and for short tours no order at all does.
   const ObservationConfig config;
-  internal::GraphSearch search;
+  planning::GraphSearch search;
   ASSERT_TRUE(search.Init(config.max_nodes, config.k).ok());
   std::vector<int32_t> list;
-  for (const int min_new : {1, TareLocalConfig{}.min_new_frontiers}) {
-    TareLocalConfig tare_config;
+  for (const int min_new : {1, baselines::TareLocalConfig{}.min_new_frontiers}) {
+    baselines::TareLocalConfig tare_config;
     tare_config.min_new_frontiers = min_new;
-    TareLocalPlanner planner;
+    baselines::TareLocalPlanner planner;
     ASSERT_TRUE(planner.Init(config.max_nodes, config.k, /*seed=*/3, tare_config).ok());
     int decisions = 0;
     int brute_forced = 0;
@@ -181,8 +181,8 @@ TEST(TareLocalPlannerTest, FallsBackToTheNearestUtilityWhenNoFrontierIsCoverable
   ASSERT_TRUE(obs.Step(scene.revealed.view(), robot, scene.changed).ok());
   ASSERT_GT(obs.total_utility(), 0);
   const int max_nodes = scene.Config().max_nodes;
-  TareLocalPlanner tare;
-  NearestFrontierPlanner nearest;
+  baselines::TareLocalPlanner tare;
+  baselines::NearestFrontierPlanner nearest;
   ASSERT_TRUE(tare.Init(max_nodes, 8, 1).ok());
   ASSERT_TRUE(nearest.Init(max_nodes, 8).ok());
   int from_tare = -1;
@@ -199,12 +199,12 @@ TEST(TareLocalPlannerTest, CapacitiesCutTheProblemDownAndKeepTheMoveValid) {
   ObservationBuilder obs;
   ASSERT_TRUE(obs.Init(testing::CorridorConfig()).ok());
   ASSERT_TRUE(obs.Reset(corridor.view(), {20, 8}).ok());
-  TareLocalConfig one;
+  baselines::TareLocalConfig one;
   one.max_viewpoints = 1;  // Both ends need a viewpoint.
-  TareLocalConfig few;
+  baselines::TareLocalConfig few;
   few.max_observations = 3;  // Fewer pairs than one end's viewpoints observe.
-  for (const TareLocalConfig& config : {one, few}) {
-    TareLocalPlanner planner;
+  for (const baselines::TareLocalConfig& config : {one, few}) {
+    baselines::TareLocalPlanner planner;
     ASSERT_TRUE(planner.Init(19, 4, 1, config).ok());
     int next = -1;
     ASSERT_TRUE(planner.Plan(corridor.view(), obs, &next).ok());
@@ -216,28 +216,28 @@ TEST(TareLocalPlannerTest, CapacitiesCutTheProblemDownAndKeepTheMoveValid) {
 
 TEST(TareLocalPlannerTest, RejectsBadSettingsAndFailsCleanly) {
   auto with = [](auto set) {
-    TareLocalConfig c;
+    baselines::TareLocalConfig c;
     set(c);
     return c;
   };
-  const TareLocalConfig bad[] = {
-      with([](TareLocalConfig& c) { c.iterations = 0; }),
-      with([](TareLocalConfig& c) { c.iterations = 65; }),
-      with([](TareLocalConfig& c) { c.sample_range = 0; }),
-      with([](TareLocalConfig& c) { c.min_new_frontiers = 0; }),
-      with([](TareLocalConfig& c) { c.max_viewpoints = 0; }),
-      with([](TareLocalConfig& c) { c.max_observations = 0; }),
-      with([](TareLocalConfig& c) { c.max_frontiers = 0; }),
+  const baselines::TareLocalConfig bad[] = {
+      with([](baselines::TareLocalConfig& c) { c.iterations = 0; }),
+      with([](baselines::TareLocalConfig& c) { c.iterations = 65; }),
+      with([](baselines::TareLocalConfig& c) { c.sample_range = 0; }),
+      with([](baselines::TareLocalConfig& c) { c.min_new_frontiers = 0; }),
+      with([](baselines::TareLocalConfig& c) { c.max_viewpoints = 0; }),
+      with([](baselines::TareLocalConfig& c) { c.max_observations = 0; }),
+      with([](baselines::TareLocalConfig& c) { c.max_frontiers = 0; }),
   };
-  for (const TareLocalConfig& config : bad) {
-    TareLocalPlanner planner;
+  for (const baselines::TareLocalConfig& config : bad) {
+    baselines::TareLocalPlanner planner;
     EXPECT_EQ(planner.Init(19, 4, 1, config).code(), StatusCode::kInvalidArgument);
   }
   const Belief known(64, 16, kCellFree);
   ObservationBuilder obs;
   ASSERT_TRUE(obs.Init(testing::CorridorConfig()).ok());
   ASSERT_TRUE(obs.Reset(known.view(), {20, 8}).ok());
-  TareLocalPlanner planner;
+  baselines::TareLocalPlanner planner;
   int next = -1;
   EXPECT_EQ(planner.Plan(known.view(), obs, &next).code(), StatusCode::kFailedPrecondition);
   EXPECT_EQ(planner.Init(0, 4, 1).code(), StatusCode::kInvalidArgument);
@@ -246,12 +246,12 @@ TEST(TareLocalPlannerTest, RejectsBadSettingsAndFailsCleanly) {
   const Status s = planner.Plan(known.view(), obs, &next);
   EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
   EXPECT_STREQ(s.message(), "no reachable node has utility > 0");
-  TareLocalPlanner tiny;
+  baselines::TareLocalPlanner tiny;
   ASSERT_TRUE(tiny.Init(4, 4, 1).ok());
   EXPECT_EQ(tiny.Plan(known.view(), obs, &next).code(), StatusCode::kCapacityExceeded);
-  TareLocalConfig narrow;
+  baselines::TareLocalConfig narrow;
   narrow.max_frontiers = 1;
-  TareLocalPlanner small;
+  baselines::TareLocalPlanner small;
   ASSERT_TRUE(small.Init(19, 4, 1, narrow).ok());
   const Belief corridor = testing::Corridor();
   ASSERT_TRUE(obs.Reset(corridor.view(), {20, 8}).ok());
@@ -260,7 +260,7 @@ TEST(TareLocalPlannerTest, RejectsBadSettingsAndFailsCleanly) {
 
 TEST(TareLocalPlannerTest, ExploresGeneratedMapsAlongCollisionFreeEdges) {
   const ObservationConfig config;
-  TareLocalPlanner planner;
+  baselines::TareLocalPlanner planner;
   ASSERT_TRUE(planner.Init(config.max_nodes, config.k, /*seed=*/7).ok());
   testing::CheckOnGeneratedMaps(planner);
 }

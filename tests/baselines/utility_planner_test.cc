@@ -1,11 +1,11 @@
-#include "ariadne/utility_planner.h"
+#include "ariadne/baselines/utility_planner.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "ariadne/nearest_frontier_planner.h"
-#include "graph_search.h"
+#include "ariadne/baselines/nearest_frontier_planner.h"
+#include "ariadne/planning/graph_search.h"
 #include "tests/runtime/planner_test_support.h"
 
 namespace ariadne {
@@ -21,8 +21,9 @@ Belief LopsidedCorridor() { return testing::Corridor().Draw({4, 0, 7, 7}, kCellO
 // Checks the planner's target against a brute-force argmax of
 // u * exp(-lambda * C / 640) over the reachable nodes with utility (ties to
 // the lowest index) and returns it.
-int CheckTargetIsTheArgmax(const UtilityPlanner& planner, const ObservationBuilder& obs) {
-  internal::GraphSearch search;
+int CheckTargetIsTheArgmax(const baselines::UtilityPlanner& planner,
+                           const ObservationBuilder& obs) {
+  planning::GraphSearch search;
   EXPECT_TRUE(search.Init(obs.config().max_nodes, obs.config().k).ok());
   EXPECT_TRUE(search.Run(obs, obs.current_node()).ok());
   int best = -1;
@@ -46,9 +47,9 @@ TEST(UtilityPlannerTest, SmallLambdaGoesForUtilityLargeLambdaForDistance) {
   ASSERT_TRUE(obs.Init(CorridorConfig()).ok());
   ASSERT_TRUE(obs.Reset(corridor.view(), {20, 8}).ok());
   const auto coords = obs.node_coords();
-  UtilityPlanner greedy(1.0, "utility1");
-  UtilityPlanner cautious(25.0, "utility25");
-  NearestFrontierPlanner nearest;
+  baselines::UtilityPlanner greedy(1.0, "utility1");
+  baselines::UtilityPlanner cautious(25.0, "utility25");
+  baselines::NearestFrontierPlanner nearest;
   ASSERT_TRUE(greedy.Init(19, 4).ok());
   ASSERT_TRUE(cautious.Init(19, 4).ok());
   ASSERT_TRUE(nearest.Init(19, 4).ok());
@@ -74,7 +75,7 @@ TEST(UtilityPlannerTest, ZeroLambdaTakesTheLargestUtilityLowestIndexFirst) {
   ObservationBuilder obs;
   ASSERT_TRUE(obs.Init(CorridorConfig()).ok());
   ASSERT_TRUE(obs.Reset(corridor.view(), {20, 8}).ok());
-  UtilityPlanner flat(0.0, "utility0");
+  baselines::UtilityPlanner flat(0.0, "utility0");
   ASSERT_TRUE(flat.Init(19, 4).ok());
   int next = -1;
   ASSERT_TRUE(flat.Plan(corridor.view(), obs, &next).ok());
@@ -87,20 +88,22 @@ TEST(UtilityPlannerTest, ZeroLambdaTakesTheLargestUtilityLowestIndexFirst) {
 }
 
 TEST(UtilityPlannerTest, RejectsABadLambdaAndFailsCleanly) {
-  EXPECT_EQ(UtilityPlanner(-1.0, "bad").Init(19, 4).code(), StatusCode::kInvalidArgument);
-  EXPECT_EQ(UtilityPlanner(INFINITY, "bad").Init(19, 4).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(baselines::UtilityPlanner(-1.0, "bad").Init(19, 4).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(baselines::UtilityPlanner(INFINITY, "bad").Init(19, 4).code(),
+            StatusCode::kInvalidArgument);
   const Belief known(64, 16, kCellFree);
   ObservationBuilder obs;
   ASSERT_TRUE(obs.Init(CorridorConfig()).ok());
   ASSERT_TRUE(obs.Reset(known.view(), {20, 8}).ok());
-  UtilityPlanner planner(10.0, "utility10");
+  baselines::UtilityPlanner planner(10.0, "utility10");
   int next = -1;
   EXPECT_EQ(planner.Plan(known.view(), obs, &next).code(), StatusCode::kFailedPrecondition);
   ASSERT_TRUE(planner.Init(19, 4).ok());
   EXPECT_EQ(planner.Plan(known.view(), obs, nullptr).code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(planner.Plan(known.view(), obs, &next).code(), StatusCode::kFailedPrecondition);
   EXPECT_EQ(planner.last_target(), -1);
-  UtilityPlanner tiny(10.0, "utility10");
+  baselines::UtilityPlanner tiny(10.0, "utility10");
   ASSERT_TRUE(tiny.Init(4, 4).ok());
   EXPECT_EQ(tiny.Plan(known.view(), obs, &next).code(), StatusCode::kCapacityExceeded);
 }
@@ -108,7 +111,7 @@ TEST(UtilityPlannerTest, RejectsABadLambdaAndFailsCleanly) {
 TEST(UtilityPlannerTest, ExploresGeneratedMapsAlongCollisionFreeEdges) {
   const ObservationConfig config;
   for (const double lambda : {1.0, 10.0, 25.0}) {
-    UtilityPlanner planner(lambda, "utility");
+    baselines::UtilityPlanner planner(lambda, "utility");
     ASSERT_TRUE(planner.Init(config.max_nodes, config.k).ok());
     testing::CheckOnGeneratedMaps(planner);
   }

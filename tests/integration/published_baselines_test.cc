@@ -15,12 +15,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ariadne/baselines/nearest_frontier_planner.h"
+#include "ariadne/baselines/utility_planner.h"
 #include "ariadne/graph_planner.h"
-#include "ariadne/nearest_frontier_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_png.h"
-#include "ariadne/utility_planner.h"
 #include "tests/test_paths.h"
 
 namespace ariadne {
@@ -55,8 +55,8 @@ TEST_P(PublishedBaselinesTest, MeanLengthOnTheDevMapsMatchesThePublishedEnvironm
   const std::string name = GetParam();
   const nlohmann::json published = nlohmann::json::parse(std::ifstream(fixture))["planners"][name];
   const ObservationConfig observation;
-  NearestFrontierPlanner nearest;
-  UtilityPlanner utility10(10.0, "utility10");
+  baselines::NearestFrontierPlanner nearest;
+  baselines::UtilityPlanner utility10(10.0, "utility10");
   GraphPlanner* planner = &nearest;
   if (name == "utility10") planner = &utility10;
   ASSERT_TRUE(nearest.Init(observation.max_nodes, observation.k).ok());

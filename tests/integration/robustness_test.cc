@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "ariadne/baselines/planner_registry.h"
 #include "ariadne/line_of_sight.h"
 #include "ariadne/model.h"
-#include "ariadne/planner_registry.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_generator.h"
@@ -87,7 +87,7 @@ TEST(RobustnessTest, EveryPlannerOnGeneratedMapsOfEveryLevel) {
   Model model;
   std::string error;
   ASSERT_TRUE(model_io::LoadModelFile(tools::ShippedModelPath(), &bytes, &model, &error)) << error;
-  const std::vector<std::string> names = AllPlannerNames();
+  const std::vector<std::string> names = baselines::AllPlannerNames();
   std::vector<Tally> tallies(names.size());
   const sim::MapLevel levels[] = {sim::MapLevel::kEasy, sim::MapLevel::kMedium,
                                   sim::MapLevel::kComplex};
@@ -98,8 +98,8 @@ TEST(RobustnessTest, EveryPlannerOnGeneratedMapsOfEveryLevel) {
     sim::EpisodeConfig config;
     config.observation = model.observation_config();
     for (size_t p = 0; p < names.size(); ++p) {
-      auto planner = MakePlanner(names[p], &model, config.observation.max_nodes,
-                                 config.observation.k, uint64_t(m) + 1, &error);
+      auto planner = baselines::MakePlanner(names[p], &model, config.observation.max_nodes,
+                                            config.observation.k, uint64_t(m) + 1, &error);
       ASSERT_NE(planner, nullptr) << error;
       Tally& tally = tallies[p];
       sim::Episode episode;

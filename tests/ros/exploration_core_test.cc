@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "ariadne/baselines/planner_registry.h"
 #include "ariadne/cell_values.h"
-#include "ariadne/planner_registry.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_generator.h"
@@ -85,8 +85,8 @@ TEST_F(ExplorationCoreTest, MakesTheSimulatorsMovesThroughRosGridsOfAnotherScale
     sim::Episode reference;
     ASSERT_TRUE(reference.Reset(truth, config).ok());
     std::string error;
-    auto planner =
-        MakePlanner(name, &model_, config.observation.max_nodes, config.observation.k, 1, &error);
+    auto planner = baselines::MakePlanner(name, &model_, config.observation.max_nodes,
+                                          config.observation.k, 1, &error);
     ASSERT_NE(planner, nullptr) << error;
     sim::RunReport report;
     (void)sim::RunEpisode(reference, *planner, {}, nullptr, &report);
@@ -147,8 +147,8 @@ TEST_F(ExplorationCoreTest, AnOutgrownMapPlansWithTheNearestFrontierFallback) {
   ASSERT_EQ(plan.kind, CorePlanKind::kTarget) << plan.reason;
   EXPECT_TRUE(plan.fallback);
   // The nearest-frontier planner's choice on the same observation.
-  auto nearest = MakePlanner("nearest", nullptr, ObservationConfig{}.max_nodes,
-                             ObservationConfig{}.k, 1, &error);
+  auto nearest = baselines::MakePlanner("nearest", nullptr, ObservationConfig{}.max_nodes,
+                                        ObservationConfig{}.k, 1, &error);
   ASSERT_NE(nearest, nullptr) << error;
   int next = -1;
   ASSERT_TRUE(nearest->Plan(core.map().view(), core.observation(), &next).ok());

@@ -12,16 +12,16 @@
 #include <vector>
 
 #include "ariadne/ariadne.h"
+#include "ariadne/baselines/nbvp_planner.h"
+#include "ariadne/baselines/nearest_frontier_planner.h"
+#include "ariadne/baselines/tare_local_planner.h"
+#include "ariadne/baselines/utility_planner.h"
 #include "ariadne/graph_planner.h"
-#include "ariadne/nbvp_planner.h"
-#include "ariadne/nearest_frontier_planner.h"
 #include "ariadne/observation_builder.h"
 #include "ariadne/planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/lidar.h"
 #include "ariadne/sim/map_generator.h"
-#include "ariadne/tare_local_planner.h"
-#include "ariadne/utility_planner.h"
 #include "model_io/model_writer.h"
 #include "tests/emulation.h"
 
@@ -89,9 +89,9 @@ TEST(AllocationTest, ObservationAndGraphPlannersAllocateNothingAfterInit) {
   ObservationBuilder builder;
   const ObservationConfig config;
   ASSERT_TRUE(builder.Init(config).ok());
-  NearestFrontierPlanner nearest;
-  UtilityPlanner utility(10.0, "utility10");
-  TareLocalPlanner tare;
+  baselines::NearestFrontierPlanner nearest;
+  baselines::UtilityPlanner utility(10.0, "utility10");
+  baselines::TareLocalPlanner tare;
   ASSERT_TRUE(nearest.Init(config.max_nodes, config.k).ok());
   ASSERT_TRUE(utility.Init(config.max_nodes, config.k).ok());
   ASSERT_TRUE(tare.Init(config.max_nodes, config.k, /*seed=*/1).ok());
@@ -231,7 +231,7 @@ TEST(AllocationTest, NbvpPlannerAllocatesNothingAfterInit) {
   std::vector<uint8_t> belief(truth.cells.size(), kCellUnknown);
   const GridView view{belief.data(), truth.width, truth.height, truth.width};
   ObservationBuilder builder;
-  NbvpPlanner planner;
+  baselines::NbvpPlanner planner;
   const ObservationConfig config;
   ASSERT_TRUE(builder.Init(config).ok());
   ASSERT_TRUE(planner.Init(config.max_nodes, 3).ok());
@@ -261,17 +261,17 @@ TEST(AllocationTest, InitInACallersArenaAllocatesNothing) {
   const ObservationConfig config;
   const int n = config.max_nodes, k = config.k;
   const size_t sizes[] = {ObservationBuilder::RequiredArenaBytes(config),
-                          NearestFrontierPlanner::RequiredArenaBytes(n, k),
-                          UtilityPlanner::RequiredArenaBytes(n, k),
-                          NbvpPlanner::RequiredArenaBytes(n),
-                          TareLocalPlanner::RequiredArenaBytes(n, k)};
+                          baselines::NearestFrontierPlanner::RequiredArenaBytes(n, k),
+                          baselines::UtilityPlanner::RequiredArenaBytes(n, k),
+                          baselines::NbvpPlanner::RequiredArenaBytes(n),
+                          baselines::TareLocalPlanner::RequiredArenaBytes(n, k)};
   std::vector<std::vector<std::byte>> arenas;
   for (const size_t bytes : sizes) arenas.emplace_back(bytes);
   ObservationBuilder builder;
-  NearestFrontierPlanner nearest;
-  UtilityPlanner utility(10.0, "utility10");
-  NbvpPlanner nbvp;
-  TareLocalPlanner tare;
+  baselines::NearestFrontierPlanner nearest;
+  baselines::UtilityPlanner utility(10.0, "utility10");
+  baselines::NbvpPlanner nbvp;
+  baselines::TareLocalPlanner tare;
 
   const long before = g_allocations.load();
   EXPECT_TRUE(builder.Init(config, arenas[0]).ok());
@@ -290,7 +290,7 @@ TEST(AllocationTest, EpisodeCopyBetweenEpisodesResetOnOneMapAllocatesNothing) {
   sim::Episode target;
   ASSERT_TRUE(source.Reset(truth, config).ok());
   ASSERT_TRUE(target.Reset(truth, config).ok());
-  NearestFrontierPlanner nearest;
+  baselines::NearestFrontierPlanner nearest;
   ASSERT_TRUE(nearest.Init(config.observation.max_nodes, config.observation.k).ok());
   sim::StepResult result;
   long copied = 0;

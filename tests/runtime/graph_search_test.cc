@@ -1,4 +1,4 @@
-#include "graph_search.h"
+#include "ariadne/planning/graph_search.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "tests/runtime/planner_test_support.h"
 
-namespace ariadne::internal {
+namespace ariadne::planning {
 namespace {
 
 using testing::Belief;
@@ -132,4 +132,4 @@ TEST(GraphSearchTest, UnreachableNodesAndErrors) {
 }
 
 }  // namespace
-}  // namespace ariadne::internal
+}  // namespace ariadne::planning

@@ -7,8 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "ariadne/baselines/nearest_frontier_planner.h"
 #include "ariadne/line_of_sight.h"
-#include "ariadne/nearest_frontier_planner.h"
 #include "ariadne/sim/map_generator.h"
 
 namespace ariadne::sim {
@@ -46,7 +46,7 @@ class ScriptedPlanner : public GraphPlanner {
  private:
   Script script_;
   bool along_graph_;
-  NearestFrontierPlanner nearest_;
+  baselines::NearestFrontierPlanner nearest_;
   int decisions_ = 0;
   int resets_ = 0;
 };
@@ -84,7 +84,7 @@ TEST(EpisodeRunnerTest, ObserverSeesEveryDecisionAndStepOfTheHandWrittenLoop) {
   // The loop RunEpisode() replaces, by hand.
   Episode manual;
   ASSERT_TRUE(manual.Reset(truth, EpisodeConfig{}).ok());
-  NearestFrontierPlanner nearest;
+  baselines::NearestFrontierPlanner nearest;
   ASSERT_TRUE(nearest.Init(ObservationConfig{}.max_nodes, ObservationConfig{}.k).ok());
   std::vector<double> manual_rewards;
   while (!manual.finished()) {

@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "ariadne/nearest_frontier_planner.h"
+#include "ariadne/baselines/nearest_frontier_planner.h"
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_generator.h"
 #include "tests/runtime/observation_test_support.h"
@@ -111,7 +111,7 @@ TEST(EpisodeTest, TestingDoneRuleEndsBeforeTheTrainingRule) {
     config.done_rule = rule;
     Episode episode;
     EXPECT_TRUE(episode.Reset(truth, config).ok());
-    NearestFrontierPlanner planner;
+    baselines::NearestFrontierPlanner planner;
     EXPECT_TRUE(planner.Init(config.observation.max_nodes, config.observation.k).ok());
     EXPECT_TRUE(RunEpisode(episode, planner).ok());
     return std::pair(episode.steps(), episode.done());

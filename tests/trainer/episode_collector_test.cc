@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "ariadne/planner_registry.h"
+#include "ariadne/baselines/planner_registry.h"
 #include "ariadne/sim/map_generator.h"
 #include "trainer/rollout_labeler.h"
 
@@ -26,8 +26,8 @@ EpisodeRecord CollectWithMargin(double margin, bool teach_policy = false) {
   options.rollouts_teach_policy = teach_policy;
   const ObservationConfig& obs = options.episode.observation;
   std::string error;
-  auto actor = MakePlanner("utility10", nullptr, obs.max_nodes, obs.k, 1, &error);
-  auto base = MakePlanner("utility10", nullptr, obs.max_nodes, obs.k, 1, &error);
+  auto actor = baselines::MakePlanner("utility10", nullptr, obs.max_nodes, obs.k, 1, &error);
+  auto base = baselines::MakePlanner("utility10", nullptr, obs.max_nodes, obs.k, 1, &error);
   EXPECT_NE(actor, nullptr) << error;
   EXPECT_NE(base, nullptr) << error;
   RolloutLabeler labeler(base.get(), obs.k);

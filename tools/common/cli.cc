@@ -7,7 +7,7 @@
 #include <system_error>
 #include <utility>
 
-#include "ariadne/planner_registry.h"
+#include "ariadne/baselines/planner_registry.h"
 #include "ariadne/sim/map_generator.h"
 #include "tools/common/tool_main.h"
 
@@ -141,13 +141,14 @@ CLI::Option* AddIndexListOption(CLI::App& app, const std::string& name,
 
 std::string NotAPlanner(const std::string& name) {
   std::string list;
-  for (const std::string& known : AllPlannerNames()) list += (list.empty() ? "" : ", ") + known;
+  for (const std::string& known : baselines::AllPlannerNames())
+    list += (list.empty() ? "" : ", ") + known;
   return Quoted(name) + " is not a planner (" + list + ")";
 }
 
 CLI::Validator PlannerName() {
   return MakeValidator("PLANNER", [](const std::string& name) {
-    const std::vector<std::string> names = AllPlannerNames();
+    const std::vector<std::string> names = baselines::AllPlannerNames();
     return std::find(names.begin(), names.end(), name) != names.end() ? std::string()
                                                                       : NotAPlanner(name);
   });

@@ -35,9 +35,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "ariadne/baselines/planner_registry.h"
 #include "ariadne/graph_planner.h"
 #include "ariadne/model.h"
-#include "ariadne/planner_registry.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/ground_truth.h"
@@ -87,7 +87,7 @@ struct Options {
 };
 
 std::vector<std::string> SplitPlanners(const std::string& text) {
-  const std::vector<std::string> known = AllPlannerNames();
+  const std::vector<std::string> known = baselines::AllPlannerNames();
   std::vector<std::string> names;
   size_t begin = 0;
   while (true) {
@@ -195,7 +195,7 @@ EpisodeRecord EvaluateEpisode(const sim::GroundTruth& truth, const std::string& 
   sim::EpisodeConfig config;
   if (planner_name == "ariadne") config.observation = model->observation_config();
   if (options.episode.max_steps) config.max_steps = *options.episode.max_steps;
-  std::unique_ptr<GraphPlanner> planner = MakePlanner(
+  std::unique_ptr<GraphPlanner> planner = baselines::MakePlanner(
       planner_name, model, config.observation.max_nodes, config.observation.k, seed, &record.error);
   sim::Episode episode;
   if (planner == nullptr) {

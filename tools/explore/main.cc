@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "ariadne/baselines/planner_registry.h"
 #include "ariadne/graph_planner.h"
 #include "ariadne/model.h"
-#include "ariadne/planner_registry.h"
 #include "ariadne/policy_graph_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
@@ -320,9 +320,9 @@ int Run(const Options& options) {
     planner = std::move(list);
   } else {
     std::string error;
-    planner = MakePlanner(options.planner, options.episode.model_path.empty() ? nullptr : &model,
-                          config.observation.max_nodes, config.observation.k, options.planner_seed,
-                          &error);
+    planner = baselines::MakePlanner(
+        options.planner, options.episode.model_path.empty() ? nullptr : &model,
+        config.observation.max_nodes, config.observation.k, options.planner_seed, &error);
     if (planner == nullptr) return Fail(error);
   }
 

@@ -20,9 +20,9 @@
 #include "ariadne/status.h"
 
 namespace ariadne {
-namespace internal {
+namespace planning {
 class GraphSearch;
-}  // namespace internal
+}  // namespace planning
 
 // Whether exploration goes on, and if not why. PolicyGraphPlanner's plans are
 // always kExploring; Planner::Plan() (planner.h) reports the others.
@@ -124,7 +124,7 @@ class PolicyGraphPlanner final : public GraphPlanner {
   std::unique_ptr<std::byte[]> owned_arena_;
   AttentionNetwork policy_;
   OscillationGuard guard_;
-  internal::GraphSearch* fallback_ = nullptr;  // Constructed in the arena.
+  planning::GraphSearch* fallback_ = nullptr;  // Constructed in the arena.
   bool guard_enabled_ = true;
   bool masked_fallback_ = false;
   size_t arena_used_ = 0;

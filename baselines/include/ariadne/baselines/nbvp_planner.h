@@ -60,8 +60,8 @@
 // Memory: Init() takes buffers for max_iterations + 1 vertices and for
 // `max_nodes` graph nodes, in the caller's arena or one allocation
 // (graph_planner.h); Plan() never allocates.
-#ifndef ARIADNE_NBVP_PLANNER_H_
-#define ARIADNE_NBVP_PLANNER_H_
+#ifndef ARIADNE_BASELINES_NBVP_PLANNER_H_
+#define ARIADNE_BASELINES_NBVP_PLANNER_H_
 
 #include <cstddef>
 #include <cstdint>
@@ -74,10 +74,11 @@
 #include "ariadne/observation_builder.h"
 #include "ariadne/status.h"
 
-namespace ariadne {
-namespace internal {
+namespace ariadne::planning {
 class ArenaCursor;
-}  // namespace internal
+}  // namespace ariadne::planning
+
+namespace ariadne::baselines {
 
 struct NbvpConfig {
   // N_max: vertices added to the tree per decision, in [1, max_iterations].
@@ -148,7 +149,7 @@ class NbvpPlanner final : public GraphPlanner {
  private:
   // Points the buffers at their parts of `cursor`'s block (null parts for a
   // counting cursor) and returns the bytes carved.
-  size_t Carve(internal::ArenaCursor& cursor, int max_nodes, const NbvpConfig& config);
+  size_t Carve(planning::ArenaCursor& cursor, int max_nodes, const NbvpConfig& config);
   // Appends a vertex at `p` under `parent` with its gain; returns its index.
   int AddVertex(Point p, int parent, const GridView& belief, const CellClassifier& classify,
                 const ObservationBuilder& observation);
@@ -186,6 +187,6 @@ class NbvpPlanner final : public GraphPlanner {
   Point lookahead_;
 };
 
-}  // namespace ariadne
+}  // namespace ariadne::baselines
 
-#endif  // ARIADNE_NBVP_PLANNER_H_
+#endif  // ARIADNE_BASELINES_NBVP_PLANNER_H_

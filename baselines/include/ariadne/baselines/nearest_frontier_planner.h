@@ -5,8 +5,8 @@
 // robot's own node, ties to the lowest node index) and move one edge along the
 // shortest path to it. Differs from Yamauchi: targets are viewpoints that see
 // frontiers, not frontier cells, and the robot re-plans at every viewpoint.
-#ifndef ARIADNE_NEAREST_FRONTIER_PLANNER_H_
-#define ARIADNE_NEAREST_FRONTIER_PLANNER_H_
+#ifndef ARIADNE_BASELINES_NEAREST_FRONTIER_PLANNER_H_
+#define ARIADNE_BASELINES_NEAREST_FRONTIER_PLANNER_H_
 
 #include <cstddef>
 #include <memory>
@@ -17,10 +17,11 @@
 #include "ariadne/observation_builder.h"
 #include "ariadne/status.h"
 
-namespace ariadne {
-namespace internal {
+namespace ariadne::planning {
 class GraphSearch;
-}  // namespace internal
+}  // namespace ariadne::planning
+
+namespace ariadne::baselines {
 
 class NearestFrontierPlanner final : public GraphPlanner {
  public:
@@ -50,11 +51,11 @@ class NearestFrontierPlanner final : public GraphPlanner {
  private:
   // First, so that it is freed last: search_ lives in it.
   std::unique_ptr<std::byte[]> owned_arena_;
-  internal::GraphSearch* search_ = nullptr;  // Constructed in the arena.
+  planning::GraphSearch* search_ = nullptr;  // Constructed in the arena.
   int last_target_ = -1;
   double last_target_distance_ = 0.0;
 };
 
-}  // namespace ariadne
+}  // namespace ariadne::baselines
 
-#endif  // ARIADNE_NEAREST_FRONTIER_PLANNER_H_
+#endif  // ARIADNE_BASELINES_NEAREST_FRONTIER_PLANNER_H_

@@ -2,8 +2,8 @@
 // ariadne-explore, ariadne-eval, the trainer and the ROS node build them the
 // same way. Set-up side: allocates freely (each planner's Init() then takes
 // all its memory); failures are nullptr plus a one-line message.
-#ifndef ARIADNE_PLANNER_REGISTRY_H_
-#define ARIADNE_PLANNER_REGISTRY_H_
+#ifndef ARIADNE_BASELINES_PLANNER_REGISTRY_H_
+#define ARIADNE_BASELINES_PLANNER_REGISTRY_H_
 
 #include <cstdint>
 #include <memory>
@@ -13,7 +13,7 @@
 #include "ariadne/graph_planner.h"
 #include "ariadne/model.h"
 
-namespace ariadne {
+namespace ariadne::baselines {
 
 // The names MakePlanner() takes, in the column order of the paper's Table 1:
 // nearest, utility1, utility10, utility25, nbvp, tare_local, ariadne.
@@ -27,6 +27,6 @@ std::vector<std::string> AllPlannerNames();
 std::unique_ptr<GraphPlanner> MakePlanner(const std::string& name, const Model* model,
                                           int max_nodes, int k, uint64_t seed, std::string* error);
 
-}  // namespace ariadne
+}  // namespace ariadne::baselines
 
-#endif  // ARIADNE_PLANNER_REGISTRY_H_
+#endif  // ARIADNE_BASELINES_PLANNER_REGISTRY_H_

@@ -39,8 +39,8 @@
 // or one allocation (graph_planner.h); Plan() never allocates. About
 // max_viewpoints x max_nodes doubles of distance rows (0.9 MiB at the
 // defaults) and 8 bytes per entry of max_observations (2 MiB).
-#ifndef ARIADNE_TARE_LOCAL_PLANNER_H_
-#define ARIADNE_TARE_LOCAL_PLANNER_H_
+#ifndef ARIADNE_BASELINES_TARE_LOCAL_PLANNER_H_
+#define ARIADNE_BASELINES_TARE_LOCAL_PLANNER_H_
 
 #include <cstddef>
 #include <cstdint>
@@ -52,11 +52,12 @@
 #include "ariadne/observation_builder.h"
 #include "ariadne/status.h"
 
-namespace ariadne {
-namespace internal {
+namespace ariadne::planning {
 class ArenaCursor;
 class GraphSearch;
-}  // namespace internal
+}  // namespace ariadne::planning
+
+namespace ariadne::baselines {
 
 // The defaults were chosen on the 500 dungeon-train maps (test-time done
 // rule, 128 steps; mean trajectory length over seeds 1 to 4, which differ by
@@ -137,7 +138,7 @@ class TareLocalPlanner final : public GraphPlanner {
   // Points the buffers at their parts of `cursor`'s block (null parts for a
   // counting cursor) and returns the bytes carved; the searches are placed
   // after them (PlaceGraphSearch).
-  size_t CarveBuffers(internal::ArenaCursor& cursor, int max_nodes, const TareLocalConfig& config);
+  size_t CarveBuffers(planning::ArenaCursor& cursor, int max_nodes, const TareLocalConfig& config);
   // Fills candidates, their frontier lists and the frontier -> viewpoint lists.
   void CollectViewpoints(const ObservationBuilder& observation);
   // One cover into cover_ / cover_count_; `randomised` false for the greedy one.
@@ -158,8 +159,8 @@ class TareLocalPlanner final : public GraphPlanner {
   uint64_t rng_state_ = 0;
   // First, so that it is freed last: the searches and buffers below live in it.
   std::unique_ptr<std::byte[]> owned_arena_;
-  internal::GraphSearch* search_ = nullptr;      // From the robot.
-  internal::GraphSearch* row_search_ = nullptr;  // From cover viewpoints.
+  planning::GraphSearch* search_ = nullptr;      // From the robot.
+  planning::GraphSearch* row_search_ = nullptr;  // From cover viewpoints.
 
   // Viewpoints of this decision (max_nodes_ each).
   int candidate_count_ = 0;
@@ -207,6 +208,6 @@ class TareLocalPlanner final : public GraphPlanner {
   bool capped_ = false;
 };
 
-}  // namespace ariadne
+}  // namespace ariadne::baselines
 
-#endif  // ARIADNE_TARE_LOCAL_PLANNER_H_
+#endif  // ARIADNE_BASELINES_TARE_LOCAL_PLANNER_H_

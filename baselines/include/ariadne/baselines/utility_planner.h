@@ -18,8 +18,8 @@
 // frontier cells in range and sight rather than the unknown area a view would
 // reveal, and C is a shortest path in the graph rather than a path in free
 // space.
-#ifndef ARIADNE_UTILITY_PLANNER_H_
-#define ARIADNE_UTILITY_PLANNER_H_
+#ifndef ARIADNE_BASELINES_UTILITY_PLANNER_H_
+#define ARIADNE_BASELINES_UTILITY_PLANNER_H_
 
 #include <cstddef>
 #include <memory>
@@ -30,10 +30,11 @@
 #include "ariadne/observation_builder.h"
 #include "ariadne/status.h"
 
-namespace ariadne {
-namespace internal {
+namespace ariadne::planning {
 class GraphSearch;
-}  // namespace internal
+}  // namespace ariadne::planning
+
+namespace ariadne::baselines {
 
 class UtilityPlanner final : public GraphPlanner {
  public:
@@ -66,13 +67,13 @@ class UtilityPlanner final : public GraphPlanner {
  private:
   // First, so that it is freed last: search_ lives in it.
   std::unique_ptr<std::byte[]> owned_arena_;
-  internal::GraphSearch* search_ = nullptr;  // Constructed in the arena.
+  planning::GraphSearch* search_ = nullptr;  // Constructed in the arena.
   double lambda_;
   const char* name_;
   int last_target_ = -1;
   double last_score_ = 0.0;
 };
 
-}  // namespace ariadne
+}  // namespace ariadne::baselines
 
-#endif  // ARIADNE_UTILITY_PLANNER_H_
+#endif  // ARIADNE_BASELINES_UTILITY_PLANNER_H_

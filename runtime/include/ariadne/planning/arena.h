@@ -1,8 +1,9 @@
 // The one way runtime classes take their memory at Init(): the caller's arena,
 // or else one block allocated here, carved into 64-byte aligned parts.
-// Private to the runtime.
-#ifndef ARIADNE_SRC_ARENA_H_
-#define ARIADNE_SRC_ARENA_H_
+// For the runtime, the planners and the simulator built with it, not for
+// robots (their surface is the headers directly in ariadne/).
+#ifndef ARIADNE_PLANNING_ARENA_H_
+#define ARIADNE_PLANNING_ARENA_H_
 
 #include <cstddef>
 #include <cstdint>
@@ -12,7 +13,7 @@
 
 #include "ariadne/status.h"
 
-namespace ariadne::internal {
+namespace ariadne::planning {
 
 inline constexpr size_t kArenaAlign = 64;
 
@@ -63,6 +64,6 @@ inline Status AcquireArena(size_t need, std::span<std::byte> arena,
   return Status::Ok();
 }
 
-}  // namespace ariadne::internal
+}  // namespace ariadne::planning
 
-#endif  // ARIADNE_SRC_ARENA_H_
+#endif  // ARIADNE_PLANNING_ARENA_H_

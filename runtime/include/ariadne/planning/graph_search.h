@@ -1,6 +1,6 @@
 // Single-source shortest paths over the viewpoint graph, shared by the graph
-// planners (nearest_frontier_planner.h, utility_planner.h,
-// tare_local_planner.h). Private to the runtime.
+// planners (ariadne/baselines/) and the learned planner's nearest-frontier
+// fallback: for the runtime and the planners built with it, not for robots.
 //
 // Dijkstra (1959) with a lazy binary min-heap in fixed memory: edges are the
 // builder's directed neighbour lists, an edge's length is the Euclidean
@@ -8,19 +8,19 @@
 // squared distance, so correctly rounded). Ties are broken towards lower node
 // indices: the heap pops the smallest (distance, node) pair first, and a node
 // keeps the parent that first reached it with its final distance.
-#ifndef ARIADNE_SRC_GRAPH_SEARCH_H_
-#define ARIADNE_SRC_GRAPH_SEARCH_H_
+#ifndef ARIADNE_PLANNING_GRAPH_SEARCH_H_
+#define ARIADNE_PLANNING_GRAPH_SEARCH_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <cstddef>
 #include <span>
 
 #include "ariadne/observation_builder.h"
 #include "ariadne/status.h"
 
-namespace ariadne::internal {
+namespace ariadne::planning {
 
 class GraphSearch {
  public:
@@ -104,6 +104,6 @@ Status InitSearchOnlyArena(int max_nodes, int k, std::span<std::byte> arena,
 Status NearestFrontierStep(GraphSearch& search, const ObservationBuilder& observation,
                            int* next_node, int* target);
 
-}  // namespace ariadne::internal
+}  // namespace ariadne::planning
 
-#endif  // ARIADNE_SRC_GRAPH_SEARCH_H_
+#endif  // ARIADNE_PLANNING_GRAPH_SEARCH_H_

@@ -1,12 +1,12 @@
 // SplitMix64 (Steele, Lea, Flood, "Fast splittable pseudorandom number
 // generators", OOPSLA 2014): a tiny seeded generator whose sequence is the
 // same on every platform and standard library. Private to the runtime.
-#ifndef ARIADNE_SRC_SPLIT_MIX64_H_
-#define ARIADNE_SRC_SPLIT_MIX64_H_
+#ifndef ARIADNE_PLANNING_SPLIT_MIX64_H_
+#define ARIADNE_PLANNING_SPLIT_MIX64_H_
 
 #include <cstdint>
 
-namespace ariadne::internal {
+namespace ariadne::planning {
 
 inline uint64_t NextSplitMix64(uint64_t* state) {
   uint64_t z = (*state += 0x9e3779b97f4a7c15ull);
@@ -21,6 +21,6 @@ inline int UniformBelow(uint64_t* state, int n) {
   return int(((NextSplitMix64(state) >> 32) * uint64_t(n)) >> 32);
 }
 
-}  // namespace ariadne::internal
+}  // namespace ariadne::planning
 
-#endif  // ARIADNE_SRC_SPLIT_MIX64_H_
+#endif  // ARIADNE_PLANNING_SPLIT_MIX64_H_

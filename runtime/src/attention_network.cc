@@ -182,7 +182,51 @@ Status AttentionNetwork::UseKernels(const char* name) {
   return Status::Ok();
 }
 
+// The decoder's and the heads' vectors, carved from small_ in this order.
+struct AttentionNetwork::Scratch {
+  float* current;    // d: encoder output at the current node.
+  float* target;     // d: the decoder's running query feature.
+  float* normed;     // d
+  float* query;      // d
+  float* attended;   // d
+  float* decoded;    // d (used by the heads)
+  float* base;       // d
+  float* pointer_q;  // d
+  float* pointer_u;  // d
+  float* hidden;     // feed_forward_dim
+  float* scores;     // heads x ld
+};
+
 Status AttentionNetwork::Forward(const GraphInput& in) {
+  ARIADNE_RETURN_IF_ERROR(CheckInput(in));
+  const int n = in.node_count;
+  const int ld = PaddedColumns(n);
+  Embed(in, ld);
+  for (int l = 0; l < config_.encoder_layers; ++l) EncoderLayer(in, l, ld);
+  const int d = config_.embedding_dim;
+  Scratch x;
+  x.current = small_;
+  x.target = x.current + d;
+  x.normed = x.target + d;
+  x.query = x.normed + d;
+  x.attended = x.query + d;
+  x.decoded = x.attended + d;
+  x.base = x.decoded + d;
+  x.pointer_q = x.base + d;
+  x.pointer_u = x.pointer_q + d;
+  x.hidden = x.pointer_u + d;
+  x.scores = x.hidden + config_.feed_forward_dim;
+  Decode(in, ld, x);
+  SelectActions(in);
+  if (role_ == NetworkRole::kPolicy) {
+    PolicyHead(ld, x);
+  } else {
+    CriticHead(ld, x);
+  }
+  return Status::Ok();
+}
+
+Status AttentionNetwork::CheckInput(const GraphInput& in) const {
   ARIADNE_ENSURE(weights_ != nullptr, kFailedPrecondition, "AttentionNetwork used before Init()");
   const int n = in.node_count;
   ARIADNE_ENSURE(n >= 1, kInvalidArgument, "graph has no nodes");
@@ -202,17 +246,16 @@ Status AttentionNetwork::Forward(const GraphInput& in) {
                      "a neighbour index is outside the graph");
     }
   }
+  return Status::Ok();
+}
 
+// Embedding, feature-major: h[o][i] = sum_p W[o][p] features[i][p] + b[o].
+// Padding columns hold the bias alone, so every value stays finite.
+void AttentionNetwork::Embed(const GraphInput& in, int ld) {
   const NetworkConfig& c = config_;
   const Weights& w = *weights_;
-  const int d = c.embedding_dim;
-  const int dh = d / c.heads;
-  const int ld = PaddedColumns(n);
-  const float head_scale = 1.0f / std::sqrt(float(dh));
-
-  // Embedding, feature-major: h[o][i] = sum_p W[o][p] features[i][p] + b[o].
-  // Padding columns hold the bias alone, so every value stays finite.
-  for (int o = 0; o < d; ++o) {
+  const int n = in.node_count;
+  for (int o = 0; o < c.embedding_dim; ++o) {
     float* row = h_ + size_t(o) * ld;
     const float* wo = w.embed_weight + size_t(o) * c.input_dim;
     for (int i = 0; i < ld; ++i) {
@@ -223,90 +266,100 @@ Status AttentionNetwork::Forward(const GraphInput& in) {
       row[i] = acc;
     }
   }
+}
 
-  // Per-head projections: Wq[h] is d x dh, read as weights[c][p] = Wq[h][p][c].
-  auto project = [&](const float* weight, const float* x, float* y) {
-    for (int h = 0; h < c.heads; ++h) {
-      kernels_->gemm({weight + size_t(h) * d * dh, 1, dh}, nullptr, dh, d, x, ld, n,
-           y + size_t(h) * dh * ld, ld, GemmOutput::kStore);
-    }
-  };
-  auto feed_forward = [&](const Weights::Layer& layer) {
-    kernels_->layer_norm_columns(h_, d, ld, n, layer.norm2_weight, layer.norm2_bias, norm_);
-    kernels_->gemm({layer.ff0_weight, d, 1}, layer.ff0_bias, c.feed_forward_dim, d, norm_, ld, n, hidden_,
-         ld, GemmOutput::kStoreRelu);
-    kernels_->gemm({layer.ff2_weight, c.feed_forward_dim, 1}, layer.ff2_bias, d, c.feed_forward_dim,
-         hidden_, ld, n, h_, ld, GemmOutput::kAccumulate);
-  };
-
-  for (int l = 0; l < c.encoder_layers; ++l) {
-    const Weights::Layer& layer = w.encoder[l];
-    kernels_->layer_norm_columns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
-    if (dh == 16) {
-      // Node-major straight from the projection: the attention reads rows.
-      kernels_->project_heads_node_major(layer.w_query, c.heads, d, norm_, ld, n, q_nodes_, d);
-      kernels_->project_heads_node_major(layer.w_key, c.heads, d, norm_, ld, n, k_nodes_, d);
-      kernels_->project_heads_node_major(layer.w_value, c.heads, d, norm_, ld, n, v_nodes_, d);
-    } else {
-      project(layer.w_query, norm_, q_);
-      project(layer.w_key, norm_, k_);
-      project(layer.w_value, norm_, v_);
-      kernels_->transpose(q_, d, n, ld, q_nodes_, d);
-      kernels_->transpose(k_, d, n, ld, k_nodes_, d);
-      kernels_->transpose(v_, d, n, ld, v_nodes_, d);
-    }
-    // Attention over each node's neighbour list only (the published edge mask).
-    for (int i = 0; i < n; ++i) {
-      kernels_->neighbour_attention(q_nodes_ + size_t(i) * d, k_nodes_, v_nodes_, d, c.heads,
-                         in.neighbors + size_t(i) * in.neighbor_stride, in.neighbor_counts[i],
-                         head_scale, heads_nodes_ + size_t(i) * d);
-    }
-    kernels_->transpose(heads_nodes_, n, d, d, heads_, ld);
-    // w_out is heads x dh x d: weights[e][p] = w_out[p][e] with p = (head, t).
-    kernels_->gemm({layer.w_out, 1, d}, nullptr, d, d, heads_, ld, n, h_, ld, GemmOutput::kAccumulate);
-    feed_forward(layer);
+// Per-head projections: Wq[h] is d x dh, read as weights[c][p] = Wq[h][p][c].
+void AttentionNetwork::ProjectHeads(const float* weight, const float* x, float* y, int n,
+                                    int ld) const {
+  const int d = config_.embedding_dim;
+  const int dh = d / config_.heads;
+  for (int h = 0; h < config_.heads; ++h) {
+    kernels_->gemm({weight + size_t(h) * d * dh, 1, dh}, nullptr, dh, d, x, ld, n,
+                   y + size_t(h) * dh * ld, ld, GemmOutput::kStore);
   }
+}
 
-  // Decoder: the current node's feature attends to every node.
-  float* current = small_;            // d: encoder output at the current node.
-  float* target = current + d;        // d: the decoder's running query feature.
-  float* normed = target + d;         // d
-  float* query = normed + d;          // d
-  float* attended = query + d;        // d
-  float* decoded = attended + d;      // d (used by the heads)
-  float* base = decoded + d;          // d
-  float* pointer_q = base + d;        // d
-  float* pointer_u = pointer_q + d;   // d
-  float* hidden = pointer_u + d;      // feed_forward_dim
-  float* scores = hidden + c.feed_forward_dim;  // heads x ld
-  for (int e = 0; e < d; ++e) current[e] = h_[size_t(e) * ld + in.current];
-  std::memcpy(target, current, sizeof(float) * d);
-  auto layer_norm_vector = [&](const float* x, const float* gamma, const float* beta, float* y) {
-    double mean = 0.0;
-    for (int e = 0; e < d; ++e) mean += x[e];
-    mean /= d;
-    double var = 0.0;
-    for (int e = 0; e < d; ++e) var += (x[e] - mean) * (x[e] - mean);
-    const float inv = float(1.0 / std::sqrt(var / d + 1e-5));
-    for (int e = 0; e < d; ++e) y[e] = (x[e] - float(mean)) * inv * gamma[e] + beta[e];
-  };
+// One encoder layer (pre-norm, as published): attention over each node's
+// neighbour list, then the feed-forward block, each added to h_.
+void AttentionNetwork::EncoderLayer(const GraphInput& in, int l, int ld) {
+  const NetworkConfig& c = config_;
+  const Weights::Layer& layer = weights_->encoder[l];
+  const int n = in.node_count;
+  const int d = c.embedding_dim;
+  const int dh = d / c.heads;
+  const float head_scale = 1.0f / std::sqrt(float(dh));
+  kernels_->layer_norm_columns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
+  if (dh == 16) {
+    // Node-major straight from the projection: the attention reads rows.
+    kernels_->project_heads_node_major(layer.w_query, c.heads, d, norm_, ld, n, q_nodes_, d);
+    kernels_->project_heads_node_major(layer.w_key, c.heads, d, norm_, ld, n, k_nodes_, d);
+    kernels_->project_heads_node_major(layer.w_value, c.heads, d, norm_, ld, n, v_nodes_, d);
+  } else {
+    ProjectHeads(layer.w_query, norm_, q_, n, ld);
+    ProjectHeads(layer.w_key, norm_, k_, n, ld);
+    ProjectHeads(layer.w_value, norm_, v_, n, ld);
+    kernels_->transpose(q_, d, n, ld, q_nodes_, d);
+    kernels_->transpose(k_, d, n, ld, k_nodes_, d);
+    kernels_->transpose(v_, d, n, ld, v_nodes_, d);
+  }
+  // Attention over each node's neighbour list only (the published edge mask).
+  for (int i = 0; i < n; ++i) {
+    kernels_->neighbour_attention(q_nodes_ + size_t(i) * d, k_nodes_, v_nodes_, d, c.heads,
+                                  in.neighbors + size_t(i) * in.neighbor_stride,
+                                  in.neighbor_counts[i], head_scale, heads_nodes_ + size_t(i) * d);
+  }
+  kernels_->transpose(heads_nodes_, n, d, d, heads_, ld);
+  // w_out is heads x dh x d: weights[e][p] = w_out[p][e] with p = (head, t).
+  kernels_->gemm({layer.w_out, 1, d}, nullptr, d, d, heads_, ld, n, h_, ld,
+                 GemmOutput::kAccumulate);
+  kernels_->layer_norm_columns(h_, d, ld, n, layer.norm2_weight, layer.norm2_bias, norm_);
+  kernels_->gemm({layer.ff0_weight, d, 1}, layer.ff0_bias, c.feed_forward_dim, d, norm_, ld, n,
+                 hidden_, ld, GemmOutput::kStoreRelu);
+  kernels_->gemm({layer.ff2_weight, c.feed_forward_dim, 1}, layer.ff2_bias, d, c.feed_forward_dim,
+                 hidden_, ld, n, h_, ld, GemmOutput::kAccumulate);
+}
+
+namespace {
+
+void LayerNormVector(const float* x, const float* gamma, const float* beta, int d, float* y) {
+  double mean = 0.0;
+  for (int e = 0; e < d; ++e) mean += x[e];
+  mean /= d;
+  double var = 0.0;
+  for (int e = 0; e < d; ++e) var += (x[e] - mean) * (x[e] - mean);
+  const float inv = float(1.0 / std::sqrt(var / d + 1e-5));
+  for (int e = 0; e < d; ++e) y[e] = (x[e] - float(mean)) * inv * gamma[e] + beta[e];
+}
+
+}  // namespace
+
+// Decoder: the current node's feature attends to every node; the result in
+// x.decoded, the current node's encoder output in x.current.
+void AttentionNetwork::Decode(const GraphInput& in, int ld, const Scratch& x) {
+  const NetworkConfig& c = config_;
+  const int n = in.node_count;
+  const int d = c.embedding_dim;
+  const int dh = d / c.heads;
+  const float head_scale = 1.0f / std::sqrt(float(dh));
+  for (int e = 0; e < d; ++e) x.current[e] = h_[size_t(e) * ld + in.current];
+  std::memcpy(x.target, x.current, sizeof(float) * d);
   for (int l = 0; l < c.decoder_layers; ++l) {
-    const Weights::Layer& layer = w.decoder[l];
-    layer_norm_vector(target, layer.norm1_weight, layer.norm1_bias, normed);
+    const Weights::Layer& layer = weights_->decoder[l];
+    LayerNormVector(x.target, layer.norm1_weight, layer.norm1_bias, d, x.normed);
     kernels_->layer_norm_columns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
-    project(layer.w_key, norm_, k_);
-    project(layer.w_value, norm_, v_);
+    ProjectHeads(layer.w_key, norm_, k_, n, ld);
+    ProjectHeads(layer.w_value, norm_, v_, n, ld);
     for (int h = 0; h < c.heads; ++h) {
       const float* wq = layer.w_query + size_t(h) * d * dh;
       for (int t = 0; t < dh; ++t) {
         float acc = 0.0f;
-        for (int p = 0; p < d; ++p) acc += normed[p] * wq[size_t(p) * dh + t];
-        query[h * dh + t] = acc;
+        for (int p = 0; p < d; ++p) acc += x.normed[p] * wq[size_t(p) * dh + t];
+        x.query[h * dh + t] = acc;
       }
-      float* s = scores + size_t(h) * ld;
+      float* s = x.scores + size_t(h) * ld;
       for (int j = 0; j < n; ++j) s[j] = 0.0f;
       for (int t = 0; t < dh; ++t) {
-        const float qt = query[h * dh + t];
+        const float qt = x.query[h * dh + t];
         const float* kr = k_ + size_t(h * dh + t) * ld;
         for (int j = 0; j < n; ++j) s[j] += qt * kr[j];
       }
@@ -318,101 +371,110 @@ Status AttentionNetwork::Forward(const GraphInput& in) {
         const float* vr = v_ + size_t(h * dh + t) * ld;
         float acc = 0.0f;
         for (int j = 0; j < n; ++j) acc += s[j] * vr[j];
-        attended[h * dh + t] = acc / sum;
+        x.attended[h * dh + t] = acc / sum;
       }
     }
     for (int e = 0; e < d; ++e) {
       float acc = 0.0f;
-      for (int p = 0; p < d; ++p) acc += attended[p] * layer.w_out[size_t(p) * d + e];
-      target[e] += acc;
+      for (int p = 0; p < d; ++p) acc += x.attended[p] * layer.w_out[size_t(p) * d + e];
+      x.target[e] += acc;
     }
-    layer_norm_vector(target, layer.norm2_weight, layer.norm2_bias, normed);
+    LayerNormVector(x.target, layer.norm2_weight, layer.norm2_bias, d, x.normed);
     for (int f = 0; f < c.feed_forward_dim; ++f) {
       const float* wf = layer.ff0_weight + size_t(f) * d;
       float acc = layer.ff0_bias[f];
-      for (int p = 0; p < d; ++p) acc += wf[p] * normed[p];
-      hidden[f] = acc > 0.0f ? acc : 0.0f;
+      for (int p = 0; p < d; ++p) acc += wf[p] * x.normed[p];
+      x.hidden[f] = acc > 0.0f ? acc : 0.0f;
     }
     for (int e = 0; e < d; ++e) {
       const float* we = layer.ff2_weight + size_t(e) * c.feed_forward_dim;
       float acc = layer.ff2_bias[e];
-      for (int f = 0; f < c.feed_forward_dim; ++f) acc += we[f] * hidden[f];
-      target[e] += acc;
+      for (int f = 0; f < c.feed_forward_dim; ++f) acc += we[f] * x.hidden[f];
+      x.target[e] += acc;
     }
   }
-  std::memcpy(decoded, target, sizeof(float) * d);
+  std::memcpy(x.decoded, x.target, sizeof(float) * d);
+}
 
-  // Actions: the current node's list padded with node 0 to k; entry 0 and
-  // every node-0 entry are masked (the published quirk).
+// Actions: the current node's list padded with node 0 to k; entry 0 and
+// every node-0 entry are masked (the published quirk).
+void AttentionNetwork::SelectActions(const GraphInput& in) {
   const int32_t* current_list = in.neighbors + size_t(in.current) * in.neighbor_stride;
-  const int current_count = std::min<int>(in.neighbor_counts[in.current], c.k);
-  for (int a = 0; a < c.k; ++a) {
+  const int current_count = std::min<int>(in.neighbor_counts[in.current], config_.k);
+  for (int a = 0; a < config_.k; ++a) {
     action_nodes_[a] = a < current_count ? current_list[a] : 0;
     mask_[a] = a == 0 || action_nodes_[a] == 0;
   }
-  auto node_feature = [&](int node, int e) { return h_[size_t(e) * ld + node]; };
+}
 
-  if (role_ == NetworkRole::kPolicy) {
-    // current_embedding([decoded, current]) then the pointer:
-    // logit_a = clip * tanh((e Wq) . (h_a Wk) / sqrt(d)) = clip * tanh(h_a . (Wk (e Wq)^T) / sqrt(d)).
-    for (int o = 0; o < d; ++o) {
-      const float* wo = w.head_weight + size_t(o) * 2 * d;
-      float acc = w.head_bias[o];
-      for (int p = 0; p < d; ++p) acc += wo[p] * decoded[p] + wo[d + p] * current[p];
-      base[o] = acc;
-    }
-    for (int o = 0; o < d; ++o) {
-      float acc = 0.0f;
-      for (int p = 0; p < d; ++p) acc += base[p] * w.pointer_query[size_t(p) * d + o];
-      pointer_q[o] = acc;
-    }
-    for (int p = 0; p < d; ++p) {
-      const float* wk = w.pointer_key + size_t(p) * d;
-      float acc = 0.0f;
-      for (int o = 0; o < d; ++o) acc += wk[o] * pointer_q[o];
-      pointer_u[p] = acc;
-    }
-    const float norm = 1.0f / std::sqrt(float(d));
-    float top = -INFINITY;
-    for (int a = 0; a < c.k; ++a) {
-      float logit = kMasked;
-      if (!mask_[a]) {
-        float dot = 0.0f;
-        for (int p = 0; p < d; ++p) dot += node_feature(action_nodes_[a], p) * pointer_u[p];
-        logit = c.tanh_clip * std::tanh(norm * dot);
-      }
-      outputs_[a] = logit;
-      top = std::max(top, logit);
-    }
-    double sum = 0.0;
-    for (int a = 0; a < c.k; ++a) sum += std::exp(double(outputs_[a]) - top);
-    const float log_sum = float(std::log(sum)) + top;
-    for (int a = 0; a < c.k; ++a) outputs_[a] -= log_sum;
-  } else {
-    // action_embedding([decoded, current, h_a]) then q_values_layer, with the
-    // first two thirds of the product shared by every action.
-    for (int o = 0; o < d; ++o) {
-      const float* wo = w.head_weight + size_t(o) * 3 * d;
-      float acc = w.head_bias[o];
-      for (int p = 0; p < d; ++p) acc += wo[p] * decoded[p] + wo[d + p] * current[p];
-      base[o] = acc;
-    }
-    for (int a = 0; a < c.k; ++a) {
-      if (mask_[a]) {
-        outputs_[a] = 0.0f;
-        continue;
-      }
-      float q = w.q_bias[0];
-      for (int o = 0; o < d; ++o) {
-        const float* wo = w.head_weight + size_t(o) * 3 * d + 2 * d;
-        float acc = base[o];
-        for (int p = 0; p < d; ++p) acc += wo[p] * node_feature(action_nodes_[a], p);
-        q += w.q_weight[o] * acc;
-      }
-      outputs_[a] = q;
-    }
+// current_embedding([decoded, current]) then the pointer:
+// logit_a = clip * tanh((e Wq) . (h_a Wk) / sqrt(d)) = clip * tanh(h_a . (Wk (e Wq)^T) / sqrt(d)),
+// then log-softmax over the k actions.
+void AttentionNetwork::PolicyHead(int ld, const Scratch& x) {
+  const NetworkConfig& c = config_;
+  const Weights& w = *weights_;
+  const int d = c.embedding_dim;
+  for (int o = 0; o < d; ++o) {
+    const float* wo = w.head_weight + size_t(o) * 2 * d;
+    float acc = w.head_bias[o];
+    for (int p = 0; p < d; ++p) acc += wo[p] * x.decoded[p] + wo[d + p] * x.current[p];
+    x.base[o] = acc;
   }
-  return Status::Ok();
+  for (int o = 0; o < d; ++o) {
+    float acc = 0.0f;
+    for (int p = 0; p < d; ++p) acc += x.base[p] * w.pointer_query[size_t(p) * d + o];
+    x.pointer_q[o] = acc;
+  }
+  for (int p = 0; p < d; ++p) {
+    const float* wk = w.pointer_key + size_t(p) * d;
+    float acc = 0.0f;
+    for (int o = 0; o < d; ++o) acc += wk[o] * x.pointer_q[o];
+    x.pointer_u[p] = acc;
+  }
+  const float norm = 1.0f / std::sqrt(float(d));
+  float top = -INFINITY;
+  for (int a = 0; a < c.k; ++a) {
+    float logit = kMasked;
+    if (!mask_[a]) {
+      float dot = 0.0f;
+      for (int p = 0; p < d; ++p) dot += h_[size_t(p) * ld + action_nodes_[a]] * x.pointer_u[p];
+      logit = c.tanh_clip * std::tanh(norm * dot);
+    }
+    outputs_[a] = logit;
+    top = std::max(top, logit);
+  }
+  double sum = 0.0;
+  for (int a = 0; a < c.k; ++a) sum += std::exp(double(outputs_[a]) - top);
+  const float log_sum = float(std::log(sum)) + top;
+  for (int a = 0; a < c.k; ++a) outputs_[a] -= log_sum;
+}
+
+// action_embedding([decoded, current, h_a]) then q_values_layer, with the
+// first two thirds of the product shared by every action.
+void AttentionNetwork::CriticHead(int ld, const Scratch& x) {
+  const NetworkConfig& c = config_;
+  const Weights& w = *weights_;
+  const int d = c.embedding_dim;
+  for (int o = 0; o < d; ++o) {
+    const float* wo = w.head_weight + size_t(o) * 3 * d;
+    float acc = w.head_bias[o];
+    for (int p = 0; p < d; ++p) acc += wo[p] * x.decoded[p] + wo[d + p] * x.current[p];
+    x.base[o] = acc;
+  }
+  for (int a = 0; a < c.k; ++a) {
+    if (mask_[a]) {
+      outputs_[a] = 0.0f;
+      continue;
+    }
+    float q = w.q_bias[0];
+    for (int o = 0; o < d; ++o) {
+      const float* wo = w.head_weight + size_t(o) * 3 * d + 2 * d;
+      float acc = x.base[o];
+      for (int p = 0; p < d; ++p) acc += wo[p] * h_[size_t(p) * ld + action_nodes_[a]];
+      q += w.q_weight[o] * acc;
+    }
+    outputs_[a] = q;
+  }
 }
 
 int AttentionNetwork::GreedyAction() const {

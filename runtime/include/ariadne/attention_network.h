@@ -90,6 +90,16 @@ class AttentionNetwork {
 
  private:
   struct Weights;
+  struct Scratch;
+  // Forward()'s stages, in the paper's order; ld is the padded column count.
+  Status CheckInput(const GraphInput& in) const;
+  void Embed(const GraphInput& in, int ld);
+  void ProjectHeads(const float* weight, const float* x, float* y, int n, int ld) const;
+  void EncoderLayer(const GraphInput& in, int layer, int ld);
+  void Decode(const GraphInput& in, int ld, const Scratch& x);
+  void SelectActions(const GraphInput& in);
+  void PolicyHead(int ld, const Scratch& x);
+  void CriticHead(int ld, const Scratch& x);
   const internal::DenseKernels* kernels_ = nullptr;
   Weights* weights_ = nullptr;  // In the arena; null until Init() succeeds.
   NetworkConfig config_;

@@ -119,14 +119,7 @@ Status ObservationBuilder::CopyFrom(const ObservationBuilder& other) {
   // The derived sizes and arena_used_ follow from the config, so they are
   // equal already; every buffer sits at the same offset from each base.
   std::memcpy(arena_base_, other.arena_base_, arena_used_);
-  has_episode_ = other.has_episode_;
-  node_count_ = other.node_count_;
-  current_node_ = other.current_node_;
-  frontier_count_ = other.frontier_count_;
-  removed_count_ = other.removed_count_;
-  added_count_ = other.added_count_;
-  frontiers_removed_ = other.frontiers_removed_;
-  robot_ = other.robot_;
+  state_ = other.state_;
   return Status::Ok();
 }
 
@@ -147,7 +140,7 @@ Status ObservationBuilder::ValidateGrid(const GridView& grid) const {
 
 int64_t ObservationBuilder::total_utility() const {
   int64_t sum = 0;
-  for (int i = 0; i < node_count_; ++i) sum += utility_[i];
+  for (int i = 0; i < state_.node_count; ++i) sum += utility_[i];
   return sum;
 }
 
@@ -159,7 +152,7 @@ int ObservationBuilder::ObservedFrontiers(int node, std::span<int32_t> out) cons
   const int oy = v.y / s - bitset_half_;
   const uint64_t* bits = observed_ + size_t(node) * bitset_words_;
   const Point* list = frontiers_;
-  const Point* list_end = frontiers_ + frontier_count_;
+  const Point* list_end = frontiers_ + state_.frontier_count;
   int count = 0;
   for (int w = 0; w < bitset_words_; ++w) {
     for (uint64_t word = bits[w]; word != 0; word &= word - 1) {
@@ -190,16 +183,16 @@ int ObservationBuilder::LatticeSlot(Point p) const {
 }
 
 int ObservationBuilder::FindNode(Point p) const {
-  if (node_count_ == 0) return -1;
+  if (state_.node_count == 0) return -1;
   if (coords_[0] == p) return 0;
   const int slot = LatticeSlot(p);
   return slot < 0 ? -1 : lattice_node_[slot];
 }
 
 Status ObservationBuilder::FillNodeFeatures(std::span<float> out) const {
-  ARIADNE_ENSURE(out.size() >= size_t(node_count_) * kNodeFeatureDim, kCapacityExceeded,
+  ARIADNE_ENSURE(out.size() >= size_t(state_.node_count) * kNodeFeatureDim, kCapacityExceeded,
                  "feature buffer smaller than node_count() x kNodeFeatureDim");
-  for (int i = 0; i < node_count_; ++i) {
+  for (int i = 0; i < state_.node_count; ++i) {
     float* f = out.data() + size_t(i) * kNodeFeatureDim;
     f[0] = float(coords_[i].x) / config_.coord_scale;
     f[1] = float(coords_[i].y) / config_.coord_scale;
@@ -212,9 +205,9 @@ Status ObservationBuilder::FillNodeFeatures(std::span<float> out) const {
 // ---------------------------------------------------------------- frontiers
 
 void ObservationBuilder::UpdateFrontiers(const GridView& grid, Window changed) {
-  removed_count_ = 0;
-  added_count_ = 0;
-  frontiers_removed_ = 0;
+  state_.removed_count = 0;
+  state_.added_count = 0;
+  state_.frontiers_removed = 0;
   if (changed.empty()) return;
   const CellClassifier classify(grid);
   const int s = config_.frontier_downsample;
@@ -254,25 +247,26 @@ void ObservationBuilder::UpdateFrontiers(const GridView& grid, Window changed) {
       }
       if (frontier != is_frontier_[index]) {
         if (frontier) {
-          added_[added_count_++] = index;
+          added_[state_.added_count++] = index;
         } else {
-          removed_[removed_count_++] = index;
+          removed_[state_.removed_count++] = index;
         }
         is_frontier_[index] = frontier;
       }
     }
   }
-  frontiers_removed_ = removed_count_;
-  if (removed_count_ > 0 || added_count_ > 0) RebuildFrontierList();
+  state_.frontiers_removed = state_.removed_count;
+  if (state_.removed_count > 0 || state_.added_count > 0) RebuildFrontierList();
 }
 
 void ObservationBuilder::RebuildFrontierList() {
   // Column-major scan: ascending x, then y, the order of the published list.
   const int s = config_.frontier_downsample;
-  frontier_count_ = 0;
+  state_.frontier_count = 0;
   for (int cx = 0; cx < down_width_; ++cx) {
     for (int cy = 0; cy < down_height_; ++cy) {
-      if (is_frontier_[cy * down_width_ + cx]) frontiers_[frontier_count_++] = {cx * s, cy * s};
+      if (is_frontier_[cy * down_width_ + cx])
+        frontiers_[state_.frontier_count++] = {cx * s, cy * s};
     }
   }
 }
@@ -292,7 +286,7 @@ Status ObservationBuilder::CollectNewNodes(const GridView& grid, Window changed,
       count += classify(raw) == kCellFree;
     }
   }
-  ARIADNE_ENSURE(node_count_ + count <= config_.max_nodes, kCapacityExceeded,
+  ARIADNE_ENSURE(state_.node_count + count <= config_.max_nodes, kCapacityExceeded,
                  "viewpoint graph would exceed max_nodes");
   *new_count = count;
   return Status::Ok();
@@ -308,14 +302,14 @@ void ObservationBuilder::AppendNewNodes(const GridView& grid, Window changed) {
       if (slot >= 0) continue;
       const Point p = {lattice_x_[ix], lattice_y_[iy]};
       if (classify(grid.cells[size_t(p.y) * grid.stride + p.x]) != kCellFree) continue;
-      slot = node_count_;
-      coords_[node_count_] = p;
-      utility_[node_count_] = 0;
-      frozen_[node_count_] = 0;
-      guidepost_[node_count_] = 0;
-      neighbor_count_[node_count_] = 0;
-      reach2_[node_count_] = -1;
-      ++node_count_;
+      slot = state_.node_count;
+      coords_[state_.node_count] = p;
+      utility_[state_.node_count] = 0;
+      frozen_[state_.node_count] = 0;
+      guidepost_[state_.node_count] = 0;
+      neighbor_count_[state_.node_count] = 0;
+      reach2_[state_.node_count] = -1;
+      ++state_.node_count;
     }
   }
 }
@@ -325,10 +319,11 @@ void ObservationBuilder::AppendNewNodes(const GridView& grid, Window changed) {
 void ObservationBuilder::ComputeNeighbors(const GridView& grid, const CellClassifier& classify,
                                           int node) {
   const Point p = coords_[node];
-  const int take = std::min(config_.k, node_count_);
-  for (int j = 0; j < node_count_; ++j) scratch_key_[j] = NeighborKey(SquaredDistance(p, coords_[j]), j);
+  const int take = std::min(config_.k, state_.node_count);
+  for (int j = 0; j < state_.node_count; ++j)
+    scratch_key_[j] = NeighborKey(SquaredDistance(p, coords_[j]), j);
   uint64_t* keys = scratch_key_;
-  if (take < node_count_) std::nth_element(keys, keys + take - 1, keys + node_count_);
+  if (take < state_.node_count) std::nth_element(keys, keys + take - 1, keys + state_.node_count);
   std::sort(keys, keys + take);
   // With fewer than k nodes any new node joins the list; -1 marks that.
   reach2_[node] = take < config_.k ? -1 : int64_t(keys[take - 1] >> 24);
@@ -344,8 +339,8 @@ void ObservationBuilder::ComputeNeighbors(const GridView& grid, const CellClassi
 void ObservationBuilder::UpdateEdges(const GridView& grid, Window changed, int first_new,
                                      bool all) {
   const CellClassifier classify(grid);
-  const bool grew = first_new < node_count_;
-  for (int i = 0; i < node_count_; ++i) {
+  const bool grew = first_new < state_.node_count;
+  for (int i = 0; i < state_.node_count; ++i) {
     bool recompute = all || i >= first_new;
     if (!recompute) {
       if (reach2_[i] < 0) {
@@ -399,7 +394,7 @@ void ObservationBuilder::UpdateUtilities(const GridView& grid, Window changed, i
     const Window reach = {changed.x0 - 2 * s, changed.y0 - 2 * s, changed.x1 + 2 * s,
                           changed.y1 + 2 * s};
     const int r = config_.utility_range;
-    for (int i = 0; i < node_count_; ++i) {
+    for (int i = 0; i < state_.node_count; ++i) {
       const Point v = coords_[i];
       if (!all && i < first_new && !reach.Intersects({v.x - r, v.y - r, v.x + r, v.y + r})) {
         continue;
@@ -414,7 +409,7 @@ void ObservationBuilder::UpdateUtilities(const GridView& grid, Window changed, i
   const int64_t range2 = int64_t(config_.utility_update_range) * config_.utility_update_range;
   for (int i = 0; i < first_new; ++i) {
     const Point v = coords_[i];
-    if (frozen_[i] || SquaredDistance(v, robot_) > radius2) continue;
+    if (frozen_[i] || SquaredDistance(v, state_.robot) > radius2) continue;
     uint64_t* bits = observed_ + size_t(i) * bitset_words_;
     const int ox = v.x / s - bitset_half_;
     const int oy = v.y / s - bitset_half_;
@@ -424,11 +419,11 @@ void ObservationBuilder::UpdateUtilities(const GridView& grid, Window changed, i
       if (bx < 0 || by < 0 || bx >= bitset_side_ || by >= bitset_side_) return -1;
       return by * bitset_side_ + bx;
     };
-    for (int r = 0; r < removed_count_; ++r) {
+    for (int r = 0; r < state_.removed_count; ++r) {
       const int bit = bit_of(removed_[r]);
       if (bit >= 0) bits[bit >> 6] &= ~(uint64_t(1) << (bit & 63));
     }
-    for (int a = 0; a < added_count_; ++a) {
+    for (int a = 0; a < state_.added_count; ++a) {
       const int bit = bit_of(added_[a]);
       if (bit < 0) continue;
       const Point f = {added_[a] % down_width_ * s, added_[a] / down_width_ * s};
@@ -443,7 +438,7 @@ void ObservationBuilder::UpdateUtilities(const GridView& grid, Window changed, i
     }
     utility_[i] = count;
   }
-  for (int i = first_new; i < node_count_; ++i) {
+  for (int i = first_new; i < state_.node_count; ++i) {
     utility_[i] = CountObservable(grid, classify, i, observed_ + size_t(i) * bitset_words_);
     frozen_[i] = utility_[i] == 0;
   }
@@ -459,15 +454,15 @@ Status ObservationBuilder::Reset(const GridView& grid, Point start) {
   ARIADNE_ENSURE(classify(grid.cells[size_t(start.y) * grid.stride + start.x]) == kCellFree,
                  kInvalidArgument, "start position is not a free cell of the grid");
 
-  has_episode_ = false;
+  state_.has_episode = false;
   const size_t down_cells = size_t(down_width_) * down_height_;
   std::memset(down_, kCellUnknown, down_cells);
   std::memset(is_frontier_, 0, down_cells);
-  frontier_count_ = 0;
+  state_.frontier_count = 0;
   std::fill(lattice_node_, lattice_node_ + size_t(config_.lattice_cols) * config_.lattice_rows, -1);
 
   // The start is node 0, whether or not it stands on a lattice point.
-  node_count_ = 1;
+  state_.node_count = 1;
   coords_[0] = start;
   frozen_[0] = 0;
   guidepost_[0] = 1;
@@ -477,24 +472,24 @@ Status ObservationBuilder::Reset(const GridView& grid, Point start) {
   int new_count = 0;
   const Status capacity = CollectNewNodes(grid, full, &new_count);
   if (!capacity.ok()) {
-    node_count_ = 0;
+    state_.node_count = 0;
     return capacity;
   }
-  robot_ = start;
-  current_node_ = 0;
+  state_.robot = start;
+  state_.current_node = 0;
   UpdateFrontiers(grid, full);
-  frontiers_removed_ = 0;
+  state_.frontiers_removed = 0;
   AppendNewNodes(grid, full);
   UpdateEdges(grid, full, 0, true);
   UpdateUtilities(grid, full, 0, true);
-  has_episode_ = true;
+  state_.has_episode = true;
   return Status::Ok();
 }
 
 Status ObservationBuilder::Step(const GridView& grid, Point robot, Window changed,
                                 UpdateMode mode) {
   ARIADNE_RETURN_IF_ERROR(ValidateGrid(grid));
-  ARIADNE_ENSURE(has_episode_, kFailedPrecondition, "Step called before a successful Reset");
+  ARIADNE_ENSURE(state_.has_episode, kFailedPrecondition, "Step called before a successful Reset");
   ARIADNE_ENSURE(mode == UpdateMode::kIncremental || mode == UpdateMode::kFullRebuild,
                  kInvalidArgument, "update mode is not a known mode");
   ARIADNE_ENSURE(robot.x >= 0 && robot.x < grid.width && robot.y >= 0 && robot.y < grid.height,
@@ -516,10 +511,10 @@ Status ObservationBuilder::Step(const GridView& grid, Point robot, Window change
   utility_[node] = 0;
   frozen_[node] = 1;
   guidepost_[node] = 1;
-  current_node_ = node;
-  robot_ = robot;
+  state_.current_node = node;
+  state_.robot = robot;
   UpdateFrontiers(grid, window);
-  const int first_new = node_count_;
+  const int first_new = state_.node_count;
   AppendNewNodes(grid, window);
   UpdateEdges(grid, window, first_new, all);
   UpdateUtilities(grid, window, first_new, all);

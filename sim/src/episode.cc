@@ -37,23 +37,23 @@ Status Episode::Reset(const GroundTruth& truth, const EpisodeConfig& config) {
   config_ = config;
   truth_ = &truth;
   belief_.assign(truth.cells.size(), kCellUnknown);
-  robot_ = truth.start;
+  progress_.robot = truth.start;
   // Room for a whole episode, so that CopyFrom() into it need not allocate.
   trajectory_.reserve(size_t(config.max_steps) + 1);
-  trajectory_.assign(1, robot_);
-  travel_distance_ = 0.0;
-  steps_ = 0;
-  done_ = false;
-  failed_ = false;
+  trajectory_.assign(1, progress_.robot);
+  progress_.travel_distance = 0.0;
+  progress_.steps = 0;
+  progress_.done = false;
+  progress_.failed = false;
 
   auto start = std::chrono::steady_clock::now();
-  const ScanResult scan = ApplyLidarScan(truth, robot_, config_.lidar, belief_.data());
-  last_sensor_ms_ = MillisecondsSince(start);
-  known_free_ = scan.newly_free;
-  known_occupied_ = scan.newly_occupied;
+  const ScanResult scan = ApplyLidarScan(truth, progress_.robot, config_.lidar, belief_.data());
+  progress_.last_sensor_ms = MillisecondsSince(start);
+  progress_.known_free = scan.newly_free;
+  progress_.known_occupied = scan.newly_occupied;
   start = std::chrono::steady_clock::now();
-  ARIADNE_RETURN_IF_ERROR(builder_->Reset(belief(), robot_));
-  last_observation_ms_ = MillisecondsSince(start);
+  ARIADNE_RETURN_IF_ERROR(builder_->Reset(belief(), progress_.robot));
+  progress_.last_observation_ms = MillisecondsSince(start);
   return Status::Ok();
 }
 
@@ -72,15 +72,7 @@ Status Episode::CopyFrom(const Episode& other) {
   belief_.assign(other.belief_.begin(), other.belief_.end());
   trajectory_.reserve(size_t(config_.max_steps) + 1);
   trajectory_.assign(other.trajectory_.begin(), other.trajectory_.end());
-  robot_ = other.robot_;
-  travel_distance_ = other.travel_distance_;
-  steps_ = other.steps_;
-  done_ = other.done_;
-  failed_ = other.failed_;
-  known_free_ = other.known_free_;
-  known_occupied_ = other.known_occupied_;
-  last_sensor_ms_ = other.last_sensor_ms_;
-  last_observation_ms_ = other.last_observation_ms_;
+  progress_ = other.progress_;
   return Status::Ok();
 }
 
@@ -100,54 +92,56 @@ Status Episode::Step(int target, StepResult* result, MoveRule rule) {
   if (!linked) {
     ARIADNE_ENSURE(rule == MoveRule::kAlongClearLine, kInvalidArgument,
                    "target is not a neighbour of the robot's node");
-    ARIADNE_ENSURE(LineOfSightClear(belief(), robot_, next), kInvalidArgument,
+    ARIADNE_ENSURE(LineOfSightClear(belief(), progress_.robot, next), kInvalidArgument,
                    "target is not a neighbour and the straight line to it is not clear");
     off_graph = true;
   }
 
   *result = StepResult{};
   result->off_graph = off_graph;
-  result->distance = std::hypot(double(next.x - robot_.x), double(next.y - robot_.y));
-  travel_distance_ += result->distance;
-  robot_ = next;
-  trajectory_.push_back(robot_);
-  ++steps_;
+  result->distance =
+      std::hypot(double(next.x - progress_.robot.x), double(next.y - progress_.robot.y));
+  progress_.travel_distance += result->distance;
+  progress_.robot = next;
+  trajectory_.push_back(progress_.robot);
+  ++progress_.steps;
 
   auto start = std::chrono::steady_clock::now();
-  const ScanResult scan = ApplyLidarScan(*truth_, robot_, config_.lidar, belief_.data());
-  last_sensor_ms_ = result->sensor_ms = MillisecondsSince(start);
-  known_free_ += scan.newly_free;
-  known_occupied_ += scan.newly_occupied;
+  const ScanResult scan = ApplyLidarScan(*truth_, progress_.robot, config_.lidar, belief_.data());
+  progress_.last_sensor_ms = result->sensor_ms = MillisecondsSince(start);
+  progress_.known_free += scan.newly_free;
+  progress_.known_occupied += scan.newly_occupied;
   start = std::chrono::steady_clock::now();
-  const Status updated = builder_->Step(belief(), robot_, scan.changed, config_.update_mode);
+  const Status updated =
+      builder_->Step(belief(), progress_.robot, scan.changed, config_.update_mode);
   if (!updated.ok()) {
     // The robot has moved and sensed but the observation could not follow
     // (a graph over capacity): the episode cannot go on.
-    failed_ = true;
+    progress_.failed = true;
     return updated;
   }
-  last_observation_ms_ = result->observation_ms = MillisecondsSince(start);
+  progress_.last_observation_ms = result->observation_ms = MillisecondsSince(start);
 
   result->frontiers_removed = builder_->frontiers_removed();
   result->reward = -result->distance / config_.distance_scale +
                    result->frontiers_removed / config_.frontier_scale;
-  done_ = CheckDone();
-  if (done_) result->reward += config_.done_bonus;
-  result->done = done_;
-  result->truncated = !done_ && steps_ >= config_.max_steps;
+  progress_.done = CheckDone();
+  if (progress_.done) result->reward += config_.done_bonus;
+  result->done = progress_.done;
+  result->truncated = !progress_.done && progress_.steps >= config_.max_steps;
   return Status::Ok();
 }
 
 bool Episode::CheckDone() const {
   if (config_.done_rule == DoneRule::kTesting &&
-      truth_->free_cells - known_free_ <= config_.free_cells_margin) {
+      truth_->free_cells - progress_.known_free <= config_.free_cells_margin) {
     return true;
   }
   return builder_->total_utility() == 0;
 }
 
 double Episode::explored_ratio() const {
-  return truth_ && truth_->free_cells > 0 ? double(known_free_) / truth_->free_cells : 0.0;
+  return truth_ && truth_->free_cells > 0 ? double(progress_.known_free) / truth_->free_cells : 0.0;
 }
 
 }  // namespace ariadne::sim

@@ -82,15 +82,15 @@ class ObservationBuilder {
   bool initialized() const { return initialized_; }
   size_t arena_used_bytes() const { return arena_used_; }
 
-  int node_count() const { return node_count_; }
+  int node_count() const { return state_.node_count; }
   // Index of the node the robot stands on.
-  int current_node() const { return current_node_; }
+  int current_node() const { return state_.current_node; }
   // Node coordinates in index order: node 0 is the start, then lattice points
   // in the order they became free (ascending x, then y, within one update).
-  std::span<const Point> node_coords() const { return {coords_, size_t(node_count_)}; }
-  std::span<const int32_t> utilities() const { return {utility_, size_t(node_count_)}; }
+  std::span<const Point> node_coords() const { return {coords_, size_t(state_.node_count)}; }
+  std::span<const int32_t> utilities() const { return {utility_, size_t(state_.node_count)}; }
   // 1 for nodes on the robot's route so far (the start included), else 0.
-  std::span<const uint8_t> guidepost() const { return {guidepost_, size_t(node_count_)}; }
+  std::span<const uint8_t> guidepost() const { return {guidepost_, size_t(state_.node_count)}; }
   // `node`'s neighbours, nearest first (ties by index), itself first.
   std::span<const int32_t> neighbors(int node) const {
     return {neighbors_ + size_t(node) * config_.k, size_t(neighbor_count_[node])};
@@ -101,9 +101,9 @@ class ObservationBuilder {
   const uint8_t* neighbor_counts() const { return neighbor_count_; }
   // Frontier cells at full resolution (down-sampled cell times the factor),
   // ascending x, then y.
-  std::span<const Point> frontiers() const { return {frontiers_, size_t(frontier_count_)}; }
+  std::span<const Point> frontiers() const { return {frontiers_, size_t(state_.frontier_count)}; }
   // Frontiers of the previous state that are gone after the last Step().
-  int frontiers_removed() const { return frontiers_removed_; }
+  int frontiers_removed() const { return state_.frontiers_removed; }
   int64_t total_utility() const;
   // The frontiers `node`'s utility counts that are still frontiers, as indices
   // into frontiers(), each once, in the node's window order (rows of
@@ -143,7 +143,6 @@ class ObservationBuilder {
 
   ObservationConfig config_;
   bool initialized_ = false;
-  bool has_episode_ = false;
   std::unique_ptr<std::byte[]> owned_arena_;
   std::byte* arena_base_ = nullptr;  // First aligned byte of the arena in use; buffers follow.
   size_t arena_used_ = 0;
@@ -174,13 +173,20 @@ class ObservationBuilder {
   uint64_t* observed_ = nullptr;       // max_nodes * bitset_words_: frontiers counted by each node.
   uint64_t* scratch_key_ = nullptr;    // max_nodes kNN candidates: (distance^2 << 24) | index.
 
-  int node_count_ = 0;
-  int current_node_ = 0;
-  int frontier_count_ = 0;
-  int removed_count_ = 0;
-  int added_count_ = 0;
-  int frontiers_removed_ = 0;
-  Point robot_{};
+  // Everything an exploration changes is in the arena or here, so that
+  // CopyFrom() copies the arena's bytes and this struct and cannot miss a
+  // member added later: add it here.
+  struct EpisodeState {
+    bool has_episode = false;
+    int node_count = 0;
+    int current_node = 0;
+    int frontier_count = 0;
+    int removed_count = 0;
+    int added_count = 0;
+    int frontiers_removed = 0;
+    Point robot{};
+  };
+  EpisodeState state_;
 };
 
 }  // namespace ariadne

@@ -84,18 +84,20 @@ class Episode {
   GridView belief() const {
     return {belief_.data(), truth_->width, truth_->height, truth_->width, CellEncoding::kPublished};
   }
-  Point robot() const { return robot_; }
+  Point robot() const { return progress_.robot; }
   const std::vector<Point>& trajectory() const { return trajectory_; }
-  double travel_distance() const { return travel_distance_; }
-  int steps() const { return steps_; }
-  bool done() const { return done_; }
-  bool finished() const { return done_ || failed_ || steps_ >= config_.max_steps; }
-  bool failed() const { return failed_; }
-  int known_free_cells() const { return known_free_; }
-  int known_occupied_cells() const { return known_occupied_; }
+  double travel_distance() const { return progress_.travel_distance; }
+  int steps() const { return progress_.steps; }
+  bool done() const { return progress_.done; }
+  bool finished() const {
+    return progress_.done || progress_.failed || progress_.steps >= config_.max_steps;
+  }
+  bool failed() const { return progress_.failed; }
+  int known_free_cells() const { return progress_.known_free; }
+  int known_occupied_cells() const { return progress_.known_occupied; }
   double explored_ratio() const;
-  double last_sensor_ms() const { return last_sensor_ms_; }
-  double last_observation_ms() const { return last_observation_ms_; }
+  double last_sensor_ms() const { return progress_.last_sensor_ms; }
+  double last_observation_ms() const { return progress_.last_observation_ms; }
 
  private:
   bool CheckDone() const;
@@ -105,15 +107,20 @@ class Episode {
   std::unique_ptr<ObservationBuilder> builder_;
   std::vector<uint8_t> belief_;
   std::vector<Point> trajectory_;
-  Point robot_;
-  double travel_distance_ = 0.0;
-  int steps_ = 0;
-  bool done_ = false;
-  bool failed_ = false;
-  int known_free_ = 0;
-  int known_occupied_ = 0;
-  double last_sensor_ms_ = 0.0;
-  double last_observation_ms_ = 0.0;
+  // The episode's scalars, one struct so that CopyFrom() copies them whole
+  // and cannot miss a member added later: add it here.
+  struct Progress {
+    Point robot;
+    double travel_distance = 0.0;
+    int steps = 0;
+    bool done = false;
+    bool failed = false;
+    int known_free = 0;
+    int known_occupied = 0;
+    double last_sensor_ms = 0.0;
+    double last_observation_ms = 0.0;
+  };
+  Progress progress_;
 };
 
 }  // namespace ariadne::sim

@@ -41,7 +41,7 @@ set(ARIADNE_RUNTIME_TEST_SOURCES
 # The tools, the trainer, the .pth importer and the PNG maps.
 set(ARIADNE_TOOL_TEST_SOURCES
   sim/map_png_test.cc
-  tools/cli_test.cc
+  cli/cli_test.cc
   tools/eval_cli_test.cc
   tools/explore_cli_test.cc
   tools/export_c_test.cc

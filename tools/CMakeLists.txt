@@ -3,8 +3,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 
 add_library(ariadne_tools_common
-  common/cli.cc
-  common/output_paths.cc
+  common/episode_options.cc
   common/render.cc
   common/trace_json.cc
 )
@@ -12,8 +11,8 @@ add_library(ariadne::tools_common ALIAS ariadne_tools_common)
 target_include_directories(ariadne_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(ariadne_tools_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(ariadne_tools_common
-  PUBLIC ariadne::sim ariadne::runtime ariadne::baselines ariadne::model_io nlohmann_json::nlohmann_json CLI11::CLI11
-         ${OpenCV_LIBS})
+  PUBLIC ariadne::cli ariadne::sim ariadne::runtime ariadne::baselines ariadne::model_io
+         nlohmann_json::nlohmann_json CLI11::CLI11 ${OpenCV_LIBS})
 target_compile_options(ariadne_tools_common PRIVATE -Wall -Wextra)
 target_compile_definitions(ariadne_tools_common
   PRIVATE ARIADNE_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/default.ariadne")

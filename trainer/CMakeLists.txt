@@ -1,6 +1,7 @@
 # The offline trainer: the networks with gradients, discrete SAC, episode
-# collection and ariadne-train. Links the simulator and the tools' planner
-# registry and plotting (OpenCV); never linked by the runtime.
+# collection and ariadne-train. Links the simulator, the classical planners
+# (experts and rollout bases) and the command-line support of cli/ (OpenCV
+# for the learning curves); not the tools, and never linked by the runtime.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -27,7 +28,7 @@ add_library(ariadne_trainer
 add_library(ariadne::trainer ALIAS ariadne_trainer)
 target_include_directories(ariadne_trainer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ariadne_trainer
-  PUBLIC ariadne::runtime ariadne::model_io ariadne::sim ariadne::tools_common Eigen3::Eigen
+  PUBLIC ariadne::runtime ariadne::model_io ariadne::sim ariadne::baselines ariadne::cli Eigen3::Eigen
          OpenMP::OpenMP_CXX
   PRIVATE nlohmann_json::nlohmann_json)
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -7,7 +7,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "tools/common/render.h"
+#include "cli/png_file.h"
 
 namespace ariadne::trainer {
 namespace {
@@ -111,7 +111,7 @@ bool WriteLearningCurves(const std::string& path, const std::string& title,
   DrawSeries(image, second, entropy, kGreen, 2);
   cv::putText(image, "episodes", {kWidth / 2 - 30, height - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
               kBlack, 1, cv::LINE_AA);
-  return tools::WritePng(image, path, error);
+  return cli::WritePng(image, path, error);
 }
 
 }  // namespace ariadne::trainer

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "tools/common/cli.h"
-#include "tools/common/output_paths.h"
-#include "tools/common/tool_main.h"
+#include "cli/cli.h"
+#include "cli/output_paths.h"
+#include "cli/tool_main.h"
 #include "trainer/training_run.h"
 
 namespace {
@@ -64,12 +64,12 @@ std::string SharedMaps(const char* set) {
 // before any work. A resumed run goes on writing its checkpoint and its log:
 // the checkpoint output may be the --resume input.
 void CheckPaths(const ariadne::trainer::TrainOptions& given) {
-  using ariadne::tools::CommandOutput;
+  using ariadne::cli::CommandOutput;
   const ariadne::trainer::TrainOptions o = ariadne::trainer::WithDefaultPaths(given);
   std::error_code ec;
   const bool resumes_in_place = !o.resume.empty() && std::filesystem::exists(o.checkpoint, ec) &&
                                 std::filesystem::equivalent(o.resume, o.checkpoint, ec);
-  ariadne::tools::CheckOutputPaths(
+  ariadne::cli::CheckOutputPaths(
       {{"--init", o.init_model}, {"--resume", resumes_in_place ? std::string() : o.resume}},
       {{"--out", o.out_model},
        {"--out (best model)", ariadne::trainer::BestModelPath(o.out_model)},
@@ -83,9 +83,9 @@ void CheckPaths(const ariadne::trainer::TrainOptions& given) {
 int main(int argc, char** argv) {
   using namespace ariadne;
   const std::string usage = Usage();
-  return tools::ToolMain("ariadne-train", usage.c_str(), [&] {
+  return cli::ToolMain("ariadne-train", usage.c_str(), [&] {
     CLI::App app{"ariadne-train"};
-    tools::SetUpApp(app, tools::RepeatedOption::kLastWins);  // A resume line may repeat options.
+    cli::SetUpApp(app, cli::RepeatedOption::kLastWins);  // A resume line may repeat options.
     trainer::TrainOptions options;
     std::string config_name;
     options.train_maps = SharedMaps("dungeon-train");
@@ -99,21 +99,21 @@ int main(int argc, char** argv) {
         ->allow_extra_args(false);
     bool show_config = false;
     app.add_flag("--show-config", show_config);
-    CLI::Option* out = app.add_option("--out", options.out_model)->check(tools::NonEmpty());
+    CLI::Option* out = app.add_option("--out", options.out_model)->check(cli::NonEmpty());
     app.add_option("--resume", options.resume)->check(CLI::ExistingFile);
     app.add_option("--init", options.init_model)->check(CLI::ExistingFile);
-    tools::AddDoubleOption(app, "--hours", &options.hours, 0.0, 10000.0);
-    tools::AddIntOption(app, "--max-episodes", &options.max_episodes, 0, 100000000);
-    tools::AddSeedOption(app, "--seed", &options.seed);
-    tools::AddIntOption(app, "--threads", &options.threads, 1, 64);
+    cli::AddDoubleOption(app, "--hours", &options.hours, 0.0, 10000.0);
+    cli::AddIntOption(app, "--max-episodes", &options.max_episodes, 0, 100000000);
+    cli::AddSeedOption(app, "--seed", &options.seed);
+    cli::AddIntOption(app, "--threads", &options.threads, 1, 64);
     app.add_option("--train-maps", options.train_maps);
     app.add_option("--eval-maps", options.eval_maps);
     app.add_option("--checkpoint", options.checkpoint);
-    tools::AddIntOption(app, "--checkpoint-every", &options.checkpoint_seconds, 1, 1000000);
+    cli::AddIntOption(app, "--checkpoint-every", &options.checkpoint_seconds, 1, 1000000);
     app.add_option("--log", options.log_csv);
     app.add_option("--curve", options.curve_png);
     app.add_flag("--quiet", options.quiet);
-    if (!tools::ParseCommandLine(app, argc, argv)) {
+    if (!cli::ParseCommandLine(app, argc, argv)) {
       std::fputs(usage.c_str(), stdout);
       return 0;
     }
@@ -121,15 +121,15 @@ int main(int argc, char** argv) {
     std::string error;
     for (const std::string& assignment : overrides) {
       if (!trainer::ApplyOverride(assignment, &options.config, &error)) {
-        throw tools::UsageError(error);
+        throw cli::UsageError(error);
       }
     }
-    if (!options.config.Validate(&error)) throw tools::UsageError(error);
+    if (!options.config.Validate(&error)) throw cli::UsageError(error);
     if (show_config) {
       std::printf("%s\n", options.config.ToJson().c_str());
       return 0;
     }
-    if (out->count() == 0) throw tools::UsageError("--out is required");
+    if (out->count() == 0) throw cli::UsageError("--out is required");
     CheckPaths(options);
     const trainer::TrainOutcome outcome = trainer::RunTraining(options, &error);
     if (outcome != trainer::TrainOutcome::kOk) {

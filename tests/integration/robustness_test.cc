@@ -24,7 +24,7 @@
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_generator.h"
 #include "model_io/model_writer.h"
-#include "tools/common/cli.h"
+#include "tools/common/episode_options.h"
 
 namespace ariadne {
 namespace {

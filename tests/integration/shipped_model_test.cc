@@ -16,7 +16,7 @@
 #include "model_io/model_writer.h"
 #include "tests/cli_test_support.h"
 #include "tests/test_paths.h"
-#include "tools/common/cli.h"
+#include "tools/common/episode_options.h"
 
 namespace ariadne {
 namespace {

@@ -152,28 +152,6 @@ cv::Mat RenderEpisode(const sim::Episode& episode, const RenderOptions& options)
   return image;
 }
 
-bool WritePng(const cv::Mat& image, const std::string& path, std::string* error) {
-  std::vector<uint8_t> bytes;
-  try {
-    if (!cv::imencode(".png", image, bytes)) {
-      *error = "cannot encode a PNG for " + path;
-      return false;
-    }
-  } catch (const cv::Exception& e) {
-    *error = "cannot encode a PNG for " + path + ": " + e.what();
-    return false;
-  }
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  file.write(reinterpret_cast<const char*>(bytes.data()),
-             static_cast<std::streamsize>(bytes.size()));
-  file.close();
-  if (!file) {
-    *error = "cannot write " + path;
-    return false;
-  }
-  return true;
-}
-
 bool AnimationWriter::OpenFrames(const std::string& directory, std::string* error) {
   Close();
   std::error_code ec;
@@ -227,7 +205,7 @@ bool AnimationWriter::Write(const cv::Mat& frame, std::string* error) {
     case Mode::kFrames: {
       char name[32];
       std::snprintf(name, sizeof(name), "frame_%05d.png", frames_written_);
-      if (!WritePng(frame, (std::filesystem::path(directory_) / name).string(), error)) {
+      if (!cli::WritePng(frame, (std::filesystem::path(directory_) / name).string(), error)) {
         return false;
       }
       break;

@@ -10,7 +10,9 @@
 #include <string>
 
 #include <opencv2/core.hpp>
+
 #include <opencv2/videoio.hpp>
+#include "cli/png_file.h"
 
 #include "ariadne/sim/episode.h"
 
@@ -30,9 +32,6 @@ inline constexpr int kRenderBannerHeight = 28;
 // A BGR image of width * scale by height * scale + kRenderBannerHeight pixels
 // (the banner needs width * scale >= 320 to show everything).
 cv::Mat RenderEpisode(const sim::Episode& episode, const RenderOptions& options = {});
-
-// Writes `image` as PNG whatever the file name's extension; false with a message on failure.
-bool WritePng(const cv::Mat& image, const std::string& path, std::string* error);
 
 // Writes a sequence of equally sized frames, either as numbered PNG files or
 // as one video. Open once, Write() each frame, Close() (also done by the

@@ -42,11 +42,12 @@
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_png.h"
+#include "cli/cli.h"
+#include "cli/output_paths.h"
+#include "cli/tool_main.h"
 #include "model_io/model_writer.h"
-#include "tools/common/cli.h"
-#include "tools/common/output_paths.h"
+#include "tools/common/episode_options.h"
 #include "tools/common/render.h"
-#include "tools/common/tool_main.h"
 
 namespace ariadne::tools {
 using namespace model_io;  // The model file reader, writer and initialisation.
@@ -93,12 +94,12 @@ std::vector<std::string> SplitPlanners(const std::string& text) {
   while (true) {
     const size_t comma = text.find(',', begin);
     const std::string name = text.substr(begin, comma - begin);
-    if (name.empty()) throw UsageError("--planner: empty name in '" + text + "'");
+    if (name.empty()) throw cli::UsageError("--planner: empty name in '" + text + "'");
     if (std::find(known.begin(), known.end(), name) == known.end()) {
-      throw UsageError("--planner: " + NotAPlanner(name));
+      throw cli::UsageError("--planner: " + cli::NotAPlanner(name));
     }
     if (std::find(names.begin(), names.end(), name) != names.end()) {
-      throw UsageError("--planner: '" + name + "' is given twice");
+      throw cli::UsageError("--planner: '" + name + "' is given twice");
     }
     names.push_back(name);
     if (comma == std::string::npos) return names;
@@ -111,34 +112,34 @@ constexpr int kMaxThreads = 256;
 Options ParseArgs(int argc, char** argv) {
   Options options;
   CLI::App app;
-  SetUpApp(app, RepeatedOption::kLastWins);
+  cli::SetUpApp(app, cli::RepeatedOption::kLastWins);
   app.add_option("--maps", options.maps_dir);
   std::string planners;
   app.add_option("--planner", planners);
   AddEpisodeOptions(app, &options.episode);
-  AddIntOption(app, "--threads", &options.threads, 1, kMaxThreads);
-  AddSeedOption(app, "--seed", &options.seed);
+  cli::AddIntOption(app, "--threads", &options.threads, 1, kMaxThreads);
+  cli::AddSeedOption(app, "--seed", &options.seed);
   app.add_option("--csv", options.csv_path);
   app.add_option("--plot", options.plot_path);
-  AddIntOption(app, "--max-maps", &options.max_maps, 1, std::numeric_limits<int>::max());
-  if (!ParseCommandLine(app, argc, argv)) {
+  cli::AddIntOption(app, "--max-maps", &options.max_maps, 1, std::numeric_limits<int>::max());
+  if (!cli::ParseCommandLine(app, argc, argv)) {
     options.help = true;
     return options;
   }
   if (app.count("--planner") > 0) options.planners = SplitPlanners(planners);
   if (app.count("--csv") > 0 && options.csv_path.empty()) {
-    throw UsageError("--csv needs a file name");
+    throw cli::UsageError("--csv needs a file name");
   }
   if (app.count("--plot") > 0 && options.plot_path.empty()) {
-    throw UsageError("--plot needs a file name");
+    throw cli::UsageError("--plot needs a file name");
   }
-  if (options.maps_dir.empty()) throw UsageError("--maps DIR is required");
-  if (options.planners.empty()) throw UsageError("--planner NAME[,NAME...] is required");
+  if (options.maps_dir.empty()) throw cli::UsageError("--maps DIR is required");
+  if (options.planners.empty()) throw cli::UsageError("--planner NAME[,NAME...] is required");
   const bool uses_model = std::find(options.planners.begin(), options.planners.end(), "ariadne") !=
                           options.planners.end();
   ResolveModelForPlanner(uses_model, &options.episode);
-  CheckOutputPaths({{"--maps", options.maps_dir}, {"--model", options.episode.model_path}},
-                   {{"--csv", options.csv_path}, {"--plot", options.plot_path}});
+  cli::CheckOutputPaths({{"--maps", options.maps_dir}, {"--model", options.episode.model_path}},
+                        {{"--csv", options.csv_path}, {"--plot", options.plot_path}});
   if (app.count("--threads") == 0) {
     options.threads = std::clamp(int(std::thread::hardware_concurrency()), 1, kMaxThreads);
   }
@@ -497,7 +498,7 @@ int Run(const Options& options) {
   const std::vector<PlannerSummary> summaries = Summarise(options, records);
   PrintTable(options, maps.size(), summaries);
   if (!options.plot_path.empty() &&
-      !WritePng(DrawBoxPlot(options, summaries), options.plot_path, &error)) {
+      !cli::WritePng(DrawBoxPlot(options, summaries), options.plot_path, &error)) {
     return Fail(error);
   }
   if (errors > 0) return Fail(std::to_string(errors) + " episode(s) failed");
@@ -509,7 +510,7 @@ int Run(const Options& options) {
 
 int main(int argc, char** argv) {
   using namespace ariadne::tools;
-  return ToolMain("ariadne-eval", kUsage, [&] {
+  return ariadne::cli::ToolMain("ariadne-eval", kUsage, [&] {
     const Options options = ParseArgs(argc, argv);
     if (options.help) {
       std::fputs(kUsage, stdout);

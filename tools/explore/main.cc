@@ -25,11 +25,12 @@
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/sim/map_png.h"
+#include "cli/cli.h"
+#include "cli/output_paths.h"
+#include "cli/tool_main.h"
 #include "model_io/model_writer.h"
-#include "tools/common/cli.h"
-#include "tools/common/output_paths.h"
+#include "tools/common/episode_options.h"
 #include "tools/common/render.h"
-#include "tools/common/tool_main.h"
 #include "tools/common/trace_json.h"
 
 namespace ariadne::tools {
@@ -87,16 +88,16 @@ struct Options {
 Options ParseArgs(int argc, char** argv) {
   Options options;
   CLI::App app;
-  SetUpApp(app, RepeatedOption::kLastWins);
+  cli::SetUpApp(app, cli::RepeatedOption::kLastWins);
   app.add_option("--map", options.map_path);
   std::string level;
-  app.add_option("--generate", level)->check(MapLevelName());
-  AddSeedOption(app, "--seed", &options.seed);
-  app.add_option("--planner", options.planner)->check(PlannerName());
+  app.add_option("--generate", level)->check(cli::MapLevelName());
+  cli::AddSeedOption(app, "--seed", &options.seed);
+  app.add_option("--planner", options.planner)->check(cli::PlannerName());
   AddEpisodeOptions(app, &options.episode);
   app.add_flag("--sample", options.sample)->disable_flag_override();
-  AddSeedOption(app, "--planner-seed", &options.planner_seed);
-  AddIndexListOption(app, "--actions", &options.actions);
+  cli::AddSeedOption(app, "--planner-seed", &options.planner_seed);
+  cli::AddIndexListOption(app, "--actions", &options.actions);
   app.add_option("--dump", options.dump_path);
   app.add_option("--out", options.out_path);
   app.add_option("--frames", options.frames_dir);
@@ -118,37 +119,37 @@ Options ParseArgs(int argc, char** argv) {
           "", "RULE"));
   app.add_flag("--full-rebuild", options.full_rebuild)->disable_flag_override();
   app.add_flag("--quiet", options.quiet)->disable_flag_override();
-  if (!ParseCommandLine(app, argc, argv)) {
+  if (!cli::ParseCommandLine(app, argc, argv)) {
     options.help = true;
     return options;
   }
   if (app.count("--generate") > 0) {
     sim::MapLevel parsed;
-    sim::ParseMapLevel(level, &parsed);  // Checked by MapLevelName().
+    sim::ParseMapLevel(level, &parsed);  // Checked by cli::MapLevelName().
     options.level = parsed;
   }
   options.seed_given = app.count("--seed") > 0;
   options.done_rule = done_rule == "train" ? sim::DoneRule::kTraining : sim::DoneRule::kTesting;
 
   if (options.map_path.empty() == !options.level.has_value()) {
-    throw UsageError("give exactly one of --map FILE.png and --generate LEVEL");
+    throw cli::UsageError("give exactly one of --map FILE.png and --generate LEVEL");
   }
-  if (options.seed_given && !options.level) throw UsageError("--seed needs --generate");
+  if (options.seed_given && !options.level) throw cli::UsageError("--seed needs --generate");
   if (app.count("--planner") > 0 && options.actions) {
-    throw UsageError("--planner and --actions exclude each other");
+    throw cli::UsageError("--planner and --actions exclude each other");
   }
   const bool use_policy = options.planner == "ariadne";
   ResolveModelForPlanner(use_policy, &options.episode);
-  if (options.sample && !use_policy) throw UsageError("--sample needs --planner ariadne");
+  if (options.sample && !use_policy) throw cli::UsageError("--sample needs --planner ariadne");
   if (!options.frames_dir.empty() && !options.video_path.empty()) {
-    throw UsageError("--frames and --video exclude each other");
+    throw cli::UsageError("--frames and --video exclude each other");
   }
-  if (options.out_path.empty()) throw UsageError("--out needs a file name");
-  CheckOutputPaths({{"--map", options.map_path}, {"--model", options.episode.model_path}},
-                   {{"--out", options.out_path},
-                    {"--dump", options.dump_path},
-                    {"--video", options.video_path},
-                    {"--frames", options.frames_dir, OutputKind::kFolder}});
+  if (options.out_path.empty()) throw cli::UsageError("--out needs a file name");
+  cli::CheckOutputPaths({{"--map", options.map_path}, {"--model", options.episode.model_path}},
+                        {{"--out", options.out_path},
+                         {"--dump", options.dump_path},
+                         {"--video", options.video_path},
+                         {"--frames", options.frames_dir, cli::OutputKind::kFolder}});
   return options;
 }
 
@@ -367,7 +368,7 @@ int Run(const Options& options) {
   if (!options.dump_path.empty() && !recorder.WriteFile(options.dump_path, &error)) {
     return Fail(error);
   }
-  if (!WritePng(RenderEpisode(episode), options.out_path, &error)) return Fail(error);
+  if (!cli::WritePng(RenderEpisode(episode), options.out_path, &error)) return Fail(error);
 
   std::printf("map: %s\n", truth.name.c_str());
   std::printf("stopped: %s\n", stop_reason.c_str());
@@ -393,7 +394,7 @@ int Run(const Options& options) {
 
 int main(int argc, char** argv) {
   using namespace ariadne::tools;
-  return ToolMain("ariadne-explore", kUsage, [&] {
+  return ariadne::cli::ToolMain("ariadne-explore", kUsage, [&] {
     const Options options = ParseArgs(argc, argv);
     if (options.help) {
       std::fputs(kUsage, stdout);

@@ -15,9 +15,9 @@
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/sim/map_png.h"
-#include "tools/common/cli.h"
-#include "tools/common/output_paths.h"
-#include "tools/common/tool_main.h"
+#include "cli/cli.h"
+#include "cli/output_paths.h"
+#include "cli/tool_main.h"
 
 namespace ariadne::tools {
 namespace {
@@ -52,26 +52,27 @@ bool EndsWithPng(std::string_view path) {
 Options ParseArgs(int argc, char** argv) {
   Options options;
   CLI::App app;
-  SetUpApp(app, RepeatedOption::kError);
+  cli::SetUpApp(app, cli::RepeatedOption::kError);
   std::string level;
-  app.add_option("--level", level)->required()->check(MapLevelName());
-  AddSeedOption(app, "--seed", &options.seed)->required();
-  AddIntOption(app, "--count", &options.count, 1, kMaxCount);
-  app.add_option("--out", options.out)->required()->check(NonEmpty());
-  if (!ParseCommandLine(app, argc, argv)) {
+  app.add_option("--level", level)->required()->check(cli::MapLevelName());
+  cli::AddSeedOption(app, "--seed", &options.seed)->required();
+  cli::AddIntOption(app, "--count", &options.count, 1, kMaxCount);
+  app.add_option("--out", options.out)->required()->check(cli::NonEmpty());
+  if (!cli::ParseCommandLine(app, argc, argv)) {
     options.help = true;
     return options;
   }
-  sim::ParseMapLevel(level, &options.level);  // Checked by MapLevelName().
+  sim::ParseMapLevel(level, &options.level);  // Checked by cli::MapLevelName().
   if (uint64_t(options.count - 1) > std::numeric_limits<uint64_t>::max() - options.seed) {
-    throw UsageError("--seed + --count - 1 exceeds the largest 64-bit seed");
+    throw cli::UsageError("--seed + --count - 1 exceeds the largest 64-bit seed");
   }
   if (EndsWithPng(options.out) && options.count != 1) {
-    throw UsageError("--out names one file but --count is " + std::to_string(options.count) +
-                     "; give a directory");
+    throw cli::UsageError("--out names one file but --count is " + std::to_string(options.count) +
+                          "; give a directory");
   }
-  CheckOutputPaths({}, {{"--out", options.out,
-                         EndsWithPng(options.out) ? OutputKind::kFile : OutputKind::kFolder}});
+  cli::CheckOutputPaths(
+      {}, {{"--out", options.out,
+            EndsWithPng(options.out) ? cli::OutputKind::kFile : cli::OutputKind::kFolder}});
   return options;
 }
 
@@ -109,7 +110,7 @@ int Run(const Options& options) {
 
 int main(int argc, char** argv) {
   using namespace ariadne::tools;
-  return ToolMain("ariadne-mapgen", kUsage, [&] {
+  return ariadne::cli::ToolMain("ariadne-mapgen", kUsage, [&] {
     const Options options = ParseArgs(argc, argv);
     if (options.help) {
       std::fputs(kUsage, stdout);

@@ -30,11 +30,11 @@
 #include "ariadne/planner.h"
 #include "ariadne/schema/model_generated.h"
 #include "ariadne/sim/lidar.h"
+#include "cli/cli.h"
+#include "cli/output_paths.h"
+#include "cli/tool_main.h"
 #include "model_io/model_writer.h"
 #include "model_io/pth_reader.h"
-#include "tools/common/cli.h"
-#include "tools/common/output_paths.h"
-#include "tools/common/tool_main.h"
 
 namespace ariadne::tools {
 using namespace model_io;  // The model file reader, writer and initialisation.
@@ -141,20 +141,21 @@ std::string BinPath(const std::string& manifest) {
 int Import(const ImportArgs& args) {
   const bool manifests = !args.policy_weights.empty();
   const bool pth = !args.pth.empty();
-  if (manifests == pth) throw UsageError("import: give exactly one of --policy-weights and --pth");
+  if (manifests == pth)
+    throw cli::UsageError("import: give exactly one of --policy-weights and --pth");
   if (manifests && !args.critic_pth.empty()) {
-    throw UsageError("import: --critic-pth goes with --pth (use --critic-weights)");
+    throw cli::UsageError("import: --critic-pth goes with --pth (use --critic-weights)");
   }
   if (pth && !args.critic_weights.empty()) {
-    throw UsageError("import: --critic-weights goes with --policy-weights (use --critic-pth)");
+    throw cli::UsageError("import: --critic-weights goes with --policy-weights (use --critic-pth)");
   }
-  CheckOutputPaths({{"--policy-weights", args.policy_weights},
-                    {"--policy-weights' .bin", BinPath(args.policy_weights)},
-                    {"--critic-weights", args.critic_weights},
-                    {"--critic-weights' .bin", BinPath(args.critic_weights)},
-                    {"--pth", args.pth},
-                    {"--critic-pth", args.critic_pth}},
-                   {{"--out", args.out}});
+  cli::CheckOutputPaths({{"--policy-weights", args.policy_weights},
+                         {"--policy-weights' .bin", BinPath(args.policy_weights)},
+                         {"--critic-weights", args.critic_weights},
+                         {"--critic-weights' .bin", BinPath(args.critic_weights)},
+                         {"--pth", args.pth},
+                         {"--critic-pth", args.critic_pth}},
+                        {{"--out", args.out}});
 
   std::vector<NamedTensor> policy;
   std::vector<NamedTensor> critic;
@@ -191,7 +192,7 @@ int Import(const ImportArgs& args) {
 }
 
 int Init(const InitArgs& args) {
-  CheckOutputPaths({}, {{"--out", args.out}});
+  cli::CheckOutputPaths({}, {{"--out", args.out}});
   const uint64_t seed = args.seed;
   const NetworkConfig network;
   Provenance provenance;
@@ -744,11 +745,11 @@ int ExportC(const ExportCArgs& args) {
   namespace fs = std::filesystem;
   const fs::path source_path(args.out);
   if (source_path.extension() != ".c" || source_path.stem().empty()) {
-    throw UsageError("export-c: --out must name a .c file (the .h goes beside it)");
+    throw cli::UsageError("export-c: --out must name a .c file (the .h goes beside it)");
   }
   const fs::path header_path = fs::path(source_path).replace_extension(".h");
-  CheckOutputPaths({{"M.ariadne", args.model}},
-                   {{"--out", source_path.string()}, {"--out's header", header_path.string()}});
+  cli::CheckOutputPaths({{"M.ariadne", args.model}}, {{"--out", source_path.string()},
+                                                      {"--out's header", header_path.string()}});
 
   LoadedModel loaded;
   std::string error;
@@ -1005,42 +1006,42 @@ int Main(int argc, char** argv) {
     return 0;
   }
   CLI::App app;
-  SetUpApp(app, RepeatedOption::kError);
+  cli::SetUpApp(app, cli::RepeatedOption::kError);
   app.require_subcommand(0, 1);
 
   ImportArgs import_args;
   CLI::App* import_cmd = app.add_subcommand("import");
-  import_cmd->add_option("--policy-weights", import_args.policy_weights)->check(NonEmpty());
-  import_cmd->add_option("--critic-weights", import_args.critic_weights)->check(NonEmpty());
-  import_cmd->add_option("--pth", import_args.pth)->check(NonEmpty());
-  import_cmd->add_option("--critic-pth", import_args.critic_pth)->check(NonEmpty());
-  import_cmd->add_option("--out", import_args.out)->required()->check(NonEmpty());
+  import_cmd->add_option("--policy-weights", import_args.policy_weights)->check(cli::NonEmpty());
+  import_cmd->add_option("--critic-weights", import_args.critic_weights)->check(cli::NonEmpty());
+  import_cmd->add_option("--pth", import_args.pth)->check(cli::NonEmpty());
+  import_cmd->add_option("--critic-pth", import_args.critic_pth)->check(cli::NonEmpty());
+  import_cmd->add_option("--out", import_args.out)->required()->check(cli::NonEmpty());
 
   std::string inspect_path;
   CLI::App* inspect_cmd = app.add_subcommand("inspect");
-  inspect_cmd->add_option("M.ariadne", inspect_path)->required()->check(NonEmpty());
+  inspect_cmd->add_option("M.ariadne", inspect_path)->required()->check(cli::NonEmpty());
 
   std::string validate_path;
   CLI::App* validate_cmd = app.add_subcommand("validate");
-  validate_cmd->add_option("M.ariadne", validate_path)->required()->check(NonEmpty());
+  validate_cmd->add_option("M.ariadne", validate_path)->required()->check(cli::NonEmpty());
 
   RunArgs run_args;
   CLI::App* run_cmd = app.add_subcommand("run");
-  run_cmd->add_option("--model", run_args.model)->required()->check(NonEmpty());
-  run_cmd->add_option("--cases", run_args.cases)->required()->check(NonEmpty());
+  run_cmd->add_option("--model", run_args.model)->required()->check(cli::NonEmpty());
+  run_cmd->add_option("--cases", run_args.cases)->required()->check(cli::NonEmpty());
 
   InitArgs init_args;
   CLI::App* init_cmd = app.add_subcommand("init");
-  AddSeedOption(*init_cmd, "--seed", &init_args.seed)->required();
-  init_cmd->add_option("--out", init_args.out)->required()->check(NonEmpty());
+  cli::AddSeedOption(*init_cmd, "--seed", &init_args.seed)->required();
+  init_cmd->add_option("--out", init_args.out)->required()->check(cli::NonEmpty());
 
   ExportCArgs export_c_args;
   CLI::App* export_c_cmd = app.add_subcommand("export-c");
-  export_c_cmd->add_option("M.ariadne", export_c_args.model)->required()->check(NonEmpty());
-  export_c_cmd->add_option("--out", export_c_args.out)->required()->check(NonEmpty());
+  export_c_cmd->add_option("M.ariadne", export_c_args.model)->required()->check(cli::NonEmpty());
+  export_c_cmd->add_option("--out", export_c_args.out)->required()->check(cli::NonEmpty());
   export_c_cmd->add_option("--name", export_c_args.name)->check(CIdentifier());
 
-  if (!ParseCommandLine(app, argc, argv)) {
+  if (!cli::ParseCommandLine(app, argc, argv)) {
     std::fputs(kUsage, stdout);
     return 0;
   }
@@ -1050,7 +1051,7 @@ int Main(int argc, char** argv) {
   if (run_cmd->parsed()) return RunCases(run_args);
   if (init_cmd->parsed()) return Init(init_args);
   if (export_c_cmd->parsed()) return ExportC(export_c_args);
-  throw UsageError("no command given");
+  throw cli::UsageError("no command given");
 }
 
 }  // namespace
@@ -1058,5 +1059,5 @@ int Main(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace ariadne::tools;
-  return ToolMain("ariadne-model", kUsage, [&] { return Main(argc, argv); });
+  return ariadne::cli::ToolMain("ariadne-model", kUsage, [&] { return Main(argc, argv); });
 }

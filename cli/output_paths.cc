@@ -1,13 +1,13 @@
-#include "tools/common/output_paths.h"
+#include "cli/output_paths.h"
 
 #include <unistd.h>
 
 #include <filesystem>
 #include <system_error>
 
-#include "tools/common/tool_main.h"
+#include "cli/tool_main.h"
 
-namespace ariadne::tools {
+namespace ariadne::cli {
 namespace {
 
 namespace fs = std::filesystem;
@@ -100,4 +100,4 @@ void CheckOutputPaths(const std::vector<CommandPath>& inputs,
   }
 }
 
-}  // namespace ariadne::tools
+}  // namespace ariadne::cli

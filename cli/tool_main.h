@@ -1,13 +1,13 @@
 // The outer frame of every ariadne command-line tool: bad command lines and
 // failures become a message and an exit status, never an escaping exception.
-#ifndef ARIADNE_TOOLS_COMMON_TOOL_MAIN_H_
-#define ARIADNE_TOOLS_COMMON_TOOL_MAIN_H_
+#ifndef ARIADNE_CLI_TOOL_MAIN_H_
+#define ARIADNE_CLI_TOOL_MAIN_H_
 
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
 
-namespace ariadne::tools {
+namespace ariadne::cli {
 
 // A bad command line: ToolMain() prints it with the usage and exits with 2.
 class UsageError : public std::runtime_error {
@@ -34,6 +34,6 @@ int ToolMain(const char* tool, const char* usage, Body&& body) {
   }
 }
 
-}  // namespace ariadne::tools
+}  // namespace ariadne::cli
 
-#endif  // ARIADNE_TOOLS_COMMON_TOOL_MAIN_H_
+#endif  // ARIADNE_CLI_TOOL_MAIN_H_

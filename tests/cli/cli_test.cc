@@ -1,4 +1,5 @@
-#include "tools/common/cli.h"
+#include "cli/cli.h"
+#include "tools/common/episode_options.h"
 
 #include <climits>
 #include <cstdint>
@@ -9,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cli/tool_main.h"
 #include "tests/cli_test_support.h"
-#include "tools/common/tool_main.h"
 
 namespace ariadne::tools {
 namespace {
@@ -34,25 +35,25 @@ class Argv {
 
 // Every helper of cli.h on one App, as a tool would set it up.
 struct TestApp {
-  explicit TestApp(RepeatedOption repeated = RepeatedOption::kLastWins) {
-    SetUpApp(app, repeated);
-    AddSeedOption(app, "--seed", &seed);
-    AddIntOption(app, "--threads", &threads, 1, 256);
-    AddIntOption(app, "--max-maps", &max_maps, 1, INT_MAX);
-    AddIndexListOption(app, "--actions", &actions);
-    AddDoubleOption(app, "--hours", &hours, 0.0, 100.0);
-    app.add_option("--planner", planner)->check(PlannerName());
-    app.add_option("--level", level)->check(MapLevelName());
-    app.add_option("--out", out)->check(NonEmpty());
+  explicit TestApp(cli::RepeatedOption repeated = cli::RepeatedOption::kLastWins) {
+    cli::SetUpApp(app, repeated);
+    cli::AddSeedOption(app, "--seed", &seed);
+    cli::AddIntOption(app, "--threads", &threads, 1, 256);
+    cli::AddIntOption(app, "--max-maps", &max_maps, 1, INT_MAX);
+    cli::AddIndexListOption(app, "--actions", &actions);
+    cli::AddDoubleOption(app, "--hours", &hours, 0.0, 100.0);
+    app.add_option("--planner", planner)->check(cli::PlannerName());
+    app.add_option("--level", level)->check(cli::MapLevelName());
+    app.add_option("--out", out)->check(cli::NonEmpty());
     app.add_flag("--quiet", quiet)->disable_flag_override();
   }
 
-  // ParseCommandLine() on `args`: "help", "ok", or the UsageError's message.
+  // cli::ParseCommandLine() on `args`: "help", "ok", or the cli::UsageError's message.
   std::string Parse(const std::vector<std::string>& args) {
     Argv argv(args);
     try {
-      return ParseCommandLine(app, argv.argc(), argv.argv()) ? "ok" : "help";
-    } catch (const UsageError& e) {
+      return cli::ParseCommandLine(app, argv.argc(), argv.argv()) ? "ok" : "help";
+    } catch (const cli::UsageError& e) {
       return e.what();
     }
   }
@@ -168,12 +169,12 @@ TEST(CliTest, IndexListsAllowBlanksAroundItems) {
 }
 
 TEST(CliTest, RepeatedOptionsFollowTheToolsPolicy) {
-  TestApp last(RepeatedOption::kLastWins);
+  TestApp last(cli::RepeatedOption::kLastWins);
   ASSERT_EQ(last.Parse({"--threads", "3", "--threads", "5", "--actions", "1", "--actions", "2"}),
             "ok");
   EXPECT_EQ(last.threads, 5);
   EXPECT_EQ(last.actions, (std::vector<int>{2}));
-  TestApp strict(RepeatedOption::kError);
+  TestApp strict(cli::RepeatedOption::kError);
   EXPECT_TRUE(Contains(strict.Parse({"--threads", "3", "--threads", "5"}), "--threads"));
 }
 
@@ -186,22 +187,22 @@ TEST(CliTest, ModelGoesWithTheLearnedPlanner) {
     EXPECT_NO_THROW(ResolveModelForPlanner(true, &options));
     EXPECT_EQ(options.model_path, ShippedModelPath());
   } else {
-    EXPECT_THROW(ResolveModelForPlanner(true, &options), UsageError);
+    EXPECT_THROW(ResolveModelForPlanner(true, &options), cli::UsageError);
   }
   options.model_path = "m.ariadne";
   EXPECT_NO_THROW(ResolveModelForPlanner(true, &options));
   EXPECT_EQ(options.model_path, "m.ariadne");
-  EXPECT_THROW(ResolveModelForPlanner(false, &options), UsageError);
+  EXPECT_THROW(ResolveModelForPlanner(false, &options), cli::UsageError);
 
   CLI::App app;
-  SetUpApp(app, RepeatedOption::kLastWins);
+  cli::SetUpApp(app, cli::RepeatedOption::kLastWins);
   AddEpisodeOptions(app, &options);
   Argv argv({"--model", "n.ariadne", "--max-steps", "100000"});
-  ASSERT_TRUE(ParseCommandLine(app, argv.argc(), argv.argv()));
+  ASSERT_TRUE(cli::ParseCommandLine(app, argv.argc(), argv.argv()));
   EXPECT_EQ(options.model_path, "n.ariadne");
   EXPECT_EQ(options.max_steps, kMaxEpisodeSteps);
   Argv over({"--max-steps", "100001"});
-  EXPECT_THROW(ParseCommandLine(app, over.argc(), over.argv()), UsageError);
+  EXPECT_THROW(cli::ParseCommandLine(app, over.argc(), over.argv()), cli::UsageError);
 }
 
 }  // namespace

@@ -10,8 +10,8 @@
 // Decimal(), because CLI11 2.1 reads "010" as octal, "0x10" as hex and wraps
 // "-1" into an unsigned type. Floating-point options use FiniteRange(), not
 // CLI::Range, which lets "nan" through (every comparison with NaN is false).
-#ifndef ARIADNE_TOOLS_COMMON_CLI_H_
-#define ARIADNE_TOOLS_COMMON_CLI_H_
+#ifndef ARIADNE_CLI_CLI_H_
+#define ARIADNE_CLI_CLI_H_
 
 #include <CLI/CLI.hpp>
 
@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-namespace ariadne::tools {
+namespace ariadne::cli {
 
 // What an option given twice does.
 enum class RepeatedOption {
@@ -74,21 +74,6 @@ CLI::Validator MapLevelName();
 // A non-empty value (a file name, say); message "needs a value".
 CLI::Validator NonEmpty();
 
-// The options ariadne-explore and ariadne-eval share: the model file of the
-// learned planner and the step limit of an episode.
-struct EpisodeOptions {
-  std::string model_path;
-  std::optional<int> max_steps;  // [1, kMaxEpisodeSteps]; unset: the EpisodeConfig default.
-};
-inline constexpr int kMaxEpisodeSteps = 100000;
-void AddEpisodeOptions(CLI::App& app, EpisodeOptions* options);
-// The shipped model (models/default.ariadne of this source tree).
-std::string ShippedModelPath();
-// The rule both tools apply after parsing: --model needs --planner ariadne,
-// and --planner ariadne without --model means the shipped model (a
-// UsageError otherwise, or when it is missing).
-void ResolveModelForPlanner(bool uses_policy, EpisodeOptions* options);
+}  // namespace ariadne::cli
 
-}  // namespace ariadne::tools
-
-#endif  // ARIADNE_TOOLS_COMMON_CLI_H_
+#endif  // ARIADNE_CLI_CLI_H_

@@ -2,13 +2,13 @@
 // output that cannot be written, two outputs that are one file, or an
 // output that would replace an input is otherwise found only when the work
 // is over (an evaluation of hours, then "cannot write").
-#ifndef ARIADNE_TOOLS_COMMON_OUTPUT_PATHS_H_
-#define ARIADNE_TOOLS_COMMON_OUTPUT_PATHS_H_
+#ifndef ARIADNE_CLI_OUTPUT_PATHS_H_
+#define ARIADNE_CLI_OUTPUT_PATHS_H_
 
 #include <string>
 #include <vector>
 
-namespace ariadne::tools {
+namespace ariadne::cli {
 
 // A path a command takes, with the option (or argument) that gave it, for
 // the messages. An empty path is an option not given and is skipped.
@@ -37,6 +37,6 @@ struct CommandOutput {
 void CheckOutputPaths(const std::vector<CommandPath>& inputs,
                       const std::vector<CommandOutput>& outputs);
 
-}  // namespace ariadne::tools
+}  // namespace ariadne::cli
 
-#endif  // ARIADNE_TOOLS_COMMON_OUTPUT_PATHS_H_
+#endif  // ARIADNE_CLI_OUTPUT_PATHS_H_

@@ -13,5 +13,6 @@ add_library(ariadne_cli
 add_library(ariadne::cli ALIAS ariadne_cli)
 target_include_directories(ariadne_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(ariadne_cli SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(ariadne_cli PUBLIC ariadne::sim ariadne::baselines CLI11::CLI11 ${OpenCV_LIBS})
+target_link_libraries(ariadne_cli PUBLIC ariadne::sim ariadne::baselines ariadne::model_io CLI11::CLI11
+                                         ${OpenCV_LIBS})
 target_compile_options(ariadne_cli PRIVATE -Wall -Wextra)

@@ -1,10 +1,11 @@
 #include "cli/png_file.h"
 
 #include <cstdint>
-#include <fstream>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
+
+#include "model_io/model_writer.h"
 
 namespace ariadne::cli {
 
@@ -19,15 +20,7 @@ bool WritePng(const cv::Mat& image, const std::string& path, std::string* error)
     *error = "cannot encode a PNG for " + path + ": " + e.what();
     return false;
   }
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  file.write(reinterpret_cast<const char*>(bytes.data()),
-             static_cast<std::streamsize>(bytes.size()));
-  file.close();
-  if (!file) {
-    *error = "cannot write " + path;
-    return false;
-  }
-  return true;
+  return model_io::WriteFileBytes(path, bytes, error);
 }
 
 }  // namespace ariadne::cli

@@ -54,14 +54,6 @@ ParameterLayout::ParameterLayout(const NetworkConfig& config, NetworkRole role) 
   }
 }
 
-size_t ParameterLayout::OffsetOf(const char* name) const {
-  for (size_t i = 0; i < specs_.size(); ++i) {
-    if (std::strcmp(specs_[i].name, name) == 0) return offsets_[i];
-  }
-  std::fprintf(stderr, "ParameterLayout: no tensor %s\n", name);
-  std::abort();
-}
-
 template <typename T>
 struct TrainableNetwork<T>::Offsets {
   size_t w_query, w_key, w_value, w_out, norm1_weight, norm1_bias;
@@ -101,28 +93,32 @@ struct TrainableNetwork<T>::Cache {
 template <typename T>
 TrainableNetwork<T>::TrainableNetwork(const NetworkConfig& config, NetworkRole role)
     : config_(config), role_(role), layout_(config, role), cache_(new Cache) {
-  char name[kMaxTensorName];
-  auto layer = [&](const char* stack, int l) {
-    auto at = [&](const char* leaf) {
-      std::snprintf(name, sizeof name, "%s.layers.%d.%s", stack, l, leaf);
-      return layout_.OffsetOf(name);
+  // By place in ExpectedTensor()'s order (ariadne/model.h), which holds the names.
+  auto layer = [&](bool decoder, int l) {
+    auto at = [&](LayerTensor tensor) {
+      return layout_.offset(LayerTensorIndex(config, decoder, l, tensor));
     };
-    return Offsets{at("multiHeadAttention.w_query"), at("multiHeadAttention.w_key"),
-                   at("multiHeadAttention.w_value"), at("multiHeadAttention.w_out"),
-                   at("normalization1.normalizer.weight"), at("normalization1.normalizer.bias"),
-                   at("feedForward.0.weight"), at("feedForward.0.bias"),
-                   at("feedForward.2.weight"), at("feedForward.2.bias"),
-                   at("normalization2.normalizer.weight"), at("normalization2.normalizer.bias")};
+    return Offsets{at(kLayerWQuery),
+                   at(kLayerWKey),
+                   at(kLayerWValue),
+                   at(kLayerWOut),
+                   at(kLayerNorm1Weight),
+                   at(kLayerNorm1Bias),
+                   at(kLayerFeedForward0Weight),
+                   at(kLayerFeedForward0Bias),
+                   at(kLayerFeedForward2Weight),
+                   at(kLayerFeedForward2Bias),
+                   at(kLayerNorm2Weight),
+                   at(kLayerNorm2Bias)};
   };
-  for (int l = 0; l < config.encoder_layers; ++l) encoder_.push_back(layer("encoder", l));
-  for (int l = 0; l < config.decoder_layers; ++l) decoder_.push_back(layer("decoder", l));
-  embed_weight_ = layout_.OffsetOf("initial_embedding.weight");
-  embed_bias_ = layout_.OffsetOf("initial_embedding.bias");
-  const bool policy = role == NetworkRole::kPolicy;
-  head_weight_ = layout_.OffsetOf(policy ? "current_embedding.weight" : "action_embedding.weight");
-  head_bias_ = layout_.OffsetOf(policy ? "current_embedding.bias" : "action_embedding.bias");
-  second_weight_ = layout_.OffsetOf(policy ? "pointer.w_query" : "q_values_layer.weight");
-  second_bias_ = layout_.OffsetOf(policy ? "pointer.w_key" : "q_values_layer.bias");
+  for (int l = 0; l < config.encoder_layers; ++l) encoder_.push_back(layer(false, l));
+  for (int l = 0; l < config.decoder_layers; ++l) decoder_.push_back(layer(true, l));
+  embed_weight_ = layout_.offset(kEmbeddingWeight);
+  embed_bias_ = layout_.offset(kEmbeddingBias);
+  head_weight_ = layout_.offset(kProjectionWeight);
+  head_bias_ = layout_.offset(kProjectionBias);
+  second_weight_ = layout_.offset(TailTensorIndex(config, 0));
+  second_bias_ = layout_.offset(TailTensorIndex(config, 1));
   cache_->encoder.resize(config.encoder_layers);
   cache_->decoder.resize(config.decoder_layers);
 }

@@ -34,8 +34,6 @@ class ParameterLayout {
   size_t offset(int i) const { return offsets_[i]; }
   size_t size(int i) const { return offsets_[i + 1] - offsets_[i]; }
   size_t total() const { return offsets_.back(); }
-  // Offset of the tensor called `name`; aborts if there is none (a bug).
-  size_t OffsetOf(const char* name) const;
 
  private:
   std::vector<TensorSpec> specs_;

@@ -118,44 +118,47 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   // carved last, after the memset, and kept only once every tensor is found.
   Weights* weights = new (cursor.Take(sizeof(Weights))) Weights{};
   bool missing = false;
-  char name[kMaxTensorName];
-  auto bind = [&](const char* text) {
-    const TensorView t = model.tensor(role, text);
+  // The tensors by their place in ExpectedTensor()'s order (model.h), which
+  // holds the names: none is spelled here.
+  auto bind = [&](int index) -> const float* {
+    TensorSpec spec;
+    if (!ExpectedTensor(config, role, index, &spec).ok()) {
+      missing = true;
+      return nullptr;
+    }
+    const TensorView t = model.tensor(role, spec.name);
     missing |= t.data == nullptr;
     return t.data;
   };
-  auto bind_layer = [&](const char* stack, int index, Weights::Layer* layer) {
-    auto get = [&](const char* leaf) {
-      std::snprintf(name, sizeof name, "%s.layers.%d.%s", stack, index, leaf);
-      return bind(name);
+  auto bind_layer = [&](bool decoder, int index, Weights::Layer* layer) {
+    auto get = [&](LayerTensor tensor) {
+      return bind(LayerTensorIndex(config, decoder, index, tensor));
     };
-    layer->w_query = get("multiHeadAttention.w_query");
-    layer->w_key = get("multiHeadAttention.w_key");
-    layer->w_value = get("multiHeadAttention.w_value");
-    layer->w_out = get("multiHeadAttention.w_out");
-    layer->norm1_weight = get("normalization1.normalizer.weight");
-    layer->norm1_bias = get("normalization1.normalizer.bias");
-    layer->ff0_weight = get("feedForward.0.weight");
-    layer->ff0_bias = get("feedForward.0.bias");
-    layer->ff2_weight = get("feedForward.2.weight");
-    layer->ff2_bias = get("feedForward.2.bias");
-    layer->norm2_weight = get("normalization2.normalizer.weight");
-    layer->norm2_bias = get("normalization2.normalizer.bias");
+    layer->w_query = get(kLayerWQuery);
+    layer->w_key = get(kLayerWKey);
+    layer->w_value = get(kLayerWValue);
+    layer->w_out = get(kLayerWOut);
+    layer->norm1_weight = get(kLayerNorm1Weight);
+    layer->norm1_bias = get(kLayerNorm1Bias);
+    layer->ff0_weight = get(kLayerFeedForward0Weight);
+    layer->ff0_bias = get(kLayerFeedForward0Bias);
+    layer->ff2_weight = get(kLayerFeedForward2Weight);
+    layer->ff2_bias = get(kLayerFeedForward2Bias);
+    layer->norm2_weight = get(kLayerNorm2Weight);
+    layer->norm2_bias = get(kLayerNorm2Bias);
   };
-  weights->embed_weight = bind("initial_embedding.weight");
-  weights->embed_bias = bind("initial_embedding.bias");
-  for (int l = 0; l < config.encoder_layers; ++l) bind_layer("encoder", l, &weights->encoder[l]);
-  for (int l = 0; l < config.decoder_layers; ++l) bind_layer("decoder", l, &weights->decoder[l]);
+  weights->embed_weight = bind(kEmbeddingWeight);
+  weights->embed_bias = bind(kEmbeddingBias);
+  for (int l = 0; l < config.encoder_layers; ++l) bind_layer(false, l, &weights->encoder[l]);
+  for (int l = 0; l < config.decoder_layers; ++l) bind_layer(true, l, &weights->decoder[l]);
+  weights->head_weight = bind(kProjectionWeight);
+  weights->head_bias = bind(kProjectionBias);
   if (role == NetworkRole::kPolicy) {
-    weights->head_weight = bind("current_embedding.weight");
-    weights->head_bias = bind("current_embedding.bias");
-    weights->pointer_query = bind("pointer.w_query");
-    weights->pointer_key = bind("pointer.w_key");
+    weights->pointer_query = bind(TailTensorIndex(config, 0));
+    weights->pointer_key = bind(TailTensorIndex(config, 1));
   } else {
-    weights->head_weight = bind("action_embedding.weight");
-    weights->head_bias = bind("action_embedding.bias");
-    weights->q_weight = bind("q_values_layer.weight");
-    weights->q_bias = bind("q_values_layer.bias");
+    weights->q_weight = bind(TailTensorIndex(config, 0));
+    weights->q_bias = bind(TailTensorIndex(config, 1));
   }
   // Model::Load checked names and shapes; this guards a model that was not.
   ARIADNE_ENSURE(!missing, kDataLoss, "model lacks a tensor the network needs");

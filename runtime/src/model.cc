@@ -40,10 +40,6 @@ constexpr uint64_t kFnvPrime = 0x100000001b3ull;
 // The root offset and the file identifier.
 constexpr size_t kMinModelBytes =
     sizeof(flatbuffers::uoffset_t) + flatbuffers::kFileIdentifierLength;
-// Head (2 embedding tensors and 2 projection tensors), tail (2), and per attention layer.
-constexpr int kHeadTensors = 4;
-constexpr int kTailTensors = 2;
-constexpr int kTensorsPerLayer = 12;
 
 void SetSpec(TensorSpec* out, const char* prefix, int layer, const char* suffix,
              std::initializer_list<int32_t> shape) {
@@ -66,27 +62,27 @@ void SetLayerSpec(const NetworkConfig& c, const char* prefix, int layer, int ind
   const int32_t head_dim = d / h;
   const int32_t ff = c.feed_forward_dim;
   switch (index) {
-    case 0:
+    case kLayerWQuery:
       return SetSpec(out, prefix, layer, "multiHeadAttention.w_query", {h, d, head_dim});
-    case 1:
+    case kLayerWKey:
       return SetSpec(out, prefix, layer, "multiHeadAttention.w_key", {h, d, head_dim});
-    case 2:
+    case kLayerWValue:
       return SetSpec(out, prefix, layer, "multiHeadAttention.w_value", {h, d, head_dim});
-    case 3:
+    case kLayerWOut:
       return SetSpec(out, prefix, layer, "multiHeadAttention.w_out", {h, head_dim, d});
-    case 4:
+    case kLayerNorm1Weight:
       return SetSpec(out, prefix, layer, "normalization1.normalizer.weight", {d});
-    case 5:
+    case kLayerNorm1Bias:
       return SetSpec(out, prefix, layer, "normalization1.normalizer.bias", {d});
-    case 6:
+    case kLayerFeedForward0Weight:
       return SetSpec(out, prefix, layer, "feedForward.0.weight", {ff, d});
-    case 7:
+    case kLayerFeedForward0Bias:
       return SetSpec(out, prefix, layer, "feedForward.0.bias", {ff});
-    case 8:
+    case kLayerFeedForward2Weight:
       return SetSpec(out, prefix, layer, "feedForward.2.weight", {d, ff});
-    case 9:
+    case kLayerFeedForward2Bias:
       return SetSpec(out, prefix, layer, "feedForward.2.bias", {d});
-    case 10:
+    case kLayerNorm2Weight:
       return SetSpec(out, prefix, layer, "normalization2.normalizer.weight", {d});
     default:
       return SetSpec(out, prefix, layer, "normalization2.normalizer.bias", {d});
@@ -212,6 +208,14 @@ Status NetworkConfig::Validate() const {
   return Status::Ok();
 }
 
+int LayerTensorIndex(const NetworkConfig& config, bool decoder, int layer, LayerTensor tensor) {
+  return kHeadTensors + kTensorsPerLayer * ((decoder ? config.encoder_layers : 0) + layer) + tensor;
+}
+
+int TailTensorIndex(const NetworkConfig& config, int tail) {
+  return kHeadTensors + kTensorsPerLayer * (config.encoder_layers + config.decoder_layers) + tail;
+}
+
 int ExpectedTensorCount(const NetworkConfig& config, NetworkRole role) {
   if (!config.Validate().ok() || (role != NetworkRole::kPolicy && role != NetworkRole::kCritic)) {
     return 0;
@@ -237,13 +241,13 @@ Status ExpectedTensor(const NetworkConfig& config, NetworkRole role, int index, 
     const char* projection = policy ? "current_embedding." : "action_embedding.";
     const int32_t projection_in = (policy ? 2 : 3) * d;
     switch (index) {
-      case 0:
+      case kEmbeddingWeight:
         SetSpec(out, "initial_embedding.", -1, "weight", {d, config.input_dim});
         break;
-      case 1:
+      case kEmbeddingBias:
         SetSpec(out, "initial_embedding.", -1, "bias", {d});
         break;
-      case 2:
+      case kProjectionWeight:
         SetSpec(out, projection, -1, "weight", {d, projection_in});
         break;
       default:

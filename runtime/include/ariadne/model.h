@@ -71,6 +71,40 @@ struct TensorSpec {
 int ExpectedTensorCount(const NetworkConfig& config, NetworkRole role);
 Status ExpectedTensor(const NetworkConfig& config, NetworkRole role, int index, TensorSpec* out);
 
+// Where a tensor sits in that order, for code that binds the tensors by
+// index (the runtime network): the names and the order live in
+// ExpectedTensor() alone. The head comes first, then the encoder's layers,
+// the decoder's, and the two tail tensors (PolicyNet: pointer.w_query and
+// pointer.w_key; QNet: q_values_layer.weight and .bias).
+enum HeadTensor : int {
+  kEmbeddingWeight,   // initial_embedding.weight
+  kEmbeddingBias,     // initial_embedding.bias
+  kProjectionWeight,  // current_embedding (policy) or action_embedding (critic) .weight
+  kProjectionBias,
+  kHeadTensors,
+};
+// One encoder or decoder layer's tensors, in order.
+enum LayerTensor : int {
+  kLayerWQuery,
+  kLayerWKey,
+  kLayerWValue,
+  kLayerWOut,
+  kLayerNorm1Weight,
+  kLayerNorm1Bias,
+  kLayerFeedForward0Weight,
+  kLayerFeedForward0Bias,
+  kLayerFeedForward2Weight,
+  kLayerFeedForward2Bias,
+  kLayerNorm2Weight,
+  kLayerNorm2Bias,
+  kTensorsPerLayer,
+};
+inline constexpr int kTailTensors = 2;
+// The index of `tensor` of encoder layer `layer` (or decoder layer, with
+// `decoder`), and of tail tensor `tail` in [0, kTailTensors).
+int LayerTensorIndex(const NetworkConfig& config, bool decoder, int layer, LayerTensor tensor);
+int TailTensorIndex(const NetworkConfig& config, int tail);
+
 // FNV-1a (64 bit) over the raw bytes of every tensor of both networks, in file order.
 uint64_t WeightsChecksum(std::span<const uint8_t> bytes, uint64_t seed = 0xcbf29ce484222325ull);
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -42,8 +43,10 @@ class CliTest : public ::testing::Test {
 
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    // The process id too: two suites (a plain and a sanitizer build) may run at once.
     dir_ = std::filesystem::path(::testing::TempDir()) /
-           (tool_ + "_" + info->test_suite_name() + "_" + info->name());
+           (tool_ + "_" + info->test_suite_name() + "_" + info->name() + "_" +
+            std::to_string(::getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

@@ -66,15 +66,13 @@ fs::path Resolved(const std::string& path) {
   return ec ? absolute.lexically_normal() : resolved;
 }
 
-// Whether `a` and `b` name one file: the same resolved path, or (both
-// existing) the same file by another name, a hard link say.
+}  // namespace
+
 bool SameFile(const std::string& a, const std::string& b) {
   if (Resolved(a) == Resolved(b)) return true;
   std::error_code ec;
   return fs::equivalent(a, b, ec) && !ec;
 }
-
-}  // namespace
 
 void CheckOutputPaths(const std::vector<CommandPath>& inputs,
                       const std::vector<CommandOutput>& outputs) {

@@ -37,6 +37,10 @@ struct CommandOutput {
 void CheckOutputPaths(const std::vector<CommandPath>& inputs,
                       const std::vector<CommandOutput>& outputs);
 
+// Whether `a` and `b` name one file: the same resolved path, or (both
+// existing) the same file by another name, a hard link say.
+bool SameFile(const std::string& a, const std::string& b);
+
 }  // namespace ariadne::cli
 
 #endif  // ARIADNE_CLI_OUTPUT_PATHS_H_

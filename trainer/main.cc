@@ -66,9 +66,7 @@ std::string SharedMaps(const char* set) {
 void CheckPaths(const ariadne::trainer::TrainOptions& given) {
   using ariadne::cli::CommandOutput;
   const ariadne::trainer::TrainOptions o = ariadne::trainer::WithDefaultPaths(given);
-  std::error_code ec;
-  const bool resumes_in_place = !o.resume.empty() && std::filesystem::exists(o.checkpoint, ec) &&
-                                std::filesystem::equivalent(o.resume, o.checkpoint, ec);
+  const bool resumes_in_place = !o.resume.empty() && ariadne::cli::SameFile(o.resume, o.checkpoint);
   ariadne::cli::CheckOutputPaths(
       {{"--init", o.init_model}, {"--resume", resumes_in_place ? std::string() : o.resume}},
       {{"--out", o.out_model},

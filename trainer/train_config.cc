@@ -47,6 +47,14 @@ namespace {
 
 using nlohmann::json;
 
+void SetSizes(int embedding_dim, int heads, int encoder_layers, int feed_forward_dim,
+              NetworkConfig* network) {
+  network->embedding_dim = embedding_dim;
+  network->heads = heads;
+  network->encoder_layers = encoder_layers;
+  network->feed_forward_dim = feed_forward_dim;
+}
+
 // The configurations. Each entry's changes apply on top of its base's.
 const std::vector<NamedTrainConfig> kTable = {
     {"paper", "", "everything as published; levers off", [](TrainConfig&) {}},
@@ -56,10 +64,7 @@ const std::vector<NamedTrainConfig> kTable = {
      "on 50 % of decisions with utility10 as the base planner, imitated at temperature 0.1; dev "
      "evaluation on 20 maps every 25 episodes",
      [](TrainConfig& c) {
-       c.network.embedding_dim = 64;
-       c.network.heads = 4;  // Head dim 16, the runtime's fast attention path.
-       c.network.encoder_layers = 3;
-       c.network.feed_forward_dim = 256;
+       SetSizes(64, 4, 3, 256, &c.network);  // Head dim 16, the runtime's fast attention path.
        c.sac.batch_size = 64;
        c.sac.policy_learning_rate = 1e-4;
        c.sac.critic_learning_rate = 1e-4;
@@ -110,10 +115,7 @@ const std::vector<NamedTrainConfig> kTable = {
      "d 16, 2 heads, 1 encoder layer, ff 32; 24 episodes with the warm start, rollout labels as "
      "critic targets and the privileged critic, 3 dev maps: everything in minutes",
      [](TrainConfig& c) {
-       c.network.embedding_dim = 16;
-       c.network.heads = 2;
-       c.network.encoder_layers = 1;
-       c.network.feed_forward_dim = 32;
+       SetSizes(16, 2, 1, 32, &c.network);
        c.sac.batch_size = 16;
        c.sac.policy_learning_rate = 1e-4;
        c.sac.critic_learning_rate = 1e-4;

@@ -410,6 +410,20 @@ void AttentionNetwork::SelectActions(const GraphInput& in) {
   }
 }
 
+// x.base = the head projection's part over [decoded, current]: the whole of
+// current_embedding (rows of 2d) or the shared two thirds of
+// action_embedding (rows of 3d).
+void AttentionNetwork::ProjectDecodedAndCurrent(int row_width, const Scratch& x) const {
+  const Weights& w = *weights_;
+  const int d = config_.embedding_dim;
+  for (int o = 0; o < d; ++o) {
+    const float* wo = w.head_weight + size_t(o) * row_width;
+    float acc = w.head_bias[o];
+    for (int p = 0; p < d; ++p) acc += wo[p] * x.decoded[p] + wo[d + p] * x.current[p];
+    x.base[o] = acc;
+  }
+}
+
 // current_embedding([decoded, current]) then the pointer:
 // logit_a = clip * tanh((e Wq) . (h_a Wk) / sqrt(d)) = clip * tanh(h_a . (Wk (e Wq)^T) / sqrt(d)),
 // then log-softmax over the k actions.
@@ -417,12 +431,7 @@ void AttentionNetwork::PolicyHead(int ld, const Scratch& x) {
   const NetworkConfig& c = config_;
   const Weights& w = *weights_;
   const int d = c.embedding_dim;
-  for (int o = 0; o < d; ++o) {
-    const float* wo = w.head_weight + size_t(o) * 2 * d;
-    float acc = w.head_bias[o];
-    for (int p = 0; p < d; ++p) acc += wo[p] * x.decoded[p] + wo[d + p] * x.current[p];
-    x.base[o] = acc;
-  }
+  ProjectDecodedAndCurrent(2 * d, x);
   for (int o = 0; o < d; ++o) {
     float acc = 0.0f;
     for (int p = 0; p < d; ++p) acc += x.base[p] * w.pointer_query[size_t(p) * d + o];
@@ -458,12 +467,7 @@ void AttentionNetwork::CriticHead(int ld, const Scratch& x) {
   const NetworkConfig& c = config_;
   const Weights& w = *weights_;
   const int d = c.embedding_dim;
-  for (int o = 0; o < d; ++o) {
-    const float* wo = w.head_weight + size_t(o) * 3 * d;
-    float acc = w.head_bias[o];
-    for (int p = 0; p < d; ++p) acc += wo[p] * x.decoded[p] + wo[d + p] * x.current[p];
-    x.base[o] = acc;
-  }
+  ProjectDecodedAndCurrent(3 * d, x);
   for (int a = 0; a < c.k; ++a) {
     if (mask_[a]) {
       outputs_[a] = 0.0f;

@@ -98,6 +98,7 @@ class AttentionNetwork {
   void EncoderLayer(const GraphInput& in, int layer, int ld);
   void Decode(const GraphInput& in, int ld, const Scratch& x);
   void SelectActions(const GraphInput& in);
+  void ProjectDecodedAndCurrent(int row_width, const Scratch& x) const;
   void PolicyHead(int ld, const Scratch& x);
   void CriticHead(int ld, const Scratch& x);
   const internal::DenseKernels* kernels_ = nullptr;

@@ -137,6 +137,16 @@ int CountLayers(const std::vector<NamedTensor>& tensors, const std::string& pref
   return layers;
 }
 
+// A count in a weights manifest: a non-negative JSON integer. nlohmann's own
+// get<uint64_t>() would convert a float such as 1e30 with undefined behaviour.
+uint64_t CountOf(const nlohmann::json& value, const std::string& what) {
+  if (!value.is_number_unsigned()) {
+    throw nlohmann::json::type_error::create(
+        302, what + " must be a non-negative integer, not " + value.dump(), &value);
+  }
+  return value.get<uint64_t>();
+}
+
 // One entry of a weights manifest's "tensors": its shape, whose product must
 // fit, and its values, which must lie inside the `total` floats of `bin`.
 // Throws nlohmann::json::exception for a missing key or a wrong type.
@@ -145,19 +155,19 @@ bool ReadManifestTensor(const nlohmann::json& entry, std::span<const uint8_t> bi
                         std::string* error) {
   out->name = entry.at("name").get<std::string>();
   for (const nlohmann::json& dim : entry.at("shape")) {
-    const int64_t d = dim.get<int64_t>();
-    if (d < 0 || d > (int64_t{1} << 31)) {
+    const uint64_t d = CountOf(dim, "a dimension of '" + out->name + "'");
+    if (d > (uint64_t{1} << 31)) {
       *error = json_name + ": tensor '" + out->name + "' has a bad dimension";
       return false;
     }
-    out->shape.push_back(d);
+    out->shape.push_back(int64_t(d));
   }
   uint64_t values = 0;
   if (!CheckedRangeProduct(out->shape, &values)) {
     *error = json_name + ": tensor '" + out->name + "' has a shape whose size overflows";
     return false;
   }
-  const uint64_t offset = entry.at("offset_floats").get<uint64_t>();
+  const uint64_t offset = CountOf(entry.at("offset_floats"), "offset_floats");
   if (offset > total || values > total - offset) {
     *error = json_name + ": tensor '" + out->name + "' reaches past the end of " + bin_name;
     return false;
@@ -256,7 +266,7 @@ bool ReadWeightsManifest(std::span<const uint8_t> json, std::span<const uint8_t>
     }
     // A count whose byte size wraps around to the file's size must not pass:
     // the copies below trust `total` as the file's float count.
-    const uint64_t total = manifest.at("total_floats").get<uint64_t>();
+    const uint64_t total = CountOf(manifest.at("total_floats"), "total_floats");
     uint64_t total_bytes = 0;
     if (!CheckedMul(total, sizeof(float), &total_bytes) || bin.size() != total_bytes) {
       *error = bin_name + " has " + std::to_string(bin.size()) + " bytes, the manifest says " +

@@ -45,6 +45,10 @@ for name in "${targets[@]}"; do
 done
 if [ $status -ne 0 ]; then
   echo "fuzz: a target failed; its log is build-fuzz/NAME.log, the input in build-fuzz/findings/" >&2
-  grep -l -E "ERROR|SUMMARY|crash|deadly" build-fuzz/*.log >&2 || true
+  # The report itself, so a CI log shows the cause without the build folder.
+  for log in $(grep -l -E "ERROR|SUMMARY|crash|deadly" build-fuzz/*.log || true); do
+    echo "--- $log" >&2
+    grep -E -A3 "ERROR|runtime error|SUMMARY|Base64|deadly" "$log" | head -40 >&2
+  done
 fi
 exit $status

@@ -205,6 +205,33 @@ void Differences(const std::string& path, const json& a, const json& b,
   }
 }
 
+// Whether `value` may stand where `field` stands: the same JSON kind, with an
+// integer also accepted for a float. Checked before nlohmann converts, which
+// would turn a float such as 1e30 into an int with undefined behaviour.
+bool SameKind(const json& field, const json& value) {
+  return (field.is_boolean() && value.is_boolean()) ||
+         (field.is_number_integer() && value.is_number_integer()) ||
+         (field.is_number_float() && value.is_number()) ||
+         (field.is_string() && value.is_string()) || (field.is_array() && value.is_array()) ||
+         (field.is_object() && value.is_object());
+}
+
+// The first field of `candidate` whose kind differs from the same field of
+// `reference`, as "path: value"; empty when none does. Fields one side lacks
+// are left to Differences.
+std::string FirstKindMismatch(const std::string& path, const json& reference,
+                              const json& candidate) {
+  if (!SameKind(reference, candidate)) return path + ": " + candidate.dump();
+  if (!reference.is_object()) return "";
+  for (auto it = reference.begin(); it != reference.end(); ++it) {
+    if (!candidate.contains(it.key())) continue;
+    const std::string mismatch = FirstKindMismatch(path.empty() ? it.key() : path + "." + it.key(),
+                                                   it.value(), candidate[it.key()]);
+    if (!mismatch.empty()) return mismatch;
+  }
+  return "";
+}
+
 }  // namespace
 
 bool TrainConfig::Validate(std::string* error) const {
@@ -295,6 +322,11 @@ bool TrainConfig::FromJson(const std::string& text, TrainConfig* out, std::strin
     *error = "config is not a JSON object";
     return false;
   }
+  if (const std::string mismatch = FirstKindMismatch("", json(TrainConfig()), j);
+      !mismatch.empty()) {
+    *error = "config field of the wrong type: " + mismatch;
+    return false;
+  }
   try {
     TrainConfig config = j.get<TrainConfig>();
     // Unknown fields (another version's) are refused, not dropped.
@@ -361,12 +393,7 @@ bool ApplyOverride(const std::string& assignment, TrainConfig* config, std::stri
   } else {
     parsed = json::parse(value, nullptr, /*allow_exceptions=*/false);
   }
-  const bool same_kind = (field.is_boolean() && parsed.is_boolean()) ||
-                         (field.is_number_integer() && parsed.is_number_integer()) ||
-                         (field.is_number_float() && parsed.is_number()) ||
-                         (field.is_string() && parsed.is_string()) ||
-                         (field.is_array() && parsed.is_array());
-  if (parsed.is_discarded() || !same_kind) {
+  if (parsed.is_discarded() || !SameKind(field, parsed)) {
     *error = "--set " + path + ": '" + value + "' is not a value of the field's type (now " +
              field.dump() + ")";
     return false;

@@ -351,5 +351,30 @@ TEST(ModelWriterTest, ManifestReaderTakesAnEmptyTensor) {
   EXPECT_EQ(tensors[1].shape, (std::vector<int64_t>{0}));
 }
 
+// Counts must be non-negative integers: the fuzzer's second find was a
+// total of 4.6e27 that nlohmann converted to uint64 with undefined behaviour.
+TEST(ModelWriterTest, ManifestReaderRefusesCountsThatAreNotIntegers) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"("total_floats": 4.6e27, "tensors": [{"name": "w", "shape": [1], "offset_floats": 0}])",
+       "total_floats"},
+      {R"("total_floats": 1, "tensors": [{"name": "w", "shape": [1], "offset_floats": 1e30}])",
+       "offset_floats"},
+      {R"("total_floats": 1, "tensors": [{"name": "w", "shape": [1.5], "offset_floats": 0}])",
+       "a dimension of 'w'"},
+      {R"("total_floats": 1, "tensors": [{"name": "w", "shape": [-1], "offset_floats": 0}])",
+       "a dimension of 'w'"},
+  };
+  const std::vector<uint8_t> bin(4, 0);
+  for (const auto& [fields, named] : cases) {
+    const std::string manifest = R"({"dtype": "float32", )" + fields + "}";
+    const std::vector<uint8_t> json(manifest.begin(), manifest.end());
+    std::vector<NamedTensor> tensors;
+    std::string error;
+    EXPECT_FALSE(ReadWeightsManifest(json, bin, "m.json", "m.bin", &tensors, &error)) << fields;
+    EXPECT_NE(error.find(named + " must be a non-negative integer"), std::string::npos) << error;
+    EXPECT_TRUE(tensors.empty());
+  }
+}
+
 }  // namespace
 }  // namespace ariadne::model_io

@@ -1,6 +1,7 @@
 #include "trainer/train_config.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <fstream>
 #include <functional>
@@ -129,6 +130,11 @@ TEST(TrainConfigTest, JsonRoundTripsAndRefusesUnknownFields) {
   extra.insert(1, "\"dagger\":true,");
   EXPECT_FALSE(TrainConfig::FromJson(extra, &read, &error));
   EXPECT_NE(error.find("dagger"), std::string::npos) << error;
+  // A float where an integer belongs is refused before nlohmann converts it.
+  nlohmann::json huge = nlohmann::json::parse(fast.ToJson());
+  huge["sac"]["batch_size"] = 1e30;
+  EXPECT_FALSE(TrainConfig::FromJson(huge.dump(), &read, &error));
+  EXPECT_NE(error.find("sac.batch_size: 1e+30"), std::string::npos) << error;
   EXPECT_FALSE(TrainConfig::FromJson("{\"name\":\"fast\"}", &read, &error));
   EXPECT_FALSE(TrainConfig::FromJson("not json", &read, &error));
 }

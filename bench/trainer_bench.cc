@@ -89,7 +89,7 @@ void BM_CollectPolicy(benchmark::State& state) {
     state.SkipWithError(error.c_str());
     return;
   }
-  auto planner = snapshot.MakePlanner(false, 3, &error);
+  auto planner = snapshot.MakeActor(false, 3, &error);
   CollectWhileTiming(state, *planner);
 }
 BENCHMARK(BM_CollectPolicy)

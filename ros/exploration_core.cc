@@ -1,7 +1,6 @@
 #include "ros/exploration_core.h"
 
 #include "ariadne/baselines/planner_registry.h"
-#include "ariadne/policy_graph_planner.h"
 
 namespace ariadne::ros {
 
@@ -23,13 +22,19 @@ Status ExplorationCore::Init(const Model& model, const ExplorationCoreConfig& co
   map.window_height = observation.map_height;
   map.occupied_threshold = config.occupied_threshold;
   if (const Status s = adapter_.Init(map); !s.ok()) return fail(s, s.message());
-  if (const Status s = builder_.Init(observation); !s.ok()) return fail(s, s.message());
-  planner_ = baselines::MakePlanner(config.planner, &model, observation.max_nodes, observation.k,
-                                    config.seed, error);
-  if (planner_ == nullptr) return Status(StatusCode::kInvalidArgument, "planner set-up failed");
-  fallback_ = baselines::MakePlanner("nearest", &model, observation.max_nodes, observation.k,
-                                     config.seed, error);
-  if (fallback_ == nullptr) return Status(StatusCode::kInvalidArgument, "fallback set-up failed");
+  Status planned;
+  if (config.planner == "ariadne") {
+    planned = planner_.Init(model, {.seed = config.seed});
+  } else {
+    classical_ = baselines::MakePlanner(config.planner, &model, observation.max_nodes,
+                                        observation.k, config.seed, error);
+    if (classical_ == nullptr) {
+      return Status(StatusCode::kInvalidArgument, "planner set-up failed");
+    }
+    planned = planner_.Init(*classical_, observation, {});
+  }
+  if (!planned.ok()) return fail(planned, planned.message());
+  initialized_ = true;
   Reset();
   return Status::Ok();
 }
@@ -42,7 +47,7 @@ void ExplorationCore::Reset() {
 }
 
 Status ExplorationCore::OnMap(const OccupancyGridView& grid) {
-  ARIADNE_ENSURE(planner_ != nullptr, kFailedPrecondition, "ExplorationCore used before Init()");
+  ARIADNE_ENSURE(initialized_, kFailedPrecondition, "ExplorationCore used before Init()");
   Window changed;
   const Status status = adapter_.Update(grid, &changed);
   if (!changed.empty()) {
@@ -53,7 +58,7 @@ Status ExplorationCore::OnMap(const OccupancyGridView& grid) {
 }
 
 Status ExplorationCore::Plan(double x, double y, bool reached, CorePlan* plan) {
-  ARIADNE_ENSURE(planner_ != nullptr, kFailedPrecondition, "ExplorationCore used before Init()");
+  ARIADNE_ENSURE(initialized_, kFailedPrecondition, "ExplorationCore used before Init()");
   ARIADNE_ENSURE(plan != nullptr, kInvalidArgument, "plan must not be null");
   ARIADNE_ENSURE(adapter_.placed(), kFailedPrecondition, "no map with a known cell yet");
   const GridView view = adapter_.view();
@@ -61,33 +66,27 @@ Status ExplorationCore::Plan(double x, double y, bool reached, CorePlan* plan) {
     Point start;
     ARIADNE_ENSURE(adapter_.ToCell(x, y, &start), kOutOfRange,
                    "robot position is not finite or outside the model's window");
-    ARIADNE_RETURN_IF_ERROR(builder_.Reset(view, start));
-    planner_->Reset();
-    fallback_->Reset();
+    ARIADNE_RETURN_IF_ERROR(planner_.Reset(view, start));
     started_ = true;
   } else {
-    const int node = reached && target_node_ >= 0 ? target_node_ : builder_.current_node();
-    ARIADNE_RETURN_IF_ERROR(builder_.Step(view, builder_.node_coords()[node], pending_));
+    const ObservationBuilder& graph = planner_.observation();
+    const int node = reached && target_node_ >= 0 ? target_node_ : graph.current_node();
+    ARIADNE_RETURN_IF_ERROR(planner_.Update(view, graph.node_coords()[node], pending_));
   }
   pending_ = Window::Empty();
   target_node_ = -1;
 
   *plan = CorePlan{};
-  if (builder_.total_utility() == 0) {
-    plan->reason = ExplorationStateMessage(ExplorationState::kDoneNoFrontiers);
+  PlanResult result;
+  ARIADNE_RETURN_IF_ERROR(adapter_.outgrown() ? planner_.PlanNearestFrontier(&result)
+                                              : planner_.Plan(&result));
+  if (result.done()) {
+    plan->reason = ExplorationStateMessage(result.exploration);
     return Status::Ok();
   }
-  GraphPlanner& planner = adapter_.outgrown() ? *fallback_ : *planner_;
-  int next = -1;
-  const Status planned = planner.Plan(view, builder_, &next);
-  if (planned.code() == StatusCode::kFailedPrecondition) {
-    plan->reason = ExplorationStateMessage(ExplorationState::kDoneNoReachableFrontier);
-    return Status::Ok();
-  }
-  ARIADNE_RETURN_IF_ERROR(planned);
-  target_node_ = next;
+  target_node_ = result.node;
   plan->kind = CorePlanKind::kTarget;
-  plan->cell = builder_.node_coords()[next];
+  plan->cell = result.target;
   plan->fallback = adapter_.outgrown();
   adapter_.ToMetres(plan->cell, &plan->x, &plan->y);
   return Status::Ok();

@@ -1,7 +1,7 @@
 // What the ROS node does between a map message and a waypoint, with no ROS in
-// it (so the default build tests it): the map through MapAdapter, the
-// observation and a planner of the registry (the learned "ariadne" or a
-// classical one) as ariadne-explore runs them, and the answer in metres.
+// it (so the default build tests it): the map through MapAdapter, a Planner
+// (planner.h: the observation and the robot's rules) over the learned policy
+// or a classical planner of the registry, and the answer in metres.
 //
 // The graph API moves the robot from node to node; a robot drives there
 // and is somewhere in between while it does. So Plan() says where the robot
@@ -9,9 +9,9 @@
 // still at the node it left (a periodic replan on a newer map, from there).
 //
 // When the known area outgrows the model's window the core says so and plans
-// with the nearest-frontier planner on the part that fits, which keeps the
-// robot going to the closest unknown space instead of acting on a learned
-// policy fed a cropped map.
+// the nearest frontier's step (Planner::PlanNearestFrontier) on the part that
+// fits, which keeps the robot going to the closest unknown space instead of
+// acting on a learned policy fed a cropped map.
 #ifndef ARIADNE_ROS_EXPLORATION_CORE_H_
 #define ARIADNE_ROS_EXPLORATION_CORE_H_
 
@@ -22,6 +22,7 @@
 #include "ariadne/graph_planner.h"
 #include "ariadne/model.h"
 #include "ariadne/observation_builder.h"
+#include "ariadne/planner.h"
 #include "ariadne/status.h"
 #include "ros/map_adapter.h"
 
@@ -75,14 +76,16 @@ class ExplorationCore {
 
   bool started() const { return started_; }
   const MapAdapter& map() const { return adapter_; }
-  const ObservationBuilder& observation() const { return builder_; }
-  const char* planner_name() const { return planner_->name(); }
+  const ObservationBuilder& observation() const { return planner_.observation(); }
+  const char* planner_name() const { return planner_.planner_name(); }
 
  private:
   MapAdapter adapter_;
-  ObservationBuilder builder_;
-  std::unique_ptr<GraphPlanner> planner_;
-  std::unique_ptr<GraphPlanner> fallback_;  // Nearest frontier, for an outgrown map.
+  // The registry's planner when it is a classical one; before planner_, which
+  // plans with it, so that it is destroyed after.
+  std::unique_ptr<GraphPlanner> classical_;
+  Planner planner_;
+  bool initialized_ = false;
   Window pending_ =
       Window::Empty();  // Window cells changed since the observation last saw the map.
   bool started_ = false;

@@ -4,11 +4,13 @@ add_library(ariadne_runtime
   src/dense_kernels.cc
   src/graph_search.cc
   src/grid_view.cc
+  src/guarded_graph_planner.cc
   src/line_of_sight.cc
   src/model.cc
   src/observation_builder.cc
   src/observation_config.cc
   src/oscillation_guard.cc
+  src/plan_result.cc
   src/planner.cc
   src/policy_graph_planner.cc
   src/status.cc
@@ -28,9 +30,11 @@ target_sources(ariadne_runtime PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/ariadne/observation_builder.h
   include/ariadne/observation_config.h
   include/ariadne/oscillation_guard.h
+  include/ariadne/plan_result.h
   include/ariadne/planner.h
   include/ariadne/planning/arena.h
   include/ariadne/planning/graph_search.h
+  include/ariadne/planning/guarded_graph_planner.h
   include/ariadne/planning/line_walk.h
   include/ariadne/planning/split_mix64.h
   include/ariadne/policy_graph_planner.h
@@ -43,9 +47,12 @@ target_compile_features(ariadne_runtime PUBLIC cxx_std_20)
 # The runtime is firmware-side: no exceptions, no RTTI.
 target_compile_options(ariadne_runtime PRIVATE -Wall -Wextra -Wpedantic -fno-exceptions -fno-rtti)
 # GCC writes each object's call graph with frame sizes beside it (.ci), which
-# tests/runtime/budgets_test.cc adds up along Planner::Plan.
+# tests/runtime/budgets_test.cc adds up along Planner::Plan. Without
+# speculative devirtualisation: it would turn the rules' virtual call to their
+# planner into a guessed call to the rules' own override, a recursion in the
+# graph (and a branch in the code) that no Planner takes.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set(ARIADNE_RUNTIME_CALLGRAPH -fcallgraph-info=su)
+  set(ARIADNE_RUNTIME_CALLGRAPH -fcallgraph-info=su -fno-devirtualize-speculatively)
   target_compile_options(ariadne_runtime PRIVATE ${ARIADNE_RUNTIME_CALLGRAPH})
 endif()
 
@@ -83,8 +90,9 @@ endforeach()
 # Exported as ariadne::runtime, the name users link in and out of this tree.
 set_target_properties(ariadne_runtime PROPERTIES EXPORT_NAME runtime)
 
-# The package `find_package(ariadne)` finds: the runtime and the schema it
-# links (installed by schema/), component "runtime" of `cmake --install`.
+# The package `find_package(ariadne)` finds: the runtime, the schema it links
+# (installed by schema/) and the classical planners (baselines/), component
+# "runtime" of `cmake --install`.
 install(TARGETS ariadne_runtime EXPORT ariadneTargets
   ARCHIVE COMPONENT runtime
   LIBRARY COMPONENT runtime

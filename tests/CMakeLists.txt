@@ -28,6 +28,7 @@ set(ARIADNE_RUNTIME_TEST_SOURCES
   runtime/observation_builder_test.cc
   runtime/oscillation_guard_test.cc
   runtime/planner_guards_test.cc
+  runtime/planner_rules_test.cc
   runtime/planner_test.cc
   sim/episode_runner_test.cc
   sim/episode_test.cc

@@ -5,6 +5,8 @@
 #include <limits>
 #include <random>
 
+#include "ariadne/baselines/planner_registry.h"
+#include "ariadne/policy_graph_planner.h"
 #include "ariadne/sim/episode_runner.h"
 
 #include "model_io/model_writer.h"
@@ -34,8 +36,8 @@ bool PolicySnapshot::Build(const NetworkConfig& network, const ObservationConfig
   return true;
 }
 
-std::unique_ptr<PolicyGraphPlanner> PolicySnapshot::MakePlanner(bool greedy, uint64_t seed,
-                                                                std::string* error) const {
+std::unique_ptr<GraphPlanner> PolicySnapshot::MakeActor(bool greedy, uint64_t seed,
+                                                        std::string* error) const {
   auto planner = std::make_unique<PolicyGraphPlanner>();
   if (const Status s = planner->Init(model_, model_.observation_config().max_nodes, greedy, seed);
       !s.ok()) {
@@ -43,6 +45,12 @@ std::unique_ptr<PolicyGraphPlanner> PolicySnapshot::MakePlanner(bool greedy, uin
     return nullptr;
   }
   return planner;
+}
+
+std::unique_ptr<GraphPlanner> PolicySnapshot::MakeEvaluatedPlanner(std::string* error) const {
+  const ObservationConfig& observation = model_.observation_config();
+  return baselines::MakeLearnedPlanner(model_, observation.max_nodes, observation.k,
+                                       /*greedy=*/true, 0, error);
 }
 
 int ActionIndex(const ObservationBuilder& observation, int node) {

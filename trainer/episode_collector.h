@@ -12,7 +12,6 @@
 
 #include "ariadne/graph_planner.h"
 #include "ariadne/model.h"
-#include "ariadne/policy_graph_planner.h"
 #include "ariadne/sim/episode.h"
 #include "trainer/episode_record.h"
 
@@ -27,10 +26,13 @@ class PolicySnapshot {
   // False with a message if the weights do not make a valid model.
   bool Build(const NetworkConfig& network, const ObservationConfig& observation, int sensor_range,
              std::span<const float> policy, uint64_t version, std::string* error);
-  // A planner on this snapshot (which must outlive it): greedy, or sampling
-  // from the policy with a generator seeded by `seed`.
-  std::unique_ptr<PolicyGraphPlanner> MakePlanner(bool greedy, uint64_t seed,
-                                                  std::string* error) const;
+  // The policy of this snapshot (which must outlive it) alone, greedy or
+  // sampling with a generator seeded by `seed`: its own choices, loops
+  // included, as collection labels them.
+  std::unique_ptr<GraphPlanner> MakeActor(bool greedy, uint64_t seed, std::string* error) const;
+  // The snapshot as the simulator evaluates "ariadne" (greedy, behind the
+  // oscillation guard: planner_registry.h's MakeLearnedPlanner()).
+  std::unique_ptr<GraphPlanner> MakeEvaluatedPlanner(std::string* error) const;
   uint64_t version() const { return version_; }
   const std::vector<uint8_t>& bytes() const { return bytes_; }
   const Model& model() const { return model_; }

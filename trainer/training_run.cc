@@ -241,16 +241,14 @@ bool Trainer::PublishSnapshot(std::string* error) {
 bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, EpisodeRecord* out,
                          std::string* error) const {
   const auto truth = maps_.Draw(rng);
-  auto actor = snapshot.MakePlanner(config_.collect_greedy, rng(), error);
+  auto actor = snapshot.MakeActor(config_.collect_greedy, rng(), error);
   if (actor == nullptr) return false;
-  // The policy's own choices, loops included: those are the states to label.
-  actor->set_oscillation_guard(false);
   std::unique_ptr<GraphPlanner> base;
   std::unique_ptr<RolloutLabeler> labeler;
   if (config_.label_source == LabelSource::kRollouts) {
     const ObservationConfig& obs = train_episode_.observation;
     base = config_.base_planner == "policy"
-               ? std::unique_ptr<GraphPlanner>(snapshot.MakePlanner(true, 0, error))
+               ? snapshot.MakeEvaluatedPlanner(error)
                : baselines::MakePlanner(config_.base_planner, nullptr, obs.max_nodes, obs.k, rng(),
                                         error);
     if (base == nullptr) return false;
@@ -337,7 +335,7 @@ void Trainer::PrintProgress() {
 bool Trainer::Evaluate(std::string* error) {
   if (eval_maps_.empty()) return true;
   const auto snap = snapshot();
-  auto planner = snap->MakePlanner(/*greedy=*/true, 0, error);
+  auto planner = snap->MakeEvaluatedPlanner(error);
   if (planner == nullptr) return false;
   double length = 0.0, done = 0.0;
   for (const auto& truth : eval_maps_) {

@@ -38,7 +38,8 @@ Status NbvpConfig::Validate() const {
 NbvpPlanner::NbvpPlanner() = default;
 NbvpPlanner::~NbvpPlanner() = default;
 
-size_t NbvpPlanner::Carve(planning::ArenaCursor& cursor, int max_nodes, const NbvpConfig& config) {
+uint64_t NbvpPlanner::Carve(planning::ArenaCursor& cursor, int max_nodes,
+                            const NbvpConfig& config) {
   const size_t vertices = size_t(config.max_iterations) + 1;
   position_ = cursor.Take<Point>(vertices);
   parent_ = cursor.Take<int32_t>(vertices);

@@ -2,12 +2,13 @@
 
 #include <new>
 
+#include "ariadne/planning/arena.h"
 #include "ariadne/planning/graph_search.h"
 
 namespace ariadne::baselines {
 
 NearestFrontierPlanner::NearestFrontierPlanner() = default;
-NearestFrontierPlanner::~NearestFrontierPlanner() { planning::DestroyPlacedGraphSearch(&search_); }
+NearestFrontierPlanner::~NearestFrontierPlanner() { planning::DestroyPlaced(&search_); }
 
 size_t NearestFrontierPlanner::RequiredArenaBytes(int max_nodes, int k) {
   return planning::SearchOnlyArenaBytes(max_nodes, k);

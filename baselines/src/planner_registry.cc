@@ -4,6 +4,7 @@
 #include "ariadne/baselines/nearest_frontier_planner.h"
 #include "ariadne/baselines/tare_local_planner.h"
 #include "ariadne/baselines/utility_planner.h"
+#include "ariadne/planning/guarded_graph_planner.h"
 #include "ariadne/policy_graph_planner.h"
 
 namespace ariadne::baselines {
@@ -40,9 +41,7 @@ std::unique_ptr<GraphPlanner> MakePlanner(const std::string& name, const Model* 
       *error = "planner ariadne needs a model file (--model)";
       return nullptr;
     }
-    auto p = std::make_unique<PolicyGraphPlanner>();
-    status = p->Init(*model, max_nodes, /*greedy=*/true, seed);
-    planner = std::move(p);
+    return MakeLearnedPlanner(*model, max_nodes, k, /*greedy=*/true, seed, error);
   } else {
     std::string names;
     for (const std::string& known : AllPlannerNames()) names += (names.empty() ? "" : ", ") + known;
@@ -54,6 +53,22 @@ std::unique_ptr<GraphPlanner> MakePlanner(const std::string& name, const Model* 
     return nullptr;
   }
   return planner;
+}
+
+std::unique_ptr<GraphPlanner> MakeLearnedPlanner(const Model& model, int max_nodes, int k,
+                                                 bool greedy, uint64_t seed, std::string* error) {
+  auto policy = std::make_unique<PolicyGraphPlanner>();
+  auto guarded = std::make_unique<planning::GuardedGraphPlanner>();
+  Status status = policy->Init(model, max_nodes, greedy, seed);
+  if (status.ok()) {
+    status = guarded->Init(std::move(policy), max_nodes, k,
+                           {.deployment_rules = false, .oscillation_guard = true});
+  }
+  if (!status.ok()) {
+    *error = std::string("cannot set up planner ariadne: ") + status.message();
+    return nullptr;
+  }
+  return guarded;
 }
 
 }  // namespace ariadne::baselines

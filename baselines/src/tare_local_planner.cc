@@ -38,15 +38,15 @@ Status TareLocalConfig::Validate() const {
 
 TareLocalPlanner::TareLocalPlanner() = default;
 TareLocalPlanner::~TareLocalPlanner() {
-  planning::DestroyPlacedGraphSearch(&search_);
-  planning::DestroyPlacedGraphSearch(&row_search_);
+  planning::DestroyPlaced(&search_);
+  planning::DestroyPlaced(&row_search_);
 }
 
-size_t TareLocalPlanner::CarveBuffers(planning::ArenaCursor& cursor, int max_nodes,
-                                      const TareLocalConfig& config) {
-  const size_t nodes = size_t(max_nodes);
-  const size_t side = size_t(config.max_viewpoints) + 1;
-  const size_t viewpoints = size_t(config.max_viewpoints);
+uint64_t TareLocalPlanner::CarveBuffers(planning::ArenaCursor& cursor, int max_nodes,
+                                        const TareLocalConfig& config) {
+  const uint64_t nodes = uint64_t(max_nodes);
+  const uint64_t side = uint64_t(config.max_viewpoints) + 1;
+  const uint64_t viewpoints = uint64_t(config.max_viewpoints);
   candidate_ = cursor.Take<int32_t>(nodes);
   list_begin_ = cursor.Take<int32_t>(nodes);
   list_size_ = cursor.Take<int32_t>(nodes);
@@ -79,8 +79,9 @@ size_t TareLocalPlanner::RequiredArenaBytes(int max_nodes, int k, const TareLoca
   if (!config.Validate().ok() || max_nodes < 1 || max_nodes > 1 << 24 || k < 1) return 0;
   TareLocalPlanner counter;  // Only counts: its buffers stay null.
   planning::ArenaCursor cursor;
-  const size_t buffers = counter.CarveBuffers(cursor, max_nodes, config);
-  return planning::ArenaBytesFor(buffers + 2 * planning::PlacedGraphSearchBytes(max_nodes, k));
+  const size_t search = planning::PlacedGraphSearchBytes(max_nodes, k);
+  return planning::ArenaBytesForParts(
+      {counter.CarveBuffers(cursor, max_nodes, config), search, search});
 }
 
 Status TareLocalPlanner::Init(int max_nodes, int k, uint64_t seed, const TareLocalConfig& config,
@@ -89,8 +90,8 @@ Status TareLocalPlanner::Init(int max_nodes, int k, uint64_t seed, const TareLoc
   ARIADNE_ENSURE(max_nodes >= 1 && max_nodes <= 1 << 24 && k >= 1, kInvalidArgument,
                  "max_nodes must be in [1, 2^24] and k >= 1");
   max_nodes_ = 0;
-  planning::DestroyPlacedGraphSearch(&search_);  // A second Init() starts over.
-  planning::DestroyPlacedGraphSearch(&row_search_);
+  planning::DestroyPlaced(&search_);  // A second Init() starts over.
+  planning::DestroyPlaced(&row_search_);
   owned_arena_.reset();
   planning::ArenaCursor cursor;
   ARIADNE_RETURN_IF_ERROR(

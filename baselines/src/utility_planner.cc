@@ -3,12 +3,13 @@
 #include <cmath>
 #include <new>
 
+#include "ariadne/planning/arena.h"
 #include "ariadne/planning/graph_search.h"
 
 namespace ariadne::baselines {
 
 UtilityPlanner::UtilityPlanner(double lambda, const char* name) : lambda_(lambda), name_(name) {}
-UtilityPlanner::~UtilityPlanner() { planning::DestroyPlacedGraphSearch(&search_); }
+UtilityPlanner::~UtilityPlanner() { planning::DestroyPlaced(&search_); }
 
 size_t UtilityPlanner::RequiredArenaBytes(int max_nodes, int k) {
   return planning::SearchOnlyArenaBytes(max_nodes, k);

@@ -22,19 +22,21 @@ constexpr int kMaxDecoderLayers = 4;
 constexpr float kMasked = -1e8f;  // The published masked_fill value.
 
 // Activation sizes, in floats, for `config` and `max_nodes`.
+// Float counts, in 64 bits so that a size for a 32-bit target is checked
+// rather than wrapped (RequiredArenaBytes says 0 when it does not fit).
 struct Sizes {
-  size_t columns, node_matrix, hidden, small;
+  uint64_t columns, node_matrix, hidden, small;
 };
 
 Sizes MakeSizes(const NetworkConfig& c, int max_nodes) {
   Sizes s;
-  s.columns = size_t(PaddedColumns(max_nodes));
-  s.node_matrix = size_t(c.embedding_dim) * s.columns;
-  s.hidden = size_t(c.feed_forward_dim) * s.columns;
+  s.columns = uint64_t(PaddedColumns(max_nodes));
+  s.node_matrix = uint64_t(c.embedding_dim) * s.columns;
+  s.hidden = uint64_t(c.feed_forward_dim) * s.columns;
   // Decoder vectors (d each, a dozen of them), the feed-forward hidden vector,
   // attention scores over all nodes per head, and per-action scratch.
-  s.small = 16 * size_t(c.embedding_dim) + size_t(c.feed_forward_dim) +
-            size_t(c.heads) * s.columns + 4 * size_t(c.k);
+  s.small = 16 * uint64_t(c.embedding_dim) + uint64_t(c.feed_forward_dim) +
+            uint64_t(c.heads) * s.columns + 4 * uint64_t(c.k);
   return s;
 }
 
@@ -62,16 +64,15 @@ AttentionNetwork::~AttentionNetwork() = default;
 size_t AttentionNetwork::RequiredArenaBytes(const NetworkConfig& config, int max_nodes) {
   if (!config.Validate().ok() || max_nodes < 1) return 0;
   const Sizes s = MakeSizes(config, max_nodes);
-  using planning::AlignUp;
-  size_t bytes = 0;
-  bytes += 10 * AlignUp(s.node_matrix * sizeof(float));
-  bytes += AlignUp(s.hidden * sizeof(float));
-  bytes += AlignUp(s.small * sizeof(float));
-  bytes += AlignUp(size_t(config.k) * sizeof(float));    // outputs
-  bytes += AlignUp(size_t(config.k));                    // mask
-  bytes += AlignUp(size_t(config.k) * sizeof(int32_t));  // action nodes
-  bytes += AlignUp(sizeof(Weights));
-  return planning::ArenaBytesFor(bytes);
+  const uint64_t matrix = s.node_matrix * sizeof(float);
+  const uint64_t k = uint64_t(config.k);
+  return planning::ArenaBytesForParts({matrix, matrix, matrix, matrix, matrix, matrix, matrix,
+                                       matrix, matrix, matrix,  // the ten node matrices
+                                       s.hidden * sizeof(float), s.small * sizeof(float),
+                                       k * sizeof(float),    // outputs
+                                       k,                    // mask
+                                       k * sizeof(int32_t),  // action nodes
+                                       planning::PlacedBytes<Weights>()});
 }
 
 Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_nodes,
@@ -116,7 +117,7 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   std::memset(h_, 0, cursor.used());
   // The weight table (pointers into the model, bound by name once) is
   // carved last, after the memset, and kept only once every tensor is found.
-  Weights* weights = new (cursor.Take(sizeof(Weights))) Weights{};
+  Weights* weights = planning::Place<Weights>(cursor);
   bool missing = false;
   // The tensors by their place in ExpectedTensor()'s order (model.h), which
   // holds the names: none is spelled here.

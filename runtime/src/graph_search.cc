@@ -14,9 +14,9 @@ GraphSearch::~GraphSearch() = default;
 namespace {
 
 // The search's buffers, in the order Init() carves them.
-size_t CarveBuffers(ArenaCursor& cursor, int max_nodes, int k, double** dist, int32_t** parent,
-                    uint8_t** settled, int32_t** heap, double** heap_key) {
-  const size_t heap_capacity = size_t(max_nodes) * k + 1;
+uint64_t CarveBuffers(ArenaCursor& cursor, int max_nodes, int k, double** dist, int32_t** parent,
+                      uint8_t** settled, int32_t** heap, double** heap_key) {
+  const uint64_t heap_capacity = uint64_t(max_nodes) * uint64_t(k) + 1;
   *dist = cursor.Take<double>(size_t(max_nodes));
   *parent = cursor.Take<int32_t>(size_t(max_nodes));
   *settled = cursor.Take<uint8_t>(size_t(max_nodes));
@@ -54,21 +54,17 @@ Status GraphSearch::Init(int max_nodes, int k, std::span<std::byte> arena) {
 
 size_t PlacedGraphSearchBytes(int max_nodes, int k) {
   const size_t buffers = GraphSearch::RequiredArenaBytes(max_nodes, k);
-  return buffers == 0 ? 0 : AlignUp(sizeof(GraphSearch)) + AlignUp(buffers);
+  const uint64_t bytes = PlacedBytes<GraphSearch>() + AlignUp(buffers);
+  return buffers == 0 || bytes > SIZE_MAX ? 0 : size_t(bytes);
 }
 
 Status PlaceGraphSearch(ArenaCursor& cursor, int max_nodes, int k, GraphSearch** out) {
   const size_t buffers = GraphSearch::RequiredArenaBytes(max_nodes, k);
   ARIADNE_ENSURE(buffers > 0, kInvalidArgument, "max_nodes and k must be >= 1");
-  *out = new (cursor.Take(sizeof(GraphSearch))) GraphSearch;
+  *out = Place<GraphSearch>(cursor);
   const Status s = (*out)->Init(max_nodes, k, {cursor.Take(buffers), buffers});
-  if (!s.ok()) DestroyPlacedGraphSearch(out);
+  if (!s.ok()) DestroyPlaced(out);
   return s;
-}
-
-void DestroyPlacedGraphSearch(GraphSearch** search) {
-  if (*search != nullptr) (*search)->~GraphSearch();
-  *search = nullptr;
 }
 
 size_t SearchOnlyArenaBytes(int max_nodes, int k) {
@@ -81,7 +77,7 @@ Status InitSearchOnlyArena(int max_nodes, int k, std::span<std::byte> arena,
                            GraphSearch** search) {
   const size_t need = SearchOnlyArenaBytes(max_nodes, k);
   ARIADNE_ENSURE(need > 0, kInvalidArgument, "max_nodes and k must be >= 1");
-  DestroyPlacedGraphSearch(search);  // A second Init() starts over.
+  DestroyPlaced(search);  // A second Init() starts over.
   owned->reset();
   ArenaCursor cursor;
   ARIADNE_RETURN_IF_ERROR(AcquireArena(need, arena, owned, too_small, &cursor));

@@ -31,25 +31,26 @@ Layout MakeLayout(const ObservationConfig& c) {
 // Every buffer, in arena order; the same code sizes and carves.
 template <typename Fn>
 void ForEachBuffer(const ObservationConfig& c, const Layout& l, Fn&& take) {
-  const size_t down = size_t(l.down_width) * l.down_height;
-  const size_t lattice = size_t(c.lattice_cols) * c.lattice_rows;
-  const size_t nodes = size_t(c.max_nodes);
+  // In 64 bits: RequiredArenaBytes() refuses what a 32-bit size_t cannot hold.
+  const uint64_t down = uint64_t(l.down_width) * uint64_t(l.down_height);
+  const uint64_t lattice = uint64_t(c.lattice_cols) * uint64_t(c.lattice_rows);
+  const uint64_t nodes = uint64_t(c.max_nodes);
   take.template operator()<uint8_t>("down", down);
   take.template operator()<uint8_t>("is_frontier", down);
   take.template operator()<Point>("frontiers", down);
   take.template operator()<int32_t>("removed", down);
   take.template operator()<int32_t>("added", down);
-  take.template operator()<int16_t>("lattice_x", size_t(c.lattice_cols));
-  take.template operator()<int16_t>("lattice_y", size_t(c.lattice_rows));
+  take.template operator()<int16_t>("lattice_x", uint64_t(c.lattice_cols));
+  take.template operator()<int16_t>("lattice_y", uint64_t(c.lattice_rows));
   take.template operator()<int32_t>("lattice_node", lattice);
   take.template operator()<Point>("coords", nodes);
   take.template operator()<int32_t>("utility", nodes);
   take.template operator()<uint8_t>("frozen", nodes);
   take.template operator()<uint8_t>("guidepost", nodes);
-  take.template operator()<int32_t>("neighbors", nodes * c.k);
+  take.template operator()<int32_t>("neighbors", nodes * uint64_t(c.k));
   take.template operator()<uint8_t>("neighbor_count", nodes);
   take.template operator()<int64_t>("reach2", nodes);
-  take.template operator()<uint64_t>("observed", nodes * l.bitset_words);
+  take.template operator()<uint64_t>("observed", nodes * uint64_t(l.bitset_words));
   take.template operator()<uint64_t>("scratch_key", nodes);
 }
 
@@ -67,7 +68,7 @@ size_t ObservationBuilder::RequiredArenaBytes(const ObservationConfig& config) {
   if (!config.Validate().ok()) return 0;
   const Layout layout = MakeLayout(config);
   planning::ArenaCursor counter;
-  ForEachBuffer(config, layout, [&]<typename T>(const char*, size_t n) { counter.Take<T>(n); });
+  ForEachBuffer(config, layout, [&]<typename T>(const char*, uint64_t n) { counter.Take<T>(n); });
   return planning::ArenaBytesFor(counter.used());
 }
 
@@ -95,7 +96,7 @@ Status ObservationBuilder::Init(const ObservationConfig& config, std::span<std::
                    &reach2_,    &observed_,    &scratch_key_};
   int slot = 0;
   arena_base_ = carver.base();
-  ForEachBuffer(config, layout, [&]<typename T>(const char*, size_t n) {
+  ForEachBuffer(config, layout, [&]<typename T>(const char*, uint64_t n) {
     *static_cast<T**>(slots[slot++]) = carver.Take<T>(n);
   });
   arena_used_ = carver.used();

@@ -1,39 +1,18 @@
 #include "ariadne/policy_graph_planner.h"
 
-#include <new>
-
 #include "ariadne/planning/arena.h"
-#include "ariadne/planning/graph_search.h"
 #include "ariadne/planning/split_mix64.h"
 
 namespace ariadne {
 
-const char* ExplorationStateMessage(ExplorationState state) {
-  switch (state) {
-    case ExplorationState::kExploring:
-      return "exploring";
-    case ExplorationState::kDoneNoFrontiers:
-      return "done: no node sees a frontier (total utility 0)";
-    case ExplorationState::kDoneNoReachableFrontier:
-      return "done: no frontier is reachable along the graph from the robot";
-    case ExplorationState::kStuck:
-      return "stuck: no target, the planner's status says why";
-  }
-  return "unknown exploration state";
-}
-
 PolicyGraphPlanner::PolicyGraphPlanner() = default;
-PolicyGraphPlanner::~PolicyGraphPlanner() { planning::DestroyPlacedGraphSearch(&fallback_); }
+PolicyGraphPlanner::~PolicyGraphPlanner() = default;
 
 size_t PolicyGraphPlanner::RequiredArenaBytes(const Model& model, int max_nodes) {
-  if (!model.loaded()) return 0;
-  const size_t network = AttentionNetwork::RequiredArenaBytes(model.network(), max_nodes);
-  if (network == 0) return 0;
-  const size_t search = planning::PlacedGraphSearchBytes(max_nodes, model.network().k);
-  if (search == 0) return 0;
-  return planning::ArenaBytesFor(
-      planning::AlignUp(network) +
-      planning::AlignUp(size_t(max_nodes) * kNodeFeatureDim * sizeof(float)) + search);
+  if (!model.loaded() || max_nodes < 1) return 0;
+  return planning::ArenaBytesForParts(
+      {AttentionNetwork::RequiredArenaBytes(model.network(), max_nodes),
+       uint64_t(max_nodes) * kNodeFeatureDim * sizeof(float)});
 }
 
 Status PolicyGraphPlanner::Init(const Model& model, int max_nodes, bool greedy, uint64_t seed,
@@ -50,9 +29,7 @@ Status PolicyGraphPlanner::Init(const Model& model, int max_nodes, bool greedy, 
   const size_t network = AttentionNetwork::RequiredArenaBytes(model.network(), max_nodes);
   ARIADNE_RETURN_IF_ERROR(
       policy_.Init(model, NetworkRole::kPolicy, max_nodes, {cursor.Take(network), network}));
-  features_ = cursor.Take<float>(size_t(max_nodes) * kNodeFeatureDim);
-  ARIADNE_RETURN_IF_ERROR(
-      planning::PlaceGraphSearch(cursor, max_nodes, model.network().k, &fallback_));
+  features_ = cursor.Take<float>(uint64_t(max_nodes) * kNodeFeatureDim);
   arena_used_ = cursor.used();
   max_nodes_ = max_nodes;
   greedy_ = greedy;
@@ -60,10 +37,11 @@ Status PolicyGraphPlanner::Init(const Model& model, int max_nodes, bool greedy, 
   return Status::Ok();
 }
 
-Status PolicyGraphPlanner::Plan(const ObservationBuilder& observation, PlanResult* result) {
+Status PolicyGraphPlanner::Plan(const GridView& /*belief*/, const ObservationBuilder& observation,
+                                int* next_node) {
   ARIADNE_ENSURE(features_ != nullptr, kFailedPrecondition,
                  "PolicyGraphPlanner used before Init()");
-  ARIADNE_ENSURE(result != nullptr, kInvalidArgument, "result must not be null");
+  ARIADNE_ENSURE(next_node != nullptr, kInvalidArgument, "next_node must not be null");
   const int n = observation.node_count();
   ARIADNE_ENSURE(n > 0, kFailedPrecondition, "observation has no graph yet");
   ARIADNE_ENSURE(n <= max_nodes_, kCapacityExceeded, "graph has more nodes than max_nodes");
@@ -78,82 +56,22 @@ Status PolicyGraphPlanner::Plan(const ObservationBuilder& observation, PlanResul
   input.neighbor_stride = observation.config().k;
   input.current = observation.current_node();
   ARIADNE_RETURN_IF_ERROR(policy_.Forward(input));
+  has_distribution_ = true;
   const int action =
       greedy_
           ? policy_.GreedyAction()
           : policy_.SampleAction(double(planning::NextSplitMix64(&rng_state_) >> 11) * 0x1.0p-53);
-  if (action < 0) return PlanMasked(observation, result);
-  result->action = action;
-  result->node = policy_.action_nodes()[action];
-  result->target = observation.node_coords()[result->node];
-  result->log_probs = policy_.log_probs();
-  result->action_mask = policy_.action_mask();
-  result->fallback = false;
-  result->exploration = ExplorationState::kExploring;
-  if (guard_enabled_) ApplyOscillationGuard(observation, result);
+  ARIADNE_ENSURE(action >= 0, kFailedPrecondition, "every action of the current node is masked");
+  *next_node = policy_.action_nodes()[action];
   return Status::Ok();
 }
 
-Status PolicyGraphPlanner::PlanMasked(const ObservationBuilder& observation, PlanResult* result) {
-  ARIADNE_ENSURE(masked_fallback_, kFailedPrecondition,
-                 "every action of the current node is masked");
-  PlanResult moved;
-  moved.log_probs = policy_.log_probs();
-  moved.action_mask = policy_.action_mask();
-  ARIADNE_ENSURE(MoveToNearestFrontier(observation, &moved), kFailedPrecondition,
-                 "every action of the current node is masked and no frontier is reachable");
-  // The oscillation guard keeps one entry per decision, this one included.
-  if (guard_enabled_) {
-    guard_.Observe(observation.node_coords()[observation.current_node()],
-                   observation.total_utility());
-  }
-  *result = moved;
-  return Status::Ok();
+std::span<const float> PolicyGraphPlanner::log_probs() const {
+  return has_distribution_ ? policy_.log_probs() : std::span<const float>();
 }
 
-Status PolicyGraphPlanner::NearestFrontierStep(const ObservationBuilder& observation,
-                                               int* next_node, int* target) {
-  ARIADNE_ENSURE(fallback_ != nullptr, kFailedPrecondition,
-                 "PolicyGraphPlanner used before Init()");
-  ARIADNE_ENSURE(next_node != nullptr && target != nullptr, kInvalidArgument,
-                 "next_node and target must not be null");
-  return planning::NearestFrontierStep(*fallback_, observation, next_node, target);
-}
-
-bool PolicyGraphPlanner::MoveToNearestFrontier(const ObservationBuilder& observation,
-                                               PlanResult* result) {
-  int node = -1, target = -1;
-  if (!planning::NearestFrontierStep(*fallback_, observation, &node, &target).ok() || node < 0) {
-    return false;
-  }
-  const auto neighbors = observation.neighbors(observation.current_node());
-  for (int a = 0; a < int(neighbors.size()); ++a) {
-    if (neighbors[a] != node) continue;
-    result->action = a;
-    result->node = node;
-    result->target = observation.node_coords()[node];
-    result->fallback = true;
-    return true;
-  }
-  return false;
-}
-
-void PolicyGraphPlanner::ApplyOscillationGuard(const ObservationBuilder& observation,
-                                               PlanResult* result) {
-  guard_.Observe(observation.node_coords()[observation.current_node()],
-                 observation.total_utility());
-  if (!guard_.in_fallback() && guard_.ClosesEmptyCycle(result->target)) guard_.EnterFallback();
-  // With nothing left to reach, the policy's choice stands.
-  if (guard_.in_fallback()) MoveToNearestFrontier(observation, result);
-}
-
-Status PolicyGraphPlanner::Plan(const GridView& /*belief*/, const ObservationBuilder& observation,
-                                int* next_node) {
-  ARIADNE_ENSURE(next_node != nullptr, kInvalidArgument, "next_node must not be null");
-  PlanResult result;
-  ARIADNE_RETURN_IF_ERROR(Plan(observation, &result));
-  *next_node = result.node;
-  return Status::Ok();
+std::span<const uint8_t> PolicyGraphPlanner::action_mask() const {
+  return has_distribution_ ? policy_.action_mask() : std::span<const uint8_t>();
 }
 
 }  // namespace ariadne

@@ -8,4 +8,4 @@ find_package(ariadne 0.1 REQUIRED)
 message(STATUS "ariadne ${ariadne_VERSION} from ${ariadne_DIR}")
 
 add_executable(ariadne_consumer main.cc)
-target_link_libraries(ariadne_consumer PRIVATE ariadne::runtime)
+target_link_libraries(ariadne_consumer PRIVATE ariadne::runtime ariadne::baselines)

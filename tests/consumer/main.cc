@@ -1,12 +1,14 @@
 // Plans one viewpoint with the installed runtime: loads MODEL, explores from
 // the middle of a free room and prints the model's schema version (read
-// through the installed schema header) and the planned target.
+// through the installed schema header) and the planned target; then the same
+// with the installed nearest-frontier planner through a Planner.
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <vector>
 
+#include "ariadne/baselines/nearest_frontier_planner.h"
 #include "ariadne/planner.h"
 #include "ariadne/schema/model_generated.h"
 
@@ -39,5 +41,19 @@ int main(int argc, char** argv) {
   std::printf("ariadne_consumer: schema_version %u model, next viewpoint (%d, %d), node %d\n",
               ariadne::schema::GetModel(bytes.data())->schema_version(), plan.target.x,
               plan.target.y, plan.node);
+
+  const ariadne::ObservationConfig& observation = model.observation_config();
+  ariadne::baselines::NearestFrontierPlanner nearest;
+  ariadne::Planner classical;
+  status = nearest.Init(observation.max_nodes, observation.k);
+  if (status.ok()) status = classical.Init(nearest, observation, {});
+  if (status.ok()) status = classical.Reset(grid, {width / 2, height / 2});
+  if (status.ok()) status = classical.Plan(&plan);
+  if (!status.ok()) {
+    std::fprintf(stderr, "ariadne_consumer: %s: %s\n", classical.planner_name(), status.message());
+    return 1;
+  }
+  std::printf("ariadne_consumer: %s, next viewpoint (%d, %d), node %d\n", classical.planner_name(),
+              plan.target.x, plan.target.y, plan.node);
   return 0;
 }

@@ -17,7 +17,7 @@ execute_process(
   COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --component runtime
   COMMAND_ERROR_IS_FATAL ANY)
 # Every public header, also those the consumer does not include.
-file(GLOB headers RELATIVE ${RUNTIME_INCLUDE_DIR} ${RUNTIME_INCLUDE_DIR}/ariadne/*.h)
+file(GLOB_RECURSE headers RELATIVE ${RUNTIME_INCLUDE_DIR} ${RUNTIME_INCLUDE_DIR}/ariadne/*.h)
 foreach(header IN LISTS headers)
   if(NOT EXISTS ${prefix}/include/${header})
     message(FATAL_ERROR "${header} is not installed: add it to FILE_SET HEADERS in runtime/CMakeLists.txt")

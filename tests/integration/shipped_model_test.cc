@@ -1,5 +1,5 @@
 // The model we ship (models/default.ariadne): it loads, `ariadne-model
-// validate` accepts it, and greedy on the policy planner it finishes a dev
+// validate` accepts it, and as the simulator runs "ariadne" it finishes a dev
 // map (a generated map where ../shared is absent) with the test done rule.
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "ariadne/baselines/planner_registry.h"
 #include "ariadne/model.h"
-#include "ariadne/policy_graph_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/map_generator.h"
@@ -51,11 +51,12 @@ TEST_F(ShippedModelTest, LoadsValidatesAndFinishesAMap) {
   }
   sim::EpisodeConfig config;
   config.observation = model.observation_config();
-  PolicyGraphPlanner planner;
-  ASSERT_TRUE(planner.Init(model, config.observation.max_nodes, /*greedy=*/true, 0).ok());
+  auto planner = baselines::MakePlanner("ariadne", &model, config.observation.max_nodes,
+                                        config.observation.k, 0, &error);
+  ASSERT_NE(planner, nullptr) << error;
   sim::Episode episode;
   ASSERT_TRUE(episode.Reset(truth, config).ok());
-  const Status s = sim::RunEpisode(episode, planner);
+  const Status s = sim::RunEpisode(episode, *planner);
   ASSERT_TRUE(s.ok()) << s.message();
   EXPECT_TRUE(episode.done()) << truth.name << " not explored after " << episode.steps()
                               << " steps";

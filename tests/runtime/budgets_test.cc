@@ -5,9 +5,11 @@
 //
 // The stack comes from GCC's -fcallgraph-info=su, which runtime/ is built
 // with: per function its frame size and its calls. The deepest path from
-// Planner::Plan adds the frames along it; an indirect call (the dense kernels
-// are called through their table) counts as the deepest kernel of any
-// instruction set. Frames of libc and libstdc++ are not in the graph.
+// Planner::Plan adds the frames along it; an indirect call counts as the
+// deepest of its possible callees: a dense kernel of any instruction set
+// (called through their table), or the learned policy's Plan() (the rules
+// call their GraphPlanner virtually, and a Planner over the model holds the
+// policy). Frames of libc and libstdc++ are not in the graph.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -27,9 +29,11 @@
 namespace ariadne {
 namespace {
 
-// Measured 2026-12-16 on the portable x86-64 build (GCC 12, Release).
+// Measured on the portable x86-64 build (GCC 12, Release): the arena on
+// 2026-12-16, the stack on 2026-12-18 (the rules' two frames and the policy's
+// virtual Plan() on the way to the kernels).
 constexpr size_t kPublishedArenaBytes = 7445056;
-constexpr int64_t kPlanStackBytes = 3664;
+constexpr int64_t kPlanStackBytes = 3936;
 constexpr double kTolerance = 0.03;
 
 void ExpectWithinPin(double value, double pin, const char* what) {
@@ -64,6 +68,14 @@ struct CallGraph {
   std::set<std::string> kernels;            // Functions of dense_kernels_target.cc.
 };
 
+// An indirect call: from the rules' file a GraphPlanner's, elsewhere a kernel's.
+constexpr const char* kIndirect = "__indirect_call";
+constexpr const char* kVirtualPlan = "__indirect_call of the rules";
+
+// The policy's GraphPlanner::Plan(), the virtual call a Planner's rules make.
+constexpr const char* kPolicyPlan =
+    "_ZN7ariadne18PolicyGraphPlanner4PlanERKNS_8GridViewERKNS_18ObservationBuilderEPi";
+
 // Reads every .ci file under `dir` (VCG graphs, one per object file).
 CallGraph ReadCallGraphs(const std::filesystem::path& dir) {
   CallGraph g;
@@ -72,6 +84,7 @@ CallGraph ReadCallGraphs(const std::filesystem::path& dir) {
   for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
     if (entry.path().extension() != ".ci") continue;
     const bool kernel_file = entry.path().filename().string().find("dense_kernels_target") == 0;
+    const bool rules_file = entry.path().filename().string().find("guarded_graph_planner") == 0;
     std::ifstream in(entry.path());
     std::string line;
     std::smatch m;
@@ -83,10 +96,12 @@ CallGraph ReadCallGraphs(const std::filesystem::path& dir) {
         if (m[4].str() == "dynamic") g.dynamic.insert(m[1]);
         if (kernel_file) g.kernels.insert(m[1]);
       } else if (std::regex_search(line, m, edge)) {
-        g.calls[m[1]].push_back(m[2]);
+        g.calls[m[1]].push_back(rules_file && m[2] == kIndirect ? kVirtualPlan : m[2].str());
       }
     }
   }
+  g.calls[kIndirect].assign(g.kernels.begin(), g.kernels.end());
+  g.calls[kVirtualPlan] = {kPolicyPlan};
   return g;
 }
 
@@ -102,7 +117,6 @@ int64_t Deepest(const CallGraph& g, const std::string& fn, std::map<std::string,
   int64_t below = 0;
   std::vector<std::string> callees;
   if (auto it = g.calls.find(fn); it != g.calls.end()) callees = it->second;
-  if (fn == "__indirect_call") callees.assign(g.kernels.begin(), g.kernels.end());
   for (const std::string& callee : callees) {
     const int64_t d = Deepest(g, callee, memo, on_path, next);
     if (d > below) below = d, next[fn] = callee;
@@ -123,6 +137,7 @@ TEST(BudgetsTest, DeepestStackOfAPlanCall) {
   const std::string plan = "_ZN7ariadne7Planner4PlanEPNS_10PlanResultE";
   ASSERT_TRUE(g.frame.count(plan)) << "Planner::Plan is not in the call graph";
   ASSERT_FALSE(g.kernels.empty()) << "no kernel in the call graph";
+  ASSERT_TRUE(g.frame.count(kPolicyPlan)) << "PolicyGraphPlanner::Plan is not in the call graph";
   for (const std::string& fn : g.dynamic) ADD_FAILURE() << g.label.at(fn) << ": frame of unbounded size";
   std::map<std::string, int64_t> memo;
   std::set<std::string> on_path;

@@ -19,7 +19,6 @@
 #include "ariadne/baselines/planner_registry.h"
 #include "ariadne/graph_planner.h"
 #include "ariadne/model.h"
-#include "ariadne/policy_graph_planner.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/ground_truth.h"
@@ -308,13 +307,11 @@ int Run(const Options& options) {
   std::unique_ptr<GraphPlanner> planner;
   const ActionListPlanner* action_list = nullptr;
   if (options.sample) {
-    auto policy = std::make_unique<PolicyGraphPlanner>();
-    if (const Status s = policy->Init(model, config.observation.max_nodes, /*greedy=*/false,
-                                      options.planner_seed);
-        !s.ok()) {
-      return Fail(std::string("cannot set up the planner: ") + s.message());
-    }
-    planner = std::move(policy);
+    std::string error;
+    planner =
+        baselines::MakeLearnedPlanner(model, config.observation.max_nodes, config.observation.k,
+                                      /*greedy=*/false, options.planner_seed, &error);
+    if (planner == nullptr) return Fail(error);
   } else if (options.actions) {
     auto list = std::make_unique<ActionListPlanner>(*options.actions);
     action_list = list.get();

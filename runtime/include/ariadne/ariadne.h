@@ -101,14 +101,14 @@ typedef struct ariadne_config {
   int max_nodes;         /* Graph capacity; 0 takes the model's observation max_nodes. */
   int greedy;            /* Nonzero: argmax (as in the paper's tests); 0: sampled. */
   uint64_t seed;         /* Sampling only. */
-  int oscillation_guard; /* Nonzero: the guard of policy_graph_planner.h may override the policy. */
-  /* Nonzero: the done report and the masked-action fallback of
-   * ariadne_planner_plan(); 0: the policy moves whatever the utility. */
+  int oscillation_guard; /* Nonzero: the guard of oscillation_guard.h may override the policy. */
+  /* Nonzero: the done reports and the fallback of ariadne_planner_plan()
+   * when the policy has no move; 0: the policy moves whatever the utility. */
   int deployment_guards;
 } ariadne_config;
 
 /* Whether exploration goes on, and if not why (ariadne::ExplorationState,
- * policy_graph_planner.h, with the same values). */
+ * plan_result.h, with the same values). */
 typedef enum ariadne_exploration_state {
   ARIADNE_EXPLORING = 0,                  /* The plan has a target. */
   ARIADNE_DONE_NO_FRONTIERS = 1,          /* Done: no node sees a frontier (total utility 0). */

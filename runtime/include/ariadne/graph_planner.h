@@ -1,7 +1,8 @@
 // The interface every graph planner implements, learned (PolicyGraphPlanner,
-// "ariadne") or classical (baselines/): given an observation someone else
-// keeps (and the belief it was built from), pick the node the robot moves to
-// next. A robot uses Planner (planner.h) instead, which owns the observation.
+// "ariadne") or classical (ariadne/baselines/): given an observation someone
+// else keeps (and the belief it was built from), pick the node the robot
+// moves to next. A robot runs one through Planner (planner.h), which owns the
+// observation and the deployment rules.
 //
 // Memory, one contract for every planner (and for Planner, ObservationBuilder
 // and AttentionNetwork): `static size_t RequiredArenaBytes(...)` with Init()'s
@@ -14,6 +15,7 @@
 #define ARIADNE_GRAPH_PLANNER_H_
 
 #include <cstdint>
+#include <span>
 
 #include "ariadne/grid_view.h"
 #include "ariadne/observation_builder.h"
@@ -39,6 +41,13 @@ class GraphPlanner {
                       int* next_node) = 0;
 
   virtual bool MovesAlongGraph() const { return true; }
+
+  // The action distribution of the last Plan() call that ran one (the learned
+  // policy's k log-probabilities and its mask over the current node's
+  // neighbour list), valid until the next Plan(); empty for a planner
+  // without one.
+  virtual std::span<const float> log_probs() const { return {}; }
+  virtual std::span<const uint8_t> action_mask() const { return {}; }
 };
 
 }  // namespace ariadne

@@ -8,7 +8,8 @@
 // stood at that target within the last `window` decisions and the total
 // utility is what it was then, so the move would repeat a state with no new
 // information. The planner then enters fallback and plans with a classical
-// planner (PolicyGraphPlanner: nearest frontier) until the total utility changes.
+// planner (the nearest frontier, planning/guarded_graph_planner.h) until the
+// total utility changes.
 #ifndef ARIADNE_OSCILLATION_GUARD_H_
 #define ARIADNE_OSCILLATION_GUARD_H_
 

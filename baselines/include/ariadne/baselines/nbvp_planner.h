@@ -149,7 +149,7 @@ class NbvpPlanner final : public GraphPlanner {
  private:
   // Points the buffers at their parts of `cursor`'s block (null parts for a
   // counting cursor) and returns the bytes carved.
-  size_t Carve(planning::ArenaCursor& cursor, int max_nodes, const NbvpConfig& config);
+  uint64_t Carve(planning::ArenaCursor& cursor, int max_nodes, const NbvpConfig& config);
   // Appends a vertex at `p` under `parent` with its gain; returns its index.
   int AddVertex(Point p, int parent, const GridView& belief, const CellClassifier& classify,
                 const ObservationBuilder& observation);

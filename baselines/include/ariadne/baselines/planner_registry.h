@@ -22,10 +22,18 @@ std::vector<std::string> AllPlannerNames();
 // A planner ready for graphs of up to `max_nodes` nodes with `k` neighbours
 // (the episode's ObservationConfig). `seed` seeds the randomised planners
 // (nbvp, tare_local) and is ignored by the others. "ariadne" needs `model`
-// (loaded, outliving the planner) and runs it greedily; the others ignore it.
+// (loaded, outliving the planner) and is MakeLearnedPlanner()'s, greedy; the
+// others ignore it.
 // nullptr with a message for an unknown name, a missing model or a failed Init().
 std::unique_ptr<GraphPlanner> MakePlanner(const std::string& name, const Model* model,
                                           int max_nodes, int k, uint64_t seed, std::string* error);
+
+// "ariadne" as the simulator evaluates it: the learned policy (greedy, or
+// sampled with `seed`) behind the oscillation guard of
+// planning/guarded_graph_planner.h, without the robot's done reports and
+// fallback (Planner's), as the published setting runs until its own done rule.
+std::unique_ptr<GraphPlanner> MakeLearnedPlanner(const Model& model, int max_nodes, int k,
+                                                 bool greedy, uint64_t seed, std::string* error);
 
 }  // namespace ariadne::baselines
 

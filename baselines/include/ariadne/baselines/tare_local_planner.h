@@ -138,7 +138,8 @@ class TareLocalPlanner final : public GraphPlanner {
   // Points the buffers at their parts of `cursor`'s block (null parts for a
   // counting cursor) and returns the bytes carved; the searches are placed
   // after them (PlaceGraphSearch).
-  size_t CarveBuffers(planning::ArenaCursor& cursor, int max_nodes, const TareLocalConfig& config);
+  uint64_t CarveBuffers(planning::ArenaCursor& cursor, int max_nodes,
+                        const TareLocalConfig& config);
   // Fills candidates, their frontier lists and the frontier -> viewpoint lists.
   void CollectViewpoints(const ObservationBuilder& observation);
   // One cover into cover_ / cover_count_; `randomised` false for the greedy one.

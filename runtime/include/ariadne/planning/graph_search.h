@@ -81,11 +81,10 @@ class ArenaCursor;
 // A GraphSearch constructed in an arena with its buffers behind it, as the
 // planners keep theirs: PlacedGraphSearchBytes() to carve (0 for invalid
 // sizes), PlaceGraphSearch() to construct and Init() it at `cursor` (*out
-// stays null when that fails). The owner calls ~GraphSearch()
-// (DestroyPlacedGraphSearch) before the arena goes.
+// stays null when that fails). The owner ends it with DestroyPlaced()
+// (arena.h) before the arena goes.
 size_t PlacedGraphSearchBytes(int max_nodes, int k);
 Status PlaceGraphSearch(ArenaCursor& cursor, int max_nodes, int k, GraphSearch** out);
-void DestroyPlacedGraphSearch(GraphSearch** search);
 
 // For a planner whose arena holds one search and nothing else (nearest,
 // utility): its RequiredArenaBytes(), and its Init(): ends any earlier

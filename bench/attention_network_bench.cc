@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "ariadne/attention_network.h"
+#include "ariadne/planning/attention_network.h"
 #include "dense_kernels.h"
 #include "model_io/model_writer.h"
 
@@ -49,7 +49,7 @@ struct LatticeGraph {
   std::vector<float> features;
   std::vector<int32_t> neighbors;
   std::vector<uint8_t> counts;
-  GraphInput input;
+  planning::GraphInput input;
   LatticeGraph(int n, int k) : features(size_t(n) * 4), neighbors(size_t(n) * k), counts(n, uint8_t(k)) {
     const int cols = 20;
     for (int i = 0; i < n; ++i) {
@@ -75,7 +75,7 @@ struct LatticeGraph {
 void PolicyForward(benchmark::State& state, const char* kernels) {
   const int n = int(state.range(0));
   Model model;
-  AttentionNetwork policy;
+  planning::AttentionNetwork policy;
   if (!model.Load(InitModelBytes()).ok() ||
       !policy.Init(model, NetworkRole::kPolicy, 360).ok()) {
     state.SkipWithError("could not build the init model");

@@ -19,7 +19,7 @@ add_library(ariadne::runtime ALIAS ariadne_runtime)
 # The public surface: installed as is, and on the include path of every user.
 target_sources(ariadne_runtime PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/ariadne/ariadne.h
-  include/ariadne/attention_network.h
+  include/ariadne/planning/attention_network.h
   include/ariadne/cell_values.h
   include/ariadne/checked_size.h
   include/ariadne/graph_planner.h
@@ -29,7 +29,7 @@ target_sources(ariadne_runtime PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/ariadne/model.h
   include/ariadne/observation_builder.h
   include/ariadne/observation_config.h
-  include/ariadne/oscillation_guard.h
+  include/ariadne/planning/oscillation_guard.h
   include/ariadne/plan_result.h
   include/ariadne/planner.h
   include/ariadne/planning/arena.h
@@ -37,7 +37,7 @@ target_sources(ariadne_runtime PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/ariadne/planning/guarded_graph_planner.h
   include/ariadne/planning/line_walk.h
   include/ariadne/planning/split_mix64.h
-  include/ariadne/policy_graph_planner.h
+  include/ariadne/planning/policy_graph_planner.h
   include/ariadne/status.h
 )
 target_include_directories(ariadne_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "ariadne/attention_network.h"
+#include "ariadne/planning/attention_network.h"
 
 namespace ariadne::testing {
 
@@ -19,7 +19,7 @@ struct Graph {
   std::vector<int32_t> neighbors;
   std::vector<uint8_t> counts;
   int current = 0;
-  GraphInput input() const {
+  planning::GraphInput input() const {
     return {n, features.data(), neighbors.data(), counts.data(), k, current};
   }
 };

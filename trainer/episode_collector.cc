@@ -6,7 +6,7 @@
 #include <random>
 
 #include "ariadne/baselines/planner_registry.h"
-#include "ariadne/policy_graph_planner.h"
+#include "ariadne/planning/policy_graph_planner.h"
 #include "ariadne/sim/episode_runner.h"
 
 #include "model_io/model_writer.h"
@@ -38,7 +38,7 @@ bool PolicySnapshot::Build(const NetworkConfig& network, const ObservationConfig
 
 std::unique_ptr<GraphPlanner> PolicySnapshot::MakeActor(bool greedy, uint64_t seed,
                                                         std::string* error) const {
-  auto planner = std::make_unique<PolicyGraphPlanner>();
+  auto planner = std::make_unique<planning::PolicyGraphPlanner>();
   if (const Status s = planner->Init(model_, model_.observation_config().max_nodes, greedy, seed);
       !s.ok()) {
     *error = std::string("cannot set up the policy: ") + s.message();

@@ -14,7 +14,7 @@ void GraphBatch::Clear(int input_dim, int stride) {
   current_.clear();
 }
 
-void GraphBatch::Add(const GraphInput& graph) {
+void GraphBatch::Add(const planning::GraphInput& graph) {
   AddGraph(graph.node_count, graph.features, graph.neighbors, graph.neighbor_counts,
            graph.neighbor_stride, graph.current);
 }

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "ariadne/attention_network.h"
+#include "ariadne/planning/attention_network.h"
 
 namespace ariadne::trainer {
 
@@ -17,7 +17,7 @@ class GraphBatch {
   // Empties the batch (keeping its memory) for lists of `stride` = k entries.
   void Clear(int input_dim, int stride);
   // Appends one graph; its neighbour lists are cut to `stride` entries.
-  void Add(const GraphInput& graph);
+  void Add(const planning::GraphInput& graph);
   // The same from compact storage (node indices as int16, as the replay buffer keeps them).
   void Add(int node_count, const float* features, const int16_t* neighbors,
            const uint8_t* counts, int neighbor_stride, int current);

@@ -1,5 +1,5 @@
 // The published ARiADNE policy and critic (../shared/docs/reference-setting.md, "Network";
-// the runtime's AttentionNetwork) with exact gradients, over a batch of
+// the runtime's planning::AttentionNetwork) with exact gradients, over a batch of
 // graphs of different sizes.
 //
 // Parameters live in one flat vector, the tensors in ExpectedTensor() order

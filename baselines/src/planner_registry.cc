@@ -5,7 +5,7 @@
 #include "ariadne/baselines/tare_local_planner.h"
 #include "ariadne/baselines/utility_planner.h"
 #include "ariadne/planning/guarded_graph_planner.h"
-#include "ariadne/policy_graph_planner.h"
+#include "ariadne/planning/policy_graph_planner.h"
 
 namespace ariadne::baselines {
 
@@ -57,7 +57,7 @@ std::unique_ptr<GraphPlanner> MakePlanner(const std::string& name, const Model* 
 
 std::unique_ptr<GraphPlanner> MakeLearnedPlanner(const Model& model, int max_nodes, int k,
                                                  bool greedy, uint64_t seed, std::string* error) {
-  auto policy = std::make_unique<PolicyGraphPlanner>();
+  auto policy = std::make_unique<planning::PolicyGraphPlanner>();
   auto guarded = std::make_unique<planning::GuardedGraphPlanner>();
   Status status = policy->Init(model, max_nodes, greedy, seed);
   if (status.ok()) {

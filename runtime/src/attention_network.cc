@@ -1,4 +1,4 @@
-#include "ariadne/attention_network.h"
+#include "ariadne/planning/attention_network.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,8 +9,7 @@
 #include "ariadne/planning/arena.h"
 #include "dense_kernels.h"
 
-
-namespace ariadne {
+namespace ariadne::planning {
 namespace {
 
 using internal::GemmOutput;
@@ -510,4 +509,4 @@ int AttentionNetwork::SampleAction(double uniform) const {
   return last;
 }
 
-}  // namespace ariadne
+}  // namespace ariadne::planning

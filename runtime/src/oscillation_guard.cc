@@ -1,8 +1,8 @@
-#include "ariadne/oscillation_guard.h"
+#include "ariadne/planning/oscillation_guard.h"
 
 #include <algorithm>
 
-namespace ariadne {
+namespace ariadne::planning {
 
 OscillationGuard::OscillationGuard(int window) : window_(std::clamp(window, 2, kMaxWindow)) {}
 
@@ -42,4 +42,4 @@ void OscillationGuard::EnterFallback() {
   ++fallback_decisions_;
 }
 
-}  // namespace ariadne
+}  // namespace ariadne::planning

@@ -2,7 +2,7 @@
 
 #include "ariadne/planning/arena.h"
 #include "ariadne/planning/guarded_graph_planner.h"
-#include "ariadne/policy_graph_planner.h"
+#include "ariadne/planning/policy_graph_planner.h"
 
 namespace ariadne {
 namespace {
@@ -43,8 +43,8 @@ size_t Planner::RequiredArenaBytes(const Model& model, const PlannerConfig& conf
   if (!model.loaded() || config.max_nodes < 0) return 0;
   const ObservationConfig observation = WithCapacity(model.observation_config(), config);
   return planning::ArenaBytesForParts(
-      {RulesAndBuilderBytes(observation), planning::PlacedBytes<PolicyGraphPlanner>(),
-       PolicyGraphPlanner::RequiredArenaBytes(model, observation.max_nodes)});
+      {RulesAndBuilderBytes(observation), planning::PlacedBytes<planning::PolicyGraphPlanner>(),
+       planning::PolicyGraphPlanner::RequiredArenaBytes(model, observation.max_nodes)});
 }
 
 Status Planner::Init(const Model& model, const PlannerConfig& config, std::span<std::byte> arena) {
@@ -62,8 +62,9 @@ Status Planner::Init(const Model& model, const PlannerConfig& config, std::span<
   planning::ArenaCursor cursor;
   ARIADNE_RETURN_IF_ERROR(planning::AcquireArena(
       need, arena, &owned_arena_, "arena smaller than Planner::RequiredArenaBytes()", &cursor));
-  const size_t policy_bytes = PolicyGraphPlanner::RequiredArenaBytes(model, observation.max_nodes);
-  policy_ = planning::Place<PolicyGraphPlanner>(cursor);
+  const size_t policy_bytes =
+      planning::PolicyGraphPlanner::RequiredArenaBytes(model, observation.max_nodes);
+  policy_ = planning::Place<planning::PolicyGraphPlanner>(cursor);
   ARIADNE_RETURN_IF_ERROR(policy_->Init(model, observation.max_nodes, config.greedy, config.seed,
                                         {cursor.Take(policy_bytes), policy_bytes}));
   return InitRules(*policy_, observation, config, cursor);

@@ -1,9 +1,9 @@
-#include "ariadne/policy_graph_planner.h"
+#include "ariadne/planning/policy_graph_planner.h"
 
 #include "ariadne/planning/arena.h"
 #include "ariadne/planning/split_mix64.h"
 
-namespace ariadne {
+namespace ariadne::planning {
 
 PolicyGraphPlanner::PolicyGraphPlanner() = default;
 PolicyGraphPlanner::~PolicyGraphPlanner() = default;
@@ -74,4 +74,4 @@ std::span<const uint8_t> PolicyGraphPlanner::action_mask() const {
   return has_distribution_ ? policy_.action_mask() : std::span<const uint8_t>();
 }
 
-}  // namespace ariadne
+}  // namespace ariadne::planning

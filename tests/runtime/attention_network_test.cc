@@ -1,4 +1,4 @@
-#include "ariadne/attention_network.h"
+#include "ariadne/planning/attention_network.h"
 
 #include <gtest/gtest.h>
 
@@ -60,7 +60,7 @@ TEST(AttentionNetworkTest, PolicyIsADistributionOverUnmaskedNeighbours) {
   const auto bytes = InitModelBytes(3);
   Model model;
   ASSERT_TRUE(model.Load(bytes).ok());
-  AttentionNetwork policy;
+  planning::AttentionNetwork policy;
   ASSERT_TRUE(policy.Init(model, NetworkRole::kPolicy, 64).ok());
   const Graph g = GridGraph(40);
   ASSERT_TRUE(policy.Forward(g.input()).ok());
@@ -89,7 +89,7 @@ TEST(AttentionNetworkTest, CriticMasksToZeroAndRepeatsExactly) {
   const auto bytes = InitModelBytes(4);
   Model model;
   ASSERT_TRUE(model.Load(bytes).ok());
-  AttentionNetwork critic;
+  planning::AttentionNetwork critic;
   ASSERT_TRUE(critic.Init(model, NetworkRole::kCritic, 64).ok());
   const Graph g = GridGraph(33);
   ASSERT_TRUE(critic.Forward(g.input()).ok());
@@ -105,7 +105,7 @@ TEST(AttentionNetworkTest, RejectsBadGraphs) {
   const auto bytes = InitModelBytes(5);
   Model model;
   ASSERT_TRUE(model.Load(bytes).ok());
-  AttentionNetwork policy;
+  planning::AttentionNetwork policy;
   EXPECT_EQ(policy.Forward(GridGraph(10).input()).code(), StatusCode::kFailedPrecondition);
   ASSERT_TRUE(policy.Init(model, NetworkRole::kPolicy, 32).ok());
   EXPECT_EQ(policy.Forward(GridGraph(40).input()).code(), StatusCode::kCapacityExceeded);
@@ -120,7 +120,7 @@ TEST(AttentionNetworkTest, RejectsBadGraphs) {
   g = GridGraph(20);
   g.current = 20;
   EXPECT_EQ(policy.Forward(g.input()).code(), StatusCode::kOutOfRange);
-  GraphInput null_input = GridGraph(20).input();
+  planning::GraphInput null_input = GridGraph(20).input();
   null_input.features = nullptr;
   EXPECT_EQ(policy.Forward(null_input).code(), StatusCode::kInvalidArgument);
 }
@@ -148,8 +148,8 @@ TEST(AttentionNetworkParityTest, MatchesThePublishedNetwork) {
       << error;
   Model model;
   ASSERT_TRUE(model.Load(bytes).ok());
-  AttentionNetwork policy;
-  AttentionNetwork critic;
+  planning::AttentionNetwork policy;
+  planning::AttentionNetwork critic;
   ASSERT_TRUE(policy.Init(model, NetworkRole::kPolicy, 360).ok());
   ASSERT_TRUE(critic.Init(model, NetworkRole::kCritic, 360).ok());
 

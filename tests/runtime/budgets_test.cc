@@ -74,7 +74,7 @@ constexpr const char* kVirtualPlan = "__indirect_call of the rules";
 
 // The policy's GraphPlanner::Plan(), the virtual call a Planner's rules make.
 constexpr const char* kPolicyPlan =
-    "_ZN7ariadne18PolicyGraphPlanner4PlanERKNS_8GridViewERKNS_18ObservationBuilderEPi";
+    "_ZN7ariadne8planning18PolicyGraphPlanner4PlanERKNS_8GridViewERKNS_18ObservationBuilderEPi";
 
 // Reads every .ci file under `dir` (VCG graphs, one per object file).
 CallGraph ReadCallGraphs(const std::filesystem::path& dir) {

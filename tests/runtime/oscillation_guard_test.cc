@@ -1,4 +1,4 @@
-#include "ariadne/oscillation_guard.h"
+#include "ariadne/planning/oscillation_guard.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@ namespace {
 constexpr Point kA{10, 10}, kB{20, 10}, kC{30, 10};
 
 TEST(OscillationGuardTest, BackAndForthWithoutNewInformationClosesACycle) {
-  OscillationGuard guard;
+  planning::OscillationGuard guard;
   guard.Observe(kA, 50);
   EXPECT_FALSE(guard.ClosesEmptyCycle(kB));  // B was never visited.
   guard.Observe(kB, 50);
@@ -17,14 +17,14 @@ TEST(OscillationGuardTest, BackAndForthWithoutNewInformationClosesACycle) {
 }
 
 TEST(OscillationGuardTest, ReturningAfterLearningSomethingIsNoCycle) {
-  OscillationGuard guard;
+  planning::OscillationGuard guard;
   guard.Observe(kA, 50);
   guard.Observe(kB, 42);  // B saw frontiers: backtracking out of a dead end is fine.
   EXPECT_FALSE(guard.ClosesEmptyCycle(kA));
 }
 
 TEST(OscillationGuardTest, LooksBackOnlyWindowDecisions) {
-  OscillationGuard guard(3);
+  planning::OscillationGuard guard(3);
   guard.Observe(kA, 50);
   guard.Observe(kB, 50);
   guard.Observe(kC, 50);
@@ -36,7 +36,7 @@ TEST(OscillationGuardTest, LooksBackOnlyWindowDecisions) {
 }
 
 TEST(OscillationGuardTest, FallbackLastsUntilTheUtilityChanges) {
-  OscillationGuard guard;
+  planning::OscillationGuard guard;
   guard.Observe(kA, 50);
   guard.Observe(kB, 50);
   ASSERT_TRUE(guard.ClosesEmptyCycle(kA));

@@ -47,7 +47,9 @@ struct LineGraph {
       counts.push_back(uint8_t(c));
     }
   }
-  GraphInput input() const { return {n, features.data(), neighbors.data(), counts.data(), k, current}; }
+  planning::GraphInput input() const {
+    return {n, features.data(), neighbors.data(), counts.data(), k, current};
+  }
 };
 
 GraphBatch Batch(const NetworkConfig& c) {

@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ariadne/attention_network.h"
+#include "ariadne/planning/attention_network.h"
 #include "model_io/model_writer.h"
 #include "tests/test_graph.h"
 #include "tests/test_paths.h"
@@ -167,7 +167,7 @@ Agreement CompareWithRuntime(const NetworkConfig& config, const std::vector<floa
   const std::vector<uint8_t> bytes = ModelBytes(config, policy_params, critic_params);
   Model model;
   EXPECT_TRUE(model.Load(bytes).ok());
-  AttentionNetwork policy, critic;
+  planning::AttentionNetwork policy, critic;
   EXPECT_TRUE(policy.Init(model, NetworkRole::kPolicy, 400).ok());
   EXPECT_TRUE(critic.Init(model, NetworkRole::kCritic, 400).ok());
   TrainableNetwork<float> train_policy(config, NetworkRole::kPolicy);

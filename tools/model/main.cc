@@ -24,10 +24,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ariadne/attention_network.h"
 #include "ariadne/model.h"
 #include "ariadne/observation_builder.h"
 #include "ariadne/planner.h"
+#include "ariadne/planning/attention_network.h"
 #include "ariadne/schema/model_generated.h"
 #include "ariadne/sim/lidar.h"
 #include "cli/cli.h"
@@ -291,7 +291,7 @@ int Inspect(const std::string& path) {
   }
 
   // Sized, as the Planner does, for graphs of the observation's max_nodes.
-  const size_t network_bytes = AttentionNetwork::RequiredArenaBytes(n, o.max_nodes);
+  const size_t network_bytes = planning::AttentionNetwork::RequiredArenaBytes(n, o.max_nodes);
   const size_t builder_bytes = ObservationBuilder::RequiredArenaBytes(o);
   std::printf("arena bytes at %d nodes:\n", o.max_nodes);
   std::printf("  network (each of policy, critic): %zu\n", network_bytes);
@@ -302,7 +302,7 @@ int Inspect(const std::string& path) {
   return 0;
 }
 
-// Neighbour lists and features of a graph, laid out for GraphInput.
+// Neighbour lists and features of a graph, laid out for planning::GraphInput.
 struct Graph {
   int node_count = 0;
   int stride = 0;
@@ -311,8 +311,8 @@ struct Graph {
   std::vector<int32_t> neighbors;
   std::vector<uint8_t> counts;
 
-  GraphInput input() const {
-    GraphInput in;
+  planning::GraphInput input() const {
+    planning::GraphInput in;
     in.node_count = node_count;
     in.features = features.data();
     in.neighbors = neighbors.data();
@@ -362,7 +362,7 @@ Graph SyntheticGraph(const Model& model) {
 // One forward pass of `role` on `graph`; an empty string if every output is
 // finite (and, for the policy, the probabilities sum to 1), else what failed.
 std::string CheckForward(const Model& model, NetworkRole role, const Graph& graph) {
-  AttentionNetwork net;
+  planning::AttentionNetwork net;
   if (const Status s = net.Init(model, role, model.observation_config().max_nodes); !s.ok()) {
     return std::string("init failed: ") + s.message();
   }
@@ -911,8 +911,8 @@ int RunCases(const RunArgs& args) {
 
   int max_nodes = 1;
   for (const Case& c : cases) max_nodes = std::max(max_nodes, c.graph.node_count);
-  AttentionNetwork policy;
-  AttentionNetwork critic;
+  planning::AttentionNetwork policy;
+  planning::AttentionNetwork critic;
   if (const Status s = policy.Init(model, NetworkRole::kPolicy, max_nodes); !s.ok()) {
     return Fail(std::string("policy init: ") + s.message());
   }
@@ -928,7 +928,7 @@ int RunCases(const RunArgs& args) {
   int inconsistent = 0;
   int not_finite = 0;  // Cases with a NaN or infinite error: failures, never matches.
   for (const Case& c : cases) {
-    const GraphInput input = c.graph.input();
+    const planning::GraphInput input = c.graph.input();
     // The published mask: entry 0 (the node itself) and every entry naming node 0.
     std::vector<uint8_t> mask(k);
     for (int j = 0; j < k; ++j) mask[j] = j == 0 || c.neighbor_list[j] == 0;

@@ -37,10 +37,10 @@
 
 namespace ariadne {
 
-class PolicyGraphPlanner;
 namespace planning {
 class ArenaCursor;
 class GuardedGraphPlanner;
+class PolicyGraphPlanner;
 }  // namespace planning
 
 struct PlannerConfig {
@@ -138,7 +138,7 @@ class Planner {
   // in it that their destructors still touch.
   std::unique_ptr<std::byte[]> owned_arena_;
   ObservationBuilder builder_;
-  PolicyGraphPlanner* policy_ = nullptr;            // The learned Init()'s, placed in the arena.
+  planning::PolicyGraphPlanner* policy_ = nullptr;  // The learned Init()'s, placed in the arena.
   planning::GuardedGraphPlanner* rules_ = nullptr;  // Placed in the arena.
   GridView grid_;  // The last Reset()'s or Update()'s view, for Plan().
   size_t arena_used_ = 0;

@@ -27,8 +27,8 @@
 #include "ariadne/graph_planner.h"
 #include "ariadne/grid_view.h"
 #include "ariadne/observation_builder.h"
-#include "ariadne/oscillation_guard.h"
 #include "ariadne/plan_result.h"
+#include "ariadne/planning/oscillation_guard.h"
 #include "ariadne/status.h"
 
 namespace ariadne::planning {

@@ -10,14 +10,14 @@
 // information. The planner then enters fallback and plans with a classical
 // planner (the nearest frontier, planning/guarded_graph_planner.h) until the
 // total utility changes.
-#ifndef ARIADNE_OSCILLATION_GUARD_H_
-#define ARIADNE_OSCILLATION_GUARD_H_
+#ifndef ARIADNE_PLANNING_OSCILLATION_GUARD_H_
+#define ARIADNE_PLANNING_OSCILLATION_GUARD_H_
 
 #include <cstdint>
 
 #include "ariadne/geometry.h"
 
-namespace ariadne {
+namespace ariadne::planning {
 
 class OscillationGuard {
  public:
@@ -57,6 +57,6 @@ class OscillationGuard {
   int fallback_entries_ = 0;
 };
 
-}  // namespace ariadne
+}  // namespace ariadne::planning
 
-#endif  // ARIADNE_OSCILLATION_GUARD_H_
+#endif  // ARIADNE_PLANNING_OSCILLATION_GUARD_H_

@@ -12,8 +12,8 @@
 //
 // Two phases: Init() binds the model's weights (in place) and takes an arena
 // sized for `max_nodes`; Forward() never allocates.
-#ifndef ARIADNE_ATTENTION_NETWORK_H_
-#define ARIADNE_ATTENTION_NETWORK_H_
+#ifndef ARIADNE_PLANNING_ATTENTION_NETWORK_H_
+#define ARIADNE_PLANNING_ATTENTION_NETWORK_H_
 
 #include <cstddef>
 #include <cstdint>
@@ -23,10 +23,11 @@
 #include "ariadne/model.h"
 #include "ariadne/status.h"
 
-namespace ariadne {
-namespace internal {
+namespace ariadne::internal {
 struct DenseKernels;
-}  // namespace internal
+}  // namespace ariadne::internal
+
+namespace ariadne::planning {
 
 // A graph observation as the builder lays it out.
 struct GraphInput {
@@ -52,8 +53,7 @@ class AttentionNetwork {
 
   // Binds the `role` weights of `model`, which must outlive the network. With
   // an empty `arena` the network allocates RequiredArenaBytes() here, once.
-  Status Init(const Model& model, NetworkRole role, int max_nodes,
-              std::span<std::byte> arena = {});
+  Status Init(const Model& model, NetworkRole role, int max_nodes, std::span<std::byte> arena = {});
 
   // Runs the network. The current node's neighbour list, padded to k with
   // node 0 as in the published code, gives the k actions; action 0 (the node
@@ -112,20 +112,20 @@ class AttentionNetwork {
   uint8_t* mask_ = nullptr;
   int32_t* action_nodes_ = nullptr;
   // Activations, carved from the arena.
-  float* h_ = nullptr;       // d x max_nodes: node features between layers.
-  float* norm_ = nullptr;    // d x max_nodes: layer-normed features.
-  float* q_ = nullptr;       // d x max_nodes: queries, all heads (feature-major).
-  float* k_ = nullptr;       // d x max_nodes.
-  float* v_ = nullptr;       // d x max_nodes.
-  float* q_nodes_ = nullptr;      // max_nodes x d: the same, node-major for the
-  float* k_nodes_ = nullptr;      //   neighbour-list attention.
+  float* h_ = nullptr;        // d x max_nodes: node features between layers.
+  float* norm_ = nullptr;     // d x max_nodes: layer-normed features.
+  float* q_ = nullptr;        // d x max_nodes: queries, all heads (feature-major).
+  float* k_ = nullptr;        // d x max_nodes.
+  float* v_ = nullptr;        // d x max_nodes.
+  float* q_nodes_ = nullptr;  // max_nodes x d: the same, node-major for the
+  float* k_nodes_ = nullptr;  //   neighbour-list attention.
   float* v_nodes_ = nullptr;
   float* heads_nodes_ = nullptr;  // max_nodes x d: attention outputs, all heads.
-  float* heads_ = nullptr;   // d x max_nodes: the same, feature-major.
-  float* hidden_ = nullptr;  // feed_forward_dim x max_nodes.
-  float* small_ = nullptr;   // Decoder and head scratch.
+  float* heads_ = nullptr;        // d x max_nodes: the same, feature-major.
+  float* hidden_ = nullptr;       // feed_forward_dim x max_nodes.
+  float* small_ = nullptr;        // Decoder and head scratch.
 };
 
-}  // namespace ariadne
+}  // namespace ariadne::planning
 
-#endif  // ARIADNE_ATTENTION_NETWORK_H_
+#endif  // ARIADNE_PLANNING_ATTENTION_NETWORK_H_

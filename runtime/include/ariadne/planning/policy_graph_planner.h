@@ -3,21 +3,21 @@
 // and the action, nothing else. The simulator and the tools swap it with the
 // classical planners; a robot runs it through Planner (planner.h), which
 // adds the deployment rules.
-#ifndef ARIADNE_POLICY_GRAPH_PLANNER_H_
-#define ARIADNE_POLICY_GRAPH_PLANNER_H_
+#ifndef ARIADNE_PLANNING_POLICY_GRAPH_PLANNER_H_
+#define ARIADNE_PLANNING_POLICY_GRAPH_PLANNER_H_
 
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
 
-#include "ariadne/attention_network.h"
 #include "ariadne/graph_planner.h"
 #include "ariadne/model.h"
 #include "ariadne/observation_builder.h"
+#include "ariadne/planning/attention_network.h"
 #include "ariadne/status.h"
 
-namespace ariadne {
+namespace ariadne::planning {
 
 class PolicyGraphPlanner final : public GraphPlanner {
  public:
@@ -62,6 +62,6 @@ class PolicyGraphPlanner final : public GraphPlanner {
   uint64_t rng_state_ = 0;
 };
 
-}  // namespace ariadne
+}  // namespace ariadne::planning
 
-#endif  // ARIADNE_POLICY_GRAPH_PLANNER_H_
+#endif  // ARIADNE_PLANNING_POLICY_GRAPH_PLANNER_H_

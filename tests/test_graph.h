@@ -7,6 +7,8 @@
 #include <random>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "ariadne/planning/attention_network.h"
 
 namespace ariadne::testing {
@@ -47,6 +49,25 @@ inline Graph RandomGraph(int n, int k, int current, std::mt19937_64& rng, int fe
     g.counts.push_back(uint8_t(count));
   }
   g.counts[current] = uint8_t(std::min(k, n));  // The robot has choices.
+  return g;
+}
+
+// A case of ../shared/fixtures/reference/network_cases.json as a graph with
+// `k` neighbours a node: its node inputs, neighbour lists and current node.
+inline Graph FixtureCaseGraph(const nlohmann::json& c, int k) {
+  Graph g;
+  g.k = k;
+  g.n = c["n_nodes"];
+  g.current = c["current_index"];
+  for (const auto& row : c["node_inputs"]) {
+    for (const auto& v : row) g.features.push_back(v.get<float>());
+  }
+  g.neighbors.assign(size_t(g.n) * g.k, 0);
+  for (int i = 0; i < g.n; ++i) {
+    const auto& list = c["node_neighbors"][i];
+    for (size_t j = 0; j < list.size(); ++j) g.neighbors[size_t(i) * g.k + j] = list[j];
+    g.counts.push_back(uint8_t(list.size()));
+  }
   return g;
 }
 

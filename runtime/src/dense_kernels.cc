@@ -61,18 +61,6 @@ bool CpuRuns(const DenseKernels& kernels) {
   return true;  // Baseline, NEON (every aarch64 CPU), or native: built for this machine.
 }
 
-inline float Finish(float acc, GemmOutput mode, float old) {
-  switch (mode) {
-    case GemmOutput::kStore:
-      return acc;
-    case GemmOutput::kStoreRelu:
-      return acc > 0.0f ? acc : 0.0f;
-    case GemmOutput::kAccumulate:
-      return old + acc;
-  }
-  return acc;
-}
-
 }  // namespace
 
 std::span<const DenseKernels* const> CompiledDenseKernels() { return kCompiled; }
@@ -105,7 +93,7 @@ void GemmReference(StridedWeights w, const float* bias, int out, int in, const f
                x[size_t(p) * ld_x + c];
       }
       float& out_value = y[size_t(o) * ld_y + c];
-      out_value = Finish(float(acc), mode, out_value);
+      out_value = FinishGemm(float(acc), mode, out_value);
     }
   }
 }

@@ -23,8 +23,6 @@ inline constexpr int kColumnBlock = 16;
 
 inline constexpr float kLayerNormEps = 1e-5f;  // As torch.nn.LayerNorm.
 
-inline int PaddedColumns(int n) { return (n + kColumnBlock - 1) / kColumnBlock * kColumnBlock; }
-
 // A weight matrix W[out][in] read as w[o * row_stride + p * col_stride].
 struct StridedWeights {
   const float* w;
@@ -33,6 +31,28 @@ struct StridedWeights {
 };
 
 enum class GemmOutput { kStore, kStoreRelu, kAccumulate };
+
+// Internal linkage, one copy per file: dense_kernels_target.cc is compiled
+// once per instruction set, and an inline function of external linkage could
+// be linked from another set's copy (an AVX-512 one on a CPU without it).
+namespace {
+
+inline int PaddedColumns(int n) { return (n + kColumnBlock - 1) / kColumnBlock * kColumnBlock; }
+
+// A GEMM's output for accumulator `acc` over the old value `old`.
+inline float FinishGemm(float acc, GemmOutput mode, float old) {
+  switch (mode) {
+    case GemmOutput::kStore:
+      return acc;
+    case GemmOutput::kStoreRelu:
+      return acc > 0.0f ? acc : 0.0f;
+    case GemmOutput::kAccumulate:
+      return old + acc;
+  }
+  return acc;
+}
+
+}  // namespace
 
 // Y[o][c] (op)= sum_p W[o][p] * X[p][c] (+ bias[o]) for o < out, c < cols.
 // X is in x ld_x, Y is out x ld_y; `bias` may be null. kAccumulate adds to Y.

@@ -29,22 +29,7 @@ constexpr int kRowBlock = 8;
 constexpr int kWideTiles = 2;
 #endif
 
-// PaddedColumns() with internal linkage (see the top).
-inline int Padded(int n) { return (n + kColumnBlock - 1) / kColumnBlock * kColumnBlock; }
 constexpr int kWideColumns = kWideTiles * kColumnBlock;
-
-// A copy of dense_kernels.cc's, with internal linkage (see the top).
-inline float Finish(float acc, GemmOutput mode, float old) {
-  switch (mode) {
-    case GemmOutput::kStore:
-      return acc;
-    case GemmOutput::kStoreRelu:
-      return acc > 0.0f ? acc : 0.0f;
-    case GemmOutput::kAccumulate:
-      return old + acc;
-  }
-  return acc;
-}
 
 #if defined(__AVX512F__)
 // One register tile: R weight rows by 16 V node columns, accumulated over
@@ -131,7 +116,7 @@ inline void Tile(StridedWeights w, const float* bias, int o, int in, const float
   }
   for (int r = 0; r < R; ++r) {
     float* yr = y + size_t(o + r) * ld_y + c0;
-    for (int c = 0; c < kColumns; ++c) yr[c] = Finish(acc[r][c], mode, yr[c]);
+    for (int c = 0; c < kColumns; ++c) yr[c] = FinishGemm(acc[r][c], mode, yr[c]);
   }
 }
 #endif
@@ -181,7 +166,7 @@ inline __m512 HorizontalSums8(const __m512 p[8]) {
 void Gemm(StridedWeights w, const float* bias, int out, int in, const float* x, int ld_x,
           int cols, float* y, int ld_y, GemmOutput mode) {
   // Tiles cover 32 columns, then 16: the callers' buffers hold
-  // Padded(cols) columns, so the last tile may run into the padding.
+  // PaddedColumns(cols) columns, so the last tile may run into the padding.
   const int wide = cols / kWideColumns * kWideColumns;
   int o = 0;
   for (; o + kRowBlock <= out; o += kRowBlock) {
@@ -204,7 +189,7 @@ void Gemm(StridedWeights w, const float* bias, int out, int in, const float* x, 
 
 void ProjectHeadsNodeMajor(const float* w, int heads, int in, const float* x, int ld_x, int cols,
                            float* y, int ld_y) {
-  const int padded = Padded(cols);
+  const int padded = PaddedColumns(cols);
 #if defined(__AVX512F__)
   if (heads % 4 == 0) {
     // Tiles of 4 heads by 4 nodes in 16 zmm accumulators; one head's 16
@@ -282,7 +267,7 @@ void ProjectHeadsNodeMajor(const float* w, int heads, int in, const float* x, in
 
 void LayerNormColumns(const float* x, int rows, int ld, int cols, const float* gamma,
                       const float* beta, float* y) {
-  const int padded = Padded(cols);
+  const int padded = PaddedColumns(cols);
   for (int c0 = 0; c0 < padded; c0 += kColumnBlock) {
     float mean[kColumnBlock] = {};
     float var[kColumnBlock] = {};

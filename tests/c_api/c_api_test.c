@@ -8,17 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../c_check.h"
 #include "ariadne/ariadne.h"
-
-static int g_failures = 0;
-
-#define CHECK(cond)                                                            \
-  do {                                                                         \
-    if (!(cond)) {                                                             \
-      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++g_failures;                                                            \
-    }                                                                          \
-  } while (0)
 
 #define CHECK_STATUS(expr, expected)                                                         \
   do {                                                                                       \

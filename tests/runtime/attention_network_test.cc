@@ -159,19 +159,7 @@ TEST(AttentionNetworkParityTest, MatchesThePublishedNetwork) {
   double worst_logp = 0.0;
   double worst_q_relative = 0.0;
   for (const auto& c : cases) {
-    Graph g;
-    g.k = 20;
-    g.n = c["n_nodes"];
-    g.current = c["current_index"];
-    for (const auto& row : c["node_inputs"]) {
-      for (const auto& v : row) g.features.push_back(v.get<float>());
-    }
-    g.neighbors.assign(size_t(g.n) * g.k, 0);
-    for (int i = 0; i < g.n; ++i) {
-      const auto& list = c["node_neighbors"][i];
-      for (size_t j = 0; j < list.size(); ++j) g.neighbors[size_t(i) * g.k + j] = list[j];
-      g.counts.push_back(uint8_t(list.size()));
-    }
+    const Graph g = testing::FixtureCaseGraph(c, 20);
     ASSERT_TRUE(policy.Forward(g.input()).ok());
     ASSERT_TRUE(critic.Forward(g.input()).ok());
     double q_scale = 0.0;

@@ -11,18 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../c_check.h"
 #include "ariadne/ariadne.h"
 #include "model_data.h"
-
-static int g_failures = 0;
-
-#define CHECK(cond)                                                            \
-  do {                                                                         \
-    if (!(cond)) {                                                             \
-      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++g_failures;                                                            \
-    }                                                                          \
-  } while (0)
 
 /* The file's bytes in *out (malloc'd) and their count; 0 if unreadable. */
 static size_t ReadFile(const char* path, unsigned char** out) {

@@ -238,19 +238,7 @@ TEST(TrainableNetworkParityTest, MatchesThePublishedNetworkBatched) {
   GraphBatch batch;
   batch.Clear(config.input_dim, config.k);
   for (const auto& c : cases) {
-    Graph g;
-    g.k = config.k;
-    g.n = c["n_nodes"];
-    g.current = c["current_index"];
-    for (const auto& row : c["node_inputs"]) {
-      for (const auto& v : row) g.features.push_back(v.get<float>());
-    }
-    g.neighbors.assign(size_t(g.n) * g.k, 0);
-    for (int i = 0; i < g.n; ++i) {
-      const auto& list = c["node_neighbors"][i];
-      for (size_t j = 0; j < list.size(); ++j) g.neighbors[size_t(i) * g.k + j] = list[j];
-      g.counts.push_back(uint8_t(list.size()));
-    }
+    const Graph g = ariadne::testing::FixtureCaseGraph(c, config.k);
     graphs.push_back(g);
   }
   for (const Graph& g : graphs) batch.Add(g.input());

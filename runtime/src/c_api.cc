@@ -137,25 +137,24 @@ Status LoadModel(const void* bytes, size_t size, Model* model) {
   return model->Load({static_cast<const uint8_t*>(bytes), size});
 }
 
-size_t HandleBytes() { return planning::AlignUp(sizeof(ariadne_planner)); }
-
-// The arena the layout of ariadne.h needs; 0 for an invalid model or config.
+// The arena the layout of ariadne.h needs: the handle, then the planner's;
+// 0 for an invalid model or config.
 size_t ArenaBytes(const Model& model, const PlannerConfig& config) {
-  const size_t planner = Planner::RequiredArenaBytes(model, config);
-  return planner == 0 ? 0 : planning::ArenaBytesFor(HandleBytes() + planner);
+  return planning::ArenaBytesForParts(
+      {planning::PlacedBytes<ariadne_planner>(), Planner::RequiredArenaBytes(model, config)});
 }
 
 // Loads the model into the handle and initialises its planner on the rest
-// of the arena, which starts HandleBytes() after the handle.
+// of `arena`, from `cursor` (just past the handle) on.
 Status Init(const void* model_bytes, size_t model_size, const PlannerConfig& config,
-            size_t arena_bytes, size_t padding, ariadne_planner* handle) {
+            std::span<std::byte> arena, planning::ArenaCursor& cursor, ariadne_planner* handle) {
   internal::PlannerCore& core = *handle->core;
   ARIADNE_RETURN_IF_ERROR(LoadModel(model_bytes, model_size, &core.model));
   const size_t need = ArenaBytes(core.model, config);
   ARIADNE_ENSURE(need > 0, kInvalidArgument, "model or planner config is invalid");
-  ARIADNE_ENSURE(arena_bytes >= need, kCapacityExceeded, kArenaTooSmall);
-  std::byte* rest = reinterpret_cast<std::byte*>(handle) + HandleBytes();
-  return core.planner.Init(core.model, config, {rest, arena_bytes - padding - HandleBytes()});
+  ARIADNE_ENSURE(arena.size() >= need, kCapacityExceeded, kArenaTooSmall);
+  const size_t rest = arena.size() - size_t(cursor.base() - arena.data()) - cursor.used();
+  return core.planner.Init(core.model, config, {cursor.Take(rest), rest});
 }
 
 // Ends the core's lifetime and marks the handle, which stays readable.
@@ -186,13 +185,15 @@ Status Create(const void* model_bytes, size_t model_size, const ariadne_config* 
   PlannerConfig planner_config;
   ARIADNE_RETURN_IF_ERROR(ToConfig(config, &planner_config));
   // The handle must fit before the model can be loaded into it.
-  ARIADNE_ENSURE(arena_bytes >= planning::ArenaBytesFor(HandleBytes()), kCapacityExceeded,
-                 kArenaTooSmall);
-  const auto base = reinterpret_cast<uintptr_t>(arena);
-  const size_t padding = planning::AlignUp(base) - base;
-  auto* handle = new (static_cast<std::byte*>(arena) + padding) ariadne_planner();
+  const std::span<std::byte> block(static_cast<std::byte*>(arena), arena_bytes);
+  planning::ArenaCursor cursor;
+  std::unique_ptr<std::byte[]> unused;  // `block` is never empty here.
+  ARIADNE_RETURN_IF_ERROR(
+      planning::AcquireArena(planning::ArenaBytesFor(planning::PlacedBytes<ariadne_planner>()),
+                             block, &unused, kArenaTooSmall, &cursor));
+  auto* handle = planning::Place<ariadne_planner>(cursor);
   handle->core = new (handle->core_storage) internal::PlannerCore();
-  const Status status = Init(model_bytes, model_size, planner_config, arena_bytes, padding, handle);
+  const Status status = Init(model_bytes, model_size, planner_config, block, cursor, handle);
   if (!status.ok()) {
     Kill(handle);
     return status;

@@ -132,14 +132,12 @@ void BuildInitModel(std::vector<uint8_t>* bytes) {
 
 // The medium map's graphs (hundreds of nodes) and two whole episodes; under
 // emulation one episode on an easy map.
-TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
+// Whole episodes with `planner` (initialised) on a ROS grid read in place:
+// nothing allocated from the first Reset() to the last Plan().
+void ExpectWholeEpisodesAllocateNothing(Planner& planner) {
   const int episodes = testing::kEmulated ? 1 : 2;
   const sim::GroundTruth truth = sim::GenerateDungeonMap(
       {.level = testing::kEmulated ? sim::MapLevel::kEasy : sim::MapLevel::kMedium, .seed = 9});
-  std::vector<uint8_t> bytes;
-  ASSERT_NO_FATAL_FAILURE(BuildInitModel(&bytes));
-  Model model;
-  ASSERT_TRUE(model.Load(bytes).ok());
   std::vector<uint8_t> belief(truth.cells.size(), kCellUnknown);
   // A robot's ROS grid: -1 unknown, 0 free, 100 occupied, read in place.
   const GridView view{belief.data(), truth.width, truth.height, truth.width,
@@ -152,9 +150,6 @@ TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
                                                  : 100;
     }
   };
-  Planner planner;
-  ASSERT_TRUE(planner.Init(model, PlannerConfig{.max_nodes = 901, .greedy = false}).ok());
-
   const long before = g_allocations.load();
   int steps = 0;
   int done = 0;
@@ -177,10 +172,28 @@ TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
     }
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
-  // Every episode ends by the done report (after 81 moves each on the medium
-  // map with these seeds), which the count covers too.
+  // Every episode ends by the done report, which the count covers too.
   EXPECT_EQ(done, episodes);
   EXPECT_GT(steps, 10 * episodes);
+}
+
+TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
+  std::vector<uint8_t> bytes;
+  ASSERT_NO_FATAL_FAILURE(BuildInitModel(&bytes));
+  Model model;
+  ASSERT_TRUE(model.Load(bytes).ok());
+  Planner planner;
+  ASSERT_TRUE(planner.Init(model, PlannerConfig{.max_nodes = 901, .greedy = false}).ok());
+  ExpectWholeEpisodesAllocateNothing(planner);
+}
+
+TEST(AllocationTest, PlannerOverAClassicalPlannerAllocatesNothingAfterInit) {
+  const ObservationConfig observation;
+  baselines::TareLocalPlanner tare;
+  ASSERT_TRUE(tare.Init(observation.max_nodes, observation.k, /*seed=*/1).ok());
+  Planner planner;
+  ASSERT_TRUE(planner.Init(tare, observation, {}).ok());
+  ExpectWholeEpisodesAllocateNothing(planner);
 }
 
 TEST(AllocationTest, CApiAllocatesNothingFromArenaSizeToDestroy) {

@@ -196,7 +196,8 @@ bool BuildModelFile(const NetworkConfig& network, const ObservationConfig& obser
     return false;
   }
   schema::ModelT model;
-  model.schema_version = kModelSchemaVersion;
+  // The lowest version that describes the file (model.h).
+  model.schema_version = observation.lattice_spacing > 0 ? kSpacedLatticeSchemaVersion : 1;
   uint64_t checksum = WeightsChecksum({});
   if (!CollectTensors(network, NetworkRole::kPolicy, policy, &model.policy, &checksum, error)) {
     return false;

@@ -34,6 +34,7 @@
   X(utility_update_range)             \
   X(utility_zero_threshold)           \
   X(coord_scale)                      \
-  X(utility_scale)
+  X(utility_scale)                    \
+  X(lattice_spacing)
 
 #endif  // ARIADNE_SCHEMA_CONFIG_FIELDS_H_

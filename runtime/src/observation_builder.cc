@@ -101,11 +101,22 @@ Status ObservationBuilder::Init(const ObservationConfig& config, std::span<std::
   });
   arena_used_ = carver.used();
 
-  const double step_x = double(config.map_width - 1) / (config.lattice_cols - 1);
-  const double step_y = double(config.map_height - 1) / (config.lattice_rows - 1);
-  // numpy's round(linspace(...)): round half to even under the default rounding mode.
-  for (int i = 0; i < config.lattice_cols; ++i) lattice_x_[i] = int16_t(std::nearbyint(i * step_x));
-  for (int i = 0; i < config.lattice_rows; ++i) lattice_y_[i] = int16_t(std::nearbyint(i * step_y));
+  if (config.lattice_spacing > 0) {
+    for (int i = 0; i < config.lattice_cols; ++i)
+      lattice_x_[i] = int16_t(i * config.lattice_spacing);
+    for (int i = 0; i < config.lattice_rows; ++i)
+      lattice_y_[i] = int16_t(i * config.lattice_spacing);
+  } else {
+    const double step_x = double(config.map_width - 1) / (config.lattice_cols - 1);
+    const double step_y = double(config.map_height - 1) / (config.lattice_rows - 1);
+    // numpy's round(linspace(...)): round half to even under the default rounding mode.
+    for (int i = 0; i < config.lattice_cols; ++i) {
+      lattice_x_[i] = int16_t(std::nearbyint(i * step_x));
+    }
+    for (int i = 0; i < config.lattice_rows; ++i) {
+      lattice_y_[i] = int16_t(std::nearbyint(i * step_y));
+    }
+  }
   initialized_ = true;
   return Status::Ok();
 }

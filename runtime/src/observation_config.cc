@@ -1,5 +1,8 @@
 #include "ariadne/observation_config.h"
 
+#include <algorithm>
+#include <cstdint>
+
 namespace ariadne {
 
 Status ObservationConfig::Validate() const {
@@ -17,6 +20,14 @@ Status ObservationConfig::Validate() const {
                  "lattice_cols must be in [2, map_width]");
   ARIADNE_ENSURE(lattice_rows >= 2 && lattice_rows <= map_height, kInvalidArgument,
                  "lattice_rows must be in [2, map_height]");
+  ARIADNE_ENSURE(lattice_spacing >= 0 && lattice_spacing <= 32767, kInvalidArgument,
+                 "lattice_spacing must be in [0, 32767]");
+  ARIADNE_ENSURE(
+      lattice_spacing == 0 || (lattice_cols == SpacedLatticePoints(map_width, lattice_spacing) &&
+                               lattice_rows == SpacedLatticePoints(map_height, lattice_spacing)),
+      kInvalidArgument,
+      "lattice_cols and lattice_rows must be (map side - 1) / lattice_spacing + 1 "
+      "with lattice_spacing > 0");
   ARIADNE_ENSURE(k >= 1 && k <= 255, kInvalidArgument, "k must be in [1, 255]");
   ARIADNE_ENSURE(max_nodes >= 1 && max_nodes <= 1 << 20, kInvalidArgument,
                  "max_nodes must be in [1, 2^20]");
@@ -42,6 +53,19 @@ Status ObservationConfig::Validate() const {
   ARIADNE_ENSURE(utility_scale > 0.0f && utility_scale <= 1e9f, kInvalidArgument,
                  "utility_scale must be in (0, 1e9]");
   return Status::Ok();
+}
+
+ObservationConfig ObservationConfig::WithSpacedLattice(int width, int height, int spacing) const {
+  ObservationConfig c = *this;
+  c.map_width = width;
+  c.map_height = height;
+  c.lattice_spacing = spacing;
+  if (width >= 1 && height >= 1 && spacing >= 1) {
+    c.lattice_cols = SpacedLatticePoints(width, spacing);
+    c.lattice_rows = SpacedLatticePoints(height, spacing);
+    c.max_nodes = int(std::min<int64_t>(int64_t{c.lattice_cols} * c.lattice_rows + 1, 1 << 20));
+  }
+  return c;
 }
 
 }  // namespace ariadne

@@ -8,6 +8,20 @@
 #include "ariadne/line_of_sight.h"
 
 namespace ariadne::sim {
+
+int StepLimitForMap(const GroundTruth& truth) {
+  if (truth.width == kPublishedMapWidth && truth.height == kPublishedMapHeight) return 128;
+  return std::max(128, (truth.free_cells + 499) / 500);
+}
+
+EpisodeConfig EpisodeConfigForMap(const GroundTruth& truth, const EpisodeConfig& base) {
+  if (truth.width == kPublishedMapWidth && truth.height == kPublishedMapHeight) return base;
+  EpisodeConfig config = base;
+  config.observation =
+      base.observation.WithSpacedLattice(truth.width, truth.height, kLargeMapLatticeSpacing);
+  config.max_steps = StepLimitForMap(truth);
+  return config;
+}
 namespace {
 
 double MillisecondsSince(std::chrono::steady_clock::time_point start) {

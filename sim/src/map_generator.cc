@@ -321,7 +321,15 @@ GroundTruth GenerateDungeonMap(const MapGeneratorConfig& config) {
   const int rows = config.height / kBlock;
   const int margin = std::min(kMaxMargin, (std::min(cols, rows) - kCorridor) / 2);
   BlockMap map(cols, rows, margin);
-  const LevelSpec& spec = SpecOf(config.level);
+  // A larger floor holds proportionally more rooms, loops and spurs: the
+  // level's counts once per 640 x 480 of area (1 at the published size).
+  const int published_blocks = (640 / kBlock) * (480 / kBlock);
+  const int per_area = std::max(1, cols * rows / published_blocks);
+  LevelSpec spec = SpecOf(config.level);
+  spec.min_rooms *= per_area;
+  spec.max_rooms *= per_area;
+  spec.max_loops *= per_area;
+  spec.max_spurs *= per_area;
   std::mt19937_64 rng(config.seed);
 
   const std::vector<Rect> rooms = PlaceRooms(rng, spec, map.interior());

@@ -109,7 +109,8 @@ TEST(ModelTest, LoadsThePublishedSizesAndReadsWeightsInPlace) {
   EXPECT_EQ(model.sensor_range(), 80);
   EXPECT_TRUE(model.has_critic());
   const schema::Model* fb = schema::GetModel(bytes.data());  // Verified by Load().
-  EXPECT_EQ(fb->schema_version(), kModelSchemaVersion);
+  // The published setting needs nothing of version 2: the file says 1.
+  EXPECT_EQ(fb->schema_version(), 1u);
   EXPECT_EQ(fb->observation()->sensor_range(), 80);
   EXPECT_EQ(fb->provenance()->source()->str(), "init seed 7");
 
@@ -423,6 +424,11 @@ TEST(ModelTest, RejectsEveryOutOfRangeSettingByName) {
        "frontier unknown-neighbour bounds must satisfy 0 <= min <= max <= 8"},
       {[](schema::ModelT* m) { m->observation->lattice_rows = 481; },
        "lattice_rows must be in [2, map_height]"},
+      {[](schema::ModelT* m) { m->observation->lattice_spacing = -1; },
+       "lattice_spacing must be in [0, 32767]"},
+      {[](schema::ModelT* m) { m->observation->lattice_spacing = 22; },
+       "lattice_cols and lattice_rows must be (map side - 1) / lattice_spacing + 1 with "
+       "lattice_spacing > 0"},
       {[](schema::ModelT* m) { m->observation->k = 0; }, "k must be in [1, 255]"},
       {[](schema::ModelT* m) { m->observation->max_nodes = 0; }, "max_nodes must be in [1, 2^20]"},
       // A capacity past the lattice would make Init() take memory no graph uses.
@@ -464,6 +470,26 @@ TEST(ModelTest, RejectsEveryOutOfRangeSettingByName) {
     SCOPED_TRACE(message);
     ExpectRejected(Edit(good, change), message);
   }
+}
+
+// A spaced lattice needs schema_version 2 to be read as written, and says so.
+TEST(ModelTest, ASpacedLatticeRoundTripsAsVersionTwo) {
+  const NetworkConfig network = SmallConfig();
+  const ObservationConfig spaced = ObservationConfig{}.WithSpacedLattice(1280, 960, 22);
+  ASSERT_TRUE(spaced.Validate().ok()) << spaced.Validate().message();
+  EXPECT_EQ(spaced.lattice_cols, 59);  // 0, 22, ..., 1276.
+  EXPECT_EQ(spaced.lattice_rows, 44);  // 0, 22, ..., 946.
+  EXPECT_EQ(spaced.max_nodes, 59 * 44 + 1);
+  std::vector<uint8_t> bytes;
+  std::string error;
+  ASSERT_TRUE(model_io::BuildModelFile(network, spaced, 80,
+                                       model_io::InitTensors(network, NetworkRole::kPolicy, 7), {},
+                                       model_io::Provenance{}, &bytes, &error))
+      << error;
+  EXPECT_EQ(schema::GetModel(bytes.data())->schema_version(), kSpacedLatticeSchemaVersion);
+  Model model;
+  ASSERT_TRUE(model.Load(bytes).ok());
+  EXPECT_EQ(model.observation_config(), spaced);
 }
 
 TEST(ModelTest, AFailedLoadUnloadsThePreviousModel) {

@@ -335,5 +335,45 @@ TEST(ObservationBuilderTest, CopyNeedsTwoBuildersOfOneConfig) {
   EXPECT_EQ(source.CopyFrom(uninitialised).code(), StatusCode::kInvalidArgument);
 }
 
+// The nodes of a free `width` x `height` map with a viewpoint every 20 cells,
+// the start at (1, 1).
+std::vector<Point> SpacedNodes(int width, int height) {
+  const ObservationConfig config = SmallConfig().WithSpacedLattice(width, height, 20);
+  EXPECT_TRUE(config.Validate().ok()) << config.Validate().message();
+  ObservationBuilder builder;
+  EXPECT_TRUE(builder.Init(config).ok());
+  const std::vector<uint8_t> cells(size_t(width) * height, kCellFree);
+  EXPECT_TRUE(builder.Reset({cells.data(), width, height, width}, {1, 1}).ok());
+  return {builder.node_coords().begin(), builder.node_coords().end()};
+}
+
+// A viewpoint at every multiple of the spacing, and a larger map keeps every
+// point of a smaller one, unlike the published lattice, which spreads a fixed
+// count over the map.
+TEST(ObservationBuilderTest, ASpacedLatticeKeepsItsPointsOnALargerMap) {
+  const std::vector<Point> small = SpacedNodes(100, 60);
+  ASSERT_EQ(small.size(), size_t(5 * 3 + 1));  // x in {0, ..., 80}, y in {0, 20, 40}, the start.
+  for (size_t i = 1; i < small.size(); ++i) {
+    EXPECT_EQ(small[i].x % 20, 0);
+    EXPECT_EQ(small[i].y % 20, 0);
+  }
+  const std::vector<Point> large = SpacedNodes(141, 60);
+  EXPECT_EQ(large.size(), size_t(8 * 3 + 1));  // x up to 140.
+  for (const Point p : small) {
+    EXPECT_NE(std::find(large.begin(), large.end(), p), large.end()) << p.x << ", " << p.y;
+  }
+}
+
+TEST(ObservationBuilderTest, ASpacedLatticeMustMatchItsCounts) {
+  ObservationConfig config = SmallConfig().WithSpacedLattice(100, 60, 20);
+  config.lattice_cols = 4;
+  const Status s = config.Validate();
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_STREQ(s.message(),
+               "lattice_cols and lattice_rows must be (map side - 1) / lattice_spacing + 1 with "
+               "lattice_spacing > 0");
+  EXPECT_FALSE(SmallConfig().WithSpacedLattice(100, 60, -3).Validate().ok());
+}
+
 }  // namespace
 }  // namespace ariadne

@@ -199,6 +199,26 @@ int RandomNeighbor(const Episode& e, std::mt19937_64& rng) {
   return ::testing::AssertionSuccess();
 }
 
+// The published window keeps the published setting; another size a spaced
+// lattice and a step limit that grows with the free area.
+TEST(EpisodeTest, AMapOfAnotherSizeGetsASpacedLatticeAndMoreSteps) {
+  const GroundTruth published = GenerateDungeonMap({.level = MapLevel::kComplex, .seed = 3});
+  EXPECT_EQ(StepLimitForMap(published), 128);
+  EXPECT_EQ(EpisodeConfigForMap(published).observation, ObservationConfig{});
+  const GroundTruth large = GenerateDungeonMap({1280, 960, MapLevel::kComplex, 3});
+  const EpisodeConfig config = EpisodeConfigForMap(large);
+  EXPECT_EQ(config.observation.lattice_spacing, kLargeMapLatticeSpacing);
+  EXPECT_EQ(config.observation.map_width, 1280);
+  EXPECT_EQ(config.observation.lattice_cols, 64);  // 0, 20, ..., 1260.
+  EXPECT_EQ(config.observation.lattice_rows, 48);
+  EXPECT_TRUE(config.observation.Validate().ok());
+  EXPECT_EQ(config.max_steps, (large.free_cells + 499) / 500);
+  EXPECT_GT(config.max_steps, 4 * 128);
+  Episode episode;
+  ASSERT_TRUE(episode.Reset(large, config).ok());
+  EXPECT_GT(episode.observation().node_count(), 1);
+}
+
 TEST(EpisodeTest, ACloneStepsLikeTheOriginalAndIndependently) {
   const GroundTruth truth = GenerateDungeonMap({.level = MapLevel::kComplex, .seed = 7});
   EpisodeConfig other_config;

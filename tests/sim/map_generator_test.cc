@@ -219,6 +219,20 @@ TEST(MapGeneratorTest, OtherSizesAreWellFormed) {
   }
 }
 
+// A floor of four times the area holds four times the level's rooms, and
+// the published size is the published generator's.
+TEST(MapGeneratorTest, ALargerFloorHoldsMoreRooms) {
+  double published = 0.0, large = 0.0;
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    published += CountRooms(GenerateDungeonMap({640, 480, MapLevel::kMedium, seed})) / 10.0;
+    const GroundTruth t = GenerateDungeonMap({1280, 960, MapLevel::kMedium, seed});
+    SCOPED_TRACE(t.name);
+    ExpectWellFormed(t, 1280, 960);
+    large += CountRooms(t) / 10.0;
+  }
+  EXPECT_GE(large, 2.5 * published);
+}
+
 TEST(MapGeneratorTest, TooSmallGivesEmptyMap) {
   const GroundTruth t = GenerateDungeonMap({63, 480, MapLevel::kEasy, 1});
   EXPECT_EQ(t.width, 0);

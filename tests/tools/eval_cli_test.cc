@@ -208,6 +208,35 @@ TEST_F(EvalCliTest, RunsEveryPlanner) {
   for (size_t i = 1; i < lines.size(); ++i) EXPECT_NE(Fields(lines[i])[8], "error") << lines[i];
 }
 
+// A floor of four times the paper's area: the classical planners explore it
+// with the spaced lattice and finish; a model of the published window says
+// that it sees maps of another size.
+TEST_F(EvalCliTest, AFloorOfAnotherSizeRunsTheClassicalPlannersAndRefusesTheWindowsModel) {
+  fs::create_directories(dir_ / "floors");
+  const sim::GroundTruth floor = sim::GenerateDungeonMap({1280, 960, sim::MapLevel::kMedium, 5});
+  std::string error;
+  ASSERT_TRUE(sim::SaveDungeonMap(floor, (dir_ / "floors" / "floor.png").string(), &error))
+      << error;
+  const std::string model_tool = (testing::BinDir() / "ariadne-model").string();
+  ASSERT_EQ(std::system(
+                ("'" + model_tool + "' init --seed 1 --out '" + Path("m.ariadne") + "' >/dev/null")
+                    .c_str()),
+            0);
+  const CliResult r =
+      Run("--maps floors --model m.ariadne --csv floor.csv --planner utility10,ariadne");
+  EXPECT_EQ(r.exit_code, 1) << "a failed episode fails the run: " << r.err;
+  const std::vector<std::string> lines = Lines(ReadText(Path("floor.csv")));
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(Fields(lines[1])[1], "utility10");
+  EXPECT_EQ(Fields(lines[1])[5], "1") << lines[1];  // Done.
+  EXPECT_GT(std::stoi(Fields(lines[1])[3]), 128) << "the step limit grows with the floor";
+  EXPECT_EQ(Fields(lines[2])[8], "error") << lines[2];
+  EXPECT_TRUE(Contains(r.err + r.out,
+                       "the model sees maps of 640 x 480 cells, the map has "
+                       "1280 x 960"))
+      << r.err << r.out;
+}
+
 TEST_F(EvalCliTest, SeedChangesOnlyTheRandomisedPlanners) {
   const std::string common = "--maps maps --planner nearest,nbvp --max-steps 8 --threads 2";
   ASSERT_EQ(Run(common + " --seed 1 --csv s1.csv").exit_code, 0);

@@ -95,14 +95,18 @@ TEST_F(ExploreCliTest, MissingMapFileIsARuntimeError) {
   EXPECT_FALSE(fs::exists(Path("run.png")));
 }
 
-TEST_F(ExploreCliTest, WrongSizeMapIsARuntimeError) {
+// A classical planner explores a map of any size; the learned policy only
+// maps of its model's window, and says so.
+TEST_F(ExploreCliTest, AMapOfAnotherSizeIsForTheClassicalPlannersOnly) {
   cv::Mat image(100, 100, CV_8UC3, kFreeBgr);
   cv::rectangle(image, cv::Rect(40, 40, 16, 16), kStartBgr, cv::FILLED);
   ASSERT_TRUE(cv::imwrite(Path("small.png"), image));
-  const CliResult r = Run("--map '" + Path("small.png") + "'");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_TRUE(Contains(r.err, "ariadne-explore: error: "));
-  EXPECT_TRUE(Contains(r.err, "100"));
+  const CliResult classical = Run("--map '" + Path("small.png") + "' --quiet");
+  EXPECT_EQ(classical.exit_code, 0) << classical.err;
+  const CliResult learned = Run("--map '" + Path("small.png") + "' --planner ariadne --quiet");
+  EXPECT_EQ(learned.exit_code, 1);
+  EXPECT_TRUE(Contains(learned.err, "ariadne-explore: error: "));
+  EXPECT_TRUE(Contains(learned.err, "expected 640x480")) << learned.err;
 }
 
 TEST_F(ExploreCliTest, MapWithoutStartSquareIsARuntimeError) {

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "ariadne/sim/map_generator.h"
 #include "ariadne/sim/map_png.h"
 #include "tests/cli_test_support.h"
 
@@ -85,6 +86,21 @@ TEST_F(MapgenCliTest, WritesOneFileOrAFolderOfMaps) {
   EXPECT_TRUE(fs::exists(Path("maps/medium_8.png")));
   EXPECT_FALSE(fs::exists(Path("maps/medium_9.png")));
   EXPECT_TRUE(Contains(r.out, "medium_8.png: "));
+}
+
+TEST_F(MapgenCliTest, WritesFloorsOfAnySize) {
+  const CliResult r = Run("--level complex --seed 3 --width 1280 --height 960 --out floors");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  sim::GroundTruth truth;
+  std::string error;
+  ASSERT_TRUE(sim::LoadDungeonMap(Path("floors/complex_1280x960_3.png"), &truth, &error, 0, 0))
+      << error;
+  EXPECT_EQ(truth.width, 1280);
+  EXPECT_EQ(truth.height, 960);
+  const sim::GroundTruth same = sim::GenerateDungeonMap({1280, 960, sim::MapLevel::kComplex, 3});
+  EXPECT_EQ(truth.cells, same.cells);
+  EXPECT_EQ(Run("--level easy --seed 1 --width 32767 --height 32767 --out x.png").exit_code, 2);
+  EXPECT_EQ(Run("--level easy --seed 1 --width 63 --out x.png").exit_code, 2);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // ariadne-eval: runs exploration planners on every DungeonMaps PNG of a folder
 // in the published test setting (../shared/docs/reference-setting.md, "Episode, reward,
-// done": the test-time done rule, at most 128 decisions) and reports the
+// done": the test-time done rule, at most 128 decisions; a map of another size
+// than 640 x 480 gets sim::EpisodeConfigForMap()'s lattice and step limit) and reports the
 // comparison of the ARiADNE paper's Table 1 (Cao et al., ICRA 2023): the
 // trajectory length per planner, the success rate and the planning time per
 // decision.
@@ -60,7 +61,9 @@ constexpr char kUsage[] =
     "                    [--threads N] [--seed S] [--csv FILE] [--plot FILE.png]\n"
     "                    [--max-maps N] [--max-steps N]\n"
     "\n"
-    "  --maps DIR         every *.png of DIR (640 x 480 DungeonMaps), in name order\n"
+    "  --maps DIR         every *.png of DIR (DungeonMaps, 640 x 480 or any size), in name\n"
+    "                     order; another size than 640 x 480 has a viewpoint every 20 cells\n"
+    "                     and a step per 500 free cells (at least 128)\n"
     "  --planner LIST     comma-separated, from: nearest, utility1, utility10, utility25,\n"
     "                     nbvp, tare_local, ariadne\n"
     "  --model FILE       the model file of planner ariadne (run greedily)\n"
@@ -70,7 +73,7 @@ constexpr char kUsage[] =
     "                     plan_ms_p50,plan_ms_p99,stop\n"
     "  --plot FILE.png    box plot of the trajectory length per planner\n"
     "  --max-maps N       only the first N maps\n"
-    "  --max-steps N      decision steps per episode at most (default 128)\n"
+    "  --max-steps N      decision steps per episode at most (default 128 on 640 x 480)\n"
     "\n"
     "Prints a markdown table: per planner the mean (std) trajectory length over all\n"
     "episodes, how many were done (test-time rule), and the planning time per decision.\n";
@@ -193,8 +196,18 @@ class PlanTimeRecorder : public sim::EpisodeObserver {
 EpisodeRecord EvaluateEpisode(const sim::GroundTruth& truth, const std::string& planner_name,
                               const Model* model, const Options& options, uint64_t seed) {
   EpisodeRecord record;
-  sim::EpisodeConfig config;
-  if (planner_name == "ariadne") config.observation = model->observation_config();
+  sim::EpisodeConfig config = sim::EpisodeConfigForMap(truth);
+  if (planner_name == "ariadne") {
+    const ObservationConfig& window = model->observation_config();
+    if (window.map_width != truth.width || window.map_height != truth.height) {
+      record.stop = "error";
+      record.error = "the model sees maps of " + std::to_string(window.map_width) + " x " +
+                     std::to_string(window.map_height) + " cells, the map has " +
+                     std::to_string(truth.width) + " x " + std::to_string(truth.height);
+      return record;
+    }
+    config.observation = window;
+  }
   if (options.episode.max_steps) config.max_steps = *options.episode.max_steps;
   std::unique_ptr<GraphPlanner> planner = baselines::MakePlanner(
       planner_name, model, config.observation.max_nodes, config.observation.k, seed, &record.error);
@@ -258,14 +271,11 @@ bool LoadMaps(const Options& options, std::vector<MapEntry>* maps, std::string* 
     *error = "no .png maps in '" + options.maps_dir + "'";
     return false;
   }
-  const sim::EpisodeConfig config;
   maps->resize(paths.size());
   for (size_t i = 0; i < paths.size(); ++i) {
     (*maps)[i].name = paths[i].filename().string();
-    if (!sim::LoadDungeonMap(paths[i].string(), &(*maps)[i].truth, error,
-                             config.observation.map_width, config.observation.map_height)) {
-      return false;
-    }
+    // Any size: EpisodeConfigForMap() sets each map's observation and step limit.
+    if (!sim::LoadDungeonMap(paths[i].string(), &(*maps)[i].truth, error, 0, 0)) return false;
   }
   return true;
 }
@@ -382,10 +392,12 @@ std::vector<PlannerSummary> Summarise(const Options& options,
 
 void PrintTable(const Options& options, size_t map_count,
                 const std::vector<PlannerSummary>& summaries) {
-  const sim::EpisodeConfig defaults;
-  std::printf("%zu maps of %s, seed %llu, test-time done rule, at most %d steps\n\n", map_count,
+  const std::string limit = options.episode.max_steps
+                                ? std::to_string(*options.episode.max_steps) + " steps"
+                                : "128 steps (a step per 500 free cells on other sizes)";
+  std::printf("%zu maps of %s, seed %llu, test-time done rule, at most %s\n\n", map_count,
               options.maps_dir.c_str(), static_cast<unsigned long long>(options.seed),
-              options.episode.max_steps.value_or(defaults.max_steps));
+              limit.c_str());
   std::printf("| planner | length mean (std) | done | success | plan ms p50 / p99 |\n");
   std::printf("|---|---|---|---|---|\n");
   for (size_t p = 0; p < summaries.size(); ++p) {

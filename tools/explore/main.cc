@@ -37,15 +37,19 @@ using namespace model_io;  // The model file reader, writer and initialisation.
 namespace {
 
 constexpr char kUsage[] =
-    "usage: ariadne-explore (--map FILE.png | --generate easy|medium|complex [--seed S])\n"
+    "usage: ariadne-explore (--map FILE.png | --generate easy|medium|complex [--seed S]\n"
+    "                        [--width W --height H])\n"
     "                       [--planner NAME [--planner-seed S]\n"
     "                        | --planner ariadne --model M.ariadne [--sample]]\n"
     "                       [--actions 12,40,7] [--dump FILE.json]\n"
     "                       [--out RUN.png] [--frames DIR | --video FILE.mp4]\n"
     "                       [--max-steps N] [--done-rule test|train] [--full-rebuild] [--quiet]\n"
     "\n"
-    "  --map FILE.png     a 640 x 480 DungeonMaps PNG with a yellow start square\n"
-    "  --generate LEVEL   a generated dungeon map; --seed S picks it (default 1)\n"
+    "  --map FILE.png     a DungeonMaps PNG with a yellow start square: 640 x 480 (the\n"
+    "                     model's window for ariadne), or any size for the classical planners,\n"
+    "                     which then have a viewpoint every 20 cells\n"
+    "  --generate LEVEL   a generated dungeon map; --seed S picks it (default 1), --width and\n"
+    "                     --height its size (default the model's window or 640 x 480)\n"
     "  --planner NAME     nearest (the default), utility1, utility10, utility25, nbvp,\n"
     "                     tare_local, or ariadne: the learned policy of --model,\n"
     "                     greedy unless --sample\n"
@@ -58,7 +62,8 @@ constexpr char kUsage[] =
     "  --out RUN.png      picture of the final state (default run.png)\n"
     "  --frames DIR       a picture of every state as DIR/frame_NNNNN.png\n"
     "  --video FILE       a video of every state (.mp4 or .avi)\n"
-    "  --max-steps N      decision steps at most (default 128)\n"
+    "  --max-steps N      decision steps at most (default 128 on 640 x 480, a step per 500\n"
+    "                     free cells on other sizes)\n"
     "  --done-rule RULE   test: ~99 % explored or no utility left (default);\n"
     "                     train: no utility left\n"
     "  --full-rebuild     recompute the whole observation each step (reference path)\n"
@@ -69,6 +74,7 @@ struct Options {
   std::optional<sim::MapLevel> level;
   uint64_t seed = 1;
   bool seed_given = false;
+  std::optional<int> width, height;  // --generate's size.
   std::optional<std::vector<int>> actions;
   std::string planner = "nearest";
   EpisodeOptions episode;  // --model, --max-steps.
@@ -92,6 +98,8 @@ Options ParseArgs(int argc, char** argv) {
   std::string level;
   app.add_option("--generate", level)->check(cli::MapLevelName());
   cli::AddSeedOption(app, "--seed", &options.seed);
+  cli::AddIntOption(app, "--width", &options.width, 64, 32767);
+  cli::AddIntOption(app, "--height", &options.height, 64, 32767);
   app.add_option("--planner", options.planner)->check(cli::PlannerName());
   AddEpisodeOptions(app, &options.episode);
   app.add_flag("--sample", options.sample)->disable_flag_override();
@@ -134,6 +142,12 @@ Options ParseArgs(int argc, char** argv) {
     throw cli::UsageError("give exactly one of --map FILE.png and --generate LEVEL");
   }
   if (options.seed_given && !options.level) throw cli::UsageError("--seed needs --generate");
+  if ((options.width || options.height) && !options.level) {
+    throw cli::UsageError("--width and --height need --generate");
+  }
+  if (options.width && options.height && int64_t{*options.width} * *options.height > 1 << 26) {
+    throw cli::UsageError("--width x --height exceeds 2^26 cells");
+  }
   if (app.count("--planner") > 0 && options.actions) {
     throw cli::UsageError("--planner and --actions exclude each other");
   }
@@ -269,36 +283,44 @@ class StepLog : public sim::EpisodeObserver {
 };
 
 int Run(const Options& options) {
-  sim::EpisodeConfig config;
   // The learned policy sees the observation it was trained with.
   std::vector<uint8_t> model_bytes;
   Model model;
-  if (!options.episode.model_path.empty()) {
+  const bool learned = !options.episode.model_path.empty();
+  if (learned) {
     std::string error;
     if (!LoadModelFile(options.episode.model_path, &model_bytes, &model, &error)) {
       return Fail(error);
     }
-    config.observation = model.observation_config();
   }
-  config.done_rule = options.done_rule;
-  if (options.episode.max_steps) config.max_steps = *options.episode.max_steps;
-  if (options.full_rebuild) config.update_mode = UpdateMode::kFullRebuild;
+  const ObservationConfig window = learned ? model.observation_config() : ObservationConfig{};
 
   sim::GroundTruth truth;
   if (options.level) {
     sim::MapGeneratorConfig generator;
-    generator.width = config.observation.map_width;
-    generator.height = config.observation.map_height;
+    generator.width = options.width.value_or(window.map_width);
+    generator.height = options.height.value_or(window.map_height);
     generator.level = *options.level;
     generator.seed = options.seed;
     truth = sim::GenerateDungeonMap(generator);
   } else {
     std::string error;
-    if (!sim::LoadDungeonMap(options.map_path, &truth, &error, config.observation.map_width,
-                             config.observation.map_height)) {
+    // Any size for the classical planners; the model's window for the policy.
+    if (!sim::LoadDungeonMap(options.map_path, &truth, &error, learned ? window.map_width : 0,
+                             learned ? window.map_height : 0)) {
       return Fail(error);
     }
   }
+  if (learned && (truth.width != window.map_width || truth.height != window.map_height)) {
+    return Fail("the model sees maps of " + std::to_string(window.map_width) + " x " +
+                std::to_string(window.map_height) + " cells, the map has " +
+                std::to_string(truth.width) + " x " + std::to_string(truth.height));
+  }
+  sim::EpisodeConfig config = sim::EpisodeConfigForMap(truth);
+  if (learned) config.observation = window;
+  config.done_rule = options.done_rule;
+  if (options.episode.max_steps) config.max_steps = *options.episode.max_steps;
+  if (options.full_rebuild) config.update_mode = UpdateMode::kFullRebuild;
 
   sim::Episode episode;
   if (const Status s = episode.Reset(truth, config); !s.ok()) {

@@ -26,20 +26,26 @@ constexpr int kExitWriteFailed = 1;
 constexpr int kMaxCount = 100000;
 
 constexpr char kUsage[] =
-    "usage: ariadne-mapgen --level easy|medium|complex --seed S [--count N] --out PATH\n"
+    "usage: ariadne-mapgen --level easy|medium|complex --seed S [--count N]\n"
+    "                      [--width W --height H] --out PATH\n"
     "\n"
-    "Writes N maps (default 1) of 640 x 480 cells for seeds S .. S+N-1 as DungeonMaps PNGs.\n"
-    "  --level  easy: one room; medium: 2-4 rooms, straight or L corridors;\n"
-    "           complex: 5-8 rooms, loops, winding and dead-end corridors\n"
+    "Writes N maps (default 1) of W x H cells (default 640 x 480) for seeds S .. S+N-1 as\n"
+    "DungeonMaps PNGs.\n"
+    "  --level  per 640 x 480 of area: easy: one room; medium: 2-4 rooms, straight or L\n"
+    "           corridors; complex: 5-8 rooms, loops, winding and dead-end corridors\n"
     "  --seed   an unsigned 64-bit integer\n"
     "  --count  1 .. 100000\n"
+    "  --width, --height  64 .. 32767 cells, at most 2^26 cells in all\n"
     "  --out    a file ending in .png (N = 1 only), or a directory (created if needed)\n"
-    "           that receives <level>_<seed>.png\n";
+    "           that receives <level>_<seed>.png (<level>_<W>x<H>_<seed>.png at another\n"
+    "           size than 640 x 480)\n";
 
 struct Options {
   sim::MapLevel level = sim::MapLevel::kMedium;
   uint64_t seed = 0;
   int count = 1;
+  int width = 640;
+  int height = 480;
   std::string out;
   bool help = false;
 };
@@ -57,12 +63,18 @@ Options ParseArgs(int argc, char** argv) {
   app.add_option("--level", level)->required()->check(cli::MapLevelName());
   cli::AddSeedOption(app, "--seed", &options.seed)->required();
   cli::AddIntOption(app, "--count", &options.count, 1, kMaxCount);
+  cli::AddIntOption(app, "--width", &options.width, 64, 32767);
+  cli::AddIntOption(app, "--height", &options.height, 64, 32767);
   app.add_option("--out", options.out)->required()->check(cli::NonEmpty());
   if (!cli::ParseCommandLine(app, argc, argv)) {
     options.help = true;
     return options;
   }
   sim::ParseMapLevel(level, &options.level);  // Checked by cli::MapLevelName().
+  // The PNG loader's limit (sim/map_png.h), so that every map written reads back.
+  if (int64_t{options.width} * options.height > int64_t{1} << 26) {
+    throw cli::UsageError("--width x --height exceeds 2^26 cells");
+  }
   if (uint64_t(options.count - 1) > std::numeric_limits<uint64_t>::max() - options.seed) {
     throw cli::UsageError("--seed + --count - 1 exceeds the largest 64-bit seed");
   }
@@ -91,8 +103,13 @@ int Run(const Options& options) {
   std::string error;
   for (int i = 0; i < options.count; ++i) {
     const uint64_t seed = options.seed + uint64_t(i);
-    const sim::GroundTruth truth = sim::GenerateDungeonMap({640, 480, options.level, seed});
-    const std::string file_name = std::string(level_name) + "_" + std::to_string(seed) + ".png";
+    const sim::GroundTruth truth =
+        sim::GenerateDungeonMap({options.width, options.height, options.level, seed});
+    const bool published = options.width == 640 && options.height == 480;
+    const std::string size =
+        published ? "" : std::to_string(options.width) + "x" + std::to_string(options.height) + "_";
+    const std::string file_name =
+        std::string(level_name) + "_" + size + std::to_string(seed) + ".png";
     const std::string path =
         to_directory ? (std::filesystem::path(options.out) / file_name).string() : options.out;
     if (!sim::SaveDungeonMap(truth, path, &error)) {

@@ -24,7 +24,10 @@ struct Model;
 }  // namespace schema
 
 // Files with a schema_version above this are rejected; older or equal are read.
-inline constexpr uint32_t kModelSchemaVersion = 1;
+inline constexpr uint32_t kModelSchemaVersion = 2;
+// The version that added Observation.lattice_spacing. A file written with a
+// spacing of 0 says version 1, which runtimes before it read alike.
+inline constexpr uint32_t kSpacedLatticeSchemaVersion = 2;
 
 // Sizes of the published network (../shared/docs/reference-setting.md, "Network").
 struct NetworkConfig {

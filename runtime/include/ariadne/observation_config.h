@@ -34,7 +34,8 @@ struct ObservationConfig {
   int frontier_min_unknown = 2;
   int frontier_max_unknown = 7;
 
-  // Candidate viewpoints: a lattice of round(linspace(0, size - 1, n)) points.
+  // Candidate viewpoints: a lattice of round(linspace(0, size - 1, n)) points,
+  // or one every lattice_spacing cells (below).
   int lattice_cols = 30;
   int lattice_rows = 30;
   // Edges: each node links to those of its `k` nearest nodes (itself first)
@@ -54,6 +55,20 @@ struct ObservationConfig {
   // Node features: (x / coord_scale, y / coord_scale, utility / utility_scale, guidepost).
   float coord_scale = 640.0f;
   float utility_scale = 50.0f;
+
+  // 0: the published lattice above. > 0: a viewpoint at every x and y that is
+  // a multiple of lattice_spacing (from cell 0), so that a larger map keeps
+  // every point a smaller one had, at the same distance apart; lattice_cols
+  // and lattice_rows must then be SpacedLatticePoints() of the map's sides
+  // (WithSpacedLattice() sets them).
+  int lattice_spacing = 0;
+
+  // The points of a spaced lattice along a side of `side` cells: 0, spacing,
+  // 2 spacing, ... up to side - 1.
+  static int SpacedLatticePoints(int side, int spacing) { return (side - 1) / spacing + 1; }
+  // This setting for a map of width x height cells with a viewpoint every
+  // `spacing` cells, and room for every one of them and the start.
+  ObservationConfig WithSpacedLattice(int width, int height, int spacing) const;
 
   // Checks ranges and consistency; the message names the offending field.
   Status Validate() const;

@@ -37,6 +37,26 @@ struct EpisodeConfig {
   UpdateMode update_mode = UpdateMode::kIncremental;
 };
 
+// The published window (../shared/docs/reference-setting.md, "Maps").
+inline constexpr int kPublishedMapWidth = 640;
+inline constexpr int kPublishedMapHeight = 480;
+// The viewpoint spacing of maps of another size: the published lattice is
+// 639 / 29 = 22.0 cells apart along x and 479 / 29 = 16.5 along y, one point
+// per 363 cells; a square one every 20 cells has one per 400.
+inline constexpr int kLargeMapLatticeSpacing = 20;
+
+// The step limit of an episode on `truth`: the published 128 decisions on a
+// 640 x 480 map; on another size one decision per 500 free cells, at least
+// 128. A decision moves the robot about one lattice hop, so the decisions an
+// exploration needs grow with the free area; the published maps have 40k to
+// 108k free cells, and nearest-frontier takes up to 92 decisions there.
+int StepLimitForMap(const GroundTruth& truth);
+
+// `base` for `truth`'s map: unchanged for the published size; otherwise the
+// observation with a viewpoint every kLargeMapLatticeSpacing cells
+// (ObservationConfig::WithSpacedLattice) and StepLimitForMap()'s limit.
+EpisodeConfig EpisodeConfigForMap(const GroundTruth& truth, const EpisodeConfig& base = {});
+
 enum class MoveRule : uint8_t {
   kAlongEdge = 0,       // The target must be in the current node's neighbour list (not itself).
   kAlongClearLine = 1,  // Also accept a node seen along a clear line (replaying foreign traces).

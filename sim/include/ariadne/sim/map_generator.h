@@ -1,6 +1,7 @@
 // A seeded generator of dungeon maps in the DungeonMaps style: rooms joined by
-// corridors on a 640 x 480 grid, so the project has unlimited maps of its own.
-// The same seed and level always give the same map.
+// corridors on a 640 x 480 grid, or on a floor of any size with the level's
+// rooms once per 640 x 480 of area, so the project has unlimited maps of its
+// own. The same seed, level and size always give the same map.
 #ifndef ARIADNE_SIM_MAP_GENERATOR_H_
 #define ARIADNE_SIM_MAP_GENERATOR_H_
 

@@ -42,6 +42,7 @@ set(ARIADNE_RUNTIME_TEST_SOURCES
 # The tools, the trainer, the .pth importer and the PNG maps.
 set(ARIADNE_TOOL_TEST_SOURCES
   sim/map_png_test.cc
+  sim/map_server_test.cc
   cli/cli_test.cc
   tools/eval_cli_test.cc
   tools/explore_cli_test.cc

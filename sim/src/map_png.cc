@@ -25,9 +25,13 @@
 #include "ariadne/checked_size.h"
 #include "ariadne/geometry.h"
 #include "ariadne/sim/ground_truth.h"
+#include "map_file.h"
 
 namespace ariadne::sim {
 namespace {
+
+using internal::CheckPngHeader;
+using internal::ReadMapFile;
 
 constexpr int kFreeLumaAbove = 150;  // Luma > 150 is free, the start square included.
 constexpr int kStartLuma = 208;      // The start square's colour (255, 216, 0).
@@ -37,16 +41,6 @@ constexpr int kStartSquareSide = 16;
 constexpr int kStartPixelIndex = 127;
 constexpr int kStartDx = kStartPixelIndex % kStartSquareSide;
 constexpr int kStartDy = kStartPixelIndex / kStartSquareSide;
-
-// Limits on what is read before decoding: the signature, the IHDR chunk's
-// length and type, its width and height.
-constexpr size_t kPngHeaderBytes = 24;
-// ObservationConfig's largest map side, and at most 2^26 pixels (256 MiB as
-// RGBA) for a map of any size.
-constexpr uint32_t kMaxMapSide = 32767;
-constexpr uint64_t kMaxMapPixels = uint64_t{1} << 26;
-// A PNG of kMaxMapPixels is far smaller, even stored uncompressed.
-constexpr uintmax_t kMaxMapFileBytes = uintmax_t{1} << 30;
 
 // Colours written by SaveDungeonMap, in OpenCV's BGRA order.
 const cv::Vec4b kWallBgra(127, 127, 127, 255);
@@ -73,68 +67,12 @@ int PixelLuma(const uint8_t* p, int channels) {
   return Luma(OverWhite(p[2], alpha), OverWhite(p[1], alpha), OverWhite(p[0], alpha));
 }
 
-bool ReadFile(const std::string& path, std::vector<uint8_t>* bytes, std::string* error) {
-  std::error_code ec;
-  const std::filesystem::file_status status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) return Fail(error, path + ": no such file");
-  if (!std::filesystem::is_regular_file(status)) {
-    return Fail(error, path + ": not a regular file");
-  }
-  const uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec) return Fail(error, path + ": cannot read the file size");
-  if (size > kMaxMapFileBytes) {
-    return Fail(error, path + ": " + std::to_string(size) + " bytes, more than the " +
-                           std::to_string(kMaxMapFileBytes) + " a map file may have");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(error, path + ": cannot open for reading");
-  bytes->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  if (in.bad()) return Fail(error, path + ": read error");
-  return true;
-}
-
-uint32_t Be32(const uint8_t* p) {
-  return uint32_t{p[0]} << 24 | uint32_t{p[1]} << 16 | uint32_t{p[2]} << 8 | uint32_t{p[3]};
-}
-
-// Checks the PNG signature and the IHDR chunk's width and height (bytes 16 to
-// 24 of every PNG) before anything is decoded, so that a crafted header cannot
-// make the decoder allocate an image of its choosing.
-bool CheckPngHeader(const std::string& path, const std::vector<uint8_t>& bytes,
-                    int expected_width, int expected_height, std::string* error) {
-  static constexpr uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (bytes.size() < kPngHeaderBytes ||
-      !std::equal(std::begin(kSignature), std::end(kSignature), bytes.begin()) ||
-      std::memcmp(bytes.data() + 12, "IHDR", 4) != 0) {
-    return Fail(error, path + ": not a readable image (PNG expected)");
-  }
-  const uint32_t width = Be32(bytes.data() + 16);
-  const uint32_t height = Be32(bytes.data() + 20);
-  const std::string size = std::to_string(width) + "x" + std::to_string(height);
-  if (expected_width > 0 && expected_height > 0) {
-    if (width != uint32_t(expected_width) || height != uint32_t(expected_height)) {
-      return Fail(error, path + ": image is " + size + ", expected " +
-                             std::to_string(expected_width) + "x" +
-                             std::to_string(expected_height));
-    }
-    return true;
-  }
-  uint64_t pixels = 0;
-  if (width == 0 || height == 0 || width > kMaxMapSide || height > kMaxMapSide ||
-      !CheckedMul(width, height, &pixels) || pixels > kMaxMapPixels) {
-    return Fail(error, path + ": image is " + size + ", beyond the largest map (sides up to " +
-                           std::to_string(kMaxMapSide) + ", " + std::to_string(kMaxMapPixels) +
-                           " pixels)");
-  }
-  return true;
-}
-
 }  // namespace
 
 bool LoadDungeonMap(const std::string& path, GroundTruth* out, std::string* error,
                     int expected_width, int expected_height) {
   std::vector<uint8_t> bytes;
-  if (!ReadFile(path, &bytes, error)) return false;
+  if (!ReadMapFile(path, &bytes, error)) return false;
   return DecodeDungeonMap(bytes, path, out, error, expected_width, expected_height);
 }
 

@@ -140,7 +140,7 @@ TEST_F(EvalCliTest, MissingOrEmptyFolderIsARuntimeError) {
   fs::create_directories(dir_ / "empty");
   const CliResult empty = Run("--maps empty --planner nearest");
   EXPECT_EQ(empty.exit_code, 1);
-  EXPECT_TRUE(Contains(empty.err, "no .png maps in 'empty'"));
+  EXPECT_TRUE(Contains(empty.err, "no .png or .yaml maps in 'empty'"));
 }
 
 TEST_F(EvalCliTest, WritesCsvTableAndPlotIndependentOfThreads) {
@@ -235,6 +235,32 @@ TEST_F(EvalCliTest, AFloorOfAnotherSizeRunsTheClassicalPlannersAndRefusesTheWind
                        "the model sees maps of 640 x 480 cells, the map has "
                        "1280 x 960"))
       << r.err << r.out;
+}
+
+// A robot's map_server map is a world too, at the cell size given.
+TEST_F(EvalCliTest, AMapServerMapIsAWorldAtTheCellSizeGiven) {
+  fs::create_directories(dir_ / "robot");
+  // 200 x 150 pixels of 0.1 m: a free room (254) in a wall (0), and two
+  // walls across it with doors.
+  std::string pixels(200 * 150, char(254));
+  for (int y = 0; y < 150; ++y) {
+    for (int x = 0; x < 200; ++x) {
+      const bool border = x < 2 || y < 2 || x >= 198 || y >= 148;
+      const bool walls = (x == 70 || x == 140) && (y < 60 || y > 80);
+      if (border || walls) pixels[size_t(y) * 200 + x] = char(0);
+    }
+  }
+  std::ofstream(dir_ / "robot" / "floor.pgm", std::ios::binary) << "P5\n200 150\n255\n" << pixels;
+  std::ofstream(dir_ / "robot" / "floor.yaml")
+      << "image: floor.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+         "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  const CliResult r = Run("--maps robot --cell-size 0.05 --csv robot.csv --planner utility10");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> lines = Lines(ReadText(Path("robot.csv")));
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(Fields(lines[1])[0], "floor.yaml");
+  EXPECT_EQ(Fields(lines[1])[8], "done") << lines[1];
+  EXPECT_EQ(Run("--maps robot --cell-size 0 --planner utility10").exit_code, 2);
 }
 
 TEST_F(EvalCliTest, SeedChangesOnlyTheRandomisedPlanners) {

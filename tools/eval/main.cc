@@ -43,6 +43,7 @@
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_png.h"
+#include "ariadne/sim/map_server.h"
 #include "cli/cli.h"
 #include "cli/output_paths.h"
 #include "cli/tool_main.h"
@@ -59,11 +60,14 @@ namespace fs = std::filesystem;
 constexpr char kUsage[] =
     "usage: ariadne-eval --maps DIR --planner NAME[,NAME...] [--model M.ariadne]\n"
     "                    [--threads N] [--seed S] [--csv FILE] [--plot FILE.png]\n"
-    "                    [--max-maps N] [--max-steps N]\n"
+    "                    [--max-maps N] [--max-steps N] [--cell-size M]\n"
     "\n"
     "  --maps DIR         every *.png of DIR (DungeonMaps, 640 x 480 or any size), in name\n"
     "                     order; another size than 640 x 480 has a viewpoint every 20 cells\n"
-    "                     and a step per 500 free cells (at least 128)\n"
+    "                     and a step per 500 free cells (at least 128); every *.yaml is a\n"
+    "                     map_server map (a robot's floor) at --cell-size metres a cell\n"
+    "  --cell-size M      cells of the map_server maps, in metres (default 0.05: a 4 m\n"
+    "                     lidar spans the model's 80 cells)\n"
     "  --planner LIST     comma-separated, from: nearest, utility1, utility10, utility25,\n"
     "                     nbvp, tare_local, ariadne\n"
     "  --model FILE       the model file of planner ariadne (run greedily)\n"
@@ -87,6 +91,7 @@ struct Options {
   std::string csv_path;
   std::string plot_path;
   std::optional<int> max_maps;
+  double cell_size_m = 0.05;  // Of the map_server maps (.yaml).
   bool help = false;
 };
 
@@ -125,6 +130,7 @@ Options ParseArgs(int argc, char** argv) {
   app.add_option("--csv", options.csv_path);
   app.add_option("--plot", options.plot_path);
   cli::AddIntOption(app, "--max-maps", &options.max_maps, 1, std::numeric_limits<int>::max());
+  cli::AddDoubleOption(app, "--cell-size", &options.cell_size_m, 1e-3, 100.0);
   if (!cli::ParseCommandLine(app, argc, argv)) {
     options.help = true;
     return options;
@@ -256,7 +262,8 @@ bool LoadMaps(const Options& options, std::vector<MapEntry>* maps, std::string* 
   }
   std::vector<fs::path> paths;
   for (const fs::directory_entry& entry : fs::directory_iterator(options.maps_dir, ec)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".png") {
+    if (entry.is_regular_file() &&
+        (entry.path().extension() == ".png" || entry.path().extension() == ".yaml")) {
       paths.push_back(entry.path());
     }
   }
@@ -268,14 +275,19 @@ bool LoadMaps(const Options& options, std::vector<MapEntry>* maps, std::string* 
             [](const fs::path& a, const fs::path& b) { return a.filename() < b.filename(); });
   if (options.max_maps && size_t(*options.max_maps) < paths.size()) paths.resize(*options.max_maps);
   if (paths.empty()) {
-    *error = "no .png maps in '" + options.maps_dir + "'";
+    *error = "no .png or .yaml maps in '" + options.maps_dir + "'";
     return false;
   }
   maps->resize(paths.size());
   for (size_t i = 0; i < paths.size(); ++i) {
     (*maps)[i].name = paths[i].filename().string();
     // Any size: EpisodeConfigForMap() sets each map's observation and step limit.
-    if (!sim::LoadDungeonMap(paths[i].string(), &(*maps)[i].truth, error, 0, 0)) return false;
+    const bool map_server = paths[i].extension() == ".yaml";
+    if (map_server ? !sim::LoadMapServerMap(paths[i].string(), options.cell_size_m,
+                                            &(*maps)[i].truth, error)
+                   : !sim::LoadDungeonMap(paths[i].string(), &(*maps)[i].truth, error, 0, 0)) {
+      return false;
+    }
   }
   return true;
 }

@@ -24,6 +24,7 @@
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_generator.h"
 #include "ariadne/sim/map_png.h"
+#include "ariadne/sim/map_server.h"
 #include "cli/cli.h"
 #include "cli/output_paths.h"
 #include "cli/tool_main.h"
@@ -47,7 +48,9 @@ constexpr char kUsage[] =
     "\n"
     "  --map FILE.png     a DungeonMaps PNG with a yellow start square: 640 x 480 (the\n"
     "                     model's window for ariadne), or any size for the classical planners,\n"
-    "                     which then have a viewpoint every 20 cells\n"
+    "                     which then have a viewpoint every 20 cells; or FILE.yaml, a\n"
+    "                     map_server map (a robot's floor) at --cell-size M metres a cell\n"
+    "                     (default 0.05: a 4 m lidar spans the model's 80 cells)\n"
     "  --generate LEVEL   a generated dungeon map; --seed S picks it (default 1), --width and\n"
     "                     --height its size (default the model's window or 640 x 480)\n"
     "  --planner NAME     nearest (the default), utility1, utility10, utility25, nbvp,\n"
@@ -75,6 +78,7 @@ struct Options {
   uint64_t seed = 1;
   bool seed_given = false;
   std::optional<int> width, height;  // --generate's size.
+  double cell_size_m = 0.05;         // A map_server map's (--map FILE.yaml).
   std::optional<std::vector<int>> actions;
   std::string planner = "nearest";
   EpisodeOptions episode;  // --model, --max-steps.
@@ -100,6 +104,7 @@ Options ParseArgs(int argc, char** argv) {
   cli::AddSeedOption(app, "--seed", &options.seed);
   cli::AddIntOption(app, "--width", &options.width, 64, 32767);
   cli::AddIntOption(app, "--height", &options.height, 64, 32767);
+  cli::AddDoubleOption(app, "--cell-size", &options.cell_size_m, 1e-3, 100.0);
   app.add_option("--planner", options.planner)->check(cli::PlannerName());
   AddEpisodeOptions(app, &options.episode);
   app.add_flag("--sample", options.sample)->disable_flag_override();
@@ -306,8 +311,11 @@ int Run(const Options& options) {
   } else {
     std::string error;
     // Any size for the classical planners; the model's window for the policy.
-    if (!sim::LoadDungeonMap(options.map_path, &truth, &error, learned ? window.map_width : 0,
-                             learned ? window.map_height : 0)) {
+    const bool map_server = options.map_path.ends_with(".yaml");
+    if (map_server
+            ? !sim::LoadMapServerMap(options.map_path, options.cell_size_m, &truth, &error)
+            : !sim::LoadDungeonMap(options.map_path, &truth, &error, learned ? window.map_width : 0,
+                                   learned ? window.map_height : 0)) {
       return Fail(error);
     }
   }

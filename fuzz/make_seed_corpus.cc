@@ -115,6 +115,28 @@ bool ManifestSeeds(const fs::path& dir) {
          Write(dir / "scalar.bin", seed(scalar, 1));
 }
 
+// Inputs in map_server_fuzzer.cc's format: a .yaml's text, a NUL byte, then a
+// 32 x 24 room at 0.1 m as P5 and as P2 PGM.
+bool MapServerSeeds(const fs::path& dir) {
+  constexpr int kWidth = 32, kHeight = 24;
+  std::string binary = "P5\n# a room\n32 24\n255\n";
+  std::string text = "P2\n32 24\n255\n";
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      const bool wall = x == 0 || y == 0 || x == kWidth - 1 || y == kHeight - 1;
+      const int value = wall ? 0 : x > 24 ? 205 : 254;
+      binary += char(value);
+      text += std::to_string(value) + (x + 1 == kWidth ? "\n" : " ");
+    }
+  }
+  const std::string yaml =
+      "image: room.pgm\nresolution: 0.1\norigin: [-1.0, 2.0, 0.0]\nnegate: 0\n"
+      "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n";
+  return Write(dir / "binary.bin", yaml + '\0' + binary) &&
+         Write(dir / "text.bin", yaml + '\0' + text) &&
+         Write(dir / "negated.bin", yaml + "negate: 1\n" + '\0' + binary);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -126,7 +148,7 @@ int main(int argc, char** argv) {
   std::string error;
   if (!ModelSeeds(out / "model_loader", &error) || !PthSeeds(out / "pth_reader") ||
       !MapSeeds(out / "map_png", &error) || !ObservationSeeds(out / "observation") ||
-      !ManifestSeeds(out / "weights_manifest")) {
+      !ManifestSeeds(out / "weights_manifest") || !MapServerSeeds(out / "map_server")) {
     std::fprintf(stderr, "ariadne_fuzz_seeds: %s\n", error.empty() ? "cannot write" : error.c_str());
     return 1;
   }

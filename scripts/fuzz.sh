@@ -12,7 +12,7 @@ seconds="${1:-60}"
 packages=(clang libclang-rt-14-dev libomp-dev)
 scripts/install-missing.sh fuzz "${packages[@]}"
 
-targets=(model_loader pth_reader map_png observation weights_manifest)
+targets=(model_loader pth_reader map_png map_server observation weights_manifest)
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release -DARIADNE_FUZZ=ON \
   -DARIADNE_SANITIZE=address,undefined,fuzzer-no-link -DARIADNE_NATIVE=OFF \
   -DARIADNE_BUILD_TESTS=OFF -DARIADNE_BUILD_BENCH=OFF > /dev/null

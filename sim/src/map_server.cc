@@ -21,6 +21,9 @@
 namespace ariadne::sim {
 namespace {
 
+// Cells at most this many times finer than the map's pixels.
+constexpr int kMaxUpsampling = 16;
+
 bool Fail(std::string* error, std::string message) {
   if (error != nullptr) *error = std::move(message);
   return false;
@@ -128,6 +131,10 @@ bool DecodePgm(const std::string& path, const std::vector<uint8_t>& bytes, cv::M
   const bool binary = bytes[1] == '5';
   const size_t pixels = size_t(width * height);
   if (binary && (at >= bytes.size() || bytes.size() - at - 1 < pixels)) {
+    return Fail(error, path + ": PGM is truncated");
+  }
+  // Each P2 value takes a digit and a separator.
+  if (!binary && (at >= bytes.size() || (bytes.size() - at) / 2 < pixels)) {
     return Fail(error, path + ": PGM is truncated");
   }
   cv::Mat image(int(height), int(width), CV_8UC1);
@@ -238,21 +245,30 @@ void KeepLargestRegion(int width, int height, std::vector<uint8_t>* cells, Point
 
 bool LoadMapServerMap(const std::string& yaml_path, double cell_size_m, GroundTruth* out,
                       std::string* error) {
-  if (!(cell_size_m > 0.0 && cell_size_m <= 100.0)) {
-    return Fail(error, yaml_path + ": the cell size must be in (0, 100] metres");
-  }
   std::vector<uint8_t> yaml_bytes;
   if (!internal::ReadMapFile(yaml_path, &yaml_bytes, error)) return false;
+  const std::string yaml_text(yaml_bytes.begin(), yaml_bytes.end());
   MapYaml yaml;
-  if (!ParseYaml(yaml_path, std::string(yaml_bytes.begin(), yaml_bytes.end()), &yaml, error)) {
-    return false;
-  }
+  if (!ParseYaml(yaml_path, yaml_text, &yaml, error)) return false;
   const std::filesystem::path image_path =
       std::filesystem::path(yaml_path).parent_path() / yaml.image;
   std::vector<uint8_t> image_bytes;
   if (!internal::ReadMapFile(image_path.string(), &image_bytes, error)) return false;
+  return DecodeMapServerMap(yaml_text, image_bytes, yaml_path, cell_size_m, out, error);
+}
+
+bool DecodeMapServerMap(const std::string& yaml_text, const std::vector<uint8_t>& image_bytes,
+                        const std::string& yaml_path, double cell_size_m, GroundTruth* out,
+                        std::string* error) {
+  if (!(cell_size_m > 0.0 && cell_size_m <= 100.0)) {
+    return Fail(error, yaml_path + ": the cell size must be in (0, 100] metres");
+  }
+  MapYaml yaml;
+  if (!ParseYaml(yaml_path, yaml_text, &yaml, error)) return false;
+  const std::string image_path =
+      (std::filesystem::path(yaml_path).parent_path() / yaml.image).string();
   cv::Mat image;
-  if (!DecodeImage(image_path.string(), image_bytes, &image, error)) return false;
+  if (!DecodeImage(image_path, image_bytes, &image, error)) return false;
 
   // map_server's rule, pixel by pixel.
   std::vector<uint8_t> pixels(size_t(image.rows) * size_t(image.cols));
@@ -267,6 +283,11 @@ bool LoadMapServerMap(const std::string& yaml_path, double cell_size_m, GroundTr
   }
 
   const double pixels_a_cell = cell_size_m / yaml.resolution;
+  // Finer cells than that add nothing the map knows, only memory.
+  if (pixels_a_cell < 1.0 / kMaxUpsampling) {
+    return Fail(error, yaml_path + ": the cell size must be at least the resolution / " +
+                           std::to_string(kMaxUpsampling));
+  }
   const double width_cells = std::ceil(image.cols / pixels_a_cell - 1e-9);
   const double height_cells = std::ceil(image.rows / pixels_a_cell - 1e-9);
   if (!(width_cells <= double(internal::kMaxMapSide) &&

@@ -125,6 +125,9 @@ TEST(MapServerTest, RefusesWhatIsWrongByName) {
   const std::string yaml = WriteMap("room", kYaml, room);
   EXPECT_FALSE(LoadMapServerMap(yaml, 0.0, &truth, &error));
   EXPECT_NE(error.find("cell size must be in (0, 100]"), std::string::npos) << error;
+  EXPECT_FALSE(LoadMapServerMap(yaml, 0.001, &truth, &error));
+  EXPECT_NE(error.find("cell size must be at least the resolution / 16"), std::string::npos)
+      << error;
   // A header that claims more pixels than the file holds, or than a map may have.
   std::ofstream(TempDir() / "short.pgm", std::ios::binary) << "P5 40 20 255\n"
                                                            << "abc";

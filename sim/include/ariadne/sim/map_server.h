@@ -14,19 +14,27 @@
 #ifndef ARIADNE_SIM_MAP_SERVER_H_
 #define ARIADNE_SIM_MAP_SERVER_H_
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "ariadne/sim/ground_truth.h"
 
 namespace ariadne::sim {
 
 // Loads the map of `yaml_path` at cells of `cell_size_m` metres (finite, in
-// (0, 100]). False with a one-line message naming the file and what is
-// wrong: a missing or unreadable file, a key out of range (resolution,
-// thresholds, negate, mode raw), an image beyond the largest map, no free
-// cell. The map's name is the .yaml's stem.
+// (0, 100], at least the resolution / 16). False with a one-line message naming the file and what
+// is wrong: a missing or unreadable file, a key out of range (resolution, thresholds, negate, mode
+// raw), an image beyond the largest map, no free cell. The map's name is the .yaml's stem.
 bool LoadMapServerMap(const std::string& yaml_path, double cell_size_m, GroundTruth* out,
                       std::string* error);
+
+// LoadMapServerMap() of a .yaml's text and its image's bytes in memory (the
+// yaml's image key must be there, and is not read); `yaml_path` names the
+// map in messages and gives its name.
+bool DecodeMapServerMap(const std::string& yaml_text, const std::vector<uint8_t>& image,
+                        const std::string& yaml_path, double cell_size_m, GroundTruth* out,
+                        std::string* error);
 
 }  // namespace ariadne::sim
 

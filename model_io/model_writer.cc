@@ -197,7 +197,7 @@ bool BuildModelFile(const NetworkConfig& network, const ObservationConfig& obser
   }
   schema::ModelT model;
   // The lowest version that describes the file (model.h).
-  model.schema_version = observation.lattice_spacing > 0 ? kSpacedLatticeSchemaVersion : 1;
+  model.schema_version = observation.UsesScaleFreeFields() ? kScaleFreeSchemaVersion : 1;
   uint64_t checksum = WeightsChecksum({});
   if (!CollectTensors(network, NetworkRole::kPolicy, policy, &model.policy, &checksum, error)) {
     return false;

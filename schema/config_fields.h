@@ -35,6 +35,7 @@
   X(utility_zero_threshold)           \
   X(coord_scale)                      \
   X(utility_scale)                    \
-  X(lattice_spacing)
+  X(lattice_spacing)                  \
+  X(robot_relative_coords)
 
 #endif  // ARIADNE_SCHEMA_CONFIG_FIELDS_H_

@@ -204,10 +204,11 @@ int ObservationBuilder::FindNode(Point p) const {
 Status ObservationBuilder::FillNodeFeatures(std::span<float> out) const {
   ARIADNE_ENSURE(out.size() >= size_t(state_.node_count) * kNodeFeatureDim, kCapacityExceeded,
                  "feature buffer smaller than node_count() x kNodeFeatureDim");
+  const Point origin = config_.robot_relative_coords ? state_.robot : Point{0, 0};
   for (int i = 0; i < state_.node_count; ++i) {
     float* f = out.data() + size_t(i) * kNodeFeatureDim;
-    f[0] = float(coords_[i].x) / config_.coord_scale;
-    f[1] = float(coords_[i].y) / config_.coord_scale;
+    f[0] = float(coords_[i].x - origin.x) / config_.coord_scale;
+    f[1] = float(coords_[i].y - origin.y) / config_.coord_scale;
     f[2] = float(utility_[i]) / config_.utility_scale;
     f[3] = float(guidepost_[i]);
   }

@@ -472,10 +472,11 @@ TEST(ModelTest, RejectsEveryOutOfRangeSettingByName) {
   }
 }
 
-// A spaced lattice needs schema_version 2 to be read as written, and says so.
-TEST(ModelTest, ASpacedLatticeRoundTripsAsVersionTwo) {
+// The scale-free fields need schema_version 2 to be read as written, and say so.
+TEST(ModelTest, TheScaleFreeSettingRoundTripsAsVersionTwo) {
   const NetworkConfig network = SmallConfig();
-  const ObservationConfig spaced = ObservationConfig{}.WithSpacedLattice(1280, 960, 22);
+  ObservationConfig spaced = ObservationConfig{}.WithSpacedLattice(1280, 960, 22);
+  spaced.robot_relative_coords = true;
   ASSERT_TRUE(spaced.Validate().ok()) << spaced.Validate().message();
   EXPECT_EQ(spaced.lattice_cols, 59);  // 0, 22, ..., 1276.
   EXPECT_EQ(spaced.lattice_rows, 44);  // 0, 22, ..., 946.
@@ -486,7 +487,7 @@ TEST(ModelTest, ASpacedLatticeRoundTripsAsVersionTwo) {
                                        model_io::InitTensors(network, NetworkRole::kPolicy, 7), {},
                                        model_io::Provenance{}, &bytes, &error))
       << error;
-  EXPECT_EQ(schema::GetModel(bytes.data())->schema_version(), kSpacedLatticeSchemaVersion);
+  EXPECT_EQ(schema::GetModel(bytes.data())->schema_version(), kScaleFreeSchemaVersion);
   Model model;
   ASSERT_TRUE(model.Load(bytes).ok());
   EXPECT_EQ(model.observation_config(), spaced);

@@ -364,6 +364,37 @@ TEST(ObservationBuilderTest, ASpacedLatticeKeepsItsPointsOnALargerMap) {
   }
 }
 
+// The features of `cells` (width x height, free or occupied) from `start`,
+// with coordinates relative to the robot.
+std::vector<float> RelativeFeatures(const std::vector<uint8_t>& cells, int width, int height,
+                                    Point start) {
+  ObservationConfig config = SmallConfig().WithSpacedLattice(width, height, 20);
+  config.robot_relative_coords = true;
+  ObservationBuilder builder;
+  EXPECT_TRUE(builder.Init(config).ok());
+  EXPECT_TRUE(builder.Reset({cells.data(), width, height, width}, start).ok());
+  std::vector<float> features(size_t(builder.node_count()) * kNodeFeatureDim);
+  EXPECT_TRUE(builder.FillNodeFeatures(features).ok());
+  return features;
+}
+
+// The same room gives the same features wherever it is in the map, as long as
+// the spacing's lattice falls on it alike.
+TEST(ObservationBuilderTest, RobotRelativeCoordinatesDoNotDependOnWhereTheRoomIs) {
+  const std::vector<uint8_t> room(100 * 60, kCellFree);
+  std::vector<uint8_t> floor(200 * 140, kCellOccupied);
+  for (int y = 40; y < 100; ++y) {
+    for (int x = 40; x < 140; ++x) floor[size_t(y) * 200 + x] = kCellFree;
+  }
+  const std::vector<float> near_corner = RelativeFeatures(room, 100, 60, {1, 1});
+  const std::vector<float> inside = RelativeFeatures(floor, 200, 140, {41, 41});
+  ASSERT_EQ(near_corner.size(), size_t(16 * kNodeFeatureDim));
+  EXPECT_EQ(near_corner, inside);
+  // The robot is the origin.
+  EXPECT_EQ(near_corner[0], 0.0f);
+  EXPECT_EQ(near_corner[1], 0.0f);
+}
+
 TEST(ObservationBuilderTest, ASpacedLatticeMustMatchItsCounts) {
   ObservationConfig config = SmallConfig().WithSpacedLattice(100, 60, 20);
   config.lattice_cols = 4;

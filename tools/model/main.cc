@@ -265,6 +265,8 @@ int Inspect(const std::string& path) {
       o.utility_scale);
   std::printf("  sensor_range %d, cells free %u unknown %u occupied %u\n", fo.sensor_range(),
               fo.cell_free(), fo.cell_unknown(), fo.cell_occupied());
+  std::printf("  lattice_spacing %d (0: the published lattice), coordinates from %s\n",
+              o.lattice_spacing, o.robot_relative_coords ? "the robot" : "the map's corner");
 
   uint64_t parameters = PrintTensors("policy", fb.policy());
   if (model.has_critic()) {

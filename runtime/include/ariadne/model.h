@@ -25,9 +25,10 @@ struct Model;
 
 // Files with a schema_version above this are rejected; older or equal are read.
 inline constexpr uint32_t kModelSchemaVersion = 2;
-// The version that added Observation.lattice_spacing. A file written with a
-// spacing of 0 says version 1, which runtimes before it read alike.
-inline constexpr uint32_t kSpacedLatticeSchemaVersion = 2;
+// The version that added the scale-free fields (Observation.lattice_spacing,
+// robot_relative_coords). A file that uses neither says version 1, which
+// runtimes before them read alike.
+inline constexpr uint32_t kScaleFreeSchemaVersion = 2;
 
 // Sizes of the published network (../shared/docs/reference-setting.md, "Network").
 struct NetworkConfig {

@@ -121,7 +121,8 @@ class ObservationBuilder {
   int FindNode(Point p) const;
 
   // Writes node_count() x kNodeFeatureDim floats, row-major:
-  // (x / coord_scale, y / coord_scale, utility / utility_scale, guidepost).
+  // (x / coord_scale, y / coord_scale, utility / utility_scale, guidepost),
+  // x and y from the robot's position with robot_relative_coords.
   Status FillNodeFeatures(std::span<float> out) const;
 
  private:

@@ -52,7 +52,8 @@ struct ObservationConfig {
   int utility_update_range = 70;
   int utility_zero_threshold = 2;
 
-  // Node features: (x / coord_scale, y / coord_scale, utility / utility_scale, guidepost).
+  // Node features: (x / coord_scale, y / coord_scale, utility / utility_scale, guidepost),
+  // x and y relative to the robot with robot_relative_coords.
   float coord_scale = 640.0f;
   float utility_scale = 50.0f;
 
@@ -62,6 +63,13 @@ struct ObservationConfig {
   // and lattice_rows must then be SpacedLatticePoints() of the map's sides
   // (WithSpacedLattice() sets them).
   int lattice_spacing = 0;
+  // false: node coordinates from the map's corner (published). true: from the
+  // robot's position, so that the same surroundings give the same features
+  // wherever they are in the map (the scale-free setting, with a spacing).
+  bool robot_relative_coords = false;
+
+  // Whether this setting needs schema_version 2 of the model file (model.h).
+  bool UsesScaleFreeFields() const { return lattice_spacing > 0 || robot_relative_coords; }
 
   // The points of a spaced lattice along a side of `side` cells: 0, spacing,
   // 2 spacing, ... up to side - 1.

@@ -138,8 +138,17 @@ Status ObservationBuilder::CopyFrom(const ObservationBuilder& other) {
 Status ObservationBuilder::ValidateGrid(const GridView& grid) const {
   ARIADNE_ENSURE(initialized_, kFailedPrecondition, "ObservationBuilder used before Init()");
   ARIADNE_ENSURE(grid.cells != nullptr, kInvalidArgument, "grid has no cells");
-  ARIADNE_ENSURE(grid.width == config_.map_width && grid.height == config_.map_height,
-                 kInvalidArgument, "grid size differs from the configured map size");
+  if (config_.lattice_spacing == 0) {
+    ARIADNE_ENSURE(grid.width == config_.map_width && grid.height == config_.map_height,
+                   kInvalidArgument, "grid size differs from the configured map size");
+  } else {
+    // A spaced lattice takes any grid up to the capacity, from cell (0, 0).
+    ARIADNE_ENSURE(grid.width >= 1 && grid.height >= 1 && grid.width <= config_.map_width &&
+                       grid.height <= config_.map_height,
+                   kInvalidArgument,
+                   "grid larger than the capacity (map_width x map_height) the builder was "
+                   "initialised with");
+  }
   ARIADNE_ENSURE(grid.stride >= grid.width, kInvalidArgument, "grid stride is below its width");
   ARIADNE_ENSURE(grid.encoding == CellEncoding::kPublished ||
                      grid.encoding == CellEncoding::kRosOccupancy,
@@ -232,7 +241,12 @@ void ObservationBuilder::UpdateFrontiers(const GridView& grid, Window changed) {
       uint8_t m = kCellFree;
       const int x_end = std::min(cx * s + s, grid.width);
       const int y_end = std::min(cy * s + s, grid.height);
-      if (x_end - cx * s < s || y_end - cy * s < s) m = kCellOccupied;
+      // Past the capacity a block overhangs the map; past a smaller grid, the
+      // part of the map not yet known.
+      if (x_end - cx * s < s || y_end - cy * s < s) {
+        const bool past_map = cx * s + s > config_.map_width || cy * s + s > config_.map_height;
+        m = past_map ? kCellOccupied : kCellUnknown;
+      }
       for (int y = cy * s; y < y_end; ++y) {
         const uint8_t* row = grid.cells + size_t(y) * grid.stride;
         for (int x = cx * s; x < x_end; ++x) m = std::min(m, classify(row[x]));
@@ -490,6 +504,8 @@ Status ObservationBuilder::Reset(const GridView& grid, Point start) {
   }
   state_.robot = start;
   state_.current_node = 0;
+  state_.grid_width = grid.width;
+  state_.grid_height = grid.height;
   UpdateFrontiers(grid, full);
   state_.frontiers_removed = 0;
   AppendNewNodes(grid, full);
@@ -514,9 +530,13 @@ Status ObservationBuilder::Step(const GridView& grid, Point robot, Window change
                  kInvalidArgument, "robot position is not a free cell of the grid");
   const int node = FindNode(robot);
   ARIADNE_ENSURE(node >= 0, kInvalidArgument, "robot position is not a node of the graph");
+  ARIADNE_ENSURE(grid.width >= state_.grid_width && grid.height >= state_.grid_height,
+                 kInvalidArgument, "grid is smaller than at the last Reset() or Step()");
   const bool all = mode == UpdateMode::kFullRebuild;
-  const Window window =
-      all ? Window::Full(grid.width, grid.height) : changed.Clipped(grid.width, grid.height);
+  // Cells a grown grid adds are changed too: the whole grid is looked at.
+  const bool grew = grid.width > state_.grid_width || grid.height > state_.grid_height;
+  const Window window = all || grew ? Window::Full(grid.width, grid.height)
+                                    : changed.Clipped(grid.width, grid.height);
   int new_count = 0;
   ARIADNE_RETURN_IF_ERROR(CollectNewNodes(grid, window, &new_count));
 
@@ -526,6 +546,8 @@ Status ObservationBuilder::Step(const GridView& grid, Point robot, Window change
   guidepost_[node] = 1;
   state_.current_node = node;
   state_.robot = robot;
+  state_.grid_width = grid.width;
+  state_.grid_height = grid.height;
   UpdateFrontiers(grid, window);
   const int first_new = state_.node_count;
   AppendNewNodes(grid, window);

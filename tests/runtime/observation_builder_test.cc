@@ -395,6 +395,69 @@ TEST(ObservationBuilderTest, RobotRelativeCoordinatesDoNotDependOnWhereTheRoomIs
   EXPECT_EQ(near_corner[1], 0.0f);
 }
 
+// A free `width` x `height` rectangle at the corner of a grid of
+// grid_width x grid_height cells, unknown around it.
+std::vector<uint8_t> KnownCorner(int width, int height, int grid_width, int grid_height) {
+  std::vector<uint8_t> cells(size_t(grid_width) * grid_height, kCellUnknown);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) cells[size_t(y) * grid_width + x] = kCellFree;
+  }
+  return cells;
+}
+
+void ExpectSameObservation(const ObservationBuilder& a, const ObservationBuilder& b) {
+  ASSERT_EQ(a.node_count(), b.node_count());
+  EXPECT_TRUE(std::equal(a.node_coords().begin(), a.node_coords().end(), b.node_coords().begin()));
+  EXPECT_TRUE(std::equal(a.utilities().begin(), a.utilities().end(), b.utilities().begin()));
+  EXPECT_TRUE(std::equal(a.frontiers().begin(), a.frontiers().end(), b.frontiers().begin(),
+                         b.frontiers().end()));
+  for (int i = 0; i < a.node_count(); ++i) {
+    EXPECT_TRUE(std::equal(a.neighbors(i).begin(), a.neighbors(i).end(), b.neighbors(i).begin(),
+                           b.neighbors(i).end()))
+        << "node " << i;
+  }
+}
+
+// With a spaced lattice a grid smaller than the capacity is the capacity
+// with the rest unknown: the same frontiers (its edge is not a wall), nodes,
+// edges and utilities. The known part's width, 118, ends inside a block of
+// the down-sampling.
+TEST(ObservationBuilderTest, AGridBelowTheCapacityIsTheCapacityWithTheRestUnknown) {
+  ObservationConfig config = SmallConfig().WithSpacedLattice(200, 100, 20);
+  config.utility_range = config.utility_update_range = 40;  // Nodes 20 apart see the edge.
+  config.utility_update_radius = 400;
+  const std::vector<uint8_t> small = KnownCorner(118, 60, 118, 60);
+  const std::vector<uint8_t> whole = KnownCorner(118, 60, 200, 100);
+  ObservationBuilder a, b;
+  ASSERT_TRUE(a.Init(config).ok());
+  ASSERT_TRUE(b.Init(config).ok());
+  ASSERT_TRUE(a.Reset({small.data(), 118, 60, 118}, {1, 1}).ok());
+  ASSERT_TRUE(b.Reset({whole.data(), 200, 100, 200}, {1, 1}).ok());
+  EXPECT_GT(a.frontiers().size(), 0u);
+  EXPECT_GT(a.total_utility(), 0);
+  ExpectSameObservation(a, b);
+
+  // The grid grows (a robot's map does): its new cells count as changed.
+  const std::vector<uint8_t> grown = KnownCorner(160, 80, 160, 80);
+  const std::vector<uint8_t> grown_whole = KnownCorner(160, 80, 200, 100);
+  ASSERT_TRUE(a.Step({grown.data(), 160, 80, 160}, {0, 0}, Window::Empty()).ok());
+  ASSERT_TRUE(b.Step({grown_whole.data(), 200, 100, 200}, {0, 0}, {0, 0, 159, 79}).ok());
+  ExpectSameObservation(a, b);
+  EXPECT_EQ(a.node_count(), 8 * 4 + 1);  // x in {0, ..., 140}, y in {0, ..., 60}, the start.
+
+  // Past the capacity, or smaller than before: refused, nothing changed.
+  const std::vector<uint8_t> past(201 * 100, kCellFree);
+  const Status too_large = a.Step({past.data(), 201, 100, 201}, {0, 0}, Window::Empty());
+  EXPECT_EQ(too_large.code(), StatusCode::kInvalidArgument);
+  EXPECT_STREQ(too_large.message(),
+               "grid larger than the capacity (map_width x map_height) the builder was "
+               "initialised with");
+  const Status shrunk = a.Step({small.data(), 118, 60, 118}, {0, 0}, Window::Empty());
+  EXPECT_EQ(shrunk.code(), StatusCode::kInvalidArgument);
+  EXPECT_STREQ(shrunk.message(), "grid is smaller than at the last Reset() or Step()");
+  EXPECT_EQ(a.node_count(), 8 * 4 + 1);
+}
+
 TEST(ObservationBuilderTest, ASpacedLatticeMustMatchItsCounts) {
   ObservationConfig config = SmallConfig().WithSpacedLattice(100, 60, 20);
   config.lattice_cols = 4;

@@ -58,14 +58,18 @@ class ObservationBuilder {
   Status Init(const ObservationConfig& config, std::span<std::byte> arena = {});
 
   // Starts an episode with the robot at `start` (a free cell of `grid`), which
-  // becomes node 0 and the first point of the route.
+  // becomes node 0 and the first point of the route. The grid is the
+  // configured map_width x map_height; with a spaced lattice
+  // (ObservationConfig::lattice_spacing) any size up to that capacity, from
+  // cell (0, 0), the rest of the capacity unknown. Past it: kInvalidArgument.
   Status Reset(const GridView& grid, Point start);
 
   // The robot has moved to the existing node at `robot`, which is marked
   // visited, and the belief changed only inside `changed` (cells, clipped to
   // the map; pass Window::Full() when unsure). Updates the observation in the
   // published order: visit, frontiers, new nodes, edges, utilities. On error
-  // nothing has changed.
+  // nothing has changed. With a spaced lattice the grid may have grown since
+  // (never shrunk): its new cells count as changed.
   Status Step(const GridView& grid, Point robot, Window changed,
               UpdateMode mode = UpdateMode::kIncremental);
 
@@ -186,6 +190,8 @@ class ObservationBuilder {
     int added_count = 0;
     int frontiers_removed = 0;
     Point robot{};
+    int grid_width = 0;  // The grid of the last Reset() or Step().
+    int grid_height = 0;
   };
   EpisodeState state_;
 };

@@ -47,6 +47,8 @@ class Node {
     private_.param<std::string>("planner", config_.planner, "ariadne");
     private_.param("sensor_range", config_.sensor_range_m, 8.0);
     private_.param("occupied_threshold", config_.occupied_threshold, 65);
+    private_.param<std::string>("large_map_planner", config_.large_map_planner, "utility25");
+    private_.param("large_map_cells", config_.large_map_cells, 2048);
     int seed = 1;
     private_.param("seed", seed, 1);
     config_.seed = uint64_t(seed);
@@ -183,8 +185,9 @@ class Node {
       }
       if (outgrown) {
         ROS_WARN_THROTTLE(10.0,
-                          "ariadne_node: the known area outgrew the model's window; "
-                          "nearest-frontier fallback on the part that fits");
+                          "ariadne_node: the known area outgrew the model's window: planning "
+                          "on the whole map with large_map_planner (past large_map_cells, on "
+                          "the part that fits)");
       }
       double x = 0.0, y = 0.0;
       std::string why;
@@ -234,9 +237,9 @@ class Node {
       target_x_ = plan.x;
       target_y_ = plan.y;
       ROS_INFO("ariadne_node: waypoint (%.2f, %.2f) m, planned in %.2f ms%s", plan.x, plan.y, ms,
-               plan.fallback ? " (nearest-frontier fallback: map outgrew the window)" : "");
+               plan.fallback ? " (whole map, large_map_planner: map outgrew the window)" : "");
       PublishPlan(map->header.stamp, x, y, plan);
-      PublishStatus(plan.fallback ? "exploring (fallback: map outgrew the model's window)"
+      PublishStatus(plan.fallback ? "exploring (whole map: the map outgrew the model's window)"
                                   : "exploring");
     }
   }

@@ -3,6 +3,13 @@
 #include "ariadne/baselines/planner_registry.h"
 
 namespace ariadne::ros {
+namespace {
+
+constexpr const char* kCapacityOutgrown =
+    "known area outgrew the whole-map capacity (large_map_cells); planning on the part that "
+    "fits: raise large_map_cells";
+
+}  // namespace
 
 Status ExplorationCore::Init(const Model& model, const ExplorationCoreConfig& config,
                              std::string* error) {
@@ -10,85 +17,128 @@ Status ExplorationCore::Init(const Model& model, const ExplorationCoreConfig& co
     *error = message;
     return status;
   };
+  ARIADNE_ENSURE(!initialized_, kFailedPrecondition, "ExplorationCore::Init called twice");
   if (!model.loaded()) {
     return fail(Status(StatusCode::kFailedPrecondition, "model is not loaded"),
                 "model is not loaded");
   }
+  if (config.large_map_planner == "ariadne") {
+    return fail(Status(StatusCode::kInvalidArgument, "large_map_planner must be classical"),
+                "large_map_planner must be a classical planner: the model sees its window only");
+  }
+  if (config.large_map_cells < 64 || config.large_map_cells > 32767 ||
+      config.large_map_spacing < 1 || config.large_map_spacing > config.large_map_cells) {
+    return fail(Status(StatusCode::kInvalidArgument, "large map setting out of range"),
+                "large_map_cells must be in [64, 32767] and large_map_spacing in [1, "
+                "large_map_cells]");
+  }
   const ObservationConfig& observation = model.observation_config();
+  const ObservationConfig whole = observation.WithSpacedLattice(
+      config.large_map_cells, config.large_map_cells, config.large_map_spacing);
   MapAdapterConfig map;
   map.sensor_range_m = config.sensor_range_m;
   map.model_sensor_range = model.sensor_range();
   map.window_width = observation.map_width;
   map.window_height = observation.map_height;
   map.occupied_threshold = config.occupied_threshold;
-  if (const Status s = adapter_.Init(map); !s.ok()) return fail(s, s.message());
+  if (const Status s = window_.adapter.Init(map); !s.ok()) return fail(s, s.message());
+  map.window_width = map.window_height = config.large_map_cells;
+  if (const Status s = large_.adapter.Init(map); !s.ok()) return fail(s, s.message());
+
   Status planned;
   if (config.planner == "ariadne") {
-    planned = planner_.Init(model, {.seed = config.seed});
+    planned = window_.planner.Init(model, {.seed = config.seed});
   } else {
-    classical_ = baselines::MakePlanner(config.planner, &model, observation.max_nodes,
-                                        observation.k, config.seed, error);
-    if (classical_ == nullptr) {
+    window_.classical = baselines::MakePlanner(config.planner, &model, observation.max_nodes,
+                                               observation.k, config.seed, error);
+    if (window_.classical == nullptr) {
       return Status(StatusCode::kInvalidArgument, "planner set-up failed");
     }
-    planned = planner_.Init(*classical_, observation, {});
+    planned = window_.planner.Init(*window_.classical, observation, {});
   }
   if (!planned.ok()) return fail(planned, planned.message());
+  large_.classical = baselines::MakePlanner(config.large_map_planner, nullptr, whole.max_nodes,
+                                            whole.k, config.seed, error);
+  if (large_.classical == nullptr) {
+    return Status(StatusCode::kInvalidArgument, "large map planner set-up failed");
+  }
+  if (const Status s = large_.planner.Init(*large_.classical, whole, {}); !s.ok()) {
+    return fail(s, s.message());
+  }
   initialized_ = true;
   Reset();
   return Status::Ok();
 }
 
 void ExplorationCore::Reset() {
-  adapter_.Reset();
-  pending_ = Window::Empty();
-  started_ = false;
-  target_node_ = -1;
+  for (Planning* p : {&window_, &large_}) {
+    p->adapter.Reset();
+    p->pending = Window::Empty();
+    p->started = false;
+    p->target_node = -1;
+  }
+  whole_map_ = false;
 }
 
 Status ExplorationCore::OnMap(const OccupancyGridView& grid) {
   ARIADNE_ENSURE(initialized_, kFailedPrecondition, "ExplorationCore used before Init()");
-  Window changed;
-  const Status status = adapter_.Update(grid, &changed);
-  if (!changed.empty()) {
-    pending_.Include({changed.x0, changed.y0});
-    pending_.Include({changed.x1, changed.y1});
+  Status statuses[2];
+  int i = 0;
+  // The same message to both: a bad one is refused by both alike.
+  for (Planning* p : {&window_, &large_}) {
+    Window changed;
+    statuses[i++] = p->adapter.Update(grid, &changed);
+    if (!changed.empty()) {
+      p->pending.Include({changed.x0, changed.y0});
+      p->pending.Include({changed.x1, changed.y1});
+    }
   }
-  return status;
+  if (statuses[1].code() == StatusCode::kOutOfRange) {
+    return Status(StatusCode::kOutOfRange, kCapacityOutgrown);
+  }
+  if (!statuses[1].ok()) return statuses[1];
+  return statuses[0];
 }
 
 Status ExplorationCore::Plan(double x, double y, bool reached, CorePlan* plan) {
   ARIADNE_ENSURE(initialized_, kFailedPrecondition, "ExplorationCore used before Init()");
   ARIADNE_ENSURE(plan != nullptr, kInvalidArgument, "plan must not be null");
-  ARIADNE_ENSURE(adapter_.placed(), kFailedPrecondition, "no map with a known cell yet");
-  const GridView view = adapter_.view();
-  if (!started_) {
+  // Once the window is outgrown, the whole map for good: the robot starts there anew.
+  if (!whole_map_ && window_.adapter.outgrown()) whole_map_ = true;
+  return PlanOn(whole_map_ ? large_ : window_, x, y, reached, plan);
+}
+
+Status ExplorationCore::PlanOn(Planning& p, double x, double y, bool reached, CorePlan* plan) {
+  ARIADNE_ENSURE(p.adapter.placed(), kFailedPrecondition, "no map with a known cell yet");
+  const GridView view = p.adapter.view();
+  if (!p.started) {
     Point start;
-    ARIADNE_ENSURE(adapter_.ToCell(x, y, &start), kOutOfRange,
-                   "robot position is not finite or outside the model's window");
-    ARIADNE_RETURN_IF_ERROR(planner_.Reset(view, start));
-    started_ = true;
+    ARIADNE_ENSURE(p.adapter.ToCell(x, y, &start), kOutOfRange,
+                   "robot position is not finite or outside the map's window");
+    ARIADNE_RETURN_IF_ERROR(p.planner.Reset(view, start));
+    p.started = true;
   } else {
-    const ObservationBuilder& graph = planner_.observation();
-    const int node = reached && target_node_ >= 0 ? target_node_ : graph.current_node();
-    ARIADNE_RETURN_IF_ERROR(planner_.Update(view, graph.node_coords()[node], pending_));
+    const ObservationBuilder& graph = p.planner.observation();
+    const int node = reached && p.target_node >= 0 ? p.target_node : graph.current_node();
+    ARIADNE_RETURN_IF_ERROR(p.planner.Update(view, graph.node_coords()[node], p.pending));
   }
-  pending_ = Window::Empty();
-  target_node_ = -1;
+  p.pending = Window::Empty();
+  p.target_node = -1;
 
   *plan = CorePlan{};
   PlanResult result;
-  ARIADNE_RETURN_IF_ERROR(adapter_.outgrown() ? planner_.PlanNearestFrontier(&result)
-                                              : planner_.Plan(&result));
+  ARIADNE_RETURN_IF_ERROR(p.planner.Plan(&result));
   if (result.done()) {
+    // Past the capacity the map may hold frontiers the observation does not.
+    ARIADNE_ENSURE(!p.adapter.outgrown(), kOutOfRange, kCapacityOutgrown);
     plan->reason = ExplorationStateMessage(result.exploration);
     return Status::Ok();
   }
-  target_node_ = result.node;
+  p.target_node = result.node;
   plan->kind = CorePlanKind::kTarget;
   plan->cell = result.target;
-  plan->fallback = adapter_.outgrown();
-  adapter_.ToMetres(plan->cell, &plan->x, &plan->y);
+  plan->fallback = whole_map_;
+  p.adapter.ToMetres(plan->cell, &plan->x, &plan->y);
   return Status::Ok();
 }
 

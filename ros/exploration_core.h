@@ -8,10 +8,12 @@
 // stands in graph terms: at the target of the last plan (it reached it), or
 // still at the node it left (a periodic replan on a newer map, from there).
 //
-// When the known area outgrows the model's window the core says so and plans
-// the nearest frontier's step (Planner::PlanNearestFrontier) on the part that
-// fits, which keeps the robot going to the closest unknown space instead of
-// acting on a learned policy fed a cropped map.
+// When the known area outgrows the model's window the core says so and goes
+// on with a classical planner on the whole map (large_map_planner, the best
+// at scale in docs/results.md) over a spaced-lattice observation of up to
+// large_map_cells a side, placed once like the window: never a policy fed a
+// cropped map, and never "done" while the whole map has a reachable
+// frontier. Past that capacity too, the status names the setting to raise.
 #ifndef ARIADNE_ROS_EXPLORATION_CORE_H_
 #define ARIADNE_ROS_EXPLORATION_CORE_H_
 
@@ -33,6 +35,11 @@ struct ExplorationCoreConfig {
   double sensor_range_m = 8.0;      // The robot's sensor range in metres.
   uint64_t seed = 1;                // The randomised planners' (nbvp, tare_local).
   int occupied_threshold = 65;      // OccupancyGrid values at or above it are occupied.
+  // Past the model's window: the planner, and the capacity (cells of the
+  // model's scale a side) and viewpoint spacing of its whole-map observation.
+  std::string large_map_planner = "utility25";
+  int large_map_cells = 2048;
+  int large_map_spacing = 20;
 };
 
 enum class CorePlanKind : uint8_t {
@@ -45,7 +52,7 @@ struct CorePlan {
   double x = 0.0, y = 0.0;  // Map-frame metres, the centre of the target cell.
   Point cell;               // The target in window cells.
   const char* reason = "";  // For kDone, a static message.
-  bool fallback = false;    // The nearest-frontier planner chose: the map outgrew the window.
+  bool fallback = false;    // The whole-map planner chose: the map outgrew the window.
 };
 
 class ExplorationCore {
@@ -60,8 +67,9 @@ class ExplorationCore {
   Status Init(const Model& model, const ExplorationCoreConfig& config, std::string* error);
 
   // A map message. Bad messages change nothing (MapAdapter::Update). kOutOfRange
-  // when the known area no longer fits the window: planning goes on, on the
-  // part that does, with the fallback.
+  // when the known area no longer fits the model's window (planning goes on
+  // on the whole map) or the whole-map capacity (planning goes on on the part
+  // that fits, and the message says so).
   Status OnMap(const OccupancyGridView& grid);
 
   // The next target for the robot at map-frame (x, y). The first call starts
@@ -74,22 +82,34 @@ class ExplorationCore {
   // Forgets the exploration and the map (a new run).
   void Reset();
 
-  bool started() const { return started_; }
-  const MapAdapter& map() const { return adapter_; }
-  const ObservationBuilder& observation() const { return planner_.observation(); }
-  const char* planner_name() const { return planner_.planner_name(); }
+  bool started() const { return active().started; }
+  // Planning on the whole map: the model's window was outgrown.
+  bool whole_map() const { return whole_map_; }
+  // The map, observation and planner in use (the whole map's once outgrown).
+  const MapAdapter& map() const { return active().adapter; }
+  const ObservationBuilder& observation() const { return active().planner.observation(); }
+  const char* planner_name() const { return active().planner.planner_name(); }
 
  private:
-  MapAdapter adapter_;
-  // The registry's planner when it is a classical one; before planner_, which
-  // plans with it, so that it is destroyed after.
-  std::unique_ptr<GraphPlanner> classical_;
-  Planner planner_;
+  // A map adapter and the Planner on its window, with where the robot stands.
+  struct Planning {
+    MapAdapter adapter;
+    // The registry's planner when it is a classical one; before `planner`,
+    // which plans with it, so that it is destroyed after.
+    std::unique_ptr<GraphPlanner> classical;
+    Planner planner;
+    // Window cells changed since the observation last saw the map.
+    Window pending = Window::Empty();
+    bool started = false;
+    int target_node = -1;  // The last plan's target.
+  };
+  const Planning& active() const { return whole_map_ ? large_ : window_; }
+  Status PlanOn(Planning& planning, double x, double y, bool reached, CorePlan* plan);
+
+  Planning window_;  // The model's window.
+  Planning large_;   // The whole map, up to large_map_cells a side.
   bool initialized_ = false;
-  Window pending_ =
-      Window::Empty();  // Window cells changed since the observation last saw the map.
-  bool started_ = false;
-  int target_node_ = -1;  // The last plan's target.
+  bool whole_map_ = false;
 };
 
 }  // namespace ariadne::ros

@@ -29,6 +29,8 @@ std::string NodeBridge::Init(const BridgeConfig& config) {
   core.sensor_range_m = config.sensor_range_m;
   core.seed = config.seed;
   core.occupied_threshold = config.occupied_threshold;
+  core.large_map_planner = config.large_map_planner;
+  core.large_map_cells = config.large_map_cells;
   std::string error;
   if (!impl_->core.Init(impl_->model, core, &error).ok()) return error;
   return "";

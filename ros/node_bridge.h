@@ -19,6 +19,8 @@ struct BridgeConfig {
   double sensor_range_m = 8.0;
   uint64_t seed = 1;
   int occupied_threshold = 65;
+  std::string large_map_planner = "utility25";  // ExplorationCoreConfig's.
+  int large_map_cells = 2048;
 };
 
 // A nav_msgs/OccupancyGrid's fields (see OccupancyGridView).

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -128,7 +129,7 @@ TEST_F(ExplorationCoreTest, MakesTheSimulatorsMovesThroughRosGridsOfAnotherScale
   }
 }
 
-TEST_F(ExplorationCoreTest, AnOutgrownMapPlansWithTheNearestFrontierFallback) {
+TEST_F(ExplorationCoreTest, AnOutgrownMapPlansOnTheWholeMapWithTheLargeMapPlanner) {
   ExplorationCore core;
   std::string error;
   ASSERT_TRUE(core.Init(model_, {.planner = "ariadne", .sensor_range_m = 8.0}, &error).ok());
@@ -140,19 +141,59 @@ TEST_F(ExplorationCoreTest, AnOutgrownMapPlansWithTheNearestFrontierFallback) {
   }
   const Status fed = core.OnMap(grid.view());
   EXPECT_EQ(fed.code(), StatusCode::kOutOfRange) << fed.message();
-  EXPECT_TRUE(core.map().outgrown());
   CorePlan plan;
   const Status s = core.Plan(50.05, 5.05, false, &plan);
   ASSERT_TRUE(s.ok()) << s.message();
   ASSERT_EQ(plan.kind, CorePlanKind::kTarget) << plan.reason;
   EXPECT_TRUE(plan.fallback);
-  // The nearest-frontier planner's choice on the same observation.
-  auto nearest = baselines::MakePlanner("nearest", nullptr, ObservationConfig{}.max_nodes,
-                                        ObservationConfig{}.k, 1, &error);
-  ASSERT_NE(nearest, nullptr) << error;
+  EXPECT_TRUE(core.whole_map());
+  EXPECT_STREQ(core.planner_name(), "utility25");
+  // The whole corridor is in the observation: nodes along all of its 1000 cells.
+  EXPECT_EQ(core.map().view().width, 2048);
+  int last_x = 0;
+  for (const Point p : core.observation().node_coords()) last_x = std::max(last_x, p.x);
+  EXPECT_GT(last_x - core.observation().node_coords()[0].x, 450);
+  // Utility 25's own choice on the same observation.
+  const ObservationConfig& observation = core.observation().config();
+  auto utility =
+      baselines::MakePlanner("utility25", nullptr, observation.max_nodes, observation.k, 1, &error);
+  ASSERT_NE(utility, nullptr) << error;
   int next = -1;
-  ASSERT_TRUE(nearest->Plan(core.map().view(), core.observation(), &next).ok());
+  ASSERT_TRUE(utility->Plan(core.map().view(), core.observation(), &next).ok());
   EXPECT_EQ(plan.cell, core.observation().node_coords()[next]);
+}
+
+// Past the whole-map capacity the core names the setting and never says done.
+TEST_F(ExplorationCoreTest, PastTheWholeMapCapacityItNeverSaysDone) {
+  ExplorationCore core;
+  std::string error;
+  ASSERT_TRUE(core.Init(model_,
+                        {.planner = "nearest", .sensor_range_m = 8.0, .large_map_cells = 700},
+                        &error)
+                  .ok())
+      << error;
+  // A known corridor of 900 cells, wider than the 700-cell whole-map window:
+  // once the robot has visited what the window holds (the map does not change
+  // here), the core must not say done, for the corridor goes on past it.
+  RosGrid grid{std::vector<int8_t>(size_t(900) * 100, -1), 900, 100, 0.1, 0.0, 0.0};
+  for (int y = 35; y < 65; ++y) {
+    for (int x = 0; x < 900; ++x) grid.data[size_t(y) * 900 + x] = 0;
+  }
+  const Status fed = core.OnMap(grid.view());
+  EXPECT_EQ(fed.code(), StatusCode::kOutOfRange);
+  EXPECT_NE(std::string(fed.message()).find("large_map_cells"), std::string::npos) << fed.message();
+  CorePlan plan;
+  for (int step = 0; step < 200; ++step) {
+    const double x = plan.kind == CorePlanKind::kTarget ? plan.x : 45.05;
+    const double y = plan.kind == CorePlanKind::kTarget ? plan.y : 5.05;
+    const Status s = core.Plan(x, y, step > 0, &plan);
+    if (!s.ok()) {
+      EXPECT_NE(std::string(s.message()).find("large_map_cells"), std::string::npos) << s.message();
+      return;
+    }
+    ASSERT_NE(plan.kind, CorePlanKind::kDone) << "done at step " << step << ": " << plan.reason;
+  }
+  FAIL() << "200 plans and never the capacity's status";
 }
 
 TEST_F(ExplorationCoreTest, BadCallsFailWithAStatusAndChangeNothing) {

@@ -60,6 +60,30 @@ TEST(BudgetsTest, PlannerArenaAtThePublishedSizes) {
   ExpectWithinPin(double(arena), double(kPublishedArenaBytes), "the Planner's arena");
 }
 
+// The arena of a Planner over a classical planner at capacities of 1, 4, 16
+// and 64 times the paper's area with a viewpoint every 20 cells
+// (ObservationConfig::WithSpacedLattice), as docs/firmware.md lists them:
+// what a robot's map of that size costs the observation and the rules.
+TEST(BudgetsTest, PlannerArenaAtLargerCapacities) {
+  const struct {
+    int width, height;
+    size_t pinned;
+  } sizes[] = {// Measured 2026-12-18, as kPublishedArenaBytes.
+               {640, 480, 777856},
+               {1280, 960, 3105024},
+               {2560, 1920, 12413376},
+               {5120, 3840, 49646464}};
+  for (const auto& size : sizes) {
+    const ObservationConfig capacity =
+        ObservationConfig{}.WithSpacedLattice(size.width, size.height, 20);
+    ASSERT_TRUE(capacity.Validate().ok()) << capacity.Validate().message();
+    const size_t arena = Planner::RequiredArenaBytes(capacity, {});
+    std::printf("Planner arena at %d x %d, spacing 20: %zu bytes (%.2f MiB)\n", size.width,
+                size.height, arena, double(arena) / (1 << 20));
+    ExpectWithinPin(double(arena), double(size.pinned), "the arena at this capacity");
+  }
+}
+
 struct CallGraph {
   std::map<std::string, int64_t> frame;    // Mangled name -> frame bytes.
   std::map<std::string, std::string> label;  // Mangled name -> readable name.

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "ariadne/planning/arena.h"
 #include "ariadne/planning/line_walk.h"
@@ -343,14 +344,61 @@ void ObservationBuilder::AppendNewNodes(const GridView& grid, Window changed) {
 
 // ---------------------------------------------------------------- edges
 
+// The nodes the `take` nearest to `p` are among, as NeighborKey()s in
+// `keys`; returns how many. Lattice rings around p's nearest lattice point,
+// outward, until `take` candidates are nearer than any point outside the rings
+// can be: the same `take` smallest keys as over every node, at a cost that
+// does not grow with the map. Node 0 (the start) is always a candidate.
+int ObservationBuilder::NearestCandidates(Point p, int take, uint64_t* keys) const {
+  const int cols = config_.lattice_cols, rows = config_.lattice_rows;
+  const int cx = int(std::lower_bound(lattice_x_, lattice_x_ + cols, p.x) - lattice_x_);
+  const int cy = int(std::lower_bound(lattice_y_, lattice_y_ + rows, p.y) - lattice_y_);
+  int count = 0;
+  // The k-th smallest distance so far needs a partial order; a bound on it is
+  // enough to stop: the largest of the `take` smallest found.
+  keys[count++] = NeighborKey(SquaredDistance(p, coords_[0]), 0);
+  auto visit = [&](int ix, int iy) {
+    const int node = lattice_node_[ix * rows + iy];
+    if (node > 0) keys[count++] = NeighborKey(SquaredDistance(p, coords_[node]), node);
+  };
+  // Ring r holds the lattice points whose index is r columns or rows from
+  // (cx - 1 .. cx, cy - 1 .. cy), the cell of the lattice that holds p.
+  int x0 = cx - 1, x1 = cx, y0 = cy - 1, y1 = cy;  // The band visited, inclusive.
+  for (int ix = std::max(x0, 0); ix <= std::min(x1, cols - 1); ++ix) {
+    for (int iy = std::max(y0, 0); iy <= std::min(y1, rows - 1); ++iy) visit(ix, iy);
+  }
+  while (x0 > 0 || y0 > 0 || x1 < cols - 1 || y1 < rows - 1) {
+    // Every point outside the band is at least this far along x or y.
+    int64_t gap = std::numeric_limits<int64_t>::max();
+    if (x0 > 0) gap = std::min<int64_t>(gap, p.x - lattice_x_[x0 - 1]);
+    if (x1 < cols - 1) gap = std::min<int64_t>(gap, lattice_x_[x1 + 1] - p.x);
+    if (y0 > 0) gap = std::min<int64_t>(gap, p.y - lattice_y_[y0 - 1]);
+    if (y1 < rows - 1) gap = std::min<int64_t>(gap, lattice_y_[y1 + 1] - p.y);
+    if (count >= take && gap > 0) {
+      std::nth_element(keys, keys + take - 1, keys + count);
+      // Strictly nearer: an outside point at the same distance could win the tie.
+      if (int64_t(keys[take - 1] >> 24) < gap * gap) return count;
+    }
+    const int nx0 = std::max(x0 - 1, 0), nx1 = std::min(x1 + 1, cols - 1);
+    const int ny0 = std::max(y0 - 1, 0), ny1 = std::min(y1 + 1, rows - 1);
+    for (int ix = nx0; ix <= nx1; ++ix) {
+      for (int iy = ny0; iy <= ny1; ++iy) {
+        if (ix >= x0 && ix <= x1 && iy >= y0 && iy <= y1) continue;  // Visited.
+        visit(ix, iy);
+      }
+    }
+    x0 = nx0, x1 = nx1, y0 = ny0, y1 = ny1;
+  }
+  return count;
+}
+
 void ObservationBuilder::ComputeNeighbors(const GridView& grid, const CellClassifier& classify,
                                           int node) {
   const Point p = coords_[node];
   const int take = std::min(config_.k, state_.node_count);
-  for (int j = 0; j < state_.node_count; ++j)
-    scratch_key_[j] = NeighborKey(SquaredDistance(p, coords_[j]), j);
   uint64_t* keys = scratch_key_;
-  if (take < state_.node_count) std::nth_element(keys, keys + take - 1, keys + state_.node_count);
+  const int candidates = NearestCandidates(p, take, keys);
+  if (take < candidates) std::nth_element(keys, keys + take - 1, keys + candidates);
   std::sort(keys, keys + take);
   // With fewer than k nodes any new node joins the list; -1 marks that.
   reach2_[node] = take < config_.k ? -1 : int64_t(keys[take - 1] >> 24);

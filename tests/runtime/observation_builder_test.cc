@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "ariadne/line_of_sight.h"
+#include "ariadne/planning/line_walk.h"
+#include "ariadne/sim/map_generator.h"
 #include "tests/runtime/observation_test_support.h"
 #include "tests/runtime/planner_test_support.h"
 
@@ -456,6 +458,42 @@ TEST(ObservationBuilderTest, AGridBelowTheCapacityIsTheCapacityWithTheRestUnknow
   EXPECT_EQ(shrunk.code(), StatusCode::kInvalidArgument);
   EXPECT_STREQ(shrunk.message(), "grid is smaller than at the last Reset() or Step()");
   EXPECT_EQ(a.node_count(), 8 * 4 + 1);
+}
+
+// The neighbour lists, found through lattice rings, are the k nearest nodes
+// over all of them (ties to the lower index) that the node sees, as a brute
+// force finds them: on the published lattice, and on a spaced one at 4x the
+// area with the start off the lattice.
+TEST(ObservationBuilderTest, NeighbourListsAreTheBruteForceNearestInSight) {
+  for (const bool spaced : {false, true}) {
+    SCOPED_TRACE(spaced ? "spaced lattice, 1280 x 960" : "published lattice");
+    const int width = spaced ? 1280 : 640, height = spaced ? 960 : 480;
+    const sim::GroundTruth truth =
+        sim::GenerateDungeonMap({width, height, sim::MapLevel::kComplex, 4});
+    const ObservationConfig config =
+        spaced ? ObservationConfig{}.WithSpacedLattice(width, height, 20) : ObservationConfig{};
+    ObservationBuilder builder;
+    ASSERT_TRUE(builder.Init(config).ok());
+    ASSERT_TRUE(builder.Reset(truth.view(), truth.start).ok());  // All known: every free point.
+    const int n = builder.node_count();
+    ASSERT_GT(n, 200);
+    const auto coords = builder.node_coords();
+    const CellClassifier classify(truth.view());
+    for (int i = 0; i < n; ++i) {
+      std::vector<std::pair<int64_t, int>> all;
+      for (int j = 0; j < n; ++j) all.push_back({SquaredDistance(coords[i], coords[j]), j});
+      std::sort(all.begin(), all.end());
+      std::vector<int32_t> expected;
+      for (int r = 0; r < std::min(config.k, n); ++r) {
+        const int j = all[size_t(r)].second;
+        if (j == i || !planning::LineBlocked(truth.view(), classify, coords[i], coords[j])) {
+          expected.push_back(j);
+        }
+      }
+      const auto list = builder.neighbors(i);
+      ASSERT_EQ(std::vector<int32_t>(list.begin(), list.end()), expected) << "node " << i;
+    }
+  }
 }
 
 TEST(ObservationBuilderTest, ASpacedLatticeMustMatchItsCounts) {

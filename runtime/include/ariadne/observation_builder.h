@@ -140,6 +140,7 @@ class ObservationBuilder {
   Status CollectNewNodes(const GridView& grid, Window changed, int* new_count) const;
   void AppendNewNodes(const GridView& grid, Window changed);
   void UpdateEdges(const GridView& grid, Window changed, int first_new, bool all);
+  int NearestCandidates(Point p, int take, uint64_t* keys) const;
   void ComputeNeighbors(const GridView& grid, const CellClassifier& classify, int node);
   void UpdateUtilities(const GridView& grid, Window changed, int first_new, bool all);
   // Sets `bits` to the frontiers `node` observes now and returns their number.

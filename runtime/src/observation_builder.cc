@@ -288,13 +288,35 @@ void ObservationBuilder::UpdateFrontiers(const GridView& grid, Window changed) {
 }
 
 void ObservationBuilder::RebuildFrontierList() {
-  // Column-major scan: ascending x, then y, the order of the published list.
+  // The list is in column-major order, ascending x, then y (the published
+  // list's): a down-sampled cell's rank is cx * down_height + cy. It changes
+  // by this step's removed and added cells only, so it is edited, not
+  // rescanned: a cost in frontiers, not in map area.
   const int s = config_.frontier_downsample;
-  state_.frontier_count = 0;
-  for (int cx = 0; cx < down_width_; ++cx) {
-    for (int cy = 0; cy < down_height_; ++cy) {
-      if (is_frontier_[cy * down_width_ + cx])
-        frontiers_[state_.frontier_count++] = {cx * s, cy * s};
+  const auto rank = [&](int32_t down_index) {
+    return int64_t(down_index % down_width_) * down_height_ + down_index / down_width_;
+  };
+  const auto rank_of = [&](Point f) { return int64_t(f.x / s) * down_height_ + f.y / s; };
+  const auto by_rank = [&](int32_t a, int32_t b) { return rank(a) < rank(b); };
+  std::sort(removed_, removed_ + state_.removed_count, by_rank);
+  std::sort(added_, added_ + state_.added_count, by_rank);
+  // Drop the removed cells in one pass (both lists ascend).
+  int kept = 0;
+  for (int i = 0, r = 0; i < state_.frontier_count; ++i) {
+    const int64_t here = rank_of(frontiers_[i]);
+    while (r < state_.removed_count && rank(removed_[r]) < here) ++r;
+    if (r < state_.removed_count && rank(removed_[r]) == here) continue;
+    frontiers_[kept++] = frontiers_[i];
+  }
+  // Merge the added cells in from the back, into the room the list has.
+  int out = kept + state_.added_count;
+  state_.frontier_count = out;
+  for (int i = kept - 1, a = state_.added_count - 1; a >= 0;) {
+    if (i >= 0 && rank_of(frontiers_[i]) > rank(added_[a])) {
+      frontiers_[--out] = frontiers_[i--];
+    } else {
+      const int32_t d = added_[a--];
+      frontiers_[--out] = {d % down_width_ * s, d / down_width_ * s};
     }
   }
 }

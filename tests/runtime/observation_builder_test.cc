@@ -7,6 +7,7 @@
 
 #include "ariadne/line_of_sight.h"
 #include "ariadne/planning/line_walk.h"
+#include "ariadne/sim/episode.h"
 #include "ariadne/sim/map_generator.h"
 #include "tests/runtime/observation_test_support.h"
 #include "tests/runtime/planner_test_support.h"
@@ -493,6 +494,30 @@ TEST(ObservationBuilderTest, NeighbourListsAreTheBruteForceNearestInSight) {
       const auto list = builder.neighbors(i);
       ASSERT_EQ(std::vector<int32_t>(list.begin(), list.end()), expected) << "node " << i;
     }
+  }
+}
+
+// The frontier list is edited step by step (removed and added cells merged
+// in); it must stay the list a fresh build finds on the same belief, for
+// frontiers depend on the belief alone.
+TEST(ObservationBuilderTest, TheEditedFrontierListIsTheOneAFreshBuildFinds) {
+  const sim::GroundTruth truth =
+      sim::GenerateDungeonMap({.level = sim::MapLevel::kComplex, .seed = 6});
+  sim::Episode episode;
+  ASSERT_TRUE(episode.Reset(truth, {}).ok());
+  for (int step = 0; step < 30 && !episode.done(); ++step) {
+    const ObservationBuilder& obs = episode.observation();
+    const auto list = obs.neighbors(obs.current_node());
+    ASSERT_GT(list.size(), 1u);
+    sim::StepResult result;
+    ASSERT_TRUE(episode.Step(list[1 + step % (list.size() - 1)], &result).ok());
+    ObservationBuilder fresh;
+    ASSERT_TRUE(fresh.Init(ObservationConfig{}).ok());
+    ASSERT_TRUE(fresh.Reset(episode.belief(), episode.robot()).ok());
+    const auto edited = episode.observation().frontiers();
+    ASSERT_TRUE(std::equal(edited.begin(), edited.end(), fresh.frontiers().begin(),
+                           fresh.frontiers().end()))
+        << "step " << step << ": " << edited.size() << " against " << fresh.frontiers().size();
   }
 }
 

@@ -113,15 +113,12 @@ Status GuardedGraphPlanner::Decide(const GridView& belief, const ObservationBuil
   }
 
   PlanResult planned;
-  const Status status = nearest_frontier_only
-                            ? Status(StatusCode::kFailedPrecondition, "nearest frontier only")
-                            : planner_->Plan(belief, observation, &planned.node);
-  if (!status.ok()) {
-    // The planner has no move: the nearest frontier's, when the rules allow.
-    if (status.code() != StatusCode::kFailedPrecondition ||
-        !(rules_.deployment_rules || nearest_frontier_only)) {
-      return status;
-    }
+  const Status status =
+      nearest_frontier_only ? Status::Ok() : planner_->Plan(belief, observation, &planned.node);
+  // The planner has no move (or is not asked): the nearest frontier's, when the rules allow.
+  const bool no_move = status.code() == StatusCode::kFailedPrecondition;
+  if (!status.ok() && !(no_move && rules_.deployment_rules)) return status;
+  if (nearest_frontier_only || no_move) {
     planned.log_probs = planner_->log_probs();
     planned.action_mask = planner_->action_mask();
     ARIADNE_ENSURE(MoveToNearestFrontier(observation, &planned), kFailedPrecondition,

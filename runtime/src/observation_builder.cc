@@ -376,8 +376,6 @@ int ObservationBuilder::NearestCandidates(Point p, int take, uint64_t* keys) con
   const int cx = int(std::lower_bound(lattice_x_, lattice_x_ + cols, p.x) - lattice_x_);
   const int cy = int(std::lower_bound(lattice_y_, lattice_y_ + rows, p.y) - lattice_y_);
   int count = 0;
-  // The k-th smallest distance so far needs a partial order; a bound on it is
-  // enough to stop: the largest of the `take` smallest found.
   keys[count++] = NeighborKey(SquaredDistance(p, coords_[0]), 0);
   auto visit = [&](int ix, int iy) {
     const int node = lattice_node_[ix * rows + iy];

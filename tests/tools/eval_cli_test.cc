@@ -75,6 +75,15 @@ class EvalCliTest : public testing::CliTest {
     }
     std::ofstream(dir_ / "maps" / "notes.txt") << "not a map\n";
   }
+
+  // An untrained model file (ariadne-model init) at `name` in the test's folder.
+  void WriteInitModel(const std::string& name) {
+    const std::string model_tool = (testing::BinDir() / "ariadne-model").string();
+    ASSERT_EQ(
+        std::system(
+            ("'" + model_tool + "' init --seed 1 --out '" + Path(name) + "' >/dev/null").c_str()),
+        0);
+  }
 };
 
 TEST_F(EvalCliTest, HelpPrintsUsage) {
@@ -192,11 +201,7 @@ TEST_F(EvalCliTest, WritesCsvTableAndPlotIndependentOfThreads) {
 }
 
 TEST_F(EvalCliTest, RunsEveryPlanner) {
-  const std::string model_tool = (testing::BinDir() / "ariadne-model").string();
-  ASSERT_EQ(std::system(
-                ("'" + model_tool + "' init --seed 1 --out '" + Path("m.ariadne") + "' >/dev/null")
-                    .c_str()),
-            0);
+  ASSERT_NO_FATAL_FAILURE(WriteInitModel("m.ariadne"));
   const CliResult r =
       Run("--maps maps --max-maps 2 --max-steps 4 --model m.ariadne --csv all.csv --planner "
           "nearest,utility1,utility10,utility25,nbvp,tare_local,ariadne");
@@ -217,11 +222,7 @@ TEST_F(EvalCliTest, AFloorOfAnotherSizeRunsTheClassicalPlannersAndRefusesTheWind
   std::string error;
   ASSERT_TRUE(sim::SaveDungeonMap(floor, (dir_ / "floors" / "floor.png").string(), &error))
       << error;
-  const std::string model_tool = (testing::BinDir() / "ariadne-model").string();
-  ASSERT_EQ(std::system(
-                ("'" + model_tool + "' init --seed 1 --out '" + Path("m.ariadne") + "' >/dev/null")
-                    .c_str()),
-            0);
+  ASSERT_NO_FATAL_FAILURE(WriteInitModel("m.ariadne"));
   const CliResult r =
       Run("--maps floors --model m.ariadne --csv floor.csv --planner utility10,ariadne");
   EXPECT_EQ(r.exit_code, 1) << "a failed episode fails the run: " << r.err;

@@ -42,8 +42,6 @@
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/ground_truth.h"
-#include "ariadne/sim/map_png.h"
-#include "ariadne/sim/map_server.h"
 #include "cli/cli.h"
 #include "cli/output_paths.h"
 #include "cli/tool_main.h"
@@ -85,13 +83,12 @@ constexpr char kUsage[] =
 struct Options {
   std::string maps_dir;
   std::vector<std::string> planners;
-  EpisodeOptions episode;  // --model, --max-steps.
+  EpisodeOptions episode;  // --model, --max-steps, --cell-size.
   int threads = 0;
   uint64_t seed = 1;
   std::string csv_path;
   std::string plot_path;
   std::optional<int> max_maps;
-  double cell_size_m = 0.05;  // Of the map_server maps (.yaml).
   bool help = false;
 };
 
@@ -130,7 +127,6 @@ Options ParseArgs(int argc, char** argv) {
   app.add_option("--csv", options.csv_path);
   app.add_option("--plot", options.plot_path);
   cli::AddIntOption(app, "--max-maps", &options.max_maps, 1, std::numeric_limits<int>::max());
-  cli::AddDoubleOption(app, "--cell-size", &options.cell_size_m, 1e-3, 100.0);
   if (!cli::ParseCommandLine(app, argc, argv)) {
     options.help = true;
     return options;
@@ -202,17 +198,11 @@ class PlanTimeRecorder : public sim::EpisodeObserver {
 EpisodeRecord EvaluateEpisode(const sim::GroundTruth& truth, const std::string& planner_name,
                               const Model* model, const Options& options, uint64_t seed) {
   EpisodeRecord record;
-  sim::EpisodeConfig config = sim::EpisodeConfigForMap(truth);
-  if (planner_name == "ariadne") {
-    const ObservationConfig& window = model->observation_config();
-    if (window.map_width != truth.width || window.map_height != truth.height) {
-      record.stop = "error";
-      record.error = "the model sees maps of " + std::to_string(window.map_width) + " x " +
-                     std::to_string(window.map_height) + " cells, the map has " +
-                     std::to_string(truth.width) + " x " + std::to_string(truth.height);
-      return record;
-    }
-    config.observation = window;
+  sim::EpisodeConfig config;
+  if (!EpisodeConfigFor(truth, planner_name == "ariadne" ? model : nullptr, &config,
+                        &record.error)) {
+    record.stop = "error";
+    return record;
   }
   if (options.episode.max_steps) config.max_steps = *options.episode.max_steps;
   std::unique_ptr<GraphPlanner> planner = baselines::MakePlanner(
@@ -282,10 +272,8 @@ bool LoadMaps(const Options& options, std::vector<MapEntry>* maps, std::string* 
   for (size_t i = 0; i < paths.size(); ++i) {
     (*maps)[i].name = paths[i].filename().string();
     // Any size: EpisodeConfigForMap() sets each map's observation and step limit.
-    const bool map_server = paths[i].extension() == ".yaml";
-    if (map_server ? !sim::LoadMapServerMap(paths[i].string(), options.cell_size_m,
-                                            &(*maps)[i].truth, error)
-                   : !sim::LoadDungeonMap(paths[i].string(), &(*maps)[i].truth, error, 0, 0)) {
+    if (!LoadMapFile(paths[i].string(), options.episode.cell_size_m, 0, 0, &(*maps)[i].truth,
+                     error)) {
       return false;
     }
   }

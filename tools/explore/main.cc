@@ -23,8 +23,6 @@
 #include "ariadne/sim/episode_runner.h"
 #include "ariadne/sim/ground_truth.h"
 #include "ariadne/sim/map_generator.h"
-#include "ariadne/sim/map_png.h"
-#include "ariadne/sim/map_server.h"
 #include "cli/cli.h"
 #include "cli/output_paths.h"
 #include "cli/tool_main.h"
@@ -78,10 +76,9 @@ struct Options {
   uint64_t seed = 1;
   bool seed_given = false;
   std::optional<int> width, height;  // --generate's size.
-  double cell_size_m = 0.05;         // A map_server map's (--map FILE.yaml).
   std::optional<std::vector<int>> actions;
   std::string planner = "nearest";
-  EpisodeOptions episode;  // --model, --max-steps.
+  EpisodeOptions episode;  // --model, --max-steps, --cell-size.
   bool sample = false;
   uint64_t planner_seed = 1;
   std::string dump_path;
@@ -104,7 +101,6 @@ Options ParseArgs(int argc, char** argv) {
   cli::AddSeedOption(app, "--seed", &options.seed);
   cli::AddIntOption(app, "--width", &options.width, 64, 32767);
   cli::AddIntOption(app, "--height", &options.height, 64, 32767);
-  cli::AddDoubleOption(app, "--cell-size", &options.cell_size_m, 1e-3, 100.0);
   app.add_option("--planner", options.planner)->check(cli::PlannerName());
   AddEpisodeOptions(app, &options.episode);
   app.add_flag("--sample", options.sample)->disable_flag_override();
@@ -311,21 +307,15 @@ int Run(const Options& options) {
   } else {
     std::string error;
     // Any size for the classical planners; the model's window for the policy.
-    const bool map_server = options.map_path.ends_with(".yaml");
-    if (map_server
-            ? !sim::LoadMapServerMap(options.map_path, options.cell_size_m, &truth, &error)
-            : !sim::LoadDungeonMap(options.map_path, &truth, &error, learned ? window.map_width : 0,
-                                   learned ? window.map_height : 0)) {
+    if (!LoadMapFile(options.map_path, options.episode.cell_size_m, learned ? window.map_width : 0,
+                     learned ? window.map_height : 0, &truth, &error)) {
       return Fail(error);
     }
   }
-  if (learned && (truth.width != window.map_width || truth.height != window.map_height)) {
-    return Fail("the model sees maps of " + std::to_string(window.map_width) + " x " +
-                std::to_string(window.map_height) + " cells, the map has " +
-                std::to_string(truth.width) + " x " + std::to_string(truth.height));
+  sim::EpisodeConfig config;
+  if (std::string error; !EpisodeConfigFor(truth, learned ? &model : nullptr, &config, &error)) {
+    return Fail(error);
   }
-  sim::EpisodeConfig config = sim::EpisodeConfigForMap(truth);
-  if (learned) config.observation = window;
   config.done_rule = options.done_rule;
   if (options.episode.max_steps) config.max_steps = *options.episode.max_steps;
   if (options.full_rebuild) config.update_mode = UpdateMode::kFullRebuild;

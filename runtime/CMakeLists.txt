@@ -5,6 +5,7 @@ add_library(ariadne_runtime
   src/graph_search.cc
   src/grid_view.cc
   src/guarded_graph_planner.cc
+  src/key_node_graph.cc
   src/line_of_sight.cc
   src/model.cc
   src/observation_builder.cc
@@ -35,6 +36,7 @@ target_sources(ariadne_runtime PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/ariadne/planning/arena.h
   include/ariadne/planning/graph_search.h
   include/ariadne/planning/guarded_graph_planner.h
+  include/ariadne/planning/key_node_graph.h
   include/ariadne/planning/line_walk.h
   include/ariadne/planning/split_mix64.h
   include/ariadne/planning/policy_graph_planner.h

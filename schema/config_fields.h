@@ -36,6 +36,9 @@
   X(coord_scale)                      \
   X(utility_scale)                    \
   X(lattice_spacing)                  \
-  X(robot_relative_coords)
+  X(robot_relative_coords)            \
+  X(policy_window)                    \
+  X(key_cluster_cells)                \
+  X(max_policy_nodes)
 
 #endif  // ARIADNE_SCHEMA_CONFIG_FIELDS_H_

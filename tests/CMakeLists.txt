@@ -23,6 +23,7 @@ set(ARIADNE_RUNTIME_TEST_SOURCES
   runtime/checked_size_test.cc
   runtime/dense_kernels_test.cc
   runtime/graph_search_test.cc
+  runtime/key_node_graph_test.cc
   runtime/grid_view_test.cc
   runtime/model_test.cc
   runtime/observation_builder_test.cc
@@ -30,6 +31,7 @@ set(ARIADNE_RUNTIME_TEST_SOURCES
   runtime/planner_guards_test.cc
   runtime/planner_rules_test.cc
   runtime/planner_test.cc
+  runtime/scale_free_planner_test.cc
   sim/episode_runner_test.cc
   sim/episode_test.cc
   sim/lidar_test.cc

@@ -52,6 +52,49 @@ Status ObservationConfig::Validate() const {
                  "coord_scale must be in (0, 1e9]");
   ARIADNE_ENSURE(utility_scale > 0.0f && utility_scale <= 1e9f, kInvalidArgument,
                  "utility_scale must be in (0, 1e9]");
+  ARIADNE_RETURN_IF_ERROR(ValidatePolicyWindow());
+  return Status::Ok();
+}
+
+Status ObservationConfig::ValidatePolicyWindow() const {
+  if (policy_window == 0) {
+    ARIADNE_ENSURE(key_cluster_cells == 0 && max_policy_nodes == 0, kInvalidArgument,
+                   "key_cluster_cells and max_policy_nodes must be 0 without a policy_window");
+    return Status::Ok();
+  }
+  ARIADNE_ENSURE(policy_window > 0 && policy_window <= 32767, kInvalidArgument,
+                 "policy_window must be in [0, 32767]");
+  ARIADNE_ENSURE(lattice_spacing > 0, kInvalidArgument,
+                 "policy_window > 0 needs lattice_spacing > 0 (a lattice that does not move "
+                 "as the map grows)");
+  ARIADNE_ENSURE(robot_relative_coords, kInvalidArgument,
+                 "policy_window > 0 needs robot_relative_coords (the window moves with the robot)");
+  ARIADNE_ENSURE(key_cluster_cells >= lattice_spacing && key_cluster_cells <= 32767,
+                 kInvalidArgument, "key_cluster_cells must be in [lattice_spacing, 32767]");
+  ARIADNE_ENSURE(int64_t{max_policy_nodes} > WindowNodeBound() && max_policy_nodes <= 1 << 20,
+                 kInvalidArgument,
+                 "max_policy_nodes must exceed WindowNodeBound() (every node the window can "
+                 "hold) and be at most 2^20");
+  return Status::Ok();
+}
+
+int64_t ObservationConfig::WindowNodeBound() const {
+  if (policy_window <= 0 || lattice_spacing <= 0) return 0;
+  const int64_t side = 2 * int64_t{policy_window} / lattice_spacing + 1;
+  return side * side + 1 + (k - 1);
+}
+
+Status ObservationConfig::ForMapOfSize(int width, int height, ObservationConfig* out) const {
+  if (width == map_width && height == map_height) {
+    *out = *this;
+    return Status::Ok();
+  }
+  ARIADNE_ENSURE(lattice_spacing > 0, kInvalidArgument,
+                 "the setting's lattice_spacing is 0 (the published lattice, stretched over its "
+                 "map_width x map_height): it takes no map of another size");
+  const ObservationConfig sized = WithSpacedLattice(width, height, lattice_spacing);
+  ARIADNE_RETURN_IF_ERROR(sized.Validate());
+  *out = sized;
   return Status::Ok();
 }
 

@@ -12,6 +12,21 @@ ObservationConfig WithCapacity(ObservationConfig observation, const PlannerConfi
   return observation;
 }
 
+// The model's observation at the configured map capacity and max_nodes.
+Status ModelObservation(const Model& model, const PlannerConfig& config, ObservationConfig* out) {
+  ARIADNE_ENSURE(config.max_nodes >= 0, kInvalidArgument, "max_nodes must be >= 0");
+  ARIADNE_ENSURE((config.map_width == 0) == (config.map_height == 0) && config.map_width >= 0 &&
+                     config.map_height >= 0,
+                 kInvalidArgument, "map_width and map_height must both be 0 or both positive");
+  const ObservationConfig& own = model.observation_config();
+  ObservationConfig sized = own;
+  if (config.map_width > 0) {
+    ARIADNE_RETURN_IF_ERROR(own.ForMapOfSize(config.map_width, config.map_height, &sized));
+  }
+  *out = WithCapacity(sized, config);
+  return out->Validate();
+}
+
 // The builder's and the rules' parts of a Planner's arena.
 size_t RulesAndBuilderBytes(const ObservationConfig& observation) {
   if (!observation.Validate().ok()) return 0;
@@ -40,8 +55,8 @@ size_t Planner::RequiredArenaBytes(const ObservationConfig& observation,
 }
 
 size_t Planner::RequiredArenaBytes(const Model& model, const PlannerConfig& config) {
-  if (!model.loaded() || config.max_nodes < 0) return 0;
-  const ObservationConfig observation = WithCapacity(model.observation_config(), config);
+  ObservationConfig observation;
+  if (!model.loaded() || !ModelObservation(model, config, &observation).ok()) return 0;
   return planning::ArenaBytesForParts(
       {RulesAndBuilderBytes(observation), planning::PlacedBytes<planning::PolicyGraphPlanner>(),
        planning::PolicyGraphPlanner::RequiredArenaBytes(model, observation.max_nodes)});
@@ -51,10 +66,9 @@ Status Planner::Init(const Model& model, const PlannerConfig& config, std::span<
   ARIADNE_ENSURE(rules_ == nullptr && policy_ == nullptr, kFailedPrecondition,
                  "Planner::Init called twice");
   ARIADNE_ENSURE(model.loaded(), kFailedPrecondition, "model is not loaded");
-  ARIADNE_ENSURE(config.max_nodes >= 0, kInvalidArgument, "max_nodes must be >= 0");
-  const ObservationConfig observation = WithCapacity(model.observation_config(), config);
+  ObservationConfig observation;
   // Says which setting is wrong (a max_nodes override past the lattice, say).
-  ARIADNE_RETURN_IF_ERROR(observation.Validate());
+  ARIADNE_RETURN_IF_ERROR(ModelObservation(model, config, &observation));
   ARIADNE_ENSURE(observation.k == model.network().k, kInvalidArgument,
                  "model's observation k differs from its network k");
   const size_t need = RequiredArenaBytes(model, config);

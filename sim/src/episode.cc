@@ -14,11 +14,23 @@ int StepLimitForMap(const GroundTruth& truth) {
   return std::max(128, (truth.free_cells + 499) / 500);
 }
 
+ObservationConfig ScaleFreeObservation() {
+  ObservationConfig o = ObservationConfig{}.WithSpacedLattice(
+      kPublishedMapWidth, kPublishedMapHeight, kLargeMapLatticeSpacing);
+  o.robot_relative_coords = true;
+  o.policy_window = 240;
+  o.key_cluster_cells = 80;
+  o.max_policy_nodes = 1024;
+  return o;
+}
+
 EpisodeConfig EpisodeConfigForMap(const GroundTruth& truth, const EpisodeConfig& base) {
   if (truth.width == kPublishedMapWidth && truth.height == kPublishedMapHeight) return base;
   EpisodeConfig config = base;
-  config.observation =
-      base.observation.WithSpacedLattice(truth.width, truth.height, kLargeMapLatticeSpacing);
+  // A spaced setting keeps its spacing; the published one takes the default.
+  const int spacing = base.observation.lattice_spacing > 0 ? base.observation.lattice_spacing
+                                                           : kLargeMapLatticeSpacing;
+  config.observation = base.observation.WithSpacedLattice(truth.width, truth.height, spacing);
   config.max_steps = StepLimitForMap(truth);
   return config;
 }

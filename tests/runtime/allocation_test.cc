@@ -187,6 +187,43 @@ TEST(AllocationTest, PlannerAllocatesNothingAfterInitOverWholeEpisodes) {
   ExpectWholeEpisodesAllocateNothing(planner);
 }
 
+// The scale-free model at a capacity of four times its window, on such a
+// floor: the key-node view included, nothing allocated after Init().
+TEST(AllocationTest, ScaleFreePlannerOnALargerFloorAllocatesNothingAfterInit) {
+  std::string error;
+  NetworkConfig network;
+  network.embedding_dim = 16;
+  network.heads = 2;
+  network.encoder_layers = 1;
+  network.feed_forward_dim = 32;
+  std::vector<uint8_t> bytes;
+  ASSERT_TRUE(model_io::BuildModelFile(network, sim::ScaleFreeObservation(), 80,
+                                       model_io::InitTensors(network, NetworkRole::kPolicy, 2), {},
+                                       model_io::Provenance{}, &bytes, &error))
+      << error;
+  Model model;
+  ASSERT_TRUE(model.Load(bytes).ok());
+  Planner planner;
+  ASSERT_TRUE(planner.Init(model, {.map_width = 1280, .map_height = 960}).ok());
+  const sim::GroundTruth truth = sim::GenerateDungeonMap({1280, 960, sim::MapLevel::kComplex, 8});
+  std::vector<uint8_t> belief(truth.cells.size(), kCellUnknown);
+  const GridView view{belief.data(), truth.width, truth.height, truth.width};
+  sim::ApplyLidarScan(truth, truth.start, sim::LidarConfig{}, belief.data());
+  const long before = g_allocations.load();
+  ASSERT_TRUE(planner.Reset(view, truth.start).ok());
+  int steps = 0;
+  for (; steps < (testing::kEmulated ? 20 : 120); ++steps) {
+    PlanResult plan;
+    ASSERT_TRUE(planner.Plan(&plan).ok());
+    if (plan.done()) break;
+    const sim::ScanResult scan =
+        sim::ApplyLidarScan(truth, plan.target, sim::LidarConfig{}, belief.data());
+    ASSERT_TRUE(planner.Update(view, plan.target, scan.changed).ok());
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(steps, 10);
+}
+
 TEST(AllocationTest, PlannerOverAClassicalPlannerAllocatesNothingAfterInit) {
   const ObservationConfig observation;
   baselines::TareLocalPlanner tare;

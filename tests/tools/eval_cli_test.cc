@@ -233,8 +233,8 @@ TEST_F(EvalCliTest, AFloorOfAnotherSizeRunsTheClassicalPlannersAndRefusesTheWind
   EXPECT_GT(std::stoi(Fields(lines[1])[3]), 128) << "the step limit grows with the floor";
   EXPECT_EQ(Fields(lines[2])[8], "error") << lines[2];
   EXPECT_TRUE(Contains(r.err + r.out,
-                       "the model sees maps of 640 x 480 cells, the map has "
-                       "1280 x 960"))
+                       "the model does not take a map of 1280 x 960 cells (its own are "
+                       "640 x 480)"))
       << r.err << r.out;
 }
 

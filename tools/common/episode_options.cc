@@ -43,14 +43,15 @@ bool EpisodeConfigFor(const sim::GroundTruth& truth, const Model* model, sim::Ep
                       std::string* error) {
   *out = sim::EpisodeConfigForMap(truth);
   if (model == nullptr) return true;
-  const ObservationConfig& window = model->observation_config();
-  if (window.map_width != truth.width || window.map_height != truth.height) {
-    *error = "the model sees maps of " + std::to_string(window.map_width) + " x " +
-             std::to_string(window.map_height) + " cells, the map has " +
-             std::to_string(truth.width) + " x " + std::to_string(truth.height);
+  const Status sized =
+      model->observation_config().ForMapOfSize(truth.width, truth.height, &out->observation);
+  if (!sized.ok()) {
+    const ObservationConfig& own = model->observation_config();
+    *error = "the model does not take a map of " + std::to_string(truth.width) + " x " +
+             std::to_string(truth.height) + " cells (its own are " + std::to_string(own.map_width) +
+             " x " + std::to_string(own.map_height) + "): " + sized.message();
     return false;
   }
-  out->observation = window;
   return true;
 }
 

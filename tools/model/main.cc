@@ -29,6 +29,7 @@
 #include "ariadne/planner.h"
 #include "ariadne/planning/attention_network.h"
 #include "ariadne/schema/model_generated.h"
+#include "ariadne/sim/episode.h"
 #include "ariadne/sim/lidar.h"
 #include "cli/cli.h"
 #include "cli/output_paths.h"
@@ -57,8 +58,9 @@ constexpr char kUsage[] =
     "  run --model M.ariadne --cases CASES.json\n"
     "      run the cases (../shared/fixtures/reference/network_cases.json format)\n"
     "      and compare with their expected outputs\n"
-    "  init --seed S --out M.ariadne\n"
-    "      the published initialisation of the policy and the critic\n"
+    "  init --seed S --out M.ariadne [--scale-free]\n"
+    "      the published initialisation of the policy and the critic; in the\n"
+    "      scale-free observation (maps of any size) with --scale-free\n"
     "  export-c M.ariadne --out MODEL_DATA.c [--name SYMBOL]\n"
     "      after validate's checks, the model as a const, 64-byte aligned C array\n"
     "      for a firmware image without a file system: MODEL_DATA.c and beside it\n"
@@ -85,6 +87,7 @@ struct ImportArgs {
 struct InitArgs {
   uint64_t seed = 0;
   std::string out;
+  bool scale_free = false;
 };
 
 struct RunArgs {
@@ -120,11 +123,12 @@ std::string FileName(const std::string& path) {
 // Writes a model with the published observation settings and lidar range.
 int WriteModel(const NetworkConfig& network, const std::vector<NamedTensor>& policy,
                const std::vector<NamedTensor>& critic, const Provenance& provenance,
-               const std::string& out_path) {
+               const std::string& out_path,
+               const ObservationConfig& observation = ObservationConfig{}) {
   std::vector<uint8_t> bytes;
   std::string error;
-  if (!BuildModelFile(network, ObservationConfig{}, sim::LidarConfig{}.range, policy, critic,
-                      provenance, &bytes, &error) ||
+  if (!BuildModelFile(network, observation, sim::LidarConfig{}.range, policy, critic, provenance,
+                      &bytes, &error) ||
       !WriteFileBytes(out_path, bytes, &error)) {
     return Fail(error);
   }
@@ -201,7 +205,8 @@ int Init(const InitArgs& args) {
   provenance.created = IsoTimestampNow();
   provenance.source = "init seed " + std::to_string(seed);
   return WriteModel(network, InitTensors(network, NetworkRole::kPolicy, seed),
-                    InitTensors(network, NetworkRole::kCritic, seed), provenance, args.out);
+                    InitTensors(network, NetworkRole::kCritic, seed), provenance, args.out,
+                    args.scale_free ? sim::ScaleFreeObservation() : ObservationConfig{});
 }
 
 std::string ShapeText(const flatbuffers::Vector<int32_t>* shape) {
@@ -267,6 +272,12 @@ int Inspect(const std::string& path) {
               fo.cell_free(), fo.cell_unknown(), fo.cell_occupied());
   std::printf("  lattice_spacing %d (0: the published lattice), coordinates from %s\n",
               o.lattice_spacing, o.robot_relative_coords ? "the robot" : "the map's corner");
+  if (o.policy_window > 0) {
+    std::printf("  policy window %d cells, key nodes per %d-cell square, %d policy nodes at most\n",
+                o.policy_window, o.key_cluster_cells, o.max_policy_nodes);
+  } else {
+    std::printf("  the policy sees every node (no policy window)\n");
+  }
 
   uint64_t parameters = PrintTensors("policy", fb.policy());
   if (model.has_critic()) {
@@ -1036,6 +1047,9 @@ int Main(int argc, char** argv) {
   CLI::App* init_cmd = app.add_subcommand("init");
   cli::AddSeedOption(*init_cmd, "--seed", &init_args.seed)->required();
   init_cmd->add_option("--out", init_args.out)->required()->check(cli::NonEmpty());
+  init_cmd->add_flag("--scale-free", init_args.scale_free,
+                     "the scale-free observation (sim::ScaleFreeObservation()), for maps of any "
+                     "size");
 
   ExportCArgs export_c_args;
   CLI::App* export_c_cmd = app.add_subcommand("export-c");

@@ -68,8 +68,27 @@ struct ObservationConfig {
   // wherever they are in the map (the scale-free setting, with a spacing).
   bool robot_relative_coords = false;
 
+  // The policy's bounded input (planning/key_node_graph.h). 0: the policy
+  // sees every node (published). > 0: it sees every node within a square of
+  // half side policy_window cells around the robot, and outside it one key
+  // node per key_cluster_cells square of the map holding nodes with utility,
+  // linked to the square around the robot along its shortest path by path
+  // nodes key_cluster_cells of path apart; max_policy_nodes bounds them all.
+  // Needs a spaced lattice and robot-relative coordinates.
+  int policy_window = 0;
+  int key_cluster_cells = 0;
+  int max_policy_nodes = 0;
+
   // Whether this setting needs schema_version 2 of the model file (model.h).
-  bool UsesScaleFreeFields() const { return lattice_spacing > 0 || robot_relative_coords; }
+  bool UsesScaleFreeFields() const {
+    return lattice_spacing > 0 || robot_relative_coords || policy_window > 0;
+  }
+  // The most nodes the policy sees: max_policy_nodes with a policy window,
+  // else max_nodes.
+  int PolicyNodeCapacity() const { return policy_window > 0 ? max_policy_nodes : max_nodes; }
+  // The most nodes of the square around the robot a policy window can hold:
+  // its lattice points, the start, and the robot's k - 1 neighbours outside it.
+  int64_t WindowNodeBound() const;
 
   // The points of a spaced lattice along a side of `side` cells: 0, spacing,
   // 2 spacing, ... up to side - 1.
@@ -80,6 +99,15 @@ struct ObservationConfig {
 
   // Checks ranges and consistency; the message names the offending field.
   Status Validate() const;
+
+  // This setting on a map of width x height cells: itself for its own size;
+  // with a spaced lattice, WithSpacedLattice() of that size (the points
+  // stay where they were); without one (the published lattice, stretched
+  // over the map) kInvalidArgument naming the sizes.
+  Status ForMapOfSize(int width, int height, ObservationConfig* out) const;
+
+  // The policy window's fields alone (part of Validate()).
+  Status ValidatePolicyWindow() const;
 
   friend bool operator==(const ObservationConfig&, const ObservationConfig&) = default;
 };

@@ -44,7 +44,15 @@ class PolicyGraphPlanner;
 }  // namespace planning
 
 struct PlannerConfig {
-  // Graph capacity; 0 takes the observation's max_nodes (the model's).
+  // The learned planner's map capacity in cells: the largest grid Update()
+  // takes, all memory sized for it at Init(). 0 takes the model's window
+  // (map_width x map_height of its observation). A larger one needs a model
+  // with a spaced lattice (ObservationConfig::ForMapOfSize()); its
+  // viewpoints stay where they are as the map grows inside it.
+  int map_width = 0;
+  int map_height = 0;
+  // Graph capacity; 0 takes the observation's max_nodes (the model's, or
+  // every lattice point of the capacity above).
   int max_nodes = 0;
   // The learned policy's action: greedy (argmax, as in the paper's tests) or
   // sampled with a generator seeded by `seed`.

@@ -15,6 +15,7 @@
 #include "ariadne/model.h"
 #include "ariadne/observation_builder.h"
 #include "ariadne/planning/attention_network.h"
+#include "ariadne/planning/key_node_graph.h"
 #include "ariadne/status.h"
 
 namespace ariadne::planning {
@@ -28,7 +29,9 @@ class PolicyGraphPlanner final : public GraphPlanner {
 
   static size_t RequiredArenaBytes(const Model& model, int max_nodes);
 
-  // Binds the model's policy for graphs of up to `max_nodes` nodes. Greedy
+  // Binds the model's policy for graphs of up to `max_nodes` nodes; a model
+  // with a policy window (ObservationConfig::policy_window) sees its
+  // KeyNodeGraph of them, at most max_policy_nodes. Greedy
   // (argmax, as in the paper's tests) or sampled with a generator seeded by
   // `seed`. `model` must outlive the planner. The arena (or the one block
   // allocated here) holds the network and the features.
@@ -53,6 +56,7 @@ class PolicyGraphPlanner final : public GraphPlanner {
   // First, so that it is freed last.
   std::unique_ptr<std::byte[]> owned_arena_;
   AttentionNetwork policy_;
+  KeyNodeGraph* view_ = nullptr;  // In the arena; with a policy window only.
   size_t arena_used_ = 0;
   float* features_ = nullptr;
   int max_nodes_ = 0;

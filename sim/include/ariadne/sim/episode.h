@@ -45,6 +45,16 @@ inline constexpr int kPublishedMapHeight = 480;
 // per 363 cells; a square one every 20 cells has one per 400.
 inline constexpr int kLargeMapLatticeSpacing = 20;
 
+// The scale-free observation (the models for maps of any size): on the
+// published 640 x 480 window a viewpoint every kLargeMapLatticeSpacing cells,
+// coordinates from the robot (over the published 640 cells, utilities over the
+// published 50), and the policy's bounded input (planning/key_node_graph.h):
+// every node within 240 cells of the robot (12 lattice hops, three lidar
+// ranges; at most 645 nodes), outside it one key node per 80-cell square (a
+// lidar range) with utility, 1024 nodes in all. A robot's map of another
+// size takes it through ObservationConfig::ForMapOfSize().
+ObservationConfig ScaleFreeObservation();
+
 // The step limit of an episode on `truth`: the published 128 decisions on a
 // 640 x 480 map; on another size one decision per 500 free cells, at least
 // 128. A decision moves the robot about one lattice hop, so the decisions an
@@ -53,8 +63,9 @@ inline constexpr int kLargeMapLatticeSpacing = 20;
 int StepLimitForMap(const GroundTruth& truth);
 
 // `base` for `truth`'s map: unchanged for the published size; otherwise the
-// observation with a viewpoint every kLargeMapLatticeSpacing cells
-// (ObservationConfig::WithSpacedLattice) and StepLimitForMap()'s limit.
+// observation with a viewpoint every lattice_spacing cells (the published
+// setting: every kLargeMapLatticeSpacing; ObservationConfig::WithSpacedLattice)
+// and StepLimitForMap()'s limit.
 EpisodeConfig EpisodeConfigForMap(const GroundTruth& truth, const EpisodeConfig& base = {});
 
 enum class MoveRule : uint8_t {

@@ -65,18 +65,38 @@ int ActionIndex(const ObservationBuilder& observation, int node) {
 
 namespace {
 
-GraphRecord RecordState(const sim::Episode& episode, const CollectOptions& options) {
-  GraphRecord record = GraphRecord::FromObservation(episode.observation());
-  if (options.privileged) AppendPrivilegedFeatures(episode, &record.privileged);
+// The graph the policy sees: the observation's, or with a policy window
+// (`view` not null) its key-node view, whose nodes take their source
+// nodes' privileged features.
+GraphRecord RecordState(const sim::Episode& episode, const CollectOptions& options,
+                        planning::KeyNodeGraph* view) {
+  const ObservationBuilder& observation = episode.observation();
+  if (view == nullptr) {
+    GraphRecord record = GraphRecord::FromObservation(observation);
+    if (options.privileged) AppendPrivilegedFeatures(episode, &record.privileged);
+    return record;
+  }
+  // Build() fails only for settings CollectEpisode checked, or a graph off
+  // the lattice, which the simulator does not make.
+  (void)view->Build(observation);
+  GraphRecord record = GraphRecord::FromView(*view, observation.config().k);
+  if (options.privileged) {
+    std::vector<float> all;
+    AppendPrivilegedFeatures(episode, &all);
+    for (const int32_t source : view->source_nodes()) {
+      const float* f = all.data() + size_t(source) * kPrivilegedFeatureDim;
+      record.privileged.insert(record.privileged.end(), f, f + kPrivilegedFeatureDim);
+    }
+  }
   return record;
 }
 
 // Records each decision's action (and labels) and each step's reward and new state.
 class RecordingObserver final : public sim::EpisodeObserver {
  public:
-  RecordingObserver(const CollectOptions& options, RolloutLabeler* labeler, uint64_t seed,
-                    EpisodeRecord* out)
-      : options_(options), labeler_(labeler), rng_(seed), out_(out) {}
+  RecordingObserver(const CollectOptions& options, RolloutLabeler* labeler,
+                    planning::KeyNodeGraph* view, uint64_t seed, EpisodeRecord* out)
+      : options_(options), labeler_(labeler), view_(view), rng_(seed), out_(out) {}
 
   bool OnDecision(const sim::Episode& episode, const sim::Decision& decision) override {
     StepRecord step;
@@ -95,7 +115,7 @@ class RecordingObserver final : public sim::EpisodeObserver {
     out_->steps.back().reward = float(result.reward);
     out_->steps.back().done = result.done;
     out_->episode_return += result.reward;
-    out_->states.push_back(RecordState(episode, options_));
+    out_->states.push_back(RecordState(episode, options_, view_));
     return true;
   }
   std::string error;
@@ -132,6 +152,7 @@ class RecordingObserver final : public sim::EpisodeObserver {
 
   const CollectOptions& options_;
   RolloutLabeler* labeler_;
+  planning::KeyNodeGraph* view_;
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   EpisodeRecord* out_;
@@ -147,10 +168,19 @@ bool CollectEpisode(const sim::GroundTruth& truth, GraphPlanner& actor,
     *error = std::string("episode on ") + truth.name + ": " + s.message();
     return false;
   }
+  std::unique_ptr<planning::KeyNodeGraph> view;
+  const ObservationConfig& setting = episode.observation().config();
+  if (setting.policy_window > 0) {
+    view = std::make_unique<planning::KeyNodeGraph>();
+    if (const Status s = view->Init(setting, setting.max_nodes); !s.ok()) {
+      *error = std::string("policy window: ") + s.message();
+      return false;
+    }
+  }
   *out = EpisodeRecord{};
   out->map = truth.name;
-  out->states.push_back(RecordState(episode, options));
-  RecordingObserver observer(options, labeler, seed, out);
+  out->states.push_back(RecordState(episode, options, view.get()));
+  RecordingObserver observer(options, labeler, view.get(), seed, out);
   sim::RunReport report;
   const Status s = sim::RunEpisode(episode, actor, {}, &observer, &report);
   if (!observer.error.empty()) {

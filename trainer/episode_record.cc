@@ -17,4 +17,17 @@ GraphRecord GraphRecord::FromObservation(const ObservationBuilder& observation) 
   return g;
 }
 
+GraphRecord GraphRecord::FromView(const planning::KeyNodeGraph& view, int k) {
+  GraphRecord g;
+  const int n = view.node_count();
+  g.node_count = n;
+  g.current = view.current();
+  g.features.assign(view.features().begin(), view.features().end());
+  g.neighbors.assign(size_t(n) * k, 0);
+  g.counts.assign(view.neighbor_counts(), view.neighbor_counts() + n);
+  const int32_t* table = view.neighbor_table();
+  for (size_t i = 0; i < size_t(n) * k; ++i) g.neighbors[i] = int16_t(table[i]);
+  return g;
+}
+
 }  // namespace ariadne::trainer

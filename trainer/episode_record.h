@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ariadne/observation_builder.h"
+#include "ariadne/planning/key_node_graph.h"
 
 namespace ariadne::trainer {
 
@@ -27,6 +28,9 @@ struct GraphRecord {
   // Copies the observation's graph (k = its config's k). Graphs are at most
   // 32767 nodes, far above any observation's capacity.
   static GraphRecord FromObservation(const ObservationBuilder& observation);
+  // Copies a policy window's view of it (planning/key_node_graph.h), the
+  // graph the policy of that setting sees.
+  static GraphRecord FromView(const planning::KeyNodeGraph& view, int k);
 };
 
 struct StepRecord {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ariadne/baselines/planner_registry.h"
+#include "ariadne/sim/episode.h"
 
 // The JSON field lists, written once: ToJson, FromJson, ApplyOverride and the
 // resume check all go through them. (The macros must sit in each type's own
@@ -25,6 +26,8 @@ NLOHMANN_JSON_SERIALIZE_ENUM(PolicyObjective,
                               {PolicyObjective::kImitationOnly, "imitation_only"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(CriticInput, {{CriticInput::kObservation, "observation"},
                                            {CriticInput::kObservationAndPrivileged, "privileged"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(ObservationSetting, {{ObservationSetting::kPublished, "published"},
+                                                  {ObservationSetting::kScaleFree, "scale_free"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(LabelSource, {{LabelSource::kNone, "none"},
                                            {LabelSource::kRollouts, "rollouts"},
                                            {LabelSource::kExpert, "expert"}})
@@ -36,7 +39,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SacConfig, batch_size, policy_learning_rate,
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainConfig, name, network, sac, replay_capacity, warmup_steps,
                                    updates_per_episode, levels, generated_fraction, expert,
                                    clone_episodes, clone_iterations, label_source, label_fraction,
-                                   base_planner, label_margin, collect_greedy,
+                                   base_planner, label_margin, collect_greedy, observation,
                                    eval_interval_episodes, eval_maps, checkpoint_interval_seconds,
                                    default_hours, max_episodes)
 }  // namespace trainer
@@ -111,6 +114,10 @@ const std::vector<NamedTrainConfig> kTable = {
        c.eval_maps = 100;
        c.eval_interval_episodes = 50;
      }},
+    {"scale-free-dagger", "fast-dagger",
+     "fast-dagger in the scale-free observation (sim::ScaleFreeObservation(): a viewpoint every "
+     "20 cells, coordinates from the robot, key nodes outside 240 cells)",
+     [](TrainConfig& c) { c.observation = ObservationSetting::kScaleFree; }},
     {"smoke", "paper",
      "d 16, 2 heads, 1 encoder layer, ff 32; 24 episodes with the warm start, rollout labels as "
      "critic targets and the privileged critic, 3 dev maps: everything in minutes",
@@ -312,6 +319,11 @@ bool TrainConfig::Validate(std::string* error) const {
       .Range("default_hours", default_hours, 1e-9, 1e5)
       .Range("max_episodes", max_episodes, 0, 1 << 30);
   return c.Result(error);
+}
+
+ObservationConfig TrainConfig::Observation() const {
+  return observation == ObservationSetting::kScaleFree ? sim::ScaleFreeObservation()
+                                                       : ObservationConfig{};
 }
 
 std::string TrainConfig::ToJson() const { return json(*this).dump(); }

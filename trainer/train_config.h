@@ -34,6 +34,11 @@ enum class LabelSource {
   kExpert,
 };
 
+enum class ObservationSetting {
+  kPublished,  // ObservationConfig's defaults: the paper's window.
+  kScaleFree,  // sim::ScaleFreeObservation(): maps of any size.
+};
+
 struct TrainConfig {
   std::string name;
   NetworkConfig network;
@@ -66,6 +71,8 @@ struct TrainConfig {
   // Collection acts greedily (argmax) in place of sampling the policy: the
   // labelled states are then the states the evaluated (greedy) policy visits.
   bool collect_greedy = false;
+  // The observation the model is trained in and records.
+  ObservationSetting observation = ObservationSetting::kPublished;
   // Operations.
   int eval_interval_episodes = 100;  // Greedy evaluation on the dev maps.
   int eval_maps = 10;
@@ -76,6 +83,8 @@ struct TrainConfig {
   // True when the fields make a coherent run; else false with a message that
   // names the fields.
   bool Validate(std::string* error) const;
+  // `observation` on a 640 x 480 training map.
+  ObservationConfig Observation() const;
   // Every field as JSON (the model file's provenance, the checkpoint's record
   // of the run), and back: FromJson needs every field and refuses unknown ones.
   std::string ToJson() const;

@@ -149,6 +149,7 @@ TrainOutcome Trainer::Setup(std::string* error) {
       !LoadMapFolder(options_.eval_maps, config_.eval_maps, &eval_maps_, error)) {
     return TrainOutcome::kBadInput;
   }
+  train_episode_.observation = eval_episode_.observation = config_.Observation();
   train_episode_.done_rule = sim::DoneRule::kTraining;
   eval_episode_.done_rule = sim::DoneRule::kTesting;
   if (!options_.resume.empty()) {

@@ -9,7 +9,10 @@
 #include <vector>
 
 #include "ariadne/baselines/planner_registry.h"
+#include "ariadne/planning/key_node_graph.h"
+#include "ariadne/sim/episode.h"
 #include "ariadne/sim/map_generator.h"
+#include "trainer/privileged_features.h"
 #include "trainer/rollout_labeler.h"
 
 namespace ariadne::trainer {
@@ -107,6 +110,53 @@ TEST(EpisodeCollectorTest, RolloutsTeachThePolicyOnlyWhenAsked) {
     labelled += !c.empty();
   }
   EXPECT_GT(labelled, 0);
+}
+
+}  // namespace
+}  // namespace ariadne::trainer
+
+namespace ariadne::trainer {
+namespace {
+
+// In the scale-free setting every recorded state is the policy's view of the
+// observation (planning/key_node_graph.h), with its privileged features per
+// view node: what the policy sees when the model runs.
+TEST(EpisodeCollectorTest, TheScaleFreeSettingRecordsThePolicysView) {
+  const sim::GroundTruth truth = sim::GenerateDungeonMap({1280, 960, sim::MapLevel::kComplex, 3});
+  CollectOptions options;
+  options.episode = sim::EpisodeConfigForMap(truth, {.observation = sim::ScaleFreeObservation()});
+  options.episode.max_steps = 60;
+  options.privileged = true;
+  const ObservationConfig& obs = options.episode.observation;
+  std::string error;
+  auto actor = baselines::MakePlanner("nearest", nullptr, obs.max_nodes, obs.k, 1, &error);
+  ASSERT_NE(actor, nullptr) << error;
+  EpisodeRecord record;
+  ASSERT_TRUE(CollectEpisode(truth, *actor, options, nullptr, 5, &record, &error)) << error;
+  ASSERT_GT(record.states.size(), 30u);
+
+  // Replay the same moves and compare each state with a view built here.
+  sim::Episode episode;
+  ASSERT_TRUE(episode.Reset(truth, options.episode).ok());
+  planning::KeyNodeGraph view;
+  ASSERT_TRUE(view.Init(obs, obs.max_nodes).ok());
+  actor->Reset();
+  int smaller = 0;
+  for (size_t i = 0; i < record.states.size(); ++i) {
+    ASSERT_TRUE(view.Build(episode.observation()).ok());
+    const GraphRecord& g = record.states[i];
+    ASSERT_EQ(g.node_count, view.node_count()) << "state " << i;
+    EXPECT_EQ(g.current, view.current());
+    EXPECT_TRUE(std::equal(g.features.begin(), g.features.end(), view.features().begin()));
+    EXPECT_EQ(g.privileged.size(), size_t(view.node_count()) * kPrivilegedFeatureDim);
+    smaller += g.node_count < episode.observation().node_count() ? 1 : 0;
+    if (i + 1 == record.states.size()) break;
+    int next = -1;
+    ASSERT_TRUE(actor->Plan(episode.belief(), episode.observation(), &next).ok());
+    sim::StepResult result;
+    ASSERT_TRUE(episode.Step(next, &result).ok());
+  }
+  EXPECT_GT(smaller, 0) << "the view summarised part of the graph";
 }
 
 }  // namespace

@@ -22,8 +22,9 @@ endif()
 if(ARIADNE_BUILD_TESTS)
   # Every benchmark also runs in ctest with a tiny time budget so it cannot rot.
   # The SAC iterations run a fixed count (seconds each); ctest takes the fast network's only.
+  # The scale-free planner's 16x and 64x floors explore for 40 s; ctest runs 1x and 4x.
   add_test(NAME bench_smoke COMMAND ariadne-bench --benchmark_min_time=0.001
-                                    --benchmark_filter=-BM_SacIteration)
+                                    "--benchmark_filter=-(BM_SacIteration|BM_ScaleFreePlannerAtScale/(16|64))")
   add_test(NAME bench_sac_smoke COMMAND ariadne-bench --benchmark_filter=BM_SacIteration/0/1)
   set_tests_properties(bench_smoke bench_sac_smoke PROPERTIES LABELS "bench")
 endif()

@@ -52,4 +52,27 @@ const RecordedEpisode& Recorded(int map) {
   return r;
 }
 
+const RecordedEpisode& RecordedFloor(int area, int max_decisions) {
+  static RecordedEpisode floors[65];
+  RecordedEpisode& r = floors[area];
+  if (!r.positions.empty()) return r;
+  int side = 1;
+  while (side * side < area) ++side;
+  r.truth = sim::GenerateDungeonMap({sim::kPublishedMapWidth * side,
+                                     sim::kPublishedMapHeight * side, sim::MapLevel::kComplex, 1});
+  sim::EpisodeConfig config = sim::EpisodeConfigForMap(r.truth);
+  config.observation = ObservationConfig{}.WithSpacedLattice(r.truth.width, r.truth.height,
+                                                             sim::kLargeMapLatticeSpacing);
+  config.max_steps = max_decisions;
+  sim::Episode episode;
+  baselines::NearestFrontierPlanner planner;
+  if (!episode.Reset(r.truth, config).ok() ||
+      !planner.Init(config.observation.max_nodes, config.observation.k).ok()) {
+    return r;
+  }
+  PositionRecorder recorder(&r.positions);
+  (void)sim::RunEpisode(episode, planner, {}, &recorder);
+  return r;
+}
+
 }  // namespace ariadne

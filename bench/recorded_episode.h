@@ -20,6 +20,12 @@ struct RecordedEpisode {
 // the episode could not be run.
 const RecordedEpisode& Recorded(int map);
 
+// A generated complex floor of `area` times the paper's (sides 640 and 480
+// times its square root: 1, 4, 16 or 64), seed 1, with a viewpoint every
+// sim::kLargeMapLatticeSpacing cells (the scale-free model's, at 1 too), and
+// the first `max_decisions` decisions of a nearest-frontier exploration of it.
+const RecordedEpisode& RecordedFloor(int area, int max_decisions);
+
 }  // namespace ariadne
 
 #endif  // ARIADNE_BENCH_RECORDED_EPISODE_H_

@@ -178,17 +178,12 @@ class Node {
       grid.origin_x = map->info.origin.position.x;
       grid.origin_y = map->info.origin.position.y;
       grid.origin_yaw = Yaw(map->info.origin.orientation);
-      bool outgrown = false;
+      std::string outgrown;
       if (const std::string error = core_.OnMap(grid, &outgrown); !error.empty()) {
         PublishStatus("error: " + error);
         continue;
       }
-      if (outgrown) {
-        ROS_WARN_THROTTLE(10.0,
-                          "ariadne_node: the known area outgrew the model's window: planning "
-                          "on the whole map with large_map_planner (past large_map_cells, on "
-                          "the part that fits)");
-      }
+      if (!outgrown.empty()) ROS_WARN_THROTTLE(10.0, "ariadne_node: %s", outgrown.c_str());
       double x = 0.0, y = 0.0;
       std::string why;
       if (!RobotPose(map->header.stamp, &x, &y, &why)) {

@@ -5,6 +5,8 @@
 namespace ariadne::ros {
 namespace {
 
+constexpr const char* kWindowOutgrown =
+    "known area outgrew the model's window; planning on the whole map with large_map_planner";
 constexpr const char* kCapacityOutgrown =
     "known area outgrew the whole-map capacity (large_map_cells); planning on the part that "
     "fits: raise large_map_cells";
@@ -46,6 +48,20 @@ Status ExplorationCore::Init(const Model& model, const ExplorationCoreConfig& co
   if (const Status s = large_.adapter.Init(map); !s.ok()) return fail(s, s.message());
 
   Status planned;
+  scale_free_ = config.planner == "ariadne" && observation.lattice_spacing > 0;
+  if (scale_free_) {
+    // A model with a spaced lattice plans on the whole map itself, from the
+    // first message, up to the capacity: no window and no fallback.
+    const Status s = large_.planner.Init(model, {.map_width = config.large_map_cells,
+                                                 .map_height = config.large_map_cells,
+                                                 .seed = config.seed});
+    if (!s.ok())
+      return fail(s, std::string("the scale-free model at large_map_cells: ") + s.message());
+    whole_map_ = true;
+    initialized_ = true;
+    Reset();
+    return Status::Ok();
+  }
   if (config.planner == "ariadne") {
     planned = window_.planner.Init(model, {.seed = config.seed});
   } else {
@@ -77,17 +93,17 @@ void ExplorationCore::Reset() {
     p->started = false;
     p->target_node = -1;
   }
-  whole_map_ = false;
+  whole_map_ = scale_free_;
 }
 
 Status ExplorationCore::OnMap(const OccupancyGridView& grid) {
   ARIADNE_ENSURE(initialized_, kFailedPrecondition, "ExplorationCore used before Init()");
   Status statuses[2];
-  int i = 0;
   // The same message to both: a bad one is refused by both alike.
-  for (Planning* p : {&window_, &large_}) {
+  for (int i = scale_free_ ? 1 : 0; i < 2; ++i) {
+    Planning* p = i == 0 ? &window_ : &large_;
     Window changed;
-    statuses[i++] = p->adapter.Update(grid, &changed);
+    statuses[i] = p->adapter.Update(grid, &changed);
     if (!changed.empty()) {
       p->pending.Include({changed.x0, changed.y0});
       p->pending.Include({changed.x1, changed.y1});
@@ -96,7 +112,10 @@ Status ExplorationCore::OnMap(const OccupancyGridView& grid) {
   if (statuses[1].code() == StatusCode::kOutOfRange) {
     return Status(StatusCode::kOutOfRange, kCapacityOutgrown);
   }
-  if (!statuses[1].ok()) return statuses[1];
+  if (!statuses[1].ok() || scale_free_) return statuses[1];
+  if (statuses[0].code() == StatusCode::kOutOfRange) {
+    return Status(StatusCode::kOutOfRange, kWindowOutgrown);
+  }
   return statuses[0];
 }
 
@@ -137,7 +156,7 @@ Status ExplorationCore::PlanOn(Planning& p, double x, double y, bool reached, Co
   p.target_node = result.node;
   plan->kind = CorePlanKind::kTarget;
   plan->cell = result.target;
-  plan->fallback = whole_map_;
+  plan->fallback = whole_map_ && !scale_free_;
   p.adapter.ToMetres(plan->cell, &plan->x, &plan->y);
   return Status::Ok();
 }

@@ -14,6 +14,9 @@
 // large_map_cells a side, placed once like the window: never a policy fed a
 // cropped map, and never "done" while the whole map has a reachable
 // frontier. Past that capacity too, the status names the setting to raise.
+// A scale-free model (a spaced lattice: ObservationConfig::ForMapOfSize())
+// with planner "ariadne" has no window: it plans on the whole map from the
+// start, up to large_map_cells a side, the same capacity rule applying.
 #ifndef ARIADNE_ROS_EXPLORATION_CORE_H_
 #define ARIADNE_ROS_EXPLORATION_CORE_H_
 
@@ -52,7 +55,7 @@ struct CorePlan {
   double x = 0.0, y = 0.0;  // Map-frame metres, the centre of the target cell.
   Point cell;               // The target in window cells.
   const char* reason = "";  // For kDone, a static message.
-  bool fallback = false;    // The whole-map planner chose: the map outgrew the window.
+  bool fallback = false;    // The whole-map classical planner chose: the map outgrew the window.
 };
 
 class ExplorationCore {
@@ -83,8 +86,10 @@ class ExplorationCore {
   void Reset();
 
   bool started() const { return active().started; }
-  // Planning on the whole map: the model's window was outgrown.
+  // Planning on the whole map: the model's window was outgrown, or the
+  // scale-free model has none.
   bool whole_map() const { return whole_map_; }
+  bool scale_free() const { return scale_free_; }
   // The map, observation and planner in use (the whole map's once outgrown).
   const MapAdapter& map() const { return active().adapter; }
   const ObservationBuilder& observation() const { return active().planner.observation(); }
@@ -110,6 +115,7 @@ class ExplorationCore {
   Planning large_;   // The whole map, up to large_map_cells a side.
   bool initialized_ = false;
   bool whole_map_ = false;
+  bool scale_free_ = false;  // The learned planner over a spaced lattice: large_ only.
 };
 
 }  // namespace ariadne::ros

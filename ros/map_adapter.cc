@@ -139,7 +139,7 @@ Status MapAdapter::Update(const OccupancyGridView& grid, Window* changed) {
     }
   }
   return outgrown_ ? Status(StatusCode::kOutOfRange,
-                            "known area outgrew the model's window; planning on part of the map")
+                            "known area outgrew the window; it holds the part that fits")
                    : Status::Ok();
 }
 

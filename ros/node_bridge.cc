@@ -36,12 +36,13 @@ std::string NodeBridge::Init(const BridgeConfig& config) {
   return "";
 }
 
-std::string NodeBridge::OnMap(const BridgeGrid& grid, bool* outgrown) {
+std::string NodeBridge::OnMap(const BridgeGrid& grid, std::string* warning) {
   const Status s =
       impl_->core.OnMap({grid.data, grid.size, grid.width, grid.height, grid.resolution,
                          grid.origin_x, grid.origin_y, grid.origin_yaw});
-  *outgrown = s.code() == StatusCode::kOutOfRange;
-  return s.ok() || *outgrown ? "" : s.message();
+  const bool outgrown = s.code() == StatusCode::kOutOfRange;
+  *warning = outgrown ? s.message() : "";
+  return s.ok() || outgrown ? "" : s.message();
 }
 
 std::string NodeBridge::Plan(double x, double y, bool reached, BridgePlan* plan) {

@@ -53,9 +53,10 @@ class NodeBridge {
 
   // "" when ready, else what is wrong.
   std::string Init(const BridgeConfig& config);
-  // "" when the map was taken; else the reason. *outgrown: the known area no
-  // longer fits the model's window (the map was taken; the fallback plans).
-  std::string OnMap(const BridgeGrid& grid, bool* outgrown);
+  // "" when the map was taken; else the reason. *warning: when the known area
+  // no longer fits the model's window or the whole-map capacity, which and
+  // how planning goes on (the map was taken); else empty.
+  std::string OnMap(const BridgeGrid& grid, std::string* warning);
   // ExplorationCore::Plan(); "" on success.
   std::string Plan(double x, double y, bool reached, BridgePlan* plan);
   bool started() const;

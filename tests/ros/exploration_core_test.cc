@@ -196,6 +196,87 @@ TEST_F(ExplorationCoreTest, PastTheWholeMapCapacityItNeverSaysDone) {
   FAIL() << "200 plans and never the capacity's status";
 }
 
+// The scale-free model (a spaced lattice, key-node input).
+Model ScaleFreeModel(std::vector<uint8_t>* bytes) {
+  NetworkConfig network;
+  network.embedding_dim = 16;
+  network.heads = 2;
+  network.encoder_layers = 1;
+  network.feed_forward_dim = 32;
+  std::string error;
+  EXPECT_TRUE(model_io::BuildModelFile(network, sim::ScaleFreeObservation(), 80,
+                                       model_io::InitTensors(network, NetworkRole::kPolicy, 5), {},
+                                       model_io::Provenance{}, bytes, &error))
+      << error;
+  Model model;
+  EXPECT_TRUE(model.Load(*bytes).ok());
+  return model;
+}
+
+// A known corridor `length` cells of 0.1 m long and 3 m wide, the rest unknown.
+RosGrid Corridor(int length) {
+  RosGrid grid{std::vector<int8_t>(size_t(length) * 100, -1), length, 100, 0.1, 0.0, 0.0};
+  for (int y = 35; y < 65; ++y) {
+    for (int x = 0; x < length; ++x) grid.data[size_t(y) * length + x] = 0;
+  }
+  return grid;
+}
+
+// The scale-free model has no window: on a corridor longer than 640 cells
+// it plans itself, on the whole map, with no fallback and no window status.
+TEST_F(ExplorationCoreTest, AScaleFreeModelPlansOnTheWholeMapWithoutAFallback) {
+  std::vector<uint8_t> bytes;
+  const Model model = ScaleFreeModel(&bytes);
+  ExplorationCore core;
+  std::string error;
+  const Status init = core.Init(model, {.planner = "ariadne", .sensor_range_m = 8.0}, &error);
+  ASSERT_TRUE(init.ok()) << error;
+  EXPECT_TRUE(core.scale_free());
+  const Status fed = core.OnMap(Corridor(1000).view());
+  EXPECT_TRUE(fed.ok()) << fed.message();
+  CorePlan plan;
+  const Status s = core.Plan(50.05, 5.05, false, &plan);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_EQ(plan.kind, CorePlanKind::kTarget) << plan.reason;
+  EXPECT_FALSE(plan.fallback);
+  EXPECT_STREQ(core.planner_name(), "ariadne");
+  EXPECT_EQ(core.map().view().width, 2048);
+  int first_x = 1 << 30, last_x = 0;
+  for (const Point p : core.observation().node_coords()) {
+    first_x = std::min(first_x, p.x);
+    last_x = std::max(last_x, p.x);
+  }
+  EXPECT_GT(last_x - first_x, 900) << "the whole corridor is in the graph";
+}
+
+// Past the capacity the scale-free model too names the setting, never done.
+TEST_F(ExplorationCoreTest, AScaleFreeModelPastTheCapacityNeverSaysDone) {
+  std::vector<uint8_t> bytes;
+  const Model model = ScaleFreeModel(&bytes);
+  ExplorationCore core;
+  std::string error;
+  ASSERT_TRUE(core.Init(model,
+                        {.planner = "ariadne", .sensor_range_m = 8.0, .large_map_cells = 700},
+                        &error)
+                  .ok())
+      << error;
+  const Status fed = core.OnMap(Corridor(900).view());
+  EXPECT_EQ(fed.code(), StatusCode::kOutOfRange);
+  EXPECT_NE(std::string(fed.message()).find("large_map_cells"), std::string::npos) << fed.message();
+  CorePlan plan;
+  for (int step = 0; step < 400; ++step) {
+    const double x = plan.kind == CorePlanKind::kTarget ? plan.x : 45.05;
+    const double y = plan.kind == CorePlanKind::kTarget ? plan.y : 5.05;
+    const Status s = core.Plan(x, y, step > 0, &plan);
+    if (!s.ok()) {
+      EXPECT_NE(std::string(s.message()).find("large_map_cells"), std::string::npos) << s.message();
+      return;
+    }
+    ASSERT_NE(plan.kind, CorePlanKind::kDone) << "done at step " << step << ": " << plan.reason;
+  }
+  FAIL() << "400 plans and never the capacity's status";
+}
+
 TEST_F(ExplorationCoreTest, BadCallsFailWithAStatusAndChangeNothing) {
   std::string error;
   ExplorationCore unknown, negative;

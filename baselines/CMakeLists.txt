@@ -7,6 +7,7 @@ add_library(ariadne_baselines
   src/nearest_frontier_planner.cc
   src/planner_registry.cc
   src/tare_local_planner.cc
+  src/tare_planner.cc
   src/utility_planner.cc
 )
 add_library(ariadne::baselines ALIAS ariadne_baselines)
@@ -17,6 +18,7 @@ target_sources(ariadne_baselines PUBLIC FILE_SET HEADERS BASE_DIRS include FILES
   include/ariadne/baselines/nearest_frontier_planner.h
   include/ariadne/baselines/planner_registry.h
   include/ariadne/baselines/tare_local_planner.h
+  include/ariadne/baselines/tare_planner.h
   include/ariadne/baselines/utility_planner.h
 )
 target_link_libraries(ariadne_baselines PUBLIC ariadne::runtime)

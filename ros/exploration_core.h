@@ -36,7 +36,7 @@ namespace ariadne::ros {
 struct ExplorationCoreConfig {
   std::string planner = "ariadne";  // A registry name (planner_registry.h).
   double sensor_range_m = 8.0;      // The robot's sensor range in metres.
-  uint64_t seed = 1;                // The randomised planners' (nbvp, tare_local).
+  uint64_t seed = 1;                // The randomised planners' (nbvp, tare_local, tare).
   int occupied_threshold = 65;      // OccupancyGrid values at or above it are occupied.
   // Past the model's window: the planner, and the capacity (cells of the
   // model's scale a side) and viewpoint spacing of its whole-map observation.

@@ -17,6 +17,7 @@ set(ARIADNE_RUNTIME_TEST_SOURCES
   baselines/nbvp_planner_test.cc
   baselines/nearest_frontier_planner_test.cc
   baselines/tare_local_planner_test.cc
+  baselines/tare_planner_test.cc
   baselines/utility_planner_test.cc
   runtime/attention_network_test.cc
   runtime/budgets_test.cc

@@ -3,6 +3,7 @@
 #include "ariadne/baselines/nbvp_planner.h"
 #include "ariadne/baselines/nearest_frontier_planner.h"
 #include "ariadne/baselines/tare_local_planner.h"
+#include "ariadne/baselines/tare_planner.h"
 #include "ariadne/baselines/utility_planner.h"
 #include "ariadne/planning/guarded_graph_planner.h"
 #include "ariadne/planning/policy_graph_planner.h"
@@ -10,7 +11,7 @@
 namespace ariadne::baselines {
 
 std::vector<std::string> AllPlannerNames() {
-  return {"nearest", "utility1", "utility10", "utility25", "nbvp", "tare_local", "ariadne"};
+  return {"nearest", "utility1", "utility10", "utility25", "nbvp", "tare_local", "tare", "ariadne"};
 }
 
 std::unique_ptr<GraphPlanner> MakePlanner(const std::string& name, const Model* model,
@@ -34,6 +35,10 @@ std::unique_ptr<GraphPlanner> MakePlanner(const std::string& name, const Model* 
     planner = std::move(p);
   } else if (name == "tare_local") {
     auto p = std::make_unique<TareLocalPlanner>();
+    status = p->Init(max_nodes, k, seed);
+    planner = std::move(p);
+  } else if (name == "tare") {
+    auto p = std::make_unique<TarePlanner>();
     status = p->Init(max_nodes, k, seed);
     planner = std::move(p);
   } else if (name == "ariadne") {

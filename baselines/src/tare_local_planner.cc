@@ -45,7 +45,8 @@ TareLocalPlanner::~TareLocalPlanner() {
 uint64_t TareLocalPlanner::CarveBuffers(planning::ArenaCursor& cursor, int max_nodes,
                                         const TareLocalConfig& config) {
   const uint64_t nodes = uint64_t(max_nodes);
-  const uint64_t side = uint64_t(config.max_viewpoints) + 1;
+  // The robot, the viewpoints and the exit of PlanInHorizon().
+  const uint64_t side = uint64_t(config.max_viewpoints) + 2;
   const uint64_t viewpoints = uint64_t(config.max_viewpoints);
   candidate_ = cursor.Take<int32_t>(nodes);
   list_begin_ = cursor.Take<int32_t>(nodes);
@@ -104,7 +105,7 @@ Status TareLocalPlanner::Init(int max_nodes, int k, uint64_t seed, const TareLoc
   config_ = config;
   max_nodes_ = max_nodes;
   max_frontiers_ = config.max_frontiers;
-  matrix_side_ = int(config.max_viewpoints) + 1;
+  matrix_side_ = int(config.max_viewpoints) + 2;
   row_count_ = 0;
   seed_ = seed;
   Reset();
@@ -129,7 +130,7 @@ void TareLocalPlanner::CollectViewpoints(const ObservationBuilder& observation) 
   candidate_count_ = 0;
   int64_t total = 0;
   for (int i = 0; i < n; ++i) {
-    if (i == robot || utility[i] <= 0 || !search_->reachable(i)) continue;
+    if (i == robot || utility[i] <= 0 || !search_->reachable(i) || !InHorizon(i)) continue;
     const int size = observation.ObservedFrontiers(i, {});
     if (size < config_.min_new_frontiers) continue;
     candidate_[candidate_count_] = i;
@@ -381,8 +382,18 @@ void TareLocalPlanner::TwoOptAndOrOpt(int m) {
 
 Status TareLocalPlanner::Plan(const GridView& /*belief*/, const ObservationBuilder& observation,
                               int* next_node) {
+  return PlanInHorizon(observation, {}, -1, next_node);
+}
+
+Status TareLocalPlanner::PlanInHorizon(const ObservationBuilder& observation,
+                                       std::span<const uint8_t> horizon, int exit_node,
+                                       int* next_node) {
   ARIADNE_ENSURE(max_nodes_ > 0, kFailedPrecondition, "TareLocalPlanner used before Init()");
   ARIADNE_ENSURE(next_node != nullptr, kInvalidArgument, "next_node must not be null");
+  ARIADNE_ENSURE(horizon.empty() || horizon.size() >= size_t(observation.node_count()),
+                 kInvalidArgument, "horizon flags fewer than the graph's nodes");
+  ARIADNE_ENSURE(exit_node < observation.node_count(), kOutOfRange, "exit node is not a node");
+  horizon_ = horizon;
   ARIADNE_ENSURE(int(observation.frontiers().size()) <= max_frontiers_, kCapacityExceeded,
                  "more frontiers than the planner's capacity");
   const int robot = observation.current_node();
@@ -416,10 +427,29 @@ Status TareLocalPlanner::Plan(const GridView& /*belief*/, const ObservationBuild
       matrix_[j] = search_->distance(matrix_node_[j]);
     }
     matrix_[0] = 0.0;
-    const double length = SolvePath(m);
+    // The exit ends the path: every edge out of it costs kNoPath, so the
+    // local search keeps it last, and the path's length includes the leg to it.
+    int solved = m;
+    if (exit_node >= 0 && search_->reachable(exit_node)) {
+      solved = m + 1;
+      matrix_node_[solved] = exit_node;
+      double* out = matrix_ + size_t(solved) * matrix_side_;
+      std::fill(out, out + solved + 1, kNoPath);
+      matrix_[solved] = search_->distance(exit_node);
+      for (int j = 1; j <= m; ++j) {
+        const double* row = rows_ + size_t(row_of_[matrix_node_[j]]) * max_nodes_;
+        const double d = row[exit_node];
+        matrix_[size_t(j) * matrix_side_ + solved] =
+            d == planning::GraphSearch::kUnreachable ? kNoPath : d;
+      }
+    }
+    const double length = SolvePath(solved);
     if (length < best) {
       best = length;
-      for (int p = 1; p <= m; ++p) best_tour_[p - 1] = matrix_node_[tour_[p]];
+      int kept = 0;
+      for (int p = 1; p <= solved; ++p) {
+        if (tour_[p] <= m) best_tour_[kept++] = matrix_node_[tour_[p]];
+      }
       best_count_ = m;
       best_length_ = length;
     }
@@ -430,10 +460,12 @@ Status TareLocalPlanner::Plan(const GridView& /*belief*/, const ObservationBuild
     // No viewpoint adds min_new_frontiers: the nearest node with utility.
     const auto utility = observation.utilities();
     for (int i = 0; i < observation.node_count(); ++i) {
-      if (i == robot || utility[i] <= 0 || !search_->reachable(i)) continue;
+      if (i == robot || utility[i] <= 0 || !search_->reachable(i) || !InHorizon(i)) continue;
       if (target < 0 || search_->distance(i) < search_->distance(target)) target = i;
     }
-    ARIADNE_ENSURE(target >= 0, kFailedPrecondition, "no reachable node has utility > 0");
+    ARIADNE_ENSURE(target >= 0, kFailedPrecondition,
+                   horizon_.empty() ? "no reachable node has utility > 0"
+                                    : "no reachable node in the horizon has utility > 0");
   }
   last_target_ = target;
   *next_node = search_->FirstStep(target);

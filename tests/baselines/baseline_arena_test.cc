@@ -13,6 +13,7 @@
 #include "ariadne/baselines/nbvp_planner.h"
 #include "ariadne/baselines/nearest_frontier_planner.h"
 #include "ariadne/baselines/tare_local_planner.h"
+#include "ariadne/baselines/tare_planner.h"
 #include "ariadne/baselines/utility_planner.h"
 #include "ariadne/observation_config.h"
 #include "ariadne/sim/map_generator.h"
@@ -55,6 +56,11 @@ std::vector<Baseline> Baselines() {
        [] { return std::make_unique<baselines::TareLocalPlanner>(); },
        [=](GraphPlanner& p, std::span<std::byte> arena) {
          return static_cast<baselines::TareLocalPlanner&>(p).Init(n, k, /*seed=*/3, {}, arena);
+       }},
+      {"tare", baselines::TarePlanner::RequiredArenaBytes(n, k),
+       [] { return std::make_unique<baselines::TarePlanner>(); },
+       [=](GraphPlanner& p, std::span<std::byte> arena) {
+         return static_cast<baselines::TarePlanner&>(p).Init(n, k, /*seed=*/3, {}, arena);
        }},
   };
 }

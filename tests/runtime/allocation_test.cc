@@ -15,6 +15,7 @@
 #include "ariadne/baselines/nbvp_planner.h"
 #include "ariadne/baselines/nearest_frontier_planner.h"
 #include "ariadne/baselines/tare_local_planner.h"
+#include "ariadne/baselines/tare_planner.h"
 #include "ariadne/baselines/utility_planner.h"
 #include "ariadne/graph_planner.h"
 #include "ariadne/observation_builder.h"
@@ -92,12 +93,18 @@ TEST(AllocationTest, ObservationAndGraphPlannersAllocateNothingAfterInit) {
   baselines::NearestFrontierPlanner nearest;
   baselines::UtilityPlanner utility(10.0, "utility10");
   baselines::TareLocalPlanner tare;
+  // TARE's hierarchy with a horizon small enough for its global layer to plan.
+  baselines::TarePlanner hierarchy;
+  baselines::TareConfig small_horizon;
+  small_horizon.horizon_cells = 100;
   ASSERT_TRUE(nearest.Init(config.max_nodes, config.k).ok());
   ASSERT_TRUE(utility.Init(config.max_nodes, config.k).ok());
   ASSERT_TRUE(tare.Init(config.max_nodes, config.k, /*seed=*/1).ok());
+  ASSERT_TRUE(hierarchy.Init(config.max_nodes, config.k, /*seed=*/1, small_horizon).ok());
   std::vector<float> features(size_t(config.max_nodes) * kNodeFeatureDim);
 
-  for (GraphPlanner* planner : std::initializer_list<GraphPlanner*>{&nearest, &utility, &tare}) {
+  for (GraphPlanner* planner :
+       std::initializer_list<GraphPlanner*>{&nearest, &utility, &tare, &hierarchy}) {
     const long before = g_allocations.load();
     int steps = 0;
     for (int episode = 0; episode < 2; ++episode) {

@@ -67,7 +67,7 @@ constexpr char kUsage[] =
     "  --cell-size M      cells of the map_server maps, in metres (default 0.05: a 4 m\n"
     "                     lidar spans the model's 80 cells)\n"
     "  --planner LIST     comma-separated, from: nearest, utility1, utility10, utility25,\n"
-    "                     nbvp, tare_local, ariadne\n"
+    "                     nbvp, tare_local, tare, ariadne\n"
     "  --model FILE       the model file of planner ariadne (run greedily)\n"
     "  --threads N        maps run in parallel (default: the hardware's thread count)\n"
     "  --seed S           seeds the randomised planners, with each map's index (default 1)\n"

@@ -124,6 +124,16 @@ class TareLocalPlanner final : public GraphPlanner {
   Status Plan(const GridView& belief, const ObservationBuilder& observation,
               int* next_node) override;
 
+  // Plan() within a local horizon, for the hierarchical planner
+  // (tare_planner.h): viewpoints only among the nodes flagged in `horizon`
+  // (one flag per node; empty: every node), and, when `exit_node` is a
+  // reachable node (-1: none), the path ends there, TARE's joint of the local
+  // path to the global one: it is last in every tour and its leg counts in
+  // the length. kFailedPrecondition when no flagged node with utility > 0 is
+  // reachable.
+  Status PlanInHorizon(const ObservationBuilder& observation, std::span<const uint8_t> horizon,
+                       int exit_node, int* next_node);
+
   const TareLocalConfig& config() const { return config_; }
   // Of the last successful Plan(): the chosen path's viewpoints in visiting
   // order (the robot's node not included; empty after the fallback to the
@@ -152,6 +162,7 @@ class TareLocalPlanner final : public GraphPlanner {
   void TwoOptAndOrOpt(int m);
   double PathLength(const int32_t* path, int m) const;
   double Dist(int a, int b) const { return matrix_[size_t(a) * matrix_side_ + b]; }
+  bool InHorizon(int node) const { return horizon_.empty() || horizon_[node] != 0; }
 
   TareLocalConfig config_;
   int max_nodes_ = 0;
@@ -180,7 +191,10 @@ class TareLocalPlanner final : public GraphPlanner {
   int32_t* observer_begin_ = nullptr;
   uint8_t* covered_ = nullptr;
 
-  // Covers and paths (max_viewpoints + 1 each: index 0 is the robot).
+  std::span<const uint8_t> horizon_;  // PlanInHorizon()'s flags, for this decision.
+
+  // Covers and paths (max_viewpoints + 2 each: index 0 is the robot, the
+  // last the exit).
   int cover_count_ = 0;
   int32_t* cover_ = nullptr;  // Candidate indices in pick order.
   int32_t* tour_ = nullptr;   // Positions into the matrix, robot first.
@@ -189,7 +203,7 @@ class TareLocalPlanner final : public GraphPlanner {
   double* backward_ = nullptr;  // The same, walked in reverse.
   double* nearest_ = nullptr;   // Nearest insertion keys.
   int matrix_side_ = 0;
-  double* matrix_ = nullptr;        // (max_viewpoints + 1)^2 path lengths.
+  double* matrix_ = nullptr;        // (max_viewpoints + 2)^2 path lengths.
   int32_t* matrix_node_ = nullptr;  // Graph node of each matrix position.
 
   // Distance rows from cover viewpoints, cached within one decision.

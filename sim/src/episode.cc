@@ -60,6 +60,7 @@ Status Episode::Reset(const GroundTruth& truth, const EpisodeConfig& config) {
     builder_ = std::make_unique<ObservationBuilder>();
     ARIADNE_RETURN_IF_ERROR(builder_->Init(config.observation));
   }
+  SizeFlood(config.observation.max_nodes);
   config_ = config;
   truth_ = &truth;
   belief_.assign(truth.cells.size(), kCellUnknown);
@@ -92,6 +93,7 @@ Status Episode::CopyFrom(const Episode& other) {
     ARIADNE_RETURN_IF_ERROR(builder->Init(other.builder_->config()));
     builder_ = std::move(builder);
   }
+  SizeFlood(other.builder_->config().max_nodes);
   ARIADNE_RETURN_IF_ERROR(builder_->CopyFrom(*other.builder_));
   config_ = other.config_;
   truth_ = other.truth_;
@@ -158,12 +160,39 @@ Status Episode::Step(int target, StepResult* result, MoveRule rule) {
   return Status::Ok();
 }
 
-bool Episode::CheckDone() const {
-  if (config_.done_rule == DoneRule::kTesting &&
-      truth_->free_cells - progress_.known_free <= config_.free_cells_margin) {
-    return true;
+bool Episode::CheckDone() {
+  if (builder_->total_utility() == 0) return true;
+  if (config_.done_rule != DoneRule::kTesting) return false;
+  return truth_->free_cells - progress_.known_free <= config_.free_cells_margin ||
+         !ReachableNodeHasUtility();
+}
+
+void Episode::SizeFlood(int max_nodes) {
+  flood_queue_.resize(size_t(max_nodes));
+  flood_seen_.reserve(size_t(max_nodes));
+}
+
+// A flood along the neighbour lists (the edges a robot moves on) from the
+// robot's node, stopping at the first node with utility: near the robot in
+// all but the last steps of an episode.
+bool Episode::ReachableNodeHasUtility() {
+  const ObservationBuilder& graph = *builder_;
+  const auto utility = graph.utilities();
+  flood_seen_.assign(size_t(graph.node_count()), 0);
+  int head = 0, tail = 0;
+  flood_queue_[tail++] = graph.current_node();
+  flood_seen_[size_t(graph.current_node())] = 1;
+  while (head < tail) {
+    const int node = flood_queue_[head++];
+    if (utility[node] > 0) return true;
+    for (const int32_t next : graph.neighbors(node)) {
+      if (!flood_seen_[size_t(next)]) {
+        flood_seen_[size_t(next)] = 1;
+        flood_queue_[tail++] = next;
+      }
+    }
   }
-  return builder_->total_utility() == 0;
+  return false;
 }
 
 double Episode::explored_ratio() const {

@@ -21,7 +21,11 @@ namespace ariadne::sim {
 
 enum class DoneRule : uint8_t {
   kTraining = 0,  // Done when the sum of node utilities is 0.
-  kTesting = 1,   // Also done when at most `free_cells_margin` free cells are still unknown.
+  // Also done when at most `free_cells_margin` free cells are still unknown,
+  // or when no node the robot can reach along the graph has utility > 0: the
+  // frontiers left are where no viewpoint can go (the thin free streaks SLAM
+  // draws through glass on a robot's map), and no planner could see them.
+  kTesting = 1,
 };
 
 struct EpisodeConfig {
@@ -131,13 +135,18 @@ class Episode {
   double last_observation_ms() const { return progress_.last_observation_ms; }
 
  private:
-  bool CheckDone() const;
+  bool CheckDone();
+  bool ReachableNodeHasUtility();
+  void SizeFlood(int max_nodes);
 
   EpisodeConfig config_;
   const GroundTruth* truth_ = nullptr;
   std::unique_ptr<ObservationBuilder> builder_;
   std::vector<uint8_t> belief_;
   std::vector<Point> trajectory_;
+  // ReachableNodeHasUtility()'s flood: a queue and a seen flag per node.
+  std::vector<int32_t> flood_queue_;
+  std::vector<uint8_t> flood_seen_;
   // The episode's scalars, one struct so that CopyFrom() copies them whole
   // and cannot miss a member added later: add it here.
   struct Progress {

@@ -164,7 +164,9 @@ void ExpectViewMatches(const KeyNodeGraph& view, const ObservationBuilder& obs,
     }
     for (const auto& [from, to] : e.links) {
       if (from != v || from == view.current()) continue;
-      if (count < c.k) EXPECT_TRUE(listed.count(to)) << "link " << from << " -> " << to;
+      if (count < c.k) {
+        EXPECT_TRUE(listed.count(to)) << "link " << from << " -> " << to;
+      }
     }
     for (int a = 1; a < count; ++a) {
       const bool window_edge = e.role[v] == Role::kWindow && e.role[row[a]] == Role::kWindow;
@@ -186,9 +188,15 @@ struct Seen {
 };
 
 // Drives a nearest-frontier episode on `truth` and checks the view at every decision.
+sim::EpisodeConfig EpisodeIn(const ObservationConfig& setting) {
+  sim::EpisodeConfig config;
+  config.observation = setting;
+  return config;
+}
+
 void CheckEpisode(const sim::GroundTruth& truth, const ObservationConfig& setting, int steps,
                   Seen* seen) {
-  sim::EpisodeConfig config = sim::EpisodeConfigForMap(truth, {.observation = setting});
+  sim::EpisodeConfig config = sim::EpisodeConfigForMap(truth, EpisodeIn(setting));
   sim::Episode episode;
   ASSERT_TRUE(episode.Reset(truth, config).ok());
   KeyNodeGraph view;
@@ -249,7 +257,7 @@ TEST(KeyNodeGraphTest, AWindowOverTheWholeMapIsTheObservation) {
   const sim::GroundTruth truth =
       sim::GenerateDungeonMap({.level = sim::MapLevel::kComplex, .seed = 2});
   sim::Episode episode;
-  ASSERT_TRUE(episode.Reset(truth, {.observation = setting}).ok());
+  ASSERT_TRUE(episode.Reset(truth, EpisodeIn(setting)).ok());
   KeyNodeGraph view;
   ASSERT_TRUE(view.Init(setting, setting.max_nodes).ok());
   baselines::NearestFrontierPlanner nearest;
@@ -280,7 +288,7 @@ TEST(KeyNodeGraphTest, AWindowOverTheWholeMapIsTheObservation) {
 TEST(KeyNodeGraphTest, TheBoundHoldsOnTheLargestFloors) {
   const ObservationConfig setting = sim::ScaleFreeObservation();
   const sim::GroundTruth truth = sim::GenerateDungeonMap({2560, 1920, sim::MapLevel::kComplex, 3});
-  sim::EpisodeConfig config = sim::EpisodeConfigForMap(truth, {.observation = setting});
+  sim::EpisodeConfig config = sim::EpisodeConfigForMap(truth, EpisodeIn(setting));
   sim::Episode episode;
   ASSERT_TRUE(episode.Reset(truth, config).ok());
   KeyNodeGraph view;
@@ -320,11 +328,11 @@ TEST(KeyNodeGraphTest, RefusesBadSettingsAndGraphsNamingTheSetting) {
   // An observation with other window settings, and one past the capacity.
   const sim::GroundTruth truth = sim::GenerateDungeonMap({.level = sim::MapLevel::kEasy});
   sim::Episode episode;
-  ASSERT_TRUE(episode.Reset(truth, {.observation = SmallWindow(400)}).ok());
+  ASSERT_TRUE(episode.Reset(truth, EpisodeIn(SmallWindow(400))).ok());
   s = view.Build(episode.observation());
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << s.message();
   sim::Episode same;
-  ASSERT_TRUE(same.Reset(truth, {.observation = setting}).ok());
+  ASSERT_TRUE(same.Reset(truth, EpisodeIn(setting)).ok());
   KeyNodeGraph tiny;
   ASSERT_TRUE(tiny.Init(setting, 1).ok());
   if (same.observation().node_count() > 1) {

@@ -124,7 +124,9 @@ namespace {
 TEST(EpisodeCollectorTest, TheScaleFreeSettingRecordsThePolicysView) {
   const sim::GroundTruth truth = sim::GenerateDungeonMap({1280, 960, sim::MapLevel::kComplex, 3});
   CollectOptions options;
-  options.episode = sim::EpisodeConfigForMap(truth, {.observation = sim::ScaleFreeObservation()});
+  sim::EpisodeConfig scale_free;
+  scale_free.observation = sim::ScaleFreeObservation();
+  options.episode = sim::EpisodeConfigForMap(truth, scale_free);
   options.episode.max_steps = 60;
   options.privileged = true;
   const ObservationConfig& obs = options.episode.observation;

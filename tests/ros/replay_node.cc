@@ -10,8 +10,12 @@
 // --odom the node reads the pose from /odom: the NaN pose then reaches it
 // (tf2 refuses one) and there is no "no pose" case.
 //
-// Prints "replay: steps S length L world_done D" and exits 0 when the node
-// said done, the world agrees and every bad message was answered.
+// A map_server .yaml is a robot's floor at its own resolution and origin: the
+// robot drives to each waypoint off the world's graph, and the world agrees
+// with a done when at least --min-explored of its free cells are known.
+//
+// Prints "replay: steps S length L explored E world_done D" and exits 0 when
+// the node said done, the world agrees and every bad message was answered.
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -42,6 +46,7 @@ struct Args {
   double timeout = 300.0;
   bool bad_messages = false;
   bool odom = false;
+  double min_explored = 1.0;  // A robot's floor is explored at this share of its free cells.
 };
 
 bool WaitFor(const std::function<bool()>& ready, double seconds) {
@@ -104,9 +109,12 @@ class Replay {
       }
       PublishWorld();
     }
-    std::printf("replay: steps %d length %.2f world_done %d node_status \"%s\"\n", world_.steps(),
-                world_.trajectory_length(), world_.done() ? 1 : 0, statuses_.back().c_str());
-    if (!world_.done()) return Fail("the node said done but the world is not explored");
+    const bool world_done =
+        world_.on_floor() ? world_.explored() >= args_.min_explored : world_.done();
+    std::printf("replay: steps %d length %.2f explored %.4f world_done %d node_status \"%s\"\n",
+                world_.steps(), world_.trajectory_length(), world_.explored(), world_done ? 1 : 0,
+                statuses_.back().c_str());
+    if (!world_done) return Fail("the node said done but the world is not explored");
     if (args_.bad_messages && !bad_sent_) return Fail("the run ended before the bad messages");
     return 0;
   }
@@ -132,7 +140,9 @@ class Replay {
     nav_msgs::OccupancyGrid grid;
     grid.header.stamp = stamp;
     grid.header.frame_id = "map";
-    grid.info.resolution = float(args_.resolution);
+    grid.info.resolution = float(world_.resolution());
+    grid.info.origin.position.x = world_.origin_x();
+    grid.info.origin.position.y = world_.origin_y();
     grid.info.width = uint32_t(world_.width());
     grid.info.height = uint32_t(world_.height());
     grid.info.origin.orientation.w = 1.0;
@@ -284,10 +294,12 @@ int main(int argc, char** argv) {
       args.bad_messages = true;
     } else if (a == "--odom") {
       args.odom = true;
+    } else if (a == "--min-explored" && i + 1 < argc) {
+      args.min_explored = std::stod(argv[++i]);
     } else {
       std::fprintf(stderr,
-                   "usage: ariadne_ros_replay --map FILE.png [--resolution M] "
-                   "[--timeout S] [--bad-messages] [--odom]\n");
+                   "usage: ariadne_ros_replay --map FILE.png|FILE.yaml [--resolution M] "
+                   "[--timeout S] [--bad-messages] [--odom] [--min-explored SHARE]\n");
       return 2;
     }
   }

@@ -1,26 +1,77 @@
 #include "tests/ros/replay_world.h"
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 
 #include "ariadne/cell_values.h"
+#include "ariadne/line_of_sight.h"
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/map_png.h"
+#include "ariadne/sim/map_server.h"
 
 namespace ariadne::ros::testing {
 
+// A DungeonMaps map is the episode of ariadne-explore, its graph the node's
+// (the same window); a robot's floor is planned on another graph than the
+// world's, so there the robot drives to any known free cell along a clear
+// line and senses, off any graph.
 struct ReplayWorld::Impl {
   sim::GroundTruth truth;
   sim::Episode episode;
+  bool off_graph = false;
+  sim::LidarConfig lidar;
+  std::vector<uint8_t> belief;
+  Point robot;
+  int steps = 0;
+  double length = 0.0;
+  int known_free = 0;
+
+  GridView view() const {
+    return {belief.data(), truth.width, truth.height, truth.width, CellEncoding::kPublished};
+  }
 };
 
 ReplayWorld::ReplayWorld() : impl_(std::make_unique<Impl>()) {}
 ReplayWorld::~ReplayWorld() = default;
 
+namespace {
+
+// The resolution and origin keys of a map_server .yaml.
+std::string ReadYamlFrame(const std::string& path, double* resolution, double* x, double* y) {
+  std::ifstream in(path);
+  std::string line;
+  bool has_resolution = false, has_origin = false;
+  while (std::getline(in, line)) {
+    has_resolution =
+        has_resolution || std::sscanf(line.c_str(), " resolution: %lf", resolution) == 1;
+    has_origin = has_origin || std::sscanf(line.c_str(), " origin: [ %lf , %lf", x, y) == 2;
+  }
+  if (!has_resolution || !has_origin) return path + ": no resolution or origin key";
+  return "";
+}
+
+}  // namespace
+
 std::string ReplayWorld::Load(const std::string& map_path, double resolution) {
   std::string error;
-  if (!sim::LoadDungeonMap(map_path, &impl_->truth, &error)) return error;
-  resolution_ = resolution;
-  sim::EpisodeConfig config;
+  const bool map_server = map_path.size() > 5 && map_path.substr(map_path.size() - 5) == ".yaml";
+  if (map_server) {
+    if (std::string e = ReadYamlFrame(map_path, &resolution_, &origin_x_, &origin_y_); !e.empty()) {
+      return e;
+    }
+    if (!sim::LoadMapServerMap(map_path, resolution_, &impl_->truth, &error)) return error;
+    Impl& w = *impl_;
+    w.off_graph = true;
+    w.belief.assign(w.truth.cells.size(), kCellUnknown);
+    w.robot = w.truth.start;
+    w.known_free = sim::ApplyLidarScan(w.truth, w.robot, w.lidar, w.belief.data()).newly_free;
+    return "";
+  } else {
+    if (!sim::LoadDungeonMap(map_path, &impl_->truth, &error)) return error;
+    resolution_ = resolution;
+  }
+  sim::EpisodeConfig config = sim::EpisodeConfigForMap(impl_->truth);
   config.done_rule = sim::DoneRule::kTraining;
   config.max_steps = 100000;
   const Status s = impl_->episode.Reset(impl_->truth, config);
@@ -31,7 +82,7 @@ int ReplayWorld::width() const { return impl_->truth.width; }
 int ReplayWorld::height() const { return impl_->truth.height; }
 
 void ReplayWorld::Belief(std::vector<int8_t>* data) const {
-  const GridView belief = impl_->episode.belief();
+  const GridView belief = impl_->off_graph ? impl_->view() : impl_->episode.belief();
   data->resize(size_t(belief.width) * belief.height);
   for (int y = 0; y < belief.height; ++y) {
     for (int x = 0; x < belief.width; ++x) {
@@ -44,13 +95,15 @@ void ReplayWorld::Belief(std::vector<int8_t>* data) const {
 }
 
 void ReplayWorld::Robot(double* x, double* y) const {
-  const Point robot = impl_->episode.robot();
-  *x = (robot.x + 0.5) * resolution_;
-  *y = (robot.y + 0.5) * resolution_;
+  const Point robot = impl_->off_graph ? impl_->robot : impl_->episode.robot();
+  *x = origin_x_ + (robot.x + 0.5) * resolution_;
+  *y = origin_y_ + (robot.y + 0.5) * resolution_;
 }
 
 std::string ReplayWorld::MoveTo(double x, double y) {
-  const Point cell{int(std::floor(x / resolution_)), int(std::floor(y / resolution_))};
+  const Point cell{int(std::floor((x - origin_x_) / resolution_)),
+                   int(std::floor((y - origin_y_) / resolution_))};
+  if (impl_->off_graph) return DriveTo(cell.x, cell.y);
   const ObservationBuilder& obs = impl_->episode.observation();
   for (int i = 0; i < obs.node_count(); ++i) {
     if (!(obs.node_coords()[i] == cell)) continue;
@@ -61,8 +114,31 @@ std::string ReplayWorld::MoveTo(double x, double y) {
   return "no graph node at the waypoint's cell";
 }
 
-int ReplayWorld::steps() const { return impl_->episode.steps(); }
-double ReplayWorld::trajectory_length() const { return impl_->episode.travel_distance(); }
-bool ReplayWorld::done() const { return impl_->episode.done(); }
+std::string ReplayWorld::DriveTo(int x, int y) {
+  Impl& w = *impl_;
+  const Point cell{x, y};
+  const GridView view = w.view();
+  if (cell.x < 0 || cell.y < 0 || cell.x >= view.width || cell.y >= view.height) {
+    return "waypoint outside the map";
+  }
+  if (w.truth.at(cell.x, cell.y) != kCellFree) return "waypoint in a wall";
+  if (!LineOfSightClear(view, w.robot, cell)) return "no clear line to the waypoint";
+  w.length += std::hypot(double(cell.x - w.robot.x), double(cell.y - w.robot.y));
+  w.robot = cell;
+  ++w.steps;
+  w.known_free += sim::ApplyLidarScan(w.truth, w.robot, w.lidar, w.belief.data()).newly_free;
+  return "";
+}
+
+int ReplayWorld::steps() const { return impl_->off_graph ? impl_->steps : impl_->episode.steps(); }
+double ReplayWorld::trajectory_length() const {
+  return impl_->off_graph ? impl_->length : impl_->episode.travel_distance();
+}
+bool ReplayWorld::done() const { return !impl_->off_graph && impl_->episode.done(); }
+bool ReplayWorld::on_floor() const { return impl_->off_graph; }
+double ReplayWorld::explored() const {
+  return impl_->off_graph ? double(impl_->known_free) / impl_->truth.free_cells
+                          : impl_->episode.explored_ratio();
+}
 
 }  // namespace ariadne::ros::testing

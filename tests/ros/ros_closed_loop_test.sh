@@ -8,6 +8,8 @@
 # the replay's bad messages (first two runs) with error statuses without dying.
 # The first run starts the node through roslaunch and the launch file and
 # takes the pose from TF; the second takes it from odometry.
+# Then a real floor of ../shared/maps/real larger than the window, at its own
+# resolution and origin (below), when it is there.
 #   usage: ros_closed_loop_test.sh BIN_DIR ROS_PACKAGE_DIR SHARED_DIR [PLANNER:MAP ...]
 # Exit 77 (skipped) without the dev maps.
 set -euo pipefail
@@ -94,4 +96,39 @@ for run in "${runs[@]}"; do
   kill "$node" 2>/dev/null || true
   wait "$node" 2>/dev/null || true
 done
+
+# A robot's own floor past the published model's window (692 x 836 cells at
+# its 0.05 m, a 4 m lidar, origin (-20.8, -30.7)): the node says the map
+# outgrew the window, plans it whole with its large-map planner and ends done,
+# every waypoint a free cell reached along a clear line, knowing no less of
+# the floor than ariadne-explore with that planner (one point of slack: the
+# node plans on its own graph, not the world's).
+floor="$shared/maps/real/levine_lobby.yaml"
+if [ -f "$floor" ]; then
+  "$bin/ariadne-explore" --map "$floor" --cell-size 0.05 --planner utility25 --done-rule train \
+    --max-steps 100000 --out "$work/explore.png" --quiet > "$work/explore.log"
+  expected=$(sed -n 's/^trajectory length: //p' "$work/explore.log")
+  # The share ariadne-explore knows at its done, less one point (another graph).
+  share=$(sed -n 's/^explored: \([0-9.]*\) %.*/\1/p' "$work/explore.log")
+  min_share=$(python3 -c "import sys; print(float(sys.argv[1]) / 100 - 0.01)" "$share")
+  "$bin/ariadne_node" __name:=ariadne_node _sensor_range:=4.0 > "$work/node.log" 2>&1 &
+  node=$!
+  pids+=($node)
+  if ! "$bin/ariadne_ros_replay" --map "$floor" --timeout 300 --min-explored "$min_share" > "$work/replay.log" 2>&1; then
+    echo "FAIL levine_lobby: the replay failed"
+    cat "$work/replay.log"
+    tail -20 "$work/node.log"
+    failed=1
+  else
+    cat "$work/replay.log"
+    length=$(sed -n 's/^replay: steps [0-9]* length \([0-9.]*\).*/\1/p' "$work/replay.log")
+    echo "ok   levine_lobby: trajectory $length through ariadne_node, $expected in ariadne-explore"
+    grep -q "outgrew\|window" "$work/node.log" ||
+      { echo "FAIL levine_lobby: the node did not say the map is past the model's window"; failed=1; }
+  fi
+  kill "$node" 2>/dev/null || true
+  wait "$node" 2>/dev/null || true
+else
+  echo "skip the real floor: $floor is missing"
+fi
 exit $failed

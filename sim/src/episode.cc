@@ -172,9 +172,12 @@ void Episode::SizeFlood(int max_nodes) {
   flood_seen_.reserve(size_t(max_nodes));
 }
 
-// A flood along the neighbour lists (the edges a robot moves on) from the
-// robot's node, stopping at the first node with utility: near the robot in
-// all but the last steps of an episode.
+// A flood along the neighbour lists from the robot's node, stopping at the
+// first node with utility: near the robot in all but the last steps of an
+// episode. The lists, not the edges both ways: Step() moves only to a node of
+// the robot's list, and a node's k nearest need not list it back. (Counted
+// both ways, most planners end both Willow floors with utility left that only
+// one-way edges lead to.)
 bool Episode::ReachableNodeHasUtility() {
   const ObservationBuilder& graph = *builder_;
   const auto utility = graph.utilities();

@@ -151,7 +151,9 @@ TEST(EpisodeTest, TestingDoneRuleEndsWhenNoReachableNodeHasUtility) {
   ASSERT_TRUE(search.Init(config.observation.max_nodes, config.observation.k).ok());
   ASSERT_TRUE(search.Run(obs, obs.current_node()).ok());
   for (int i = 0; i < obs.node_count(); ++i) {
-    if (search.reachable(i)) EXPECT_EQ(obs.utilities()[i], 0) << "node " << i;
+    if (search.reachable(i)) {
+      EXPECT_EQ(obs.utilities()[i], 0) << "node " << i;
+    }
   }
 }
 

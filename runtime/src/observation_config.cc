@@ -30,7 +30,8 @@ Status ObservationConfig::Validate() const {
       "with lattice_spacing > 0");
   ARIADNE_ENSURE(k >= 1 && k <= 255, kInvalidArgument, "k must be in [1, 255]");
   ARIADNE_ENSURE(max_nodes >= 1 && max_nodes <= 1 << 20, kInvalidArgument,
-                 "max_nodes must be in [1, 2^20]");
+                 "max_nodes must be in [1, 2^20] (a spaced lattice has room for every point: "
+                 "a larger lattice_spacing or a smaller map)");
   // The graph's nodes are lattice points and the start: a larger capacity
   // (say from a model file) would only size buffers that are never used.
   ARIADNE_ENSURE(int64_t{max_nodes} <= int64_t{lattice_cols} * lattice_rows + 1, kInvalidArgument,
@@ -106,7 +107,9 @@ ObservationConfig ObservationConfig::WithSpacedLattice(int width, int height, in
   if (width >= 1 && height >= 1 && spacing >= 1) {
     c.lattice_cols = SpacedLatticePoints(width, spacing);
     c.lattice_rows = SpacedLatticePoints(height, spacing);
-    c.max_nodes = int(std::min<int64_t>(int64_t{c.lattice_cols} * c.lattice_rows + 1, 1 << 20));
+    // Not clamped: a lattice past Validate()'s limit is refused there, by
+    // name, and not cut to a capacity that a growing map would overrun.
+    c.max_nodes = int(std::min<int64_t>(int64_t{c.lattice_cols} * c.lattice_rows + 1, INT32_MAX));
   }
   return c;
 }

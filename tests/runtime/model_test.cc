@@ -430,7 +430,9 @@ TEST(ModelTest, RejectsEveryOutOfRangeSettingByName) {
        "lattice_cols and lattice_rows must be (map side - 1) / lattice_spacing + 1 with "
        "lattice_spacing > 0"},
       {[](schema::ModelT* m) { m->observation->k = 0; }, "k must be in [1, 255]"},
-      {[](schema::ModelT* m) { m->observation->max_nodes = 0; }, "max_nodes must be in [1, 2^20]"},
+      {[](schema::ModelT* m) { m->observation->max_nodes = 0; },
+       "max_nodes must be in [1, 2^20] (a spaced lattice has room for every point: a larger "
+       "lattice_spacing or a smaller map)"},
       // A capacity past the lattice would make Init() take memory no graph uses.
       {[](schema::ModelT* m) { m->observation->max_nodes = 30 * 30 + 2; },
        "max_nodes must be at most lattice_cols * lattice_rows + 1 (every lattice point and the "

@@ -532,5 +532,22 @@ TEST(ObservationBuilderTest, ASpacedLatticeMustMatchItsCounts) {
   EXPECT_FALSE(SmallConfig().WithSpacedLattice(100, 60, -3).Validate().ok());
 }
 
+// A lattice with more points than the largest capacity is refused by name,
+// not cut to a capacity that the map's graph would outgrow.
+TEST(ObservationBuilderTest, ALatticePastTheLargestCapacityIsRefusedByName) {
+  // 1023 x 1023 points and the start fit in 2^20 nodes; 1025 x 1025 do not.
+  const ObservationConfig fits = ObservationConfig{}.WithSpacedLattice(20460, 20460, 20);
+  EXPECT_EQ(fits.max_nodes, 1023 * 1023 + 1);
+  EXPECT_TRUE(fits.Validate().ok()) << fits.Validate().message();
+  const ObservationConfig past = ObservationConfig{}.WithSpacedLattice(20481, 20481, 20);
+  EXPECT_EQ(past.max_nodes, 1025 * 1025 + 1);
+  const Status s = past.Validate();
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(s.message()).find("lattice_spacing"), std::string::npos) << s.message();
+  ObservationConfig sized;
+  EXPECT_FALSE(
+      ObservationConfig{}.WithSpacedLattice(640, 480, 20).ForMapOfSize(20481, 20481, &sized).ok());
+}
+
 }  // namespace
 }  // namespace ariadne

@@ -1,7 +1,7 @@
 # The classical planners of the paper's Table 1 (nearest frontier, utility,
-# NBVP, TARE Local), for evaluation, as experts for the trainer and for a
-# robot that runs one through the runtime's Planner: a target on top of the
-# runtime, not in it.
+# NBVP, TARE Local) and TARE's hierarchy above TARE Local, for evaluation, as
+# experts for the trainer and for a robot that runs one through the runtime's
+# Planner: a target on top of the runtime, not in it.
 add_library(ariadne_baselines
   src/nbvp_planner.cc
   src/nearest_frontier_planner.cc

@@ -8,6 +8,7 @@
 #include "ariadne/planning/arena.h"
 #include "ariadne/planning/graph_search.h"
 #include "ariadne/planning/split_mix64.h"
+#include "open_path.h"
 
 namespace ariadne::baselines {
 namespace {
@@ -280,18 +281,7 @@ double TareLocalPlanner::SolvePath(int m) {
     for (int x = 1; x <= m; ++x) {
       if (key[x] >= 0.0 && (j < 0 || key[x] < key[j])) j = x;
     }
-    int at = length;  // Insert before path[at]; `length` appends.
-    double best = Dist(path[length - 1], j);
-    for (int p = 1; p < length; ++p) {
-      const double cost = Dist(path[p - 1], j) + Dist(j, path[p]) - Dist(path[p - 1], path[p]);
-      if (cost < best) {
-        best = cost;
-        at = p;
-      }
-    }
-    for (int p = length; p > at; --p) path[p] = path[p - 1];
-    path[at] = j;
-    ++length;
+    InsertCheapest(path, &length, j, [this](int a, int b) { return Dist(a, b); });
     key[j] = -1.0;
     for (int x = 1; x <= m; ++x) {
       if (key[x] >= 0.0) key[x] = std::min(key[x], Dist(j, x));

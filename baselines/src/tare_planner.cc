@@ -6,6 +6,7 @@
 
 #include "ariadne/planning/arena.h"
 #include "ariadne/planning/graph_search.h"
+#include "open_path.h"
 
 namespace ariadne::baselines {
 namespace {
@@ -112,20 +113,8 @@ void TarePlanner::SolveTour(const ObservationBuilder& observation, int m) {
   };
   path[0] = 0;
   int length = 1;
-  for (int j = 1; j <= m; ++j) {  // Members are nearest first: insert in that order.
-    int at = length;
-    double best = leg(path[length - 1], j);
-    for (int p = 1; p < length; ++p) {
-      const double cost = leg(path[p - 1], j) + leg(j, path[p]) - leg(path[p - 1], path[p]);
-      if (cost < best) {
-        best = cost;
-        at = p;
-      }
-    }
-    for (int p = length; p > at; --p) path[p] = path[p - 1];
-    path[at] = j;
-    ++length;
-  }
+  // Members are nearest first: insert in that order.
+  for (int j = 1; j <= m; ++j) InsertCheapest(path, &length, j, leg);
   for (int round = 0; round <= m; ++round) {
     double best = -kMinImprovement;
     int bi = 0, bj = 0;

@@ -37,20 +37,21 @@ bool PolicySnapshot::Build(const NetworkConfig& network, const ObservationConfig
 }
 
 std::unique_ptr<GraphPlanner> PolicySnapshot::MakeActor(bool greedy, uint64_t seed,
-                                                        std::string* error) const {
+                                                        std::string* error, int max_nodes) const {
   auto planner = std::make_unique<planning::PolicyGraphPlanner>();
-  if (const Status s = planner->Init(model_, model_.observation_config().max_nodes, greedy, seed);
-      !s.ok()) {
+  if (max_nodes == 0) max_nodes = model_.observation_config().max_nodes;
+  if (const Status s = planner->Init(model_, max_nodes, greedy, seed); !s.ok()) {
     *error = std::string("cannot set up the policy: ") + s.message();
     return nullptr;
   }
   return planner;
 }
 
-std::unique_ptr<GraphPlanner> PolicySnapshot::MakeEvaluatedPlanner(std::string* error) const {
+std::unique_ptr<GraphPlanner> PolicySnapshot::MakeEvaluatedPlanner(std::string* error,
+                                                                   int max_nodes) const {
   const ObservationConfig& observation = model_.observation_config();
-  return baselines::MakeLearnedPlanner(model_, observation.max_nodes, observation.k,
-                                       /*greedy=*/true, 0, error);
+  return baselines::MakeLearnedPlanner(model_, max_nodes > 0 ? max_nodes : observation.max_nodes,
+                                       observation.k, /*greedy=*/true, 0, error);
 }
 
 int ActionIndex(const ObservationBuilder& observation, int node) {

@@ -28,11 +28,13 @@ class PolicySnapshot {
              std::span<const float> policy, uint64_t version, std::string* error);
   // The policy of this snapshot (which must outlive it) alone, greedy or
   // sampling with a generator seeded by `seed`: its own choices, loops
-  // included, as collection labels them.
-  std::unique_ptr<GraphPlanner> MakeActor(bool greedy, uint64_t seed, std::string* error) const;
+  // included, as collection labels them. `max_nodes`: the graph capacity of
+  // the map it acts on (0: the model's own).
+  std::unique_ptr<GraphPlanner> MakeActor(bool greedy, uint64_t seed, std::string* error,
+                                          int max_nodes = 0) const;
   // The snapshot as the simulator evaluates "ariadne" (greedy, behind the
   // oscillation guard: planner_registry.h's MakeLearnedPlanner()).
-  std::unique_ptr<GraphPlanner> MakeEvaluatedPlanner(std::string* error) const;
+  std::unique_ptr<GraphPlanner> MakeEvaluatedPlanner(std::string* error, int max_nodes = 0) const;
   uint64_t version() const { return version_; }
   const std::vector<uint8_t>& bytes() const { return bytes_; }
   const Model& model() const { return model_; }

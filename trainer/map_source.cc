@@ -28,7 +28,8 @@ bool LoadMapFolder(const std::string& folder, int limit,
   out->clear();
   for (const fs::path& path : paths) {
     auto truth = std::make_shared<sim::GroundTruth>();
-    if (!sim::LoadDungeonMap(path.string(), truth.get(), error)) return false;
+    // Any size: whether the observation takes it is the run's to say.
+    if (!sim::LoadDungeonMap(path.string(), truth.get(), error, 0, 0)) return false;
     out->push_back(std::move(truth));
   }
   return true;

@@ -106,6 +106,9 @@ class Trainer {
   bool CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, EpisodeRecord* out,
                   std::string* error) const;
   bool PublishSnapshot(std::string* error);
+  bool CheckMapSizes(std::string* error) const;
+  sim::EpisodeConfig EpisodeFor(const sim::GroundTruth& truth,
+                                const sim::EpisodeConfig& base) const;
   std::shared_ptr<const PolicySnapshot> snapshot() const;
   void Learn(const EpisodeRecord& episode);
   bool Evaluate(std::string* error);
@@ -152,6 +155,7 @@ TrainOutcome Trainer::Setup(std::string* error) {
   train_episode_.observation = eval_episode_.observation = config_.Observation();
   train_episode_.done_rule = sim::DoneRule::kTraining;
   eval_episode_.done_rule = sim::DoneRule::kTesting;
+  if (!CheckMapSizes(error)) return TrainOutcome::kBadInput;
   if (!options_.resume.empty()) {
     Checkpoint checkpoint;
     if (!ReadCheckpoint(options_.resume, config_, &checkpoint, &sac_, error)) {
@@ -239,17 +243,48 @@ bool Trainer::PublishSnapshot(std::string* error) {
   return true;
 }
 
+// Every map's size must be one the observation takes: the published one takes
+// its 640 x 480 window only, the scale-free one any size.
+bool Trainer::CheckMapSizes(std::string* error) const {
+  std::vector<std::shared_ptr<const sim::GroundTruth>> all = maps_.loaded();
+  all.insert(all.end(), eval_maps_.begin(), eval_maps_.end());
+  for (const auto& truth : all) {
+    ObservationConfig sized;
+    if (const Status s =
+            train_episode_.observation.ForMapOfSize(truth->width, truth->height, &sized);
+        !s.ok()) {
+      *error = "map " + truth->name + ": " + s.message() +
+               " (the scale-free observation takes any size: --set observation=scale_free)";
+      return false;
+    }
+  }
+  return true;
+}
+
+// `base` on `truth`'s map: its observation at the map's size and the step
+// limit of the map (sim::StepLimitForMap(): the published 128 on 640 x 480).
+sim::EpisodeConfig Trainer::EpisodeFor(const sim::GroundTruth& truth,
+                                       const sim::EpisodeConfig& base) const {
+  sim::EpisodeConfig config = base;
+  // CheckMapSizes() has seen every map through ForMapOfSize().
+  (void)base.observation.ForMapOfSize(truth.width, truth.height, &config.observation);
+  config.max_steps = sim::StepLimitForMap(truth);
+  return config;
+}
+
 bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, EpisodeRecord* out,
                          std::string* error) const {
   const auto truth = maps_.Draw(rng);
-  auto actor = snapshot.MakeActor(config_.collect_greedy, rng(), error);
+  CollectOptions collect;
+  collect.episode = EpisodeFor(*truth, train_episode_);
+  const ObservationConfig& obs = collect.episode.observation;
+  auto actor = snapshot.MakeActor(config_.collect_greedy, rng(), error, obs.max_nodes);
   if (actor == nullptr) return false;
   std::unique_ptr<GraphPlanner> base;
   std::unique_ptr<RolloutLabeler> labeler;
   if (config_.label_source == LabelSource::kRollouts) {
-    const ObservationConfig& obs = train_episode_.observation;
     base = config_.base_planner == "policy"
-               ? snapshot.MakeEvaluatedPlanner(error)
+               ? snapshot.MakeEvaluatedPlanner(error, obs.max_nodes)
                : baselines::MakePlanner(config_.base_planner, nullptr, obs.max_nodes, obs.k, rng(),
                                         error);
     if (base == nullptr) return false;
@@ -257,12 +292,9 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
   }
   std::unique_ptr<GraphPlanner> expert;
   if (config_.label_source == LabelSource::kExpert) {
-    const ObservationConfig& obs = train_episode_.observation;
     expert = baselines::MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng(), error);
     if (expert == nullptr) return false;
   }
-  CollectOptions collect;
-  collect.episode = train_episode_;
   collect.label_fraction = config_.label_fraction;
   collect.rollouts_teach_policy = config_.sac.policy_objective != PolicyObjective::kSac;
   collect.label_margin = config_.label_margin;
@@ -336,12 +368,13 @@ void Trainer::PrintProgress() {
 bool Trainer::Evaluate(std::string* error) {
   if (eval_maps_.empty()) return true;
   const auto snap = snapshot();
-  auto planner = snap->MakeEvaluatedPlanner(error);
-  if (planner == nullptr) return false;
   double length = 0.0, done = 0.0;
   for (const auto& truth : eval_maps_) {
+    const sim::EpisodeConfig config = EpisodeFor(*truth, eval_episode_);
+    auto planner = snap->MakeEvaluatedPlanner(error, config.observation.max_nodes);
+    if (planner == nullptr) return false;
     sim::Episode episode;
-    Status s = episode.Reset(*truth, eval_episode_);
+    Status s = episode.Reset(*truth, config);
     if (s.ok()) s = sim::RunEpisode(episode, *planner);
     if (!s.ok()) {
       *error = "evaluation on " + truth->name + ": " + s.message();
@@ -381,18 +414,20 @@ bool Trainer::SaveCheckpoint(std::string* error) {
 
 bool Trainer::WarmStart(std::string* error) {
   if (config_.clone_episodes <= 0 || progress_.clone_done) return true;
-  const ObservationConfig& obs = train_episode_.observation;
   CollectOptions collect;
-  collect.episode = train_episode_;
   collect.privileged = config_.sac.privileged_critic();
   double lengths = 0.0;
   const Clock::time_point start = Clock::now();
   for (int e = 0; e < config_.clone_episodes; ++e) {
+    const uint64_t expert_seed = rng_();  // Drawn before the map, as always.
+    const auto truth = maps_.Draw(rng_);
+    collect.episode = EpisodeFor(*truth, train_episode_);
+    const ObservationConfig& obs = collect.episode.observation;
     auto expert =
-        baselines::MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng_(), error);
+        baselines::MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, expert_seed, error);
     if (expert == nullptr) return false;
     EpisodeRecord episode;
-    if (!CollectEpisode(*maps_.Draw(rng_), *expert, collect, nullptr, rng_(), &episode, error)) {
+    if (!CollectEpisode(*truth, *expert, collect, nullptr, rng_(), &episode, error)) {
       return false;
     }
     LabelExpertEpisode(&episode, config_.network.k);

@@ -223,6 +223,29 @@ TEST_F(TrainCliTest, HelpNamesEveryConfig) {
   }
 }
 
+// A map of another size than the paper's: refused by the published
+// observation with a message naming the way out, trained on (collection, the
+// warm start and the dev evaluation) by the scale-free one.
+TEST_F(TrainCliTest, AMapOfAnotherSizeTrainsInTheScaleFreeSettingOnly) {
+  const std::string mapgen = (ariadne::testing::BinDir() / "ariadne-mapgen").string();
+  ASSERT_EQ(std::system(("'" + mapgen + "' --level medium --seed 1000000000 --width 720 " +
+                         "--height 520 --out '" + Path("wide") + "' > /dev/null")
+                            .c_str()),
+            0);
+  const std::string wide = "--config smoke --train-maps wide --set generated_fraction=0 ";
+  auto r = Run(wide + "--eval-maps '' --out p.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "lattice_spacing")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "--set observation=scale_free")) << r.err;
+  r = Run(wide +
+          "--set observation=scale_free --eval-maps wide --set eval_maps=1 "
+          "--set eval_interval_episodes=2 --max-episodes 2 --out s.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  int evals = 0;
+  for (const auto& row : CsvRows(Path("s.csv"))) evals += row[0] == "eval";
+  EXPECT_GE(evals, 1);
+}
+
 TEST_F(TrainCliTest, BadInputGetsAMessageAndExitTwo) {
   auto r = Run("--config huge --out m.ariadne");
   EXPECT_EQ(r.exit_code, 2);

@@ -38,10 +38,10 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SacConfig, batch_size, policy_learning_rate,
                                    policy_objective, label_imitation_temperature, critic_input)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainConfig, name, network, sac, replay_capacity, warmup_steps,
                                    updates_per_episode, levels, generated_fraction, expert,
-                                   clone_episodes, clone_iterations, label_source, label_fraction,
-                                   base_planner, label_margin, collect_greedy, observation,
-                                   eval_interval_episodes, eval_maps, checkpoint_interval_seconds,
-                                   default_hours, max_episodes)
+                                   large_map_expert, clone_episodes, clone_iterations, label_source,
+                                   label_fraction, base_planner, label_margin, collect_greedy,
+                                   observation, eval_interval_episodes, eval_maps,
+                                   checkpoint_interval_seconds, default_hours, max_episodes)
 }  // namespace trainer
 }  // namespace ariadne
 
@@ -275,6 +275,8 @@ bool TrainConfig::Validate(std::string* error) const {
                "clone_iterations > 0 needs clone_episodes > 0 (the expert's transitions)")
       .Require((clone_episodes == 0 && !dagger) || IsPlannerName(expert),
                "expert '" + expert + "' is not a classical planner's name")
+      .Require(large_map_expert.empty() || IsPlannerName(large_map_expert),
+               "large_map_expert '" + large_map_expert + "' is not a classical planner's name")
       // What the policy learns from against where the labels come from.
       .Require(!dagger || imitates,
                "label_source expert gives policy targets only: sac.policy_objective sac never "

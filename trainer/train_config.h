@@ -58,6 +58,11 @@ struct TrainConfig {
   // action a policy target and its return-to-go a critic target; then
   // clone_iterations steps of -log pi(expert action).
   std::string expert = "tare_local";
+  // The expert (warm start and DAgger) on maps of another size than the
+  // paper's ("": `expert` everywhere): the best classical planner at each
+  // scale differs (docs/results.md: TARE Local on the paper's maps, Utility 25
+  // from 4x up).
+  std::string large_map_expert;
   int clone_episodes = 0;
   int clone_iterations = 0;
   LabelSource label_source = LabelSource::kNone;

@@ -109,6 +109,7 @@ class Trainer {
   bool CheckMapSizes(std::string* error) const;
   sim::EpisodeConfig EpisodeFor(const sim::GroundTruth& truth,
                                 const sim::EpisodeConfig& base) const;
+  const std::string& ExpertFor(const sim::GroundTruth& truth) const;
   std::shared_ptr<const PolicySnapshot> snapshot() const;
   void Learn(const EpisodeRecord& episode);
   bool Evaluate(std::string* error);
@@ -272,6 +273,13 @@ sim::EpisodeConfig Trainer::EpisodeFor(const sim::GroundTruth& truth,
   return config;
 }
 
+const std::string& Trainer::ExpertFor(const sim::GroundTruth& truth) const {
+  const bool published_size =
+      truth.width == sim::kPublishedMapWidth && truth.height == sim::kPublishedMapHeight;
+  return published_size || config_.large_map_expert.empty() ? config_.expert
+                                                            : config_.large_map_expert;
+}
+
 bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, EpisodeRecord* out,
                          std::string* error) const {
   const auto truth = maps_.Draw(rng);
@@ -292,7 +300,7 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
   }
   std::unique_ptr<GraphPlanner> expert;
   if (config_.label_source == LabelSource::kExpert) {
-    expert = baselines::MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, rng(), error);
+    expert = baselines::MakePlanner(ExpertFor(*truth), nullptr, obs.max_nodes, obs.k, rng(), error);
     if (expert == nullptr) return false;
   }
   collect.label_fraction = config_.label_fraction;
@@ -423,8 +431,8 @@ bool Trainer::WarmStart(std::string* error) {
     const auto truth = maps_.Draw(rng_);
     collect.episode = EpisodeFor(*truth, train_episode_);
     const ObservationConfig& obs = collect.episode.observation;
-    auto expert =
-        baselines::MakePlanner(config_.expert, nullptr, obs.max_nodes, obs.k, expert_seed, error);
+    auto expert = baselines::MakePlanner(ExpertFor(*truth), nullptr, obs.max_nodes, obs.k,
+                                         expert_seed, error);
     if (expert == nullptr) return false;
     EpisodeRecord episode;
     if (!CollectEpisode(*truth, *expert, collect, nullptr, rng_(), &episode, error)) {

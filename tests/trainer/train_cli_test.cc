@@ -244,6 +244,23 @@ TEST_F(TrainCliTest, AMapOfAnotherSizeTrainsInTheScaleFreeSettingOnly) {
   int evals = 0;
   for (const auto& row : CsvRows(Path("s.csv"))) evals += row[0] == "eval";
   EXPECT_GE(evals, 1);
+  // large_map_expert takes over on maps of another size: another planner's
+  // warm-start episodes, another mean length.
+  const auto warm_start = [](const std::string& out) {
+    const size_t at = out.find("warm start:");
+    return at == std::string::npos ? std::string() : out.substr(at, out.find('\n', at) - at);
+  };
+  const std::string scale_free = wide + "--set observation=scale_free --eval-maps '' ";
+  const auto own = Run(scale_free + "--max-episodes 1 --out a.ariadne");
+  const auto nearest =
+      Run(scale_free + "--set large_map_expert=nearest --max-episodes 1 --out b.ariadne");
+  ASSERT_EQ(own.exit_code, 0) << own.err;
+  ASSERT_EQ(nearest.exit_code, 0) << nearest.err;
+  EXPECT_NE(warm_start(own.out), "");
+  EXPECT_NE(warm_start(own.out), warm_start(nearest.out));
+  r = Run(scale_free + "--set large_map_expert=bogus --out c.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "large_map_expert 'bogus'")) << r.err;
 }
 
 TEST_F(TrainCliTest, BadInputGetsAMessageAndExitTwo) {

@@ -107,8 +107,6 @@ class Trainer {
                   std::string* error) const;
   bool PublishSnapshot(std::string* error);
   bool CheckMapSizes(std::string* error) const;
-  sim::EpisodeConfig EpisodeFor(const sim::GroundTruth& truth,
-                                const sim::EpisodeConfig& base) const;
   const std::string& ExpertFor(const sim::GroundTruth& truth) const;
   std::shared_ptr<const PolicySnapshot> snapshot() const;
   void Learn(const EpisodeRecord& episode);
@@ -245,7 +243,9 @@ bool Trainer::PublishSnapshot(std::string* error) {
 }
 
 // Every map's size must be one the observation takes: the published one takes
-// its 640 x 480 window only, the scale-free one any size.
+// its 640 x 480 window only, the scale-free one any size. Episodes then take
+// their map's setting from sim::EpisodeConfigForMap(), which would give a
+// published-setting run a spaced lattice its model does not have.
 bool Trainer::CheckMapSizes(std::string* error) const {
   std::vector<std::shared_ptr<const sim::GroundTruth>> all = maps_.loaded();
   all.insert(all.end(), eval_maps_.begin(), eval_maps_.end());
@@ -262,17 +262,6 @@ bool Trainer::CheckMapSizes(std::string* error) const {
   return true;
 }
 
-// `base` on `truth`'s map: its observation at the map's size and the step
-// limit of the map (sim::StepLimitForMap(): the published 128 on 640 x 480).
-sim::EpisodeConfig Trainer::EpisodeFor(const sim::GroundTruth& truth,
-                                       const sim::EpisodeConfig& base) const {
-  sim::EpisodeConfig config = base;
-  // CheckMapSizes() has seen every map through ForMapOfSize().
-  (void)base.observation.ForMapOfSize(truth.width, truth.height, &config.observation);
-  config.max_steps = sim::StepLimitForMap(truth);
-  return config;
-}
-
 const std::string& Trainer::ExpertFor(const sim::GroundTruth& truth) const {
   const bool published_size =
       truth.width == sim::kPublishedMapWidth && truth.height == sim::kPublishedMapHeight;
@@ -284,7 +273,7 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
                          std::string* error) const {
   const auto truth = maps_.Draw(rng);
   CollectOptions collect;
-  collect.episode = EpisodeFor(*truth, train_episode_);
+  collect.episode = sim::EpisodeConfigForMap(*truth, train_episode_);
   const ObservationConfig& obs = collect.episode.observation;
   auto actor = snapshot.MakeActor(config_.collect_greedy, rng(), error, obs.max_nodes);
   if (actor == nullptr) return false;
@@ -378,7 +367,7 @@ bool Trainer::Evaluate(std::string* error) {
   const auto snap = snapshot();
   double length = 0.0, done = 0.0;
   for (const auto& truth : eval_maps_) {
-    const sim::EpisodeConfig config = EpisodeFor(*truth, eval_episode_);
+    const sim::EpisodeConfig config = sim::EpisodeConfigForMap(*truth, eval_episode_);
     auto planner = snap->MakeEvaluatedPlanner(error, config.observation.max_nodes);
     if (planner == nullptr) return false;
     sim::Episode episode;
@@ -429,7 +418,7 @@ bool Trainer::WarmStart(std::string* error) {
   for (int e = 0; e < config_.clone_episodes; ++e) {
     const uint64_t expert_seed = rng_();  // Drawn before the map, as always.
     const auto truth = maps_.Draw(rng_);
-    collect.episode = EpisodeFor(*truth, train_episode_);
+    collect.episode = sim::EpisodeConfigForMap(*truth, train_episode_);
     const ObservationConfig& obs = collect.episode.observation;
     auto expert = baselines::MakePlanner(ExpertFor(*truth), nullptr, obs.max_nodes, obs.k,
                                          expert_seed, error);

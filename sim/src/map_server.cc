@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <filesystem>
@@ -37,6 +38,7 @@ struct MapYaml {
   double occupied_thresh = 0.65;
   double free_thresh = 0.196;
   std::string mode = "trinary";
+  double origin_x = 0.0, origin_y = 0.0;
 };
 
 std::string Trim(const std::string& text) {
@@ -72,6 +74,12 @@ bool ParseYaml(const std::string& path, const std::string& text, MapYaml* out, s
     const bool numeric = ParseNumber(value, &number);
     if (key == "image") {
       out->image = value;
+    } else if (key == "origin") {
+      // [x, y, yaw]: the lower-left pixel's corner in the map frame.
+      if (std::sscanf(value.c_str(), "[ %lf , %lf", &out->origin_x, &out->origin_y) != 2 ||
+          !std::isfinite(out->origin_x) || !std::isfinite(out->origin_y)) {
+        return Fail(error, path + ": origin '" + value + "' is not [x, y, yaw]");
+      }
     } else if (key == "mode") {
       out->mode = value;
     } else if (key == "resolution" || key == "occupied_thresh" || key == "free_thresh" ||
@@ -255,6 +263,17 @@ bool LoadMapServerMap(const std::string& yaml_path, double cell_size_m, GroundTr
   std::vector<uint8_t> image_bytes;
   if (!internal::ReadMapFile(image_path.string(), &image_bytes, error)) return false;
   return DecodeMapServerMap(yaml_text, image_bytes, yaml_path, cell_size_m, out, error);
+}
+
+bool ReadMapServerFrame(const std::string& yaml_path, MapServerFrame* out, std::string* error) {
+  std::vector<uint8_t> yaml_bytes;
+  if (!internal::ReadMapFile(yaml_path, &yaml_bytes, error)) return false;
+  MapYaml yaml;
+  if (!ParseYaml(yaml_path, std::string(yaml_bytes.begin(), yaml_bytes.end()), &yaml, error)) {
+    return false;
+  }
+  *out = {yaml.resolution, yaml.origin_x, yaml.origin_y};
+  return true;
 }
 
 bool DecodeMapServerMap(const std::string& yaml_text, const std::vector<uint8_t>& image_bytes,

@@ -1,8 +1,6 @@
 #include "tests/ros/replay_world.h"
 
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 
 #include "ariadne/cell_values.h"
 #include "ariadne/line_of_sight.h"
@@ -35,31 +33,15 @@ struct ReplayWorld::Impl {
 ReplayWorld::ReplayWorld() : impl_(std::make_unique<Impl>()) {}
 ReplayWorld::~ReplayWorld() = default;
 
-namespace {
-
-// The resolution and origin keys of a map_server .yaml.
-std::string ReadYamlFrame(const std::string& path, double* resolution, double* x, double* y) {
-  std::ifstream in(path);
-  std::string line;
-  bool has_resolution = false, has_origin = false;
-  while (std::getline(in, line)) {
-    has_resolution =
-        has_resolution || std::sscanf(line.c_str(), " resolution: %lf", resolution) == 1;
-    has_origin = has_origin || std::sscanf(line.c_str(), " origin: [ %lf , %lf", x, y) == 2;
-  }
-  if (!has_resolution || !has_origin) return path + ": no resolution or origin key";
-  return "";
-}
-
-}  // namespace
-
 std::string ReplayWorld::Load(const std::string& map_path, double resolution) {
   std::string error;
   const bool map_server = map_path.size() > 5 && map_path.substr(map_path.size() - 5) == ".yaml";
   if (map_server) {
-    if (std::string e = ReadYamlFrame(map_path, &resolution_, &origin_x_, &origin_y_); !e.empty()) {
-      return e;
-    }
+    sim::MapServerFrame frame;
+    if (!sim::ReadMapServerFrame(map_path, &frame, &error)) return error;
+    resolution_ = frame.resolution;
+    origin_x_ = frame.origin_x;
+    origin_y_ = frame.origin_y;
     if (!sim::LoadMapServerMap(map_path, resolution_, &impl_->truth, &error)) return error;
     Impl& w = *impl_;
     w.off_graph = true;

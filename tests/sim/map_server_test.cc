@@ -86,6 +86,19 @@ TEST(MapServerTest, PixelsBecomeCellsOfTheGivenSize) {
   EXPECT_LT(coarse.free_cells, truth.free_cells);
 }
 
+TEST(MapServerTest, TheFrameIsTheYamlsResolutionAndOrigin) {
+  const std::string yaml = WriteMap("framed", kYaml, Room());
+  MapServerFrame frame;
+  std::string error;
+  ASSERT_TRUE(ReadMapServerFrame(yaml, &frame, &error)) << error;
+  EXPECT_EQ(frame.resolution, 0.1);
+  EXPECT_EQ(frame.origin_x, -1.0);
+  EXPECT_EQ(frame.origin_y, 2.0);
+  const std::string bent = WriteMap("bent", "resolution: 0.1\norigin: [1.0]\n", Room());
+  EXPECT_FALSE(ReadMapServerFrame(bent, &frame, &error));
+  EXPECT_NE(error.find("origin '[1.0]' is not [x, y, yaw]"), std::string::npos) << error;
+}
+
 TEST(MapServerTest, NegateAndThresholdsFollowMapServer) {
   std::vector<uint8_t> pixels = Room();
   for (uint8_t& p : pixels) p = uint8_t(255 - p);

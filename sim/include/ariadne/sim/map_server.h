@@ -29,6 +29,18 @@ namespace ariadne::sim {
 bool LoadMapServerMap(const std::string& yaml_path, double cell_size_m, GroundTruth* out,
                       std::string* error);
 
+// Where a map_server map lies: its resolution (metres a pixel) and origin (the
+// map frame's metres of the image's lower-left corner; (0, 0) when the .yaml
+// has none), for a caller that places the grid in a frame as a robot would.
+struct MapServerFrame {
+  double resolution = 0.0;
+  double origin_x = 0.0;
+  double origin_y = 0.0;
+};
+// False with LoadMapServerMap()'s messages for the .yaml, and for an origin
+// that is not [x, y, yaw].
+bool ReadMapServerFrame(const std::string& yaml_path, MapServerFrame* out, std::string* error);
+
 // LoadMapServerMap() of a .yaml's text and its image's bytes in memory (the
 // yaml's image key must be there, and is not read); `yaml_path` names the
 // map in messages and gives its name.

@@ -45,6 +45,7 @@ set(ARIADNE_RUNTIME_TEST_SOURCES
 # The tools, the trainer, the .pth importer and the PNG maps.
 set(ARIADNE_TOOL_TEST_SOURCES
   sim/map_png_test.cc
+  sim/episode_real_floor_test.cc
   sim/map_server_test.cc
   cli/cli_test.cc
   tools/eval_cli_test.cc

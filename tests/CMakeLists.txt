@@ -57,6 +57,8 @@ set(ARIADNE_TOOL_TEST_SOURCES
   trainer/data_parallel_network_test.cc
   trainer/discrete_sac_test.cc
   trainer/episode_collector_test.cc
+  trainer/evolution_strategy_test.cc
+  trainer/evolve_cli_test.cc
   trainer/layers_test.cc
   trainer/privileged_features_test.cc
   trainer/replay_buffer_test.cc
@@ -71,7 +73,7 @@ set(ARIADNE_TOOL_TEST_SOURCES
 if(ARIADNE_BUILD_TOOLS)
   add_executable(ariadne_tests ${ARIADNE_RUNTIME_TEST_SOURCES} ${ARIADNE_TOOL_TEST_SOURCES})
   target_link_libraries(ariadne_tests PRIVATE ariadne::tools_common ariadne::trainer)
-  add_dependencies(ariadne_tests ariadne-eval ariadne-explore ariadne-mapgen ariadne-model
+  add_dependencies(ariadne_tests ariadne-eval ariadne-evolve ariadne-explore ariadne-mapgen ariadne-model
                    ariadne-train)
 else()
   add_executable(ariadne_tests ${ARIADNE_RUNTIME_TEST_SOURCES})

@@ -13,6 +13,8 @@ add_library(ariadne_trainer
   discrete_sac.cc
   episode_collector.cc
   episode_record.cc
+  evolution_run.cc
+  evolution_strategy.cc
   data_parallel_network.cc
   graph_batch.cc
   learning_curve.cc
@@ -42,9 +44,14 @@ add_executable(ariadne-train main.cc)
 target_link_libraries(ariadne-train PRIVATE ariadne::trainer)
 target_compile_definitions(ariadne-train PRIVATE ARIADNE_SHARED_DIR="${ARIADNE_SHARED_DIR}")
 target_compile_options(ariadne-train PRIVATE -Wall -Wextra)
+add_executable(ariadne-evolve evolve_main.cc)
+target_link_libraries(ariadne-evolve PRIVATE ariadne::trainer)
+target_compile_options(ariadne-evolve PRIVATE -Wall -Wextra)
+
 # Built for the machine that trains (CMakeLists.txt, ARIADNE_TRAINER_NATIVE):
 # only binaries that link the trainer (ariadne-train, the tests) carry it.
 if(ARIADNE_TRAINER_NATIVE AND NOT ARIADNE_NATIVE)
   target_compile_options(ariadne_trainer PRIVATE -march=native)
   target_compile_options(ariadne-train PRIVATE -march=native)
+  target_compile_options(ariadne-evolve PRIVATE -march=native)
 endif()

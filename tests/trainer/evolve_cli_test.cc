@@ -1,0 +1,103 @@
+// ariadne-evolve end to end on generated maps from the shipped model: one run
+// against a run stopped and resumed on another thread count, and bad input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "ariadne/model.h"
+#include "model_io/model_writer.h"
+#include "tests/cli_test_support.h"
+#include "trainer/parameters.h"
+
+namespace ariadne::trainer {
+namespace {
+
+using ariadne::testing::Contains;
+
+class EvolveCliTest : public ariadne::testing::CliTest {
+ protected:
+  EvolveCliTest() : CliTest("ariadne-evolve") {}
+  void SetUp() override {
+    CliTest::SetUp();
+    const std::string mapgen = (ariadne::testing::BinDir() / "ariadne-mapgen").string();
+    for (const char* folder : {"train", "dev"}) {
+      ASSERT_EQ(std::system(("'" + mapgen + "' --level easy --seed " +
+                             (folder[0] == 't' ? "1000000000" : "1000000500") +
+                             " --count 3 --out '" + Path(folder) + "' > /dev/null")
+                                .c_str()),
+                0);
+    }
+  }
+  std::string Common() const {
+    return "--init '" + ariadne::testing::ShippedModelPath() +
+           "' --train-maps train --eval-maps dev --pairs 2 --maps-per-iteration 2 --eval-every 1 ";
+  }
+  // The policy weights of a model file the run wrote.
+  std::vector<float> Policy(const std::string& file) const {
+    std::vector<uint8_t> bytes;
+    std::string error;
+    Model model;
+    EXPECT_TRUE(model_io::ReadFileBytes(Path(file), &bytes, &error)) << error;
+    EXPECT_TRUE(model.Load(bytes).ok()) << file;
+    std::vector<float> policy;
+    EXPECT_TRUE(
+        ReadModelParameters(Path(file), model.network(), NetworkRole::kPolicy, &policy, &error))
+        << error;
+    return policy;
+  }
+};
+
+TEST_F(EvolveCliTest, AResumedRunOnTwoThreadsEndsAsOneRunOnOne) {
+  auto r = Run(Common() + "--max-iterations 2 --out whole.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "iteration 1 |"));
+  EXPECT_TRUE(Contains(r.out, "eval dev:"));
+  for (const char* file :
+       {"whole.ariadne", "whole.best.ariadne", "whole.ariadne.ckpt", "whole.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(Path(file))) << file;
+  }
+  r = Run(Common() + "--max-iterations 1 --out part.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = Run(Common() +
+          "--max-iterations 2 --threads 2 --resume part.ariadne.ckpt --out part.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(Contains(r.out, "iteration 0 |"));
+  const std::vector<float> whole = Policy("whole.ariadne"), part = Policy("part.ariadne");
+  ASSERT_FALSE(whole.empty());
+  EXPECT_EQ(whole, part);
+  EXPECT_NE(whole, Policy(ariadne::testing::ShippedModelPath()));
+  const std::string log = ariadne::testing::ReadText(Path("part.csv"));
+  EXPECT_TRUE(Contains(log, "\niteration,0,"));
+  EXPECT_TRUE(Contains(log, "\niteration,1,"));
+  EXPECT_TRUE(Contains(log, "\neval,2,"));
+}
+
+TEST_F(EvolveCliTest, RefusesACheckpointOfOtherSettingsAndTooFewMaps) {
+  auto r = Run(Common() + "--max-iterations 1 --out m.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = Run(Common() + "--sigma 0.1 --max-iterations 2 --resume m.ariadne.ckpt --out m.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "written with other settings")) << r.err;
+  // A truncated checkpoint and one that is not a checkpoint.
+  const std::string bytes = ariadne::testing::ReadText(Path("m.ariadne.ckpt"));
+  std::ofstream(Path("cut.ckpt"), std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  r = Run(Common() + "--max-iterations 2 --resume cut.ckpt --out m.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "cut.ckpt is truncated")) << r.err;
+  std::ofstream(Path("other.ckpt")) << "{\"magic\": \"ariadne-evolve checkpoint 1\"}\n";
+  r = Run(Common() + "--max-iterations 2 --resume other.ckpt --out m.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "malformed header")) << r.err;
+  r = Run(Common() + "--maps-per-iteration 4 --out n.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "has 3 maps, fewer than the 4")) << r.err;
+  r = Run(Common() + "--tune nothing. --out n.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "no tensor")) << r.err;
+}
+
+}  // namespace
+}  // namespace ariadne::trainer

@@ -87,14 +87,25 @@ struct Window {
   void Reset() { *this = Window{}; }
 };
 
+// The largest graph the replay keeps: the network's padding in the published
+// setting, as the published trainer pads to it; in the scale-free one the
+// policy's bounded view (1024 nodes), which the arena of the network's
+// padding holds fewer of (ReplayBuffer packs graphs by their size).
+int ReplayGraphNodes(const TrainConfig& config) {
+  return config.observation == ObservationSetting::kScaleFree
+             ? std::max(config.network.max_nodes, config.Observation().PolicyNodeCapacity())
+             : config.network.max_nodes;
+}
+
 class Trainer {
  public:
   explicit Trainer(const TrainOptions& options)
       : options_(options),
         config_(options.config),
         sac_(config_.network, config_.sac, options.seed),
-        replay_(config_.replay_capacity, config_.network.max_nodes, config_.network.k,
-                config_.sac.privileged_critic()),
+        replay_(config_.replay_capacity, ReplayGraphNodes(config_), config_.network.k,
+                config_.sac.privileged_critic(),
+                int64_t(config_.replay_capacity) * 2 * config_.network.max_nodes),
         rng_(options.seed) {}
 
   TrainOutcome Run(std::string* error);
@@ -138,7 +149,7 @@ class Trainer {
   uint64_t snapshot_version_ = 0;
   TransitionBatch batch_;
   // Decisions the replay buffer could not take: an action the networks mask
-  // (an expert's move to node 0) or a graph above the network's max_nodes.
+  // (an expert's move to node 0) or a graph above ReplayGraphNodes().
   int64_t dropped_ = 0;
 };
 

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace ariadne::trainer {
 namespace {
@@ -59,6 +61,57 @@ TEST(ReplayBufferTest, KeepsTheNewestTransitionsAndSamplesThemWhole) {
     EXPECT_EQ(batch.state.neighbors()[size_t(first) * 4], first);
     EXPECT_EQ(batch.state.current()[b], first + 4 + step - 1);
   }
+}
+
+// Graphs of many sizes packed into an arena of 100 nodes: only the newest
+// transitions that fit stay, every one whole (its tag, node count and next
+// state), and small ones take less room than large ones.
+TEST(ReplayBufferTest, PacksGraphsByTheirSizeAndKeepsTheNewestWhole) {
+  ReplayBuffer replay(50, 20, 4, false, /*node_capacity=*/100);
+  std::vector<int> sizes;  // Of the states of the transitions added, in order.
+  for (int e = 0; e < 40; ++e) {
+    const int n = 2 + (e * 7) % 12;  // States of n, n + 1 and n + 2 nodes.
+    ASSERT_EQ(replay.Add(Episode(2, n, 4, 100.0f * (e + 1))), 2);
+    sizes.push_back(n);
+    sizes.push_back(n + 1);
+  }
+  // The newest transitions whose two graphs (2 n + 1 nodes) fit in 100 nodes,
+  // less what a pair that ran past the arena's end left unused: at least as
+  // many as fit at 60 nodes, at most as many as fit at 100.
+  auto newest_fitting = [&](int nodes) {
+    int used = 0, count = 0;
+    for (int i = int(sizes.size()) - 1; i >= 0 && used + 2 * sizes[i] + 1 <= nodes; --i) {
+      used += 2 * sizes[i] + 1;
+      ++count;
+    }
+    return count;
+  };
+  EXPECT_GE(replay.size(), newest_fitting(60));
+  EXPECT_LE(replay.size(), newest_fitting(100));
+  std::mt19937_64 rng(3);
+  TransitionBatch batch;
+  replay.Sample(200, rng, &batch);
+  float lowest = 1e9f;
+  for (int b = 0; b < 200; ++b) {
+    const int first = batch.state.node_offset()[b];
+    const float tag = batch.state.features()[size_t(first) * 4];
+    lowest = std::min(lowest, tag);
+    const int episode = int(tag) / 100 - 1, step = int(tag) % 100;
+    ASSERT_GE(episode, 0);
+    const int n = 2 + (episode * 7) % 12 + step;
+    ASSERT_EQ(batch.state.node_offset()[b + 1] - first, n) << tag;
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(batch.state.features()[size_t(first + i) * 4], tag);
+      ASSERT_EQ(batch.state.features()[size_t(first + i) * 4 + 1], float(i));
+    }
+    const int next = batch.next_state.node_offset()[b];
+    ASSERT_EQ(batch.next_state.node_offset()[b + 1] - next, n + 1);
+    EXPECT_EQ(batch.next_state.features()[size_t(next + n) * 4], tag + 1);
+  }
+  // Transition i (of 80) has the tag 100 (i / 2 + 1) + i % 2; the oldest
+  // that stayed is 80 - size(), and 200 draws from so few reach it.
+  const int oldest = 80 - replay.size();
+  EXPECT_EQ(lowest, 100.0f * (oldest / 2 + 1) + oldest % 2);
 }
 
 TEST(ReplayBufferTest, SkipsActionsTheNetworksCannotTakeAndGraphsTooLarge) {

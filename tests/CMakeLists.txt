@@ -57,6 +57,7 @@ set(ARIADNE_TOOL_TEST_SOURCES
   trainer/data_parallel_network_test.cc
   trainer/discrete_sac_test.cc
   trainer/episode_collector_test.cc
+  trainer/ground_truth_graph_test.cc
   trainer/evolution_strategy_test.cc
   trainer/evolve_cli_test.cc
   trainer/layers_test.cc

@@ -17,6 +17,7 @@ add_library(ariadne_trainer
   evolution_strategy.cc
   data_parallel_network.cc
   graph_batch.cc
+  ground_truth_graph.cc
   learning_curve.cc
   map_source.cc
   parameters.cc

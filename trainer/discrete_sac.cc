@@ -51,12 +51,13 @@ void DiscreteSac::SplitStates(const GraphBatch& states, const GraphBatch* next_s
 }
 
 void DiscreteSac::CriticStep(DataParallelNetwork& net, std::vector<float>& params, Adam& adam,
-                             std::span<const float> q, std::span<const float> target,
-                             std::span<const uint8_t> use, SacStats* stats) {
+                             const SplitBatch& states, std::span<const float> q,
+                             std::span<const float> target, std::span<const uint8_t> use,
+                             SacStats* stats) {
   d_out_.resize(q.size());
   stats->critic_loss += 0.5 * CriticLoss<float>(q, target, use, d_out_);
   grad_.assign(params.size(), 0.0f);
-  net.Backward(params, states_, d_out_, grad_);
+  net.Backward(params, states, d_out_, grad_);
   stats->critic_grad_norm =
       std::max(stats->critic_grad_norm, ClipGradientNorm(grad_, config_.critic_clip_norm));
   adam.Step(params, grad_);
@@ -77,12 +78,23 @@ SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
   q1_.resize(outputs);
   q2_.resize(outputs);
   SplitStates(batch.state, &batch.next_state);
+  // The critics' graphs: the policy's, or the truth's (ground_truth_graph.h),
+  // whose robot's node lists the policy's actions in the policy's order.
+  const bool truth = batch.has_critic_graphs();
+  if (truth) {
+    const int parts = omp_get_max_threads();
+    Split(batch.critic_state, parts, &critic_states_);
+    Split(batch.critic_next_state, parts, &critic_next_states_);
+  }
+  const SplitBatch& critic_states = truth ? critic_states_ : states_;
+  const SplitBatch& critic_next_states = truth ? critic_next_states_ : next_states_;
   policy_net_.Forward(state_.policy, states_, logp_);
-  critic1_net_.Forward(state_.critic1, states_, q1_);
-  critic2_net_.Forward(state_.critic2, states_, q2_);
-  // The state's mask: the critics run on the state alone (the policy's own
-  // mask is overwritten by its next-state pass below).
-  const std::vector<uint8_t>& mask = critic1_net_.mask();
+  // The state's mask, kept: the policy's next-state pass below overwrites it.
+  // The truth's graph masks the same actions (its node 0 is the policy's).
+  state_mask_ = policy_net_.mask();
+  const std::vector<uint8_t>& mask = state_mask_;
+  critic1_net_.Forward(state_.critic1, critic_states, q1_);
+  critic2_net_.Forward(state_.critic2, critic_states, q2_);
   // Backward costs about twice the forward pass: 3x for each trained network.
   stats.flops = 3.0 * (policy_net_.forward_flops() + 2.0 * critic1_net_.forward_flops());
 
@@ -121,8 +133,8 @@ SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
   next_q1_.resize(outputs);
   next_q2_.resize(outputs);
   policy_net_.Forward(state_.policy, next_states_, next_logp_);
-  target_net_.Forward(state_.target1, next_states_, next_q1_);
-  target_net_.Forward(state_.target2, next_states_, next_q2_);
+  target_net_.Forward(state_.target1, critic_next_states, next_q1_);
+  target_net_.Forward(state_.target2, critic_next_states, next_q2_);
   stats.flops += policy_net_.forward_flops() + 2.0 * target_net_.forward_flops();
   const std::vector<uint8_t>& next_mask = policy_net_.mask();
   std::vector<float>& target = target_;
@@ -152,8 +164,10 @@ SacStats DiscreteSac::Update(const TransitionBatch& batch, bool update_policy) {
     use_[row + batch.action[b]] = 1;
   }
   stats.mean_q = taken_q / graphs;
-  CriticStep(critic1_net_, state_.critic1, state_.critic1_adam, q1_, target, use_, &stats);
-  CriticStep(critic2_net_, state_.critic2, state_.critic2_adam, q2_, target, use_, &stats);
+  CriticStep(critic1_net_, state_.critic1, state_.critic1_adam, critic_states, q1_, target, use_,
+             &stats);
+  CriticStep(critic2_net_, state_.critic2, state_.critic2_adam, critic_states, q2_, target, use_,
+             &stats);
 
   // Temperature: -log_alpha (sum pi log pi + target entropy), before the policy step's pi.
   const double target_entropy = config_.target_entropy_scale * std::log(double(k));

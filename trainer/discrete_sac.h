@@ -43,6 +43,10 @@ enum class CriticInput {
   // features per node after the observation's (privileged_features.h);
   // batches then carry both, and the policy reads the first ones.
   kObservationAndPrivileged,
+  // Ground truth (Cao et al., RAL 2024, as its code does): the critics see
+  // the graph of the true map (ground_truth_graph.h) in place of the
+  // observation's, with the same four input columns.
+  kGroundTruth,
 };
 
 struct SacConfig {
@@ -66,6 +70,10 @@ struct SacConfig {
   double label_imitation_temperature = 0.0;
   CriticInput critic_input = CriticInput::kObservation;
   bool privileged_critic() const { return critic_input == CriticInput::kObservationAndPrivileged; }
+  bool ground_truth_critic() const { return critic_input == CriticInput::kGroundTruth; }
+  // A critic the runtime cannot feed (its inputs need the true map): it is
+  // not written to model files, and a model file's critic cannot start it.
+  bool critic_needs_truth() const { return critic_input != CriticInput::kObservation; }
 };
 
 struct SacStats {
@@ -114,7 +122,7 @@ class DiscreteSac {
 
  private:
   void CriticStep(DataParallelNetwork& net, std::vector<float>& params, Adam& adam,
-                  std::span<const float> q, std::span<const float> target,
+                  const SplitBatch& states, std::span<const float> q, std::span<const float> target,
                   std::span<const uint8_t> use, SacStats* stats);
   // Cuts the batch's states (and next states) into one part an OpenMP thread.
   void SplitStates(const GraphBatch& states, const GraphBatch* next_states);
@@ -126,10 +134,10 @@ class DiscreteSac {
   int64_t iterations_ = 0;
   DataParallelNetwork policy_net_, critic1_net_, critic2_net_, target_net_;
   // Per-iteration scratch, reused.
-  SplitBatch states_, next_states_;
+  SplitBatch states_, next_states_, critic_states_, critic_next_states_;
   std::vector<float> logp_, q1_, q2_, q_min_, next_logp_, next_q1_, next_q2_, grad_, d_out_,
       target_;
-  std::vector<uint8_t> use_;
+  std::vector<uint8_t> use_, state_mask_;
 };
 
 }  // namespace ariadne::trainer

@@ -10,6 +10,7 @@
 #include "ariadne/sim/episode_runner.h"
 
 #include "model_io/model_writer.h"
+#include "trainer/ground_truth_graph.h"
 #include "trainer/parameters.h"
 #include "trainer/privileged_features.h"
 #include "trainer/rollout_labeler.h"
@@ -96,8 +97,23 @@ GraphRecord RecordState(const sim::Episode& episode, const CollectOptions& optio
 class RecordingObserver final : public sim::EpisodeObserver {
  public:
   RecordingObserver(const CollectOptions& options, RolloutLabeler* labeler,
-                    planning::KeyNodeGraph* view, uint64_t seed, EpisodeRecord* out)
-      : options_(options), labeler_(labeler), view_(view), rng_(seed), out_(out) {}
+                    planning::KeyNodeGraph* view, const GroundTruthGraph* truth_graph,
+                    uint64_t seed, EpisodeRecord* out)
+      : options_(options),
+        labeler_(labeler),
+        view_(view),
+        truth_graph_(truth_graph),
+        rng_(seed),
+        out_(out) {}
+
+  // The state after the last step (or the first), and the critics' graph of
+  // it when they see the truth's.
+  bool Record(const sim::Episode& episode) {
+    out_->states.push_back(RecordState(episode, options_, view_));
+    if (truth_graph_ == nullptr) return true;
+    out_->critic_states.emplace_back();
+    return truth_graph_->CriticGraph(episode, view_, &out_->critic_states.back(), &error);
+  }
 
   bool OnDecision(const sim::Episode& episode, const sim::Decision& decision) override {
     StepRecord step;
@@ -116,8 +132,7 @@ class RecordingObserver final : public sim::EpisodeObserver {
     out_->steps.back().reward = float(result.reward);
     out_->steps.back().done = result.done;
     out_->episode_return += result.reward;
-    out_->states.push_back(RecordState(episode, options_, view_));
-    return true;
+    return Record(episode);
   }
   std::string error;
 
@@ -154,6 +169,7 @@ class RecordingObserver final : public sim::EpisodeObserver {
   const CollectOptions& options_;
   RolloutLabeler* labeler_;
   planning::KeyNodeGraph* view_;
+  const GroundTruthGraph* truth_graph_;
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   EpisodeRecord* out_;
@@ -178,12 +194,18 @@ bool CollectEpisode(const sim::GroundTruth& truth, GraphPlanner& actor,
       return false;
     }
   }
+  std::unique_ptr<GroundTruthGraph> truth_graph;
+  if (options.ground_truth_critic) {
+    truth_graph = std::make_unique<GroundTruthGraph>();
+    if (!truth_graph->Build(truth, setting, error)) return false;
+  }
   *out = EpisodeRecord{};
   out->map = truth.name;
-  out->states.push_back(RecordState(episode, options, view.get()));
-  RecordingObserver observer(options, labeler, view.get(), seed, out);
+  RecordingObserver observer(options, labeler, view.get(), truth_graph.get(), seed, out);
   sim::RunReport report;
-  const Status s = sim::RunEpisode(episode, actor, {}, &observer, &report);
+  const Status s = observer.Record(episode)
+                       ? sim::RunEpisode(episode, actor, {}, &observer, &report)
+                       : Status::Ok();
   if (!observer.error.empty()) {
     *error = observer.error;
     return false;
@@ -194,6 +216,7 @@ bool CollectEpisode(const sim::GroundTruth& truth, GraphPlanner& actor,
   }
   // A decision whose step was not made (the planner found nothing) has no transition.
   out->steps.resize(out->states.size() - 1);
+  if (truth_graph != nullptr) out->critic_states.resize(out->states.size());
   out->length = episode.travel_distance();
   out->done = episode.done();
   return true;

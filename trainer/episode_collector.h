@@ -71,6 +71,9 @@ struct CollectOptions {
   GraphPlanner* expert = nullptr;
   // Record every state's privileged (ground-truth) features for the critic.
   bool privileged = false;
+  // Record every state's graph on the true map for the critics
+  // (ground_truth_graph.h): EpisodeRecord::critic_states.
+  bool ground_truth_critic = false;
 };
 
 // Runs one episode on `truth` with `actor` and records it. `labeler` may be

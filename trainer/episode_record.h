@@ -49,6 +49,9 @@ struct StepRecord {
 struct EpisodeRecord {
   std::string map;
   std::vector<GraphRecord> states;  // steps.size() + 1.
+  // With the ground-truth critic, each state's graph on the true map
+  // (ground_truth_graph.h), as many as states; else empty.
+  std::vector<GraphRecord> critic_states;
   std::vector<StepRecord> steps;
   double length = 0.0;              // Trajectory length in cells.
   double episode_return = 0.0;

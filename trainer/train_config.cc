@@ -25,7 +25,8 @@ NLOHMANN_JSON_SERIALIZE_ENUM(PolicyObjective,
                               {PolicyObjective::kSacAndLabelImitation, "sac_and_label_imitation"},
                               {PolicyObjective::kImitationOnly, "imitation_only"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(CriticInput, {{CriticInput::kObservation, "observation"},
-                                           {CriticInput::kObservationAndPrivileged, "privileged"}})
+                                           {CriticInput::kObservationAndPrivileged, "privileged"},
+                                           {CriticInput::kGroundTruth, "ground_truth"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(ObservationSetting, {{ObservationSetting::kPublished, "published"},
                                                   {ObservationSetting::kScaleFree, "scale_free"}})
 NLOHMANN_JSON_SERIALIZE_ENUM(LabelSource, {{LabelSource::kNone, "none"},
@@ -301,8 +302,8 @@ bool TrainConfig::Validate(std::string* error) const {
       // What the critics see: nothing when no critic is trained.
       .Require(sac.policy_objective != PolicyObjective::kImitationOnly ||
                    sac.critic_input == CriticInput::kObservation,
-               "sac.critic_input privileged with sac.policy_objective imitation_only: no critic "
-               "is trained")
+               "sac.critic_input privileged or ground_truth with sac.policy_objective "
+               "imitation_only: no critic is trained")
       // Rollouts and their settings.
       .Range("label_fraction", label_fraction, 0, 1)
       .Require(rollouts == (label_fraction > 0),

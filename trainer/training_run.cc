@@ -87,6 +87,12 @@ struct Window {
   void Reset() { *this = Window{}; }
 };
 
+// The ground-truth critic's graphs in the replay: the largest kept (a 4x map's
+// lattice has about 3,000 free viewpoints) and the room per graph (the paper's
+// maps have 200 to 500).
+constexpr int kTruthGraphNodes = 8192;
+constexpr int kTruthGraphArenaNodes = 512;
+
 // The largest graph the replay keeps: the network's padding in the published
 // setting, as the published trainer pads to it; in the scale-free one the
 // policy's bounded view (1024 nodes), which the arena of the network's
@@ -105,7 +111,9 @@ class Trainer {
         sac_(config_.network, config_.sac, options.seed),
         replay_(config_.replay_capacity, ReplayGraphNodes(config_), config_.network.k,
                 config_.sac.privileged_critic(),
-                int64_t(config_.replay_capacity) * 2 * config_.network.max_nodes),
+                int64_t(config_.replay_capacity) * 2 * config_.network.max_nodes,
+                config_.sac.ground_truth_critic() ? kTruthGraphNodes : 0,
+                int64_t(config_.replay_capacity) * 2 * kTruthGraphArenaNodes),
         rng_(options.seed) {}
 
   TrainOutcome Run(std::string* error);
@@ -178,16 +186,16 @@ TrainOutcome Trainer::Setup(std::string* error) {
     // Fine-tuning: both networks from a model file; the optimisers and
     // counters start afresh, and the warm start runs as configured.
     DiscreteSac::State& st = sac_.state();
-    // A privileged critic has inputs no model file's critic has: it starts afresh.
+    // A critic of the truth has inputs no model file's critic has: it starts afresh.
     if (!ReadModelParameters(options_.init_model, config_.network, NetworkRole::kPolicy, &st.policy,
                              error) ||
-        (!config_.sac.privileged_critic() &&
+        (!config_.sac.critic_needs_truth() &&
          !ReadModelParameters(options_.init_model, config_.network, NetworkRole::kCritic,
                               &st.critic1, error))) {
       *error = "--init: " + *error;
       return TrainOutcome::kBadInput;
     }
-    if (!config_.sac.privileged_critic()) st.critic2 = st.target1 = st.target2 = st.critic1;
+    if (!config_.sac.critic_needs_truth()) st.critic2 = st.target1 = st.target2 = st.critic1;
   }
   // The log goes on where the checkpoint left it; rows after the checkpoint
   // (work that was lost) are dropped so that the curve does not double back.
@@ -308,6 +316,7 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
   collect.label_margin = config_.label_margin;
   collect.expert = expert.get();
   collect.privileged = config_.sac.privileged_critic();
+  collect.ground_truth_critic = config_.sac.ground_truth_critic();
   if (!CollectEpisode(*truth, *actor, collect, labeler.get(), rng(), out, error)) return false;
   out->weights_version = snapshot.version();
   return true;
@@ -424,6 +433,7 @@ bool Trainer::WarmStart(std::string* error) {
   if (config_.clone_episodes <= 0 || progress_.clone_done) return true;
   CollectOptions collect;
   collect.privileged = config_.sac.privileged_critic();
+  collect.ground_truth_critic = config_.sac.ground_truth_critic();
   double lengths = 0.0;
   const Clock::time_point start = Clock::now();
   for (int e = 0; e < config_.clone_episodes; ++e) {
@@ -609,8 +619,8 @@ bool Trainer::WriteModel(const std::string& path, std::string* error) {
   if (!model_io::BuildModelFile(
           n, train_episode_.observation, kSensorRange,
           ToNamedTensors(ParameterLayout(n, NetworkRole::kPolicy), sac_.state().policy),
-          // A privileged critic needs inputs the runtime does not make: not in the file.
-          config_.sac.privileged_critic()
+          // A critic of the truth needs inputs the runtime does not make: not in the file.
+          config_.sac.critic_needs_truth()
               ? std::vector<model_io::NamedTensor>{}
               : ToNamedTensors(ParameterLayout(n, NetworkRole::kCritic), sac_.state().critic1),
           provenance, &bytes, error)) {

@@ -46,6 +46,25 @@ class TrainCliTest : public ariadne::testing::CliTest {
   static constexpr const char* kQuick = "--config smoke --train-maps '' --eval-maps '' ";
 };
 
+// The ground-truth critic end to end: collection records the truth's graphs,
+// the replay keeps them, SAC's critics learn on them, and the model file has
+// no critic (its inputs need the true map).
+TEST_F(TrainCliTest, AGroundTruthCriticTrainsAndStaysOutOfTheModelFile) {
+  const auto r = Run(std::string(kQuick) +
+                     "--set sac.critic_input=ground_truth --max-episodes 4 --out m.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "] ep 4 |"));
+  std::vector<uint8_t> bytes;
+  std::string error;
+  ASSERT_TRUE(model_io::ReadFileBytes(Path("m.ariadne"), &bytes, &error)) << error;
+  Model model;
+  ASSERT_TRUE(model.Load(bytes).ok());
+  EXPECT_FALSE(model.has_critic());
+  const auto* provenance = schema::GetModel(bytes.data())->provenance();
+  ASSERT_NE(provenance, nullptr);
+  EXPECT_TRUE(Contains(provenance->config()->str(), "\"critic_input\":\"ground_truth\""));
+}
+
 TEST_F(TrainCliTest, SmokeRunWritesAModelTheRuntimeAccepts) {
   const auto r = Run(std::string(kQuick) + "--max-episodes 6 --out m.ariadne");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -54,6 +54,7 @@ set(ARIADNE_TOOL_TEST_SOURCES
   tools/mapgen_cli_test.cc
   tools/model_tool_test.cc
   trainer/checkpoint_test.cc
+  trainer/critic_probe_test.cc
   trainer/data_parallel_network_test.cc
   trainer/discrete_sac_test.cc
   trainer/episode_collector_test.cc

@@ -10,6 +10,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(ariadne_trainer
   adam.cc
   checkpoint.cc
+  critic_probe.cc
   discrete_sac.cc
   episode_collector.cc
   episode_record.cc

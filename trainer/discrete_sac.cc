@@ -42,6 +42,15 @@ DiscreteSac::DiscreteSac(const NetworkConfig& network, const SacConfig& config, 
   state_.log_alpha = {float(config.initial_log_alpha)};
 }
 
+void DiscreteSac::CriticValues(const TransitionBatch& batch, std::vector<float>* q,
+                               std::vector<uint8_t>* mask) {
+  const GraphBatch& states = batch.has_critic_graphs() ? batch.critic_state : batch.state;
+  Split(states, omp_get_max_threads(), &critic_states_);
+  q->resize(size_t(states.graphs()) * network_.k);
+  critic1_net_.Forward(state_.critic1, critic_states_, *q);
+  *mask = critic1_net_.mask();
+}
+
 double DiscreteSac::alpha() const { return std::exp(double(state_.log_alpha[0])); }
 
 void DiscreteSac::SplitStates(const GraphBatch& states, const GraphBatch* next_states) {

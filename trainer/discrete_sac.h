@@ -105,6 +105,12 @@ class DiscreteSac {
   // and the temperature untouched. Returns the loss and the entropy.
   SacStats ImitationStep(const TransitionBatch& batch);
 
+  // The first critic's Q values (graphs x k) of the batch's states, on the
+  // critics' graphs, and its mask (1: an action the networks cannot take).
+  // Learns nothing.
+  void CriticValues(const TransitionBatch& batch, std::vector<float>* q,
+                    std::vector<uint8_t>* mask);
+
   const NetworkConfig& network() const { return network_; }
   const SacConfig& config() const { return config_; }
   int64_t iterations() const { return iterations_; }

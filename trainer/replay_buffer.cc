@@ -148,7 +148,7 @@ void ReplayBuffer::CopyTargets(const std::vector<float>& from, float* to) const 
   }
 }
 
-void ReplayBuffer::Sample(int count, std::mt19937_64& rng, TransitionBatch* out) const {
+void ReplayBuffer::ClearBatch(TransitionBatch* out) const {
   out->state.Clear(policy_.feature_dim, k_);
   out->next_state.Clear(policy_.feature_dim, k_);
   out->critic_state.Clear(kNodeFeatureDim, k_);
@@ -159,27 +159,36 @@ void ReplayBuffer::Sample(int count, std::mt19937_64& rng, TransitionBatch* out)
   out->critic_target.clear();
   out->policy_target.clear();
   out->any_policy_target = false;
-  std::uniform_int_distribution<int> pick(0, size_ - 1);
-  for (int i = 0; i < count; ++i) {
-    const int t = (head_ + pick(rng)) % capacity_;
-    const Pair& p = policy_pairs_[t];
-    policy_.Append(p.start, p.state_nodes, p.state_current, &out->state);
-    policy_.Append(p.start + p.state_nodes, p.next_nodes, p.next_current, &out->next_state);
-    if (critic_graphs_) {
-      const Pair& c = critic_pairs_[t];
-      critic_.Append(c.start, c.state_nodes, c.state_current, &out->critic_state);
-      critic_.Append(c.start + c.state_nodes, c.next_nodes, c.next_current,
-                     &out->critic_next_state);
-    }
-    out->action.push_back(action_[t]);
-    out->reward.push_back(reward_[t]);
-    out->done.push_back(done_[t]);
-    const float* critic = critic_target_.data() + size_t(t) * k_;
-    out->critic_target.insert(out->critic_target.end(), critic, critic + k_);
-    const float* policy = policy_target_.data() + size_t(t) * k_;
-    out->policy_target.insert(out->policy_target.end(), policy, policy + k_);
-    out->any_policy_target |= has_policy_target_[t] != 0;
+}
+
+void ReplayBuffer::AppendTransition(int t, TransitionBatch* out) const {
+  const Pair& p = policy_pairs_[t];
+  policy_.Append(p.start, p.state_nodes, p.state_current, &out->state);
+  policy_.Append(p.start + p.state_nodes, p.next_nodes, p.next_current, &out->next_state);
+  if (critic_graphs_) {
+    const Pair& c = critic_pairs_[t];
+    critic_.Append(c.start, c.state_nodes, c.state_current, &out->critic_state);
+    critic_.Append(c.start + c.state_nodes, c.next_nodes, c.next_current, &out->critic_next_state);
   }
+  out->action.push_back(action_[t]);
+  out->reward.push_back(reward_[t]);
+  out->done.push_back(done_[t]);
+  const float* critic = critic_target_.data() + size_t(t) * k_;
+  out->critic_target.insert(out->critic_target.end(), critic, critic + k_);
+  const float* policy = policy_target_.data() + size_t(t) * k_;
+  out->policy_target.insert(out->policy_target.end(), policy, policy + k_);
+  out->any_policy_target |= has_policy_target_[t] != 0;
+}
+
+void ReplayBuffer::Sample(int count, std::mt19937_64& rng, TransitionBatch* out) const {
+  ClearBatch(out);
+  std::uniform_int_distribution<int> pick(0, size_ - 1);
+  for (int i = 0; i < count; ++i) AppendTransition((head_ + pick(rng)) % capacity_, out);
+}
+
+void ReplayBuffer::All(TransitionBatch* out) const {
+  ClearBatch(out);
+  for (int i = 0; i < size_; ++i) AppendTransition((head_ + i) % capacity_, out);
 }
 
 }  // namespace ariadne::trainer

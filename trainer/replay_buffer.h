@@ -64,6 +64,8 @@ class ReplayBuffer {
   size_t memory_bytes() const;
   // `count` transitions drawn uniformly with replacement.
   void Sample(int count, std::mt19937_64& rng, TransitionBatch* out) const;
+  // Every transition kept, oldest first.
+  void All(TransitionBatch* out) const;
 
  private:
   // Graphs packed by size. Positions are logical (they only grow; the row is
@@ -97,6 +99,8 @@ class ReplayBuffer {
   };
   // Stores both graphs in `arena`, whose write position has been moved to `at`.
   static Pair StorePair(Arena& arena, int64_t at, const GraphRecord& s, const GraphRecord& next);
+  void ClearBatch(TransitionBatch* out) const;
+  void AppendTransition(int slot, TransitionBatch* out) const;
   // k values of `from` into `to`, NaN past its end (empty: all NaN).
   void CopyTargets(const std::vector<float>& from, float* to) const;
 

@@ -42,7 +42,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainConfig, name, network, sac, replay_capac
                                    large_map_expert, clone_episodes, clone_iterations, label_source,
                                    label_fraction, base_planner, label_margin, collect_greedy,
                                    observation, eval_interval_episodes, eval_maps,
-                                   checkpoint_interval_seconds, default_hours, max_episodes)
+                                   critic_probe_maps, checkpoint_interval_seconds, default_hours,
+                                   max_episodes)
 }  // namespace trainer
 }  // namespace ariadne
 
@@ -318,6 +319,11 @@ bool TrainConfig::Validate(std::string* error) const {
                "collect_greedy with sac.policy_objective sac: SAC explores by sampling its policy")
       .Range("eval_interval_episodes", eval_interval_episodes, 0, 1 << 30)
       .Range("eval_maps", eval_maps, 0, 1 << 20)
+      .Range("critic_probe_maps", critic_probe_maps, 0, eval_maps)
+      .Require(critic_probe_maps == 0 || sac.policy_objective != PolicyObjective::kImitationOnly,
+               "critic_probe_maps with sac.policy_objective imitation_only: no critic is trained")
+      .Require(critic_probe_maps == 0 || IsPlannerName(base_planner),
+               "critic_probe_maps needs a classical base_planner for its rollouts")
       .Range("checkpoint_interval_seconds", checkpoint_interval_seconds, 1, 1 << 30)
       .Range("default_hours", default_hours, 1e-9, 1e5)
       .Range("max_episodes", max_episodes, 0, 1 << 30);

@@ -81,6 +81,10 @@ struct TrainConfig {
   // Operations.
   int eval_interval_episodes = 100;  // Greedy evaluation on the dev maps.
   int eval_maps = 10;
+  // The critic probe (critic_probe.h): one `expert` episode on each of the
+  // first critic_probe_maps dev maps, a quarter of its decisions labelled
+  // with base_planner's rollouts, measured at every evaluation (0: off).
+  int critic_probe_maps = 0;
   int checkpoint_interval_seconds = 600;
   double default_hours = 24.0;
   int max_episodes = 0;  // 0: until the time is up.

@@ -23,6 +23,7 @@
 #include "ariadne/sim/episode_runner.h"
 #include "model_io/model_writer.h"
 #include "trainer/checkpoint.h"
+#include "trainer/critic_probe.h"
 #include "trainer/episode_collector.h"
 #include "trainer/heap_settings.h"
 #include "trainer/learning_curve.h"
@@ -126,6 +127,7 @@ class Trainer {
                   std::string* error) const;
   bool PublishSnapshot(std::string* error);
   bool CheckMapSizes(std::string* error) const;
+  bool SetUpCriticProbe(std::string* error);
   const std::string& ExpertFor(const sim::GroundTruth& truth) const;
   std::shared_ptr<const PolicySnapshot> snapshot() const;
   void Learn(const EpisodeRecord& episode);
@@ -159,6 +161,9 @@ class Trainer {
   // Decisions the replay buffer could not take: an action the networks mask
   // (an expert's move to node 0) or a graph above ReplayGraphNodes().
   int64_t dropped_ = 0;
+  // The critic probe's labelled decisions (critic_probe.h) and its log; null when off.
+  std::unique_ptr<ReplayBuffer> probe_;
+  std::ofstream probe_csv_;
 };
 
 TrainOutcome Trainer::Setup(std::string* error) {
@@ -174,6 +179,7 @@ TrainOutcome Trainer::Setup(std::string* error) {
   train_episode_.done_rule = sim::DoneRule::kTraining;
   eval_episode_.done_rule = sim::DoneRule::kTesting;
   if (!CheckMapSizes(error)) return TrainOutcome::kBadInput;
+  if (config_.critic_probe_maps > 0 && !SetUpCriticProbe(error)) return TrainOutcome::kBadInput;
   if (!options_.resume.empty()) {
     Checkpoint checkpoint;
     if (!ReadCheckpoint(options_.resume, config_, &checkpoint, &sac_, error)) {
@@ -382,7 +388,51 @@ void Trainer::PrintProgress() {
   std::fflush(stdout);
 }
 
+bool Trainer::SetUpCriticProbe(std::string* error) {
+  constexpr int kProbeTransitions = 8192;
+  constexpr double kProbeLabelFraction = 0.25;
+  probe_ = std::make_unique<ReplayBuffer>(
+      kProbeTransitions, ReplayGraphNodes(config_), config_.network.k,
+      config_.sac.privileged_critic(), int64_t(kProbeTransitions) * 2 * config_.network.max_nodes,
+      config_.sac.ground_truth_critic() ? kTruthGraphNodes : 0,
+      int64_t(kProbeTransitions) * 2 * kTruthGraphArenaNodes);
+  const int count = std::min(config_.critic_probe_maps, int(eval_maps_.size()));
+  const std::vector<std::shared_ptr<const sim::GroundTruth>> maps(eval_maps_.begin(),
+                                                                  eval_maps_.begin() + count);
+  if (!CollectCriticProbe(maps, config_.expert, config_.base_planner, kProbeLabelFraction,
+                          eval_episode_, config_.sac.privileged_critic(),
+                          config_.sac.ground_truth_critic(), options_.seed, probe_.get(), error)) {
+    return false;
+  }
+  const std::string path = WithExtension(options_.out_model, ".probe.csv");
+  probe_csv_.open(path, options_.resume.empty() ? std::ios::trunc : std::ios::app);
+  if (!probe_csv_) {
+    *error = "cannot write " + path;
+    return false;
+  }
+  if (options_.resume.empty()) {
+    probe_csv_ << "episodes,iterations,hours,states,centered_rmse,best_agreement,value_bias\n";
+  }
+  return true;
+}
+
 bool Trainer::Evaluate(std::string* error) {
+  if (probe_ != nullptr) {
+    const CriticProbeStats p = MeasureCritic(*probe_, sac_);
+    char row[160];
+    std::snprintf(row, sizeof row, "%lld,%lld,%.4f,%d,%.4f,%.3f,%.4f\n",
+                  (long long)progress_.episodes, (long long)progress_.iterations,
+                  (seconds_before_ + SecondsSince(start_)) / 3600.0, p.states, p.centered_rmse,
+                  p.best_agreement, p.value_bias);
+    probe_csv_ << row;
+    probe_csv_.flush();
+    if (!options_.quiet) {
+      std::printf(
+          "critic probe: %d states, action differences off by %.3f (rms), best action "
+          "agreed %.0f%%, value bias %.3f\n",
+          p.states, p.centered_rmse, 100.0 * p.best_agreement, p.value_bias);
+    }
+  }
   if (eval_maps_.empty()) return true;
   const auto snap = snapshot();
   double length = 0.0, done = 0.0;

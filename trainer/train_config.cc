@@ -41,9 +41,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrainConfig, name, network, sac, replay_capac
                                    updates_per_episode, levels, generated_fraction, expert,
                                    large_map_expert, clone_episodes, clone_iterations, label_source,
                                    label_fraction, base_planner, label_margin, collect_greedy,
-                                   observation, eval_interval_episodes, eval_maps,
-                                   critic_probe_maps, checkpoint_interval_seconds, default_hours,
-                                   max_episodes)
+                                   monte_carlo_critic, observation, eval_interval_episodes,
+                                   eval_maps, critic_probe_maps, checkpoint_interval_seconds,
+                                   default_hours, max_episodes)
 }  // namespace trainer
 }  // namespace ariadne
 
@@ -320,6 +320,8 @@ bool TrainConfig::Validate(std::string* error) const {
       .Range("eval_interval_episodes", eval_interval_episodes, 0, 1 << 30)
       .Range("eval_maps", eval_maps, 0, 1 << 20)
       .Range("critic_probe_maps", critic_probe_maps, 0, eval_maps)
+      .Require(!monte_carlo_critic || sac.policy_objective != PolicyObjective::kImitationOnly,
+               "monte_carlo_critic with sac.policy_objective imitation_only: no critic is trained")
       .Require(critic_probe_maps == 0 || sac.policy_objective != PolicyObjective::kImitationOnly,
                "critic_probe_maps with sac.policy_objective imitation_only: no critic is trained")
       .Require(critic_probe_maps == 0 || IsPlannerName(base_planner),

@@ -76,6 +76,10 @@ struct TrainConfig {
   // Collection acts greedily (argmax) in place of sampling the policy: the
   // labelled states are then the states the evaluated (greedy) policy visits.
   bool collect_greedy = false;
+  // The critics learn every taken action's return-to-go in the collected
+  // episode (Monte Carlo: no bootstrapping from their own targets), where no
+  // label gives its targets; the published target is r + V(s').
+  bool monte_carlo_critic = false;
   // The observation the model is trained in and records.
   ObservationSetting observation = ObservationSetting::kPublished;
   // Operations.

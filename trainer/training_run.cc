@@ -65,16 +65,19 @@ std::string FormatDuration(double seconds) {
   return text;
 }
 
-// The warm start's targets: each taken action is the policy's target (its
-// soft argmax is that action alone) and its return-to-go the critics'.
-void LabelExpertEpisode(EpisodeRecord* episode, int k) {
+// Each taken action's return-to-go in the episode as its critic target, and
+// with `imitate` as its policy target too (the warm start's: the soft argmax
+// of one target is that action alone), except where labels gave a step its
+// critic targets already.
+void LabelReturnsToGo(EpisodeRecord* episode, int k, bool imitate) {
   double to_go = 0.0;
   for (int t = int(episode->steps.size()) - 1; t >= 0; --t) {
     StepRecord& step = episode->steps[t];
     to_go += step.reward;
-    if (step.action <= 0) continue;
+    if (step.action <= 0 || !step.critic_target.empty()) continue;
     step.critic_target.assign(k, std::numeric_limits<float>::quiet_NaN());
     step.critic_target[step.action] = float(to_go);
+    if (!imitate) continue;
     step.policy_target.assign(k, std::numeric_limits<float>::quiet_NaN());
     step.policy_target[step.action] = float(to_go);
   }
@@ -329,7 +332,15 @@ bool Trainer::CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, E
 }
 
 void Trainer::Learn(const EpisodeRecord& episode) {
-  dropped_ += int64_t(episode.steps.size()) - replay_.Add(episode);
+  int added = 0;
+  if (config_.monte_carlo_critic) {
+    EpisodeRecord labelled = episode;
+    LabelReturnsToGo(&labelled, config_.network.k, /*imitate=*/false);
+    added = replay_.Add(labelled);
+  } else {
+    added = replay_.Add(episode);
+  }
+  dropped_ += int64_t(episode.steps.size()) - added;
   ++progress_.episodes;
   progress_.decisions += int64_t(episode.steps.size());
   window_.episodes += 1;
@@ -389,6 +400,10 @@ void Trainer::PrintProgress() {
 }
 
 bool Trainer::SetUpCriticProbe(std::string* error) {
+  if (eval_maps_.empty()) {
+    *error = "critic_probe_maps needs dev maps (--eval-maps)";
+    return false;
+  }
   constexpr int kProbeTransitions = 8192;
   constexpr double kProbeLabelFraction = 0.25;
   probe_ = std::make_unique<ReplayBuffer>(
@@ -498,7 +513,7 @@ bool Trainer::WarmStart(std::string* error) {
     if (!CollectEpisode(*truth, *expert, collect, nullptr, rng_(), &episode, error)) {
       return false;
     }
-    LabelExpertEpisode(&episode, config_.network.k);
+    LabelReturnsToGo(&episode, config_.network.k, /*imitate=*/true);
     dropped_ += int64_t(episode.steps.size()) - replay_.Add(episode);
     lengths += episode.length;
   }

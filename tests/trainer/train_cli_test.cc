@@ -65,6 +65,26 @@ TEST_F(TrainCliTest, AGroundTruthCriticTrainsAndStaysOutOfTheModelFile) {
   EXPECT_TRUE(Contains(provenance->config()->str(), "\"critic_input\":\"ground_truth\""));
 }
 
+// Monte-Carlo critic targets and the critic probe, which needs dev maps.
+TEST_F(TrainCliTest, TheCriticProbeLogsEveryEvaluationAndNeedsDevMaps) {
+  auto r = Run(std::string(kQuick) + "--set critic_probe_maps=1 --max-episodes 2 --out m.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "critic_probe_maps needs dev maps")) << r.err;
+  const std::string mapgen = (ariadne::testing::BinDir() / "ariadne-mapgen").string();
+  ASSERT_EQ(std::system(("'" + mapgen + "' --level easy --seed 1000000700 --count 1 --out '" +
+                         Path("dev") + "' > /dev/null")
+                            .c_str()),
+            0);
+  r =
+      Run("--config smoke --train-maps '' --eval-maps dev --set critic_probe_maps=1 "
+          "--set monte_carlo_critic=true --max-episodes 2 --out m.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "critic probe: "));
+  const auto rows = CsvRows(Path("m.probe.csv"));
+  ASSERT_GE(rows.size(), 2u);  // The start's and the end's evaluations.
+  EXPECT_GT(std::stoi(rows.front()[3]), 0) << "labelled states";
+}
+
 TEST_F(TrainCliTest, SmokeRunWritesAModelTheRuntimeAccepts) {
   const auto r = Run(std::string(kQuick) + "--max-episodes 6 --out m.ariadne");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -46,7 +46,7 @@ CriticProbeStats MeasureCritic(const ReplayBuffer& probe, DiscreteSac& sac) {
   sac.CriticValues(batch, &q, &mask);
   const int k = sac.network().k;
   CriticProbeStats stats;
-  double squares = 0.0, bias = 0.0, agreed = 0.0;
+  double squares = 0.0, bias = 0.0, agreed = 0.0, spread = 0.0, chance = 0.0;
   int64_t labels = 0;
   for (int b = 0; b < batch.state.graphs(); ++b) {
     const float* g = batch.critic_target.data() + size_t(b) * k;
@@ -66,20 +66,26 @@ CriticProbeStats MeasureCritic(const ReplayBuffer& probe, DiscreteSac& sac) {
     if (n < 2) continue;
     mean_g /= n;
     mean_q /= n;
+    int best = 0;
     for (int a = 0; a < k; ++a) {
       if (masked[a] || std::isnan(g[a])) continue;
       const double e = (v[a] - mean_q) - (g[a] - mean_g);
       squares += e * e;
+      spread += (g[a] - mean_g) * (g[a] - mean_g);
       bias += double(v[a]) - g[a];
+      best += g[a] >= best_g ? 1 : 0;
       ++labels;
     }
     agreed += g[best_q] >= best_g ? 1.0 : 0.0;
+    chance += double(best) / n;
     ++stats.states;
   }
   if (stats.states > 0) {
     stats.centered_rmse = std::sqrt(squares / double(labels));
     stats.value_bias = bias / double(labels);
     stats.best_agreement = agreed / stats.states;
+    stats.label_spread = std::sqrt(spread / double(labels));
+    stats.chance_agreement = chance / stats.states;
   }
   return stats;
 }

@@ -29,6 +29,11 @@ struct CriticProbeStats {
   // Mean of Q_a - G_a over the labelled actions: the value's offset (SAC's
   // soft Q also counts the entropy bonus the returns lack).
   double value_bias = 0.0;
+  // What a critic that knew nothing of the actions would score: the RMS of
+  // G_a - mean G (its centred error when it gives every action the same
+  // value), and the expected agreement of a best action picked at random.
+  double label_spread = 0.0;
+  double chance_agreement = 0.0;
 };
 
 // One episode of `actor_name` on each map, a `label_fraction` of its

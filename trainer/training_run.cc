@@ -426,7 +426,8 @@ bool Trainer::SetUpCriticProbe(std::string* error) {
     return false;
   }
   if (options_.resume.empty()) {
-    probe_csv_ << "episodes,iterations,hours,states,centered_rmse,best_agreement,value_bias\n";
+    probe_csv_ << "episodes,iterations,hours,states,centered_rmse,best_agreement,value_bias,"
+                  "label_spread,chance_agreement\n";
   }
   return true;
 }
@@ -434,18 +435,20 @@ bool Trainer::SetUpCriticProbe(std::string* error) {
 bool Trainer::Evaluate(std::string* error) {
   if (probe_ != nullptr) {
     const CriticProbeStats p = MeasureCritic(*probe_, sac_);
-    char row[160];
-    std::snprintf(row, sizeof row, "%lld,%lld,%.4f,%d,%.4f,%.3f,%.4f\n",
+    char row[200];
+    std::snprintf(row, sizeof row, "%lld,%lld,%.4f,%d,%.4f,%.3f,%.4f,%.4f,%.3f\n",
                   (long long)progress_.episodes, (long long)progress_.iterations,
                   (seconds_before_ + SecondsSince(start_)) / 3600.0, p.states, p.centered_rmse,
-                  p.best_agreement, p.value_bias);
+                  p.best_agreement, p.value_bias, p.label_spread, p.chance_agreement);
     probe_csv_ << row;
     probe_csv_.flush();
     if (!options_.quiet) {
       std::printf(
-          "critic probe: %d states, action differences off by %.3f (rms), best action "
-          "agreed %.0f%%, value bias %.3f\n",
-          p.states, p.centered_rmse, 100.0 * p.best_agreement, p.value_bias);
+          "critic probe: %d states, action differences off by %.3f (rms; %.3f for a "
+          "critic blind to actions), best action agreed %.0f%% (%.0f%% by chance), value "
+          "bias %.3f\n",
+          p.states, p.centered_rmse, p.label_spread, 100.0 * p.best_agreement,
+          100.0 * p.chance_agreement, p.value_bias);
     }
   }
   if (eval_maps_.empty()) return true;

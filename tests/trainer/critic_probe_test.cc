@@ -36,6 +36,10 @@ TEST(CriticProbeTest, TheErrorFallsAsTheCriticLearnsTheLabels) {
   ASSERT_GE(before.states, 8);
   EXPECT_GE(before.best_agreement, 0.0);
   EXPECT_LE(before.best_agreement, 1.0);
+  // The labels differ between actions, and a random pick is not always best.
+  EXPECT_GT(before.label_spread, 0.0);
+  EXPECT_GT(before.chance_agreement, 0.0);
+  EXPECT_LT(before.chance_agreement, 1.0);
   std::mt19937_64 rng(5);
   TransitionBatch batch;
   for (int i = 0; i < 500; ++i) {
@@ -44,6 +48,7 @@ TEST(CriticProbeTest, TheErrorFallsAsTheCriticLearnsTheLabels) {
   }
   const CriticProbeStats after = MeasureCritic(probe, sac);
   EXPECT_EQ(after.states, before.states);
+  EXPECT_EQ(after.label_spread, before.label_spread);
   EXPECT_LT(after.centered_rmse, 0.9 * before.centered_rmse);
   EXPECT_LT(std::abs(after.value_bias), std::abs(before.value_bias));
 }

@@ -4,6 +4,7 @@
 #include "trainer/ground_truth_graph.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <memory>
 #include <string>
@@ -16,6 +17,17 @@
 
 namespace ariadne::trainer {
 namespace {
+
+// One OpenMP thread for the networks here: ctest runs two test processes at
+// once, and OpenMP's spinning threads on shared cores cost ten times the work.
+class OneThread {
+ public:
+  OneThread() : threads_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  ~OneThread() { omp_set_num_threads(threads_); }
+
+ private:
+  int threads_;
+};
 
 // The (x, y) features of node i of `g`: both graphs use the same formula.
 std::pair<float, float> Position(const GraphRecord& g, int i) {
@@ -43,6 +55,7 @@ std::vector<uint8_t> Mask(const GraphRecord& g, int k) {
 // Along the first `steps` decisions of a nearest-frontier episode on a
 // generated map of `width` x `height`.
 void CheckAlongAnEpisode(const ObservationConfig& setting, int width, int height, int steps) {
+  const OneThread one_thread;
   const sim::GroundTruth truth = sim::GenerateDungeonMap(
       {.width = width, .height = height, .level = sim::MapLevel::kMedium, .seed = 11});
   sim::EpisodeConfig base;

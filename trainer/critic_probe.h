@@ -1,9 +1,9 @@
-// The critics' error on held-out rollout returns (issue 20: "so that a failed
-// run says why"). SAC's policy follows the critics' differences between the
-// actions of a state; a probe labels decisions of held-out episodes with the
-// return of every action (a rollout of a classical planner after it,
-// rollout_labeler.h) once, and measures the first critic against them at
-// every evaluation.
+// The critics' error on held-out rollout returns, so that a critic-based run
+// that fails says whether its critic could tell the actions apart. SAC's
+// policy follows the critics' differences between the actions of a state; a
+// probe labels decisions of held-out episodes with the return of every action
+// (a rollout of a classical planner after it, rollout_labeler.h) once, and
+// measures the first critic against them at every evaluation.
 #ifndef ARIADNE_TRAINER_CRITIC_PROBE_H_
 #define ARIADNE_TRAINER_CRITIC_PROBE_H_
 

@@ -1,5 +1,5 @@
 // Evolution strategies with antithetic pairs (Salimans et al., 2017) on a part
-// of the policy: the whole-episode objective of issue 20. A greedy policy's
+// of the policy, on the whole-episode objective. A greedy policy's
 // mean length over a fixed set of maps is a deterministic function of its
 // weights, so two policies compared on the same maps differ by the weights
 // alone (common random numbers), and a pair theta + s e, theta - s e cancels

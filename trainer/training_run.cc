@@ -107,17 +107,23 @@ int ReplayGraphNodes(const TrainConfig& config) {
              : config.network.max_nodes;
 }
 
+// A replay of `capacity` transitions in `config`'s layout: the graphs the
+// policy and the critics take, in the memory of the network's padding.
+ReplayBuffer ReplayFor(const TrainConfig& config, int capacity) {
+  return ReplayBuffer(capacity, ReplayGraphNodes(config), config.network.k,
+                      config.sac.privileged_critic(),
+                      int64_t(capacity) * 2 * config.network.max_nodes,
+                      config.sac.ground_truth_critic() ? kTruthGraphNodes : 0,
+                      int64_t(capacity) * 2 * kTruthGraphArenaNodes);
+}
+
 class Trainer {
  public:
   explicit Trainer(const TrainOptions& options)
       : options_(options),
         config_(options.config),
         sac_(config_.network, config_.sac, options.seed),
-        replay_(config_.replay_capacity, ReplayGraphNodes(config_), config_.network.k,
-                config_.sac.privileged_critic(),
-                int64_t(config_.replay_capacity) * 2 * config_.network.max_nodes,
-                config_.sac.ground_truth_critic() ? kTruthGraphNodes : 0,
-                int64_t(config_.replay_capacity) * 2 * kTruthGraphArenaNodes),
+        replay_(ReplayFor(config_, config_.replay_capacity)),
         rng_(options.seed) {}
 
   TrainOutcome Run(std::string* error);
@@ -406,11 +412,7 @@ bool Trainer::SetUpCriticProbe(std::string* error) {
   }
   constexpr int kProbeTransitions = 8192;
   constexpr double kProbeLabelFraction = 0.25;
-  probe_ = std::make_unique<ReplayBuffer>(
-      kProbeTransitions, ReplayGraphNodes(config_), config_.network.k,
-      config_.sac.privileged_critic(), int64_t(kProbeTransitions) * 2 * config_.network.max_nodes,
-      config_.sac.ground_truth_critic() ? kTruthGraphNodes : 0,
-      int64_t(kProbeTransitions) * 2 * kTruthGraphArenaNodes);
+  probe_ = std::make_unique<ReplayBuffer>(ReplayFor(config_, kProbeTransitions));
   const int count = std::min(config_.critic_probe_maps, int(eval_maps_.size()));
   const std::vector<std::shared_ptr<const sim::GroundTruth>> maps(eval_maps_.begin(),
                                                                   eval_maps_.begin() + count);

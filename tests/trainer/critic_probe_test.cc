@@ -3,7 +3,6 @@
 #include "trainer/critic_probe.h"
 
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <memory>
 #include <random>
@@ -11,23 +10,13 @@
 #include <vector>
 
 #include "ariadne/sim/map_generator.h"
+#include "tests/trainer/one_openmp_thread.h"
 
 namespace ariadne::trainer {
 namespace {
 
-// One OpenMP thread for the networks here: ctest runs two test processes at
-// once, and OpenMP's spinning threads on shared cores cost ten times the work.
-class OneThread {
- public:
-  OneThread() : threads_(omp_get_max_threads()) { omp_set_num_threads(1); }
-  ~OneThread() { omp_set_num_threads(threads_); }
-
- private:
-  int threads_;
-};
-
 TEST(CriticProbeTest, TheErrorFallsAsTheCriticLearnsTheLabels) {
-  const OneThread one_thread;
+  const ariadne::testing::OneOpenMpThread one_thread;
   std::vector<std::shared_ptr<const sim::GroundTruth>> maps;
   maps.push_back(std::make_shared<sim::GroundTruth>(
       sim::GenerateDungeonMap({.level = sim::MapLevel::kEasy, .seed = 21})));

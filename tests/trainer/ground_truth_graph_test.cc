@@ -4,7 +4,6 @@
 #include "trainer/ground_truth_graph.h"
 
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <memory>
 #include <string>
@@ -12,22 +11,12 @@
 
 #include "ariadne/baselines/nearest_frontier_planner.h"
 #include "ariadne/sim/map_generator.h"
+#include "tests/trainer/one_openmp_thread.h"
 #include "trainer/parameters.h"
 #include "trainer/trainable_network.h"
 
 namespace ariadne::trainer {
 namespace {
-
-// One OpenMP thread for the networks here: ctest runs two test processes at
-// once, and OpenMP's spinning threads on shared cores cost ten times the work.
-class OneThread {
- public:
-  OneThread() : threads_(omp_get_max_threads()) { omp_set_num_threads(1); }
-  ~OneThread() { omp_set_num_threads(threads_); }
-
- private:
-  int threads_;
-};
 
 // The (x, y) features of node i of `g`: both graphs use the same formula.
 std::pair<float, float> Position(const GraphRecord& g, int i) {
@@ -55,7 +44,7 @@ std::vector<uint8_t> Mask(const GraphRecord& g, int k) {
 // Along the first `steps` decisions of a nearest-frontier episode on a
 // generated map of `width` x `height`.
 void CheckAlongAnEpisode(const ObservationConfig& setting, int width, int height, int steps) {
-  const OneThread one_thread;
+  const ariadne::testing::OneOpenMpThread one_thread;
   const sim::GroundTruth truth = sim::GenerateDungeonMap(
       {.width = width, .height = height, .level = sim::MapLevel::kMedium, .seed = 11});
   sim::EpisodeConfig base;

@@ -44,6 +44,7 @@ nlohmann::json SettingsJson(const EvolutionOptions& o) {
           {"sigma", o.settings.sigma},
           {"learning_rate", o.settings.learning_rate},
           {"maps_per_iteration", o.maps_per_iteration},
+          {"train_folders", o.train_maps.size()},
           {"seed", o.seed}};
 }
 
@@ -66,7 +67,8 @@ class Evolution {
                    std::string* error) const;
   bool Snapshot(const std::vector<float>& weights, std::unique_ptr<PolicySnapshot>* out,
                 std::string* error) const;
-  // Training maps of iteration `t`: maps_per_iteration distinct ones, drawn from (seed, t).
+  // Training maps of iteration `t`: maps_per_iteration distinct ones of each
+  // folder, drawn from (seed, t).
   MapList IterationMaps(int64_t t) const;
   bool Iterate(std::string* error);
   bool Evaluate(std::string* error);
@@ -75,12 +77,14 @@ class Evolution {
   bool SaveCheckpoint(std::string* error);
   bool ReadCheckpoint(std::string* error);
   void Log(const std::string& row);
+  // "DIR (N maps), ...": the training folders, for the model's provenance and the progress line.
+  std::string TrainingMapsText() const;
 
   EvolutionOptions options_;
   std::vector<uint8_t> init_bytes_;
   Model init_;
   std::vector<float> critic_;
-  MapList train_maps_;
+  std::vector<MapList> train_maps_;  // One list per training folder.
   std::vector<MapList> eval_maps_;
   AntitheticEs es_;
   // The start's mean length per evaluation folder, and the best relative score.
@@ -110,12 +114,15 @@ bool Evolution::Load(std::string* error) {
   }
   const ParameterLayout layout(init_.network(), NetworkRole::kPolicy);
   if (!es_.Init(layout, std::move(policy), options_.settings, options_.seed, error)) return false;
-  if (!LoadMapFolder(options_.train_maps, 0, &train_maps_, error)) return false;
-  if (int(train_maps_.size()) < options_.maps_per_iteration) {
-    *error = options_.train_maps + " has " + std::to_string(train_maps_.size()) +
-             " maps, fewer than the " + std::to_string(options_.maps_per_iteration) +
-             " an iteration takes";
-    return false;
+  for (const std::string& folder : options_.train_maps) {
+    train_maps_.emplace_back();
+    if (!LoadMapFolder(folder, 0, &train_maps_.back(), error)) return false;
+    if (int(train_maps_.back().size()) < options_.maps_per_iteration) {
+      *error = folder + " has " + std::to_string(train_maps_.back().size()) +
+               " maps, fewer than the " + std::to_string(options_.maps_per_iteration) +
+               " an iteration takes from each folder";
+      return false;
+    }
   }
   for (const std::string& folder : options_.eval_maps) {
     eval_maps_.emplace_back();
@@ -173,13 +180,15 @@ bool Evolution::RunEpisodes(const std::vector<std::unique_ptr<PolicySnapshot>>& 
 
 MapList Evolution::IterationMaps(int64_t t) const {
   std::mt19937_64 rng(options_.seed * 0x2545f4914f6cdd1dull + uint64_t(t));
-  std::vector<int> order(train_maps_.size());
-  std::iota(order.begin(), order.end(), 0);
   MapList maps;
-  for (int i = 0; i < options_.maps_per_iteration; ++i) {
-    std::uniform_int_distribution<int> pick(i, int(order.size()) - 1);
-    std::swap(order[i], order[pick(rng)]);
-    maps.push_back(train_maps_[order[i]]);
+  for (const MapList& folder : train_maps_) {
+    std::vector<int> order(folder.size());
+    std::iota(order.begin(), order.end(), 0);
+    for (int i = 0; i < options_.maps_per_iteration; ++i) {
+      std::uniform_int_distribution<int> pick(i, int(order.size()) - 1);
+      std::swap(order[i], order[pick(rng)]);
+      maps.push_back(folder[order[i]]);
+    }
   }
   return maps;
 }
@@ -274,7 +283,7 @@ bool Evolution::WriteModel(const std::string& path, const std::vector<float>& po
   provenance.seed = options_.seed;
   provenance.steps = uint64_t(es_.iteration());
   provenance.created = model_io::IsoTimestampNow();
-  provenance.data = options_.train_maps + "; " + std::to_string(train_maps_.size()) + " maps";
+  provenance.data = TrainingMapsText();
   provenance.source = "ariadne-evolve --init " + options_.init_model;
   const NetworkConfig& n = init_.network();
   std::vector<uint8_t> bytes;
@@ -376,6 +385,15 @@ bool Evolution::ReadCheckpoint(std::string* error) {
   return es_.Restore(s, error);
 }
 
+std::string Evolution::TrainingMapsText() const {
+  std::string text;
+  for (size_t f = 0; f < train_maps_.size(); ++f) {
+    text += (f ? ", " : "") + options_.train_maps[f] + " (" +
+            std::to_string(train_maps_[f].size()) + " maps)";
+  }
+  return text;
+}
+
 void Evolution::Log(const std::string& row) {
   log_ << row << '\n';
   log_.flush();
@@ -394,10 +412,10 @@ EvolutionOutcome Evolution::Run(std::string* error) {
   if (fresh) log_ << "kind,iteration,hours,folder,length,done,score_rms,differ,step\n";
   if (!options_.quiet) {
     std::printf(
-        "ariadne-evolve: %zu tuned weights of %zu, %d pairs, %d of %zu maps an "
-        "iteration, %d thread(s)\n",
+        "ariadne-evolve: %zu tuned weights of %zu, %d pairs, %d maps an iteration from each "
+        "of %s, %d thread(s)\n",
         es_.tuned_count(), es_.center().size(), options_.settings.pairs,
-        options_.maps_per_iteration, train_maps_.size(), options_.threads);
+        options_.maps_per_iteration, TrainingMapsText().c_str(), options_.threads);
   }
   if (start_eval_.empty() && !Evaluate(error)) return EvolutionOutcome::kFailed;
   Clock::time_point last_checkpoint = Clock::now();

@@ -1,6 +1,7 @@
 // One run of ariadne-evolve: antithetic evolution strategies
 // (trainer/evolution_strategy.h) on the whole-episode objective, from a model
-// file. Each iteration draws maps_per_iteration training maps, runs the
+// file. Each iteration draws maps_per_iteration maps from each training
+// folder, so that every folder (a map size, say) weighs alike, runs the
 // centre and both members of every pair on each of them greedily, as the
 // simulator evaluates "ariadne" (the policy behind the oscillation guard),
 // and scores a pair by its members' cost difference relative to the centre's
@@ -26,16 +27,18 @@ namespace ariadne::trainer {
 struct EvolutionOptions {
   std::string init_model;  // The start: a model file (its network, observation and critic).
   std::string out_model;
-  std::string resume;      // A checkpoint of the same settings; empty: from init_model.
-  std::string train_maps;  // A folder of .png maps of any size the model's observation takes.
+  std::string resume;  // A checkpoint of the same settings; empty: from init_model.
+  // Folders of .png maps of any size the model's observation takes; each
+  // gives maps_per_iteration maps to every iteration.
+  std::vector<std::string> train_maps;
   // Folders whose mean lengths select the best model (each relative to the
   // start's, averaged over the folders); none: no evaluation.
   std::vector<std::string> eval_maps;
   EvolutionSettings settings;
-  int maps_per_iteration = 24;
-  int eval_interval = 5;   // Iterations between evaluations.
-  double hours = 1.0;      // Wall time of this run.
-  int max_iterations = 0;  // In all, over resumes; 0: until the time is up.
+  int maps_per_iteration = 24;  // From each training folder.
+  int eval_interval = 5;        // Iterations between evaluations.
+  double hours = 1.0;           // Wall time of this run.
+  int max_iterations = 0;       // In all, over resumes; 0: until the time is up.
   int checkpoint_seconds = 600;
   uint64_t seed = 1;
   int threads = 1;

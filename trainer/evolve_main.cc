@@ -15,7 +15,7 @@ constexpr char kUsage[] =
     "usage: ariadne-evolve --init MODEL --train-maps DIR --out MODEL.ariadne [options]\n"
     "  --init MODEL             the start (its network, observation and critic)\n"
     "  --train-maps DIR         .png maps of the iterations (any size the model's observation\n"
-    "                           takes)\n"
+    "                           takes); repeatable: each folder gives an equal share\n"
     "  --eval-maps DIR          a folder of the evaluation that selects OUT.best.ariadne\n"
     "                           (repeatable: the mean length relative to the start's, averaged)\n"
     "  --resume CKPT            go on from a checkpoint of the same settings (OUT.ckpt)\n"
@@ -23,7 +23,7 @@ constexpr char kUsage[] =
     "  --pairs N                antithetic pairs per iteration (default 8)\n"
     "  --sigma S                perturbation in each tensor's start RMS (default 0.03)\n"
     "  --learning-rate L        Adam's, in the same units (default 0.003)\n"
-    "  --maps-per-iteration N   training maps of an iteration (default 24)\n"
+    "  --maps-per-iteration N   maps an iteration takes from each training folder (default 24)\n"
     "  --eval-every N           iterations between evaluations (default 5)\n"
     "  --hours H                wall time of this run (default 1)\n"
     "  --max-iterations N       iterations in all, over resumes (default 0: no limit)\n"
@@ -43,7 +43,11 @@ int main(int argc, char** argv) {
     cli::SetUpApp(app, cli::RepeatedOption::kLastWins);
     trainer::EvolutionOptions o;
     app.add_option("--init", o.init_model)->required()->check(CLI::ExistingFile);
-    app.add_option("--train-maps", o.train_maps)->required()->check(CLI::ExistingDirectory);
+    app.add_option("--train-maps", o.train_maps)
+        ->required()
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->allow_extra_args(false)
+        ->check(CLI::ExistingDirectory);
     app.add_option("--out", o.out_model)->required()->check(cli::NonEmpty());
     app.add_option("--eval-maps", o.eval_maps)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)

@@ -1,5 +1,6 @@
 // ariadne-evolve end to end on generated maps from the shipped model: one run
-// against a run stopped and resumed on another thread count, and bad input.
+// against a run stopped and resumed on another thread count, two training
+// folders, and bad input.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -75,6 +76,21 @@ TEST_F(EvolveCliTest, AResumedRunOnTwoThreadsEndsAsOneRunOnOne) {
   EXPECT_TRUE(Contains(log, "\neval,2,"));
 }
 
+TEST_F(EvolveCliTest, EachTrainingFolderGivesAnIterationItsShare) {
+  auto r = Run(Common() + "--train-maps dev --max-iterations 1 --out two.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "2 maps an iteration from each of train (3 maps), dev (3 maps)"))
+      << r.out;
+  EXPECT_TRUE(Contains(r.out, "on its 4 maps")) << r.out;
+  // A checkpoint of one folder does not resume a run of two.
+  r = Run(Common() + "--max-iterations 1 --out one.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = Run(Common() +
+          "--train-maps dev --max-iterations 2 --resume one.ariadne.ckpt --out x.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "written with other settings")) << r.err;
+}
+
 TEST_F(EvolveCliTest, RefusesACheckpointOfOtherSettingsAndTooFewMaps) {
   auto r = Run(Common() + "--max-iterations 1 --out m.ariadne");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -93,7 +109,7 @@ TEST_F(EvolveCliTest, RefusesACheckpointOfOtherSettingsAndTooFewMaps) {
   EXPECT_TRUE(Contains(r.err, "malformed header")) << r.err;
   r = Run(Common() + "--maps-per-iteration 4 --out n.ariadne");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(Contains(r.err, "has 3 maps, fewer than the 4")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "train has 3 maps, fewer than the 4")) << r.err;
   r = Run(Common() + "--tune nothing. --out n.ariadne");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(Contains(r.err, "no tensor")) << r.err;

@@ -10,6 +10,7 @@ packages=(
   libopencv-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev
+  libopenmpi-dev openmpi-bin
 )
 scripts/install-missing.sh setup "${packages[@]}"
 

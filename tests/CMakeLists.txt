@@ -54,6 +54,7 @@ set(ARIADNE_TOOL_TEST_SOURCES
   tools/mapgen_cli_test.cc
   tools/model_tool_test.cc
   trainer/checkpoint_test.cc
+  trainer/collection_messages_test.cc
   trainer/critic_probe_test.cc
   trainer/data_parallel_network_test.cc
   trainer/discrete_sac_test.cc
@@ -198,6 +199,28 @@ if(ARIADNE_BUILD_TOOLS)
   set_tests_properties(robustness_full PROPERTIES
     ENVIRONMENT "ARIADNE_ROBUSTNESS_MAPS=1000;ARIADNE_ROBUSTNESS_REPORT=${CMAKE_CURRENT_BINARY_DIR}/robustness.md"
     LABELS "slow" TIMEOUT 7200)
+endif()
+
+# Training over MPI (trainer/mpi_collection.h): the receiver fed bad messages,
+# and ariadne-train under mpirun end to end, killed and resumed.
+find_program(ARIADNE_MPIRUN mpirun)
+if(ARIADNE_BUILD_TOOLS AND ARIADNE_HAVE_MPI AND ARIADNE_MPIRUN)
+  add_executable(ariadne_mpi_receiver_test trainer/mpi_receiver_test.cc)
+  target_include_directories(ariadne_mpi_receiver_test PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(ariadne_mpi_receiver_test PRIVATE ariadne::trainer MPI::MPI_CXX)
+  target_compile_options(ariadne_mpi_receiver_test PRIVATE -Wall -Wextra)
+  set(ARIADNE_MPI_TEST_ENV
+      OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader
+      OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_oob_tcp_if_include=lo
+      OMPI_MCA_rmaps_base_oversubscribe=1)
+  add_test(NAME mpi_receiver COMMAND ${ARIADNE_MPIRUN} -np 2 $<TARGET_FILE:ariadne_mpi_receiver_test>)
+  add_test(NAME distributed_train
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/trainer/distributed_train_test.sh
+                   ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+  set_tests_properties(mpi_receiver distributed_train PROPERTIES
+                       ENVIRONMENT "${ARIADNE_MPI_TEST_ENV}" LABELS "unit" TIMEOUT 300)
+else()
+  message(STATUS "MPI or mpirun not found: the distributed training tests are left out")
 endif()
 
 # The closed-loop ROS test (tests/ros/ros_closed_loop_test.sh): ariadne_node

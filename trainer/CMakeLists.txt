@@ -7,9 +7,21 @@ find_package(OpenMP REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# The learner-collector messages (collection.fbs), generated beside the model schema's header.
+set(ARIADNE_COLLECTION_HEADER ${CMAKE_BINARY_DIR}/generated/ariadne/schema/collection_generated.h)
+add_custom_command(
+  OUTPUT ${ARIADNE_COLLECTION_HEADER}
+  COMMAND ${FLATC} --cpp --scoped-enums -o ${CMAKE_BINARY_DIR}/generated/ariadne/schema
+          ${CMAKE_CURRENT_SOURCE_DIR}/collection.fbs
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/collection.fbs
+  COMMENT "flatc: generating collection_generated.h from collection.fbs"
+  VERBATIM)
+
 add_library(ariadne_trainer
+  ${ARIADNE_COLLECTION_HEADER}
   adam.cc
   checkpoint.cc
+  collection_messages.cc
   critic_probe.cc
   discrete_sac.cc
   episode_collector.cc
@@ -21,6 +33,7 @@ add_library(ariadne_trainer
   ground_truth_graph.cc
   learning_curve.cc
   map_source.cc
+  mpi_collection.cc
   parameters.cc
   privileged_features.cc
   replay_buffer.cc
@@ -34,7 +47,16 @@ target_include_directories(ariadne_trainer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ariadne_trainer
   PUBLIC ariadne::runtime ariadne::model_io ariadne::sim ariadne::baselines ariadne::cli Eigen3::Eigen
          OpenMP::OpenMP_CXX
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE ariadne::schema nlohmann_json::nlohmann_json)
+# MPI is optional: without it a run launched with several ranks is refused
+# (mpi_collection.h). MPI's C functions, without its deprecated C++ bindings.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX GLOBAL)
+if(MPI_CXX_FOUND)
+  target_link_libraries(ariadne_trainer PRIVATE MPI::MPI_CXX)
+  set_property(SOURCE mpi_collection.cc APPEND PROPERTY COMPILE_DEFINITIONS ARIADNE_HAVE_MPI)
+endif()
+set(ARIADNE_HAVE_MPI ${MPI_CXX_FOUND} PARENT_SCOPE)
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                 OUTPUT_VARIABLE ARIADNE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 set_source_files_properties(training_run.cc PROPERTIES COMPILE_DEFINITIONS

@@ -10,6 +10,7 @@
 #include "cli/cli.h"
 #include "cli/output_paths.h"
 #include "cli/tool_main.h"
+#include "trainer/mpi_collection.h"
 #include "trainer/training_run.h"
 
 namespace {
@@ -27,6 +28,8 @@ constexpr char kOptions[] =
     "  --seed S             seed of every random choice (default 1)\n"
     "  --threads N          1: everything in order, reproducible (default); N > 1: N - 1\n"
     "                       workers collect episodes beside the learner\n"
+    "  --max-staleness N    under mpirun: a collector rank that has sent N episodes on one\n"
+    "                       snapshot waits for a newer one (default 8)\n"
     "  --train-maps DIR     DungeonMaps training folder (default ../shared/maps/dungeon-train;\n"
     "                       '' for generated maps only); maps of another size than 640 x 480\n"
     "                       (ariadne-mapgen --width --height) need the scale-free observation\n"
@@ -37,6 +40,8 @@ constexpr char kOptions[] =
     "  --log PATH           CSV log (default OUT with .csv)\n"
     "  --curve PATH         learning curves PNG (default OUT with .png)\n"
     "  --quiet              no progress lines\n"
+    "under mpirun (or srun) rank 0 learns as above and every other rank collects with its\n"
+    "own --threads workers (trainer/README.md, docs/distributed.md)\n"
     "exit status: 0 done, 1 training failed, 2 bad command line or input\n";
 
 // The usage: the options and every configuration of the table with its summary.
@@ -105,6 +110,7 @@ int main(int argc, char** argv) {
     cli::AddIntOption(app, "--max-episodes", &options.max_episodes, 0, 100000000);
     cli::AddSeedOption(app, "--seed", &options.seed);
     cli::AddIntOption(app, "--threads", &options.threads, 1, 64);
+    cli::AddIntOption(app, "--max-staleness", &options.max_staleness, 1, 1000000);
     app.add_option("--train-maps", options.train_maps);
     app.add_option("--eval-maps", options.eval_maps);
     app.add_option("--checkpoint", options.checkpoint);
@@ -130,10 +136,27 @@ int main(int argc, char** argv) {
     }
     if (out->count() == 0) throw cli::UsageError("--out is required");
     CheckPaths(options);
-    const trainer::TrainOutcome outcome = trainer::RunTraining(options, &error);
-    if (outcome != trainer::TrainOutcome::kOk) {
-      std::fprintf(stderr, "ariadne-train: error: %s\n", error.c_str());
+    trainer::MpiWorld world;
+    if (!trainer::StartMpiIfLaunched(&argc, &argv, &world, &error)) throw cli::UsageError(error);
+    const trainer::MessageLimits limits = trainer::MessageLimitsFor(options.config);
+    trainer::TrainOutcome outcome;
+    if (world.rank > 0) {
+      const auto link = trainer::MakeMpiCollectorLink(world, limits);
+      outcome = trainer::RunCollection(options, *link, &error);
+    } else if (world.size > 1) {
+      const auto link = trainer::MakeMpiLearnerLink(world, limits);
+      outcome = trainer::RunTraining(options, &error, link.get());
+    } else {
+      outcome = trainer::RunTraining(options, &error);
     }
+    if (outcome != trainer::TrainOutcome::kOk) {
+      std::fprintf(stderr, "ariadne-train: error%s: %s\n",
+                   world.size > 1 ? (" on rank " + std::to_string(world.rank)).c_str() : "",
+                   error.c_str());
+    }
+    // A failed rank ends every rank: a collector cannot go on without its learner, nor the
+    // learner wait for a lost collector (OpenMPI 4.1 recovers no lost rank).
+    trainer::EndMpi(world, outcome == trainer::TrainOutcome::kOk);
     return int(outcome);
   });
 }

@@ -1,7 +1,7 @@
 #include "trainer/training_run.h"
 
-#include <Eigen/Core>
 #include <omp.h>
+#include <Eigen/Core>
 
 #include <atomic>
 #include <chrono>
@@ -18,6 +18,8 @@
 #include <random>
 #include <sstream>
 #include <thread>
+
+#include <unistd.h>
 
 #include "ariadne/baselines/planner_registry.h"
 #include "ariadne/sim/episode_runner.h"
@@ -47,7 +49,8 @@ using Clock = std::chrono::steady_clock;
 constexpr int kSensorRange = 80;  // ../shared/docs/reference-setting.md, "Belief".
 constexpr char kCsvHeader[] =
     "kind,episodes,decisions,iterations,hours,return,length,done,alpha,entropy,policy_loss,"
-    "critic_loss,mean_q,decisions_per_s,iterations_per_s,clone_loss";
+    "critic_loss,mean_q,decisions_per_s,iterations_per_s,clone_loss,rank,staleness";
+constexpr int kCsvColumns = 18;
 
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -87,7 +90,9 @@ void LabelReturnsToGo(EpisodeRecord* episode, int k, bool imitate) {
 struct Window {
   double episodes = 0, returns = 0, lengths = 0, done = 0, decisions = 0;
   double collect_seconds = 0, iterations = 0, learn_seconds = 0;
-  SacStats stats;  // The last iteration's.
+  double staleness = 0, max_staleness = 0;
+  std::vector<double> rank_decisions;  // Per rank that collected, when distributed.
+  SacStats stats;                      // The last iteration's.
   void Reset() { *this = Window{}; }
 };
 
@@ -117,37 +122,52 @@ ReplayBuffer ReplayFor(const TrainConfig& config, int capacity) {
                       int64_t(capacity) * 2 * kTruthGraphArenaNodes);
 }
 
+class WorkerPool;
+
 class Trainer {
  public:
-  explicit Trainer(const TrainOptions& options)
+  Trainer(const TrainOptions& options, LearnerLink* remote)
       : options_(options),
+        remote_(remote),
         config_(options.config),
         sac_(config_.network, config_.sac, options.seed),
         replay_(ReplayFor(config_, config_.replay_capacity)),
         rng_(options.seed) {}
 
   TrainOutcome Run(std::string* error);
+  TrainOutcome Collect(CollectorLink& link, std::string* error);
 
  private:
+  bool LoadMaps(std::string* error);
   TrainOutcome Setup(std::string* error);
   bool WarmStart(std::string* error);
   bool TrainLoop(std::string* error);
   bool CollectOne(const PolicySnapshot& snapshot, std::mt19937_64& rng, EpisodeRecord* out,
                   std::string* error) const;
+  // The snapshot the workers collect with.
+  bool InstallSnapshot(std::span<const float> policy, uint64_t version, std::string* error);
+  // The learner's weights as the next snapshot, here and to the collector ranks.
   bool PublishSnapshot(std::string* error);
   bool CheckMapSizes(std::string* error) const;
   bool SetUpCriticProbe(std::string* error);
   const std::string& ExpertFor(const sim::GroundTruth& truth) const;
   std::shared_ptr<const PolicySnapshot> snapshot() const;
   void Learn(const EpisodeRecord& episode);
+  // The next episode to learn from: the local workers' or the collector
+  // ranks', whichever comes first; without either, one collected here.
+  bool NextEpisode(WorkerPool* pool, RemoteEpisode* next, std::string* error);
   bool Evaluate(std::string* error);
   bool SaveCheckpoint(std::string* error);
   bool WriteModel(const std::string& path, std::string* error);
-  void LogRow(const char* kind, double ret, double length, double done, double clone_loss);
+  void LogRow(const char* kind, double ret, double length, double done, double clone_loss,
+              int rank = 0, uint64_t staleness = 0);
   void PrintProgress();
   bool TimeLeft() const;
 
   TrainOptions options_;
+  LearnerLink* remote_;  // Null: no collector ranks.
+  std::deque<RemoteEpisode> remote_queue_;
+  bool remote_collecting_ = false;  // Snapshots go out from the first SAC episode, not before.
   TrainConfig config_;
   DiscreteSac sac_;
   ReplayBuffer replay_;
@@ -175,19 +195,23 @@ class Trainer {
   std::ofstream probe_csv_;
 };
 
-TrainOutcome Trainer::Setup(std::string* error) {
+bool Trainer::LoadMaps(std::string* error) {
   if (!maps_.Load(options_.train_maps, 0, config_.levels,
                   options_.train_maps.empty() ? 1.0 : config_.generated_fraction, error)) {
-    return TrainOutcome::kBadInput;
+    return false;
   }
   if (!options_.eval_maps.empty() &&
       !LoadMapFolder(options_.eval_maps, config_.eval_maps, &eval_maps_, error)) {
-    return TrainOutcome::kBadInput;
+    return false;
   }
   train_episode_.observation = eval_episode_.observation = config_.Observation();
   train_episode_.done_rule = sim::DoneRule::kTraining;
   eval_episode_.done_rule = sim::DoneRule::kTesting;
-  if (!CheckMapSizes(error)) return TrainOutcome::kBadInput;
+  return CheckMapSizes(error);
+}
+
+TrainOutcome Trainer::Setup(std::string* error) {
+  if (!LoadMaps(error)) return TrainOutcome::kBadInput;
   if (config_.critic_probe_maps > 0 && !SetUpCriticProbe(error)) return TrainOutcome::kBadInput;
   if (!options_.resume.empty()) {
     Checkpoint checkpoint;
@@ -232,7 +256,7 @@ TrainOutcome Trainer::Setup(std::string* error) {
         return end != cells[i].c_str() && *end == '\0';
       };
       row.kind = cells.empty() ? "" : cells[0];
-      if (cells.size() != 16 || !number(1, &row.episodes) || !number(6, &row.length) ||
+      if (cells.size() != kCsvColumns || !number(1, &row.episodes) || !number(6, &row.length) ||
           !number(8, &row.alpha) || !number(9, &row.entropy) ||
           row.episodes > double(progress_.episodes)) {
         continue;
@@ -265,14 +289,22 @@ std::shared_ptr<const PolicySnapshot> Trainer::snapshot() const {
   return snapshot_;
 }
 
-bool Trainer::PublishSnapshot(std::string* error) {
+bool Trainer::InstallSnapshot(std::span<const float> policy, uint64_t version, std::string* error) {
   auto next = std::make_shared<PolicySnapshot>();
-  if (!next->Build(config_.network, train_episode_.observation, kSensorRange, sac_.state().policy,
-                   ++snapshot_version_, error)) {
+  if (!next->Build(config_.network, train_episode_.observation, kSensorRange, policy, version,
+                   error)) {
     return false;
   }
   std::lock_guard<std::mutex> lock(snapshot_mutex_);
   snapshot_ = std::move(next);
+  return true;
+}
+
+bool Trainer::PublishSnapshot(std::string* error) {
+  if (!InstallSnapshot(sac_.state().policy, ++snapshot_version_, error)) return false;
+  if (remote_ != nullptr && remote_collecting_) {
+    remote_->Publish(snapshot_version_, sac_.state().policy);
+  }
   return true;
 }
 
@@ -365,18 +397,20 @@ void Trainer::Learn(const EpisodeRecord& episode) {
   window_.learn_seconds += SecondsSince(start);
 }
 
-void Trainer::LogRow(const char* kind, double ret, double length, double done, double clone_loss) {
+void Trainer::LogRow(const char* kind, double ret, double length, double done, double clone_loss,
+                     int rank, uint64_t staleness) {
   const SacStats& s = window_.stats;
   const double hours = (seconds_before_ + SecondsSince(start_)) / 3600.0;
   char line[512];
-  std::snprintf(line, sizeof line,
-                "%s,%lld,%lld,%lld,%.4f,%.4f,%.2f,%.3f,%.5f,%.4f,%.5f,%.5f,%.4f,%.2f,%.3f,%.5f",
-                kind, (long long)progress_.episodes, (long long)progress_.decisions,
-                (long long)progress_.iterations, hours, ret, length, done, sac_.alpha(), s.entropy,
-                s.policy_loss, s.critic_loss, s.mean_q,
-                window_.collect_seconds > 0 ? window_.decisions / window_.collect_seconds : 0.0,
-                window_.learn_seconds > 0 ? window_.iterations / window_.learn_seconds : 0.0,
-                clone_loss);
+  std::snprintf(
+      line, sizeof line,
+      "%s,%lld,%lld,%lld,%.4f,%.4f,%.2f,%.3f,%.5f,%.4f,%.5f,%.5f,%.4f,%.2f,%.3f,%.5f,%d,%llu", kind,
+      (long long)progress_.episodes, (long long)progress_.decisions,
+      (long long)progress_.iterations, hours, ret, length, done, sac_.alpha(), s.entropy,
+      s.policy_loss, s.critic_loss, s.mean_q,
+      window_.collect_seconds > 0 ? window_.decisions / window_.collect_seconds : 0.0,
+      window_.learn_seconds > 0 ? window_.iterations / window_.learn_seconds : 0.0, clone_loss,
+      rank, (unsigned long long)staleness);
   csv_ << line << "\n";
   csv_.flush();
   curve_.push_back({kind, double(progress_.episodes), length, sac_.alpha(), s.entropy});
@@ -402,6 +436,21 @@ void Trainer::PrintProgress() {
       window_.returns / window_.episodes, window_.lengths / window_.episodes,
       100.0 * window_.done / window_.episodes, sac_.alpha(), window_.stats.entropy,
       last_eval_.c_str(), FormatDuration(eta).c_str());
+  if (remote_ != nullptr) {
+    const double seconds = std::max(1e-9, SecondsSince(last_progress_));
+    std::string ranks;
+    for (size_t r = 0; r < window_.rank_decisions.size(); ++r) {
+      char rate[48];
+      std::snprintf(rate, sizeof rate, "%s%zu: %.0f", r ? ", " : "", r,
+                    window_.rank_decisions[r] / seconds);
+      ranks += rate;
+    }
+    std::printf(
+        "  collected dec/s by rank %s | staleness mean %.1f, max %.0f | %lld messages "
+        "dropped\n",
+        ranks.c_str(), window_.staleness / window_.episodes, window_.max_staleness,
+        (long long)remote_->stats().dropped);
+  }
   std::fflush(stdout);
 }
 
@@ -527,10 +576,11 @@ bool Trainer::WarmStart(std::string* error) {
     return false;
   }
   if (!options_.quiet) {
-    std::printf("warm start: %d %s episodes (mean length %.1f) in %.1f s, %d transitions "
-                "kept, %lld dropped\n",
-                config_.clone_episodes, config_.expert.c_str(), lengths / config_.clone_episodes,
-                SecondsSince(start), replay_.size(), (long long)dropped_);
+    std::printf(
+        "warm start: %d %s episodes (mean length %.1f) in %.1f s, %d transitions "
+        "kept, %lld dropped\n",
+        config_.clone_episodes, config_.expert.c_str(), lengths / config_.clone_episodes,
+        SecondsSince(start), replay_.size(), (long long)dropped_);
     std::fflush(stdout);
   }
   double clone_loss = 0.0;
@@ -577,9 +627,13 @@ class WorkerPool {
     for (std::thread& t : threads_) t.join();
   }
   // The next finished episode; false (with the message) if a worker failed.
-  bool Next(EpisodeRecord* out, double* seconds, std::string* error) {
+  // With `wait` false, *got says whether there was one.
+  bool Next(EpisodeRecord* out, double* seconds, std::string* error, bool wait = true,
+            bool* got = nullptr) {
     std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [this] { return !queue_.empty() || !error_.empty(); });
+    if (wait) changed_.wait(lock, [this] { return !queue_.empty() || !error_.empty(); });
+    if (got != nullptr) *got = !queue_.empty();
+    if (error_.empty() && queue_.empty()) return true;
     if (!error_.empty()) {
       *error = error_;
       return false;
@@ -623,6 +677,34 @@ class WorkerPool {
   bool stop_ = false;
 };
 
+bool Trainer::NextEpisode(WorkerPool* pool, RemoteEpisode* next, std::string* error) {
+  next->rank = 0;
+  if (remote_ == nullptr) {
+    if (pool != nullptr) return pool->Next(&next->episode, &next->collect_seconds, error);
+    const Clock::time_point start = Clock::now();
+    if (!CollectOne(*snapshot(), rng_, &next->episode, error)) return false;
+    next->collect_seconds = SecondsSince(start);
+    return true;
+  }
+  // Room for two episodes per collector: enough to keep the learner busy,
+  // few enough that what waits is not stale.
+  const size_t capacity = 2 * size_t(remote_->collectors());
+  for (;;) {
+    remote_->Poll(capacity, &remote_queue_);
+    if (!remote_queue_.empty()) {
+      *next = std::move(remote_queue_.front());
+      remote_queue_.pop_front();
+      return true;
+    }
+    bool got = false;
+    if (pool != nullptr &&
+        (!pool->Next(&next->episode, &next->collect_seconds, error, false, &got) || got)) {
+      return got;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
 bool Trainer::TrainLoop(std::string* error) {
   std::unique_ptr<WorkerPool> pool;
   if (options_.threads > 1) {
@@ -634,19 +716,26 @@ bool Trainer::TrainLoop(std::string* error) {
           return CollectOne(*snapshot(), rng, out, e);
         });
   }
+  if (remote_ != nullptr) {
+    remote_collecting_ = true;
+    remote_->Publish(snapshot_version_, sac_.state().policy);
+  }
   while (TimeLeft()) {
-    EpisodeRecord episode;
-    double seconds = 0.0;
-    if (pool != nullptr) {
-      if (!pool->Next(&episode, &seconds, error)) return false;
-    } else {
-      const Clock::time_point start = Clock::now();
-      if (!CollectOne(*snapshot(), rng_, &episode, error)) return false;
-      seconds = SecondsSince(start);
+    RemoteEpisode next;
+    if (!NextEpisode(pool.get(), &next, error)) return false;
+    const EpisodeRecord& episode = next.episode;
+    const uint64_t staleness =
+        snapshot_version_ - std::min(snapshot_version_, episode.weights_version);
+    window_.collect_seconds += next.collect_seconds;
+    window_.staleness += double(staleness);
+    window_.max_staleness = std::max(window_.max_staleness, double(staleness));
+    if (window_.rank_decisions.size() <= size_t(next.rank)) {
+      window_.rank_decisions.resize(size_t(next.rank) + 1, 0.0);
     }
-    window_.collect_seconds += seconds;
+    window_.rank_decisions[size_t(next.rank)] += double(episode.steps.size());
     Learn(episode);
-    LogRow("train", episode.episode_return, episode.length, episode.done ? 1.0 : 0.0, 0.0);
+    LogRow("train", episode.episode_return, episode.length, episode.done ? 1.0 : 0.0, 0.0,
+           next.rank, staleness);
     if (!PublishSnapshot(error)) return false;
     if (config_.eval_interval_episodes > 0 &&
         progress_.episodes % config_.eval_interval_episodes == 0 && !Evaluate(error)) {
@@ -659,19 +748,66 @@ bool Trainer::TrainLoop(std::string* error) {
     }
     const int interval = options_.checkpoint_seconds > 0 ? options_.checkpoint_seconds
                                                          : config_.checkpoint_interval_seconds;
-    if (SecondsSince(last_checkpoint_) >= interval &&
-        !SaveCheckpoint(error)) {
+    if (SecondsSince(last_checkpoint_) >= interval && !SaveCheckpoint(error)) {
       return false;
     }
   }
   PrintProgress();
+  // The collectors stop before the last evaluation, which needs no episodes of theirs.
+  if (remote_ != nullptr) remote_->Shutdown();
   return true;
+}
+
+// A collector rank: the trainer's collection, on the snapshots the learner
+// sends. Its workers draw maps and seeds from generators of their own rank.
+TrainOutcome Trainer::Collect(CollectorLink& link, std::string* error) {
+  if (!LoadMaps(error)) return TrainOutcome::kBadInput;
+  omp_set_num_threads(1);
+  Eigen::setNbThreads(1);
+  uint64_t version = 0;
+  std::vector<float> policy;
+  if (!link.Weights(/*wait=*/true, &version, &policy)) {
+    link.Finish();
+    return TrainOutcome::kOk;
+  }
+  if (!InstallSnapshot(policy, version, error)) return TrainOutcome::kFailed;
+  if (!options_.quiet) {
+    std::printf("ariadne-train: rank %d (pid %d) collects with %d thread(s)\n", link.rank(),
+                int(getpid()), options_.threads);
+    std::fflush(stdout);
+  }
+  WorkerPool pool(options_.threads, options_.seed + 0x9e3779b97f4a7c15ull * uint64_t(link.rank()),
+                  [this](std::mt19937_64& rng, EpisodeRecord* out, std::string* e) {
+                    return CollectOne(*snapshot(), rng, out, e);
+                  });
+  // The learner's stop is heard between episodes too, so that it never
+  // waits for an episode in progress here.
+  int sent_on_snapshot = 0;
+  while (!link.stopped()) {
+    if (link.Weights(sent_on_snapshot >= options_.max_staleness, &version, &policy)) {
+      if (!InstallSnapshot(policy, version, error)) return TrainOutcome::kFailed;
+      sent_on_snapshot = 0;
+    }
+    RemoteEpisode next;
+    bool got = false;
+    if (!pool.Next(&next.episode, &next.collect_seconds, error, /*wait=*/false, &got)) {
+      return TrainOutcome::kFailed;
+    }
+    if (got && !link.stopped()) {
+      link.Send(next.episode, next.collect_seconds);
+      ++sent_on_snapshot;
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  link.Finish();
+  return TrainOutcome::kOk;
 }
 
 bool Trainer::WriteModel(const std::string& path, std::string* error) {
   model_io::Provenance provenance;
-  provenance.trainer_version = std::string("ariadne-train ") + ARIADNE_VERSION + " (" +
-                               ARIADNE_GIT_COMMIT + ")";
+  provenance.trainer_version =
+      std::string("ariadne-train ") + ARIADNE_VERSION + " (" + ARIADNE_GIT_COMMIT + ")";
   provenance.config = config_.ToJson();
   provenance.seed = options_.seed;
   provenance.steps = uint64_t(progress_.iterations);
@@ -706,12 +842,13 @@ TrainOutcome Trainer::Run(std::string* error) {
   omp_set_num_threads(options_.threads);
   Eigen::setNbThreads(options_.threads);
   if (!options_.quiet) {
-    std::printf("ariadne-train: config %s, seed %llu, %d thread(s), %d training maps%s, "
-                "%d dev maps; %zu policy + 2 x %zu critic parameters%s\n",
-                config_.name.c_str(), (unsigned long long)options_.seed, options_.threads,
-                maps_.loaded_count(), config_.generated_fraction > 0 ? " + generated" : "",
-                int(eval_maps_.size()), sac_.state().policy.size(), sac_.state().critic1.size(),
-                options_.resume.empty() ? "" : ", resumed");
+    std::printf(
+        "ariadne-train: config %s, seed %llu, %d thread(s), %d training maps%s, "
+        "%d dev maps; %zu policy + 2 x %zu critic parameters%s\n",
+        config_.name.c_str(), (unsigned long long)options_.seed, options_.threads,
+        maps_.loaded_count(), config_.generated_fraction > 0 ? " + generated" : "",
+        int(eval_maps_.size()), sac_.state().policy.size(), sac_.state().critic1.size(),
+        options_.resume.empty() ? "" : ", resumed");
   }
   if (!PublishSnapshot(error) || !WarmStart(error) || !TrainLoop(error) || !Evaluate(error) ||
       !SaveCheckpoint(error) || !WriteModel(options_.out_model, error)) {
@@ -723,13 +860,12 @@ TrainOutcome Trainer::Run(std::string* error) {
     return TrainOutcome::kFailed;
   }
   if (!options_.quiet) {
-    std::printf("wrote %s (%lld episodes, %lld iterations, %.3f h in all; %lld decisions not "
-                "replayable), %s, %s, %s\n",
-                options_.out_model.c_str(), (long long)progress_.episodes,
-                (long long)progress_.iterations, (seconds_before_ + SecondsSince(start_)) / 3600.0,
-                (long long)dropped_,
-                options_.checkpoint.c_str(), options_.log_csv.c_str(),
-                options_.curve_png.c_str());
+    std::printf(
+        "wrote %s (%lld episodes, %lld iterations, %.3f h in all; %lld decisions not "
+        "replayable), %s, %s, %s\n",
+        options_.out_model.c_str(), (long long)progress_.episodes, (long long)progress_.iterations,
+        (seconds_before_ + SecondsSince(start_)) / 3600.0, (long long)dropped_,
+        options_.checkpoint.c_str(), options_.log_csv.c_str(), options_.curve_png.c_str());
   }
   return TrainOutcome::kOk;
 }
@@ -748,7 +884,7 @@ std::string BestModelPath(const std::string& out_model) {
   return WithExtension(out_model, ".best.ariadne");
 }
 
-TrainOutcome RunTraining(const TrainOptions& options, std::string* error) {
+TrainOutcome RunTraining(const TrainOptions& options, std::string* error, LearnerLink* remote) {
   KeepFreedMemory();
   const TrainOptions resolved = WithDefaultPaths(options);
   if (resolved.threads < 1) {
@@ -756,8 +892,19 @@ TrainOutcome RunTraining(const TrainOptions& options, std::string* error) {
     return TrainOutcome::kBadInput;
   }
   if (!resolved.config.Validate(error)) return TrainOutcome::kBadInput;
-  Trainer trainer(resolved);
+  Trainer trainer(resolved, remote);
   return trainer.Run(error);
+}
+
+TrainOutcome RunCollection(const TrainOptions& options, CollectorLink& link, std::string* error) {
+  KeepFreedMemory();
+  if (options.threads < 1 || options.max_staleness < 1) {
+    *error = "threads and max_staleness must be at least 1";
+    return TrainOutcome::kBadInput;
+  }
+  if (!options.config.Validate(error)) return TrainOutcome::kBadInput;
+  Trainer collector(WithDefaultPaths(options), nullptr);
+  return collector.Collect(link, error);
 }
 
 }  // namespace ariadne::trainer

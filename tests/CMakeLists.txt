@@ -212,7 +212,12 @@ if(ARIADNE_BUILD_TOOLS AND ARIADNE_HAVE_MPI AND ARIADNE_MPIRUN)
   set(ARIADNE_MPI_TEST_ENV
       OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader
       OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_oob_tcp_if_include=lo
-      OMPI_MCA_rmaps_base_oversubscribe=1)
+      OMPI_MCA_rmaps_base_oversubscribe=1
+      # Under the sanitizers: no leak check in these two, as OpenMPI 4.1 frees
+      # little at MPI_Finalize and unloads the components that allocated it, so
+      # no report can be told from ours. The codec's and the trainer's own
+      # tests keep the leak check.
+      ASAN_OPTIONS=detect_leaks=0:strict_string_checks=1)
   add_test(NAME mpi_receiver COMMAND ${ARIADNE_MPIRUN} -np 2 $<TARGET_FILE:ariadne_mpi_receiver_test>)
   add_test(NAME distributed_train
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/trainer/distributed_train_test.sh

@@ -162,6 +162,7 @@ class Trainer {
   void LogRow(const char* kind, double ret, double length, double done, double clone_loss,
               int rank = 0, uint64_t staleness = 0);
   void PrintProgress();
+  void PrintRemoteSummary() const;
   bool TimeLeft() const;
 
   TrainOptions options_;
@@ -452,6 +453,22 @@ void Trainer::PrintProgress() {
         (long long)remote_->stats().dropped);
   }
   std::fflush(stdout);
+}
+
+void Trainer::PrintRemoteSummary() const {
+  const RemoteStats& r = remote_->stats();
+  int64_t episodes = 0;
+  std::string by_rank;
+  for (size_t rank = 1; rank < r.episodes.size(); ++rank) {
+    episodes += r.episodes[rank];
+    by_rank += (rank > 1 ? ", " : "") + std::to_string(r.episodes[rank]);
+  }
+  std::printf(
+      "collector ranks: %lld episodes (%s by rank), %.0f bytes an episode, snapshots of %lld "
+      "bytes (%lld sent), %lld messages dropped\n",
+      (long long)episodes, by_rank.c_str(),
+      episodes > 0 ? double(r.episode_bytes) / double(episodes) : 0.0, (long long)r.snapshot_bytes,
+      (long long)r.snapshots_sent, (long long)r.dropped);
 }
 
 bool Trainer::SetUpCriticProbe(std::string* error) {
@@ -867,6 +884,7 @@ TrainOutcome Trainer::Run(std::string* error) {
         (seconds_before_ + SecondsSince(start_)) / 3600.0, (long long)dropped_,
         options_.checkpoint.c_str(), options_.log_csv.c_str(), options_.curve_png.c_str());
   }
+  if (remote_ != nullptr && !options_.quiet) PrintRemoteSummary();
   return TrainOutcome::kOk;
 }
 

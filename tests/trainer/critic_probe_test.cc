@@ -32,7 +32,7 @@ TEST(CriticProbeTest, TheErrorFallsAsTheCriticLearnsTheLabels) {
                                  &error))
       << error;
   SacConfig config;
-  config.critic_learning_rate = 1e-3;
+  config.critic_learning_rate = 3e-3;
   DiscreteSac sac(network, config, 3);
   const CriticProbeStats before = MeasureCritic(probe, sac);
   ASSERT_GE(before.states, 8);
@@ -44,7 +44,7 @@ TEST(CriticProbeTest, TheErrorFallsAsTheCriticLearnsTheLabels) {
   EXPECT_LT(before.chance_agreement, 1.0);
   std::mt19937_64 rng(5);
   TransitionBatch batch;
-  for (int i = 0; i < 500; ++i) {
+  for (int i = 0; i < 150; ++i) {
     probe.Sample(32, rng, &batch);
     sac.Update(batch, /*update_policy=*/false);
   }

@@ -77,24 +77,21 @@ TEST_F(EvolveCliTest, AResumedRunOnTwoThreadsEndsAsOneRunOnOne) {
 }
 
 TEST_F(EvolveCliTest, EachTrainingFolderGivesAnIterationItsShare) {
-  auto r = Run(Common() + "--train-maps dev --max-iterations 1 --out two.ariadne");
+  const auto r = Run(Common() + "--train-maps dev --max-iterations 1 --out two.ariadne");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(Contains(r.out, "2 maps an iteration from each of train (3 maps), dev (3 maps)"))
       << r.out;
   EXPECT_TRUE(Contains(r.out, "on its 4 maps")) << r.out;
-  // A checkpoint of one folder does not resume a run of two.
-  r = Run(Common() + "--max-iterations 1 --out one.ariadne");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = Run(Common() +
-          "--train-maps dev --max-iterations 2 --resume one.ariadne.ckpt --out x.ariadne");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(Contains(r.err, "written with other settings")) << r.err;
 }
 
 TEST_F(EvolveCliTest, RefusesACheckpointOfOtherSettingsAndTooFewMaps) {
   auto r = Run(Common() + "--max-iterations 1 --out m.ariadne");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = Run(Common() + "--sigma 0.1 --max-iterations 2 --resume m.ariadne.ckpt --out m.ariadne");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "written with other settings")) << r.err;
+  // A checkpoint of one training folder does not resume a run of two.
+  r = Run(Common() + "--train-maps dev --max-iterations 2 --resume m.ariadne.ckpt --out m.ariadne");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(Contains(r.err, "written with other settings")) << r.err;
   // A truncated checkpoint and one that is not a checkpoint.

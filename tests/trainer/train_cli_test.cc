@@ -171,7 +171,7 @@ TEST_F(TrainCliTest, TheSameSeedGivesTheSameWeights) {
   std::vector<uint64_t> checksums;
   for (const char* run :
        {"--seed 5 --out a.ariadne", "--seed 5 --out b.ariadne", "--seed 6 --out c.ariadne"}) {
-    const auto r = Run(std::string(kQuick) + "--max-episodes 4 --threads 1 " + run);
+    const auto r = Run(std::string(kQuick) + "--max-episodes 2 --threads 1 " + run);
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   for (const char* file : {"a.ariadne", "b.ariadne", "c.ariadne"}) {

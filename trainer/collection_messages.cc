@@ -189,10 +189,11 @@ std::vector<uint8_t> EncodeEpisode(const EpisodeRecord& episode, double collect_
   return Finish(b, fingerprint, rank, fb::Payload::Episode, payload.Union());
 }
 
-std::vector<uint8_t> EncodeWeights(uint64_t version, std::span<const float> policy,
-                                   uint64_t fingerprint, int rank) {
+std::vector<uint8_t> EncodeWeights(uint64_t version, uint64_t collection_seed,
+                                   std::span<const float> policy, uint64_t fingerprint, int rank) {
   flatbuffers::FlatBufferBuilder b(policy.size() * sizeof(float) + 1024);
-  const auto payload = fb::CreateWeights(b, version, b.CreateVector(policy.data(), policy.size()));
+  const auto payload =
+      fb::CreateWeights(b, version, b.CreateVector(policy.data(), policy.size()), collection_seed);
   return Finish(b, fingerprint, rank, fb::Payload::Weights, payload.Union());
 }
 
@@ -236,8 +237,9 @@ bool DecodeMessage(std::span<const uint8_t> bytes, const MessageLimits& limits, 
       return false;
     }
     out->kind = DecodedMessage::Kind::kWeights;
-    out->version = w->version();
-    out->policy.assign(policy.begin(), policy.end());
+    out->weights.version = w->version();
+    out->weights.collection_seed = w->collection_seed();
+    out->weights.policy.assign(policy.begin(), policy.end());
     return true;
   }
   *reason = "a message with no payload";

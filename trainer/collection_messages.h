@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "trainer/episode_record.h"
+#include "trainer/remote_collection.h"
 #include "trainer/train_config.h"
 
 namespace ariadne::trainer {
@@ -37,8 +38,8 @@ MessageLimits MessageLimitsFor(const TrainConfig& config);
 
 std::vector<uint8_t> EncodeEpisode(const EpisodeRecord& episode, double collect_seconds,
                                    uint64_t fingerprint, int rank);
-std::vector<uint8_t> EncodeWeights(uint64_t version, std::span<const float> policy,
-                                   uint64_t fingerprint, int rank);
+std::vector<uint8_t> EncodeWeights(uint64_t version, uint64_t collection_seed,
+                                   std::span<const float> policy, uint64_t fingerprint, int rank);
 
 // What a message held. kind says which payload was filled.
 struct DecodedMessage {
@@ -46,8 +47,7 @@ struct DecodedMessage {
   int rank = 0;
   EpisodeRecord episode;
   double collect_seconds = 0.0;
-  uint64_t version = 0;
-  std::vector<float> policy;
+  WeightsSnapshot weights;
 };
 
 // False with the reason when `bytes` is not a valid message for `limits`.

@@ -81,7 +81,7 @@ class MpiLearnerLink final : public LearnerLink {
 
   int collectors() const override { return world_.size - 1; }
 
-  void Publish(uint64_t version, std::span<const float> policy) override {
+  void Publish(uint64_t version, uint64_t collection_seed, std::span<const float> policy) override {
     std::shared_ptr<const std::vector<uint8_t> > bytes;
     for (int r = 1; r < world_.size; ++r) {
       int done = 1;
@@ -89,7 +89,7 @@ class MpiLearnerLink final : public LearnerLink {
       if (!done) continue;
       if (bytes == nullptr) {
         bytes = std::make_shared<const std::vector<uint8_t> >(
-            EncodeWeights(version, policy, limits_.fingerprint, 0));
+            EncodeWeights(version, collection_seed, policy, limits_.fingerprint, 0));
         stats_.snapshot_bytes = int64_t(bytes->size());
       }
       buffers_[r] = bytes;  // Kept alive until the send completes.
@@ -170,7 +170,7 @@ class MpiCollectorLink final : public CollectorLink {
   int rank() const override { return world_.rank; }
   bool stopped() const override { return stopped_; }
 
-  bool Weights(bool wait, uint64_t* version, std::vector<float>* policy) override {
+  bool Weights(bool wait, WeightsSnapshot* out) override {
     bool took = false;
     while (!stopped_) {
       int found = 0;
@@ -200,8 +200,7 @@ class MpiCollectorLink final : public CollectorLink {
                      world_.rank, reason.c_str());
         continue;
       }
-      *version = decoded.version;
-      *policy = std::move(decoded.policy);
+      *out = std::move(decoded.weights);
       took = true;
     }
     return took;
@@ -217,9 +216,8 @@ class MpiCollectorLink final : public CollectorLink {
   // Everything the learner sent before its stop is taken, then the last
   // episode goes out, then the goodbye.
   void Finish() override {
-    std::vector<float> scrap;
-    uint64_t version = 0;
-    while (!stopped_) Weights(true, &version, &scrap);
+    WeightsSnapshot scrap;
+    while (!stopped_) Weights(true, &scrap);
     MPI_Wait(&send_, MPI_STATUS_IGNORE);
     int bye = 0;
     MPI_Send(&bye, 1, MPI_INT, 0, kByeTag, MPI_COMM_WORLD);

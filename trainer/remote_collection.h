@@ -15,6 +15,16 @@
 
 namespace ariadne::trainer {
 
+// A snapshot of the policy as it travels to the collectors.
+struct WeightsSnapshot {
+  uint64_t version = 0;
+  // The base of every collection worker's seed, the same for the whole run,
+  // so that a worker of a collector rank draws what a local one of the same
+  // index would (training_run.cc).
+  uint64_t collection_seed = 0;
+  std::vector<float> policy;
+};
+
 struct RemoteEpisode {
   EpisodeRecord episode;
   double collect_seconds = 0.0;  // The episode's wall time on its collector.
@@ -36,7 +46,8 @@ class LearnerLink {
   virtual ~LearnerLink() = default;
   virtual int collectors() const = 0;
   // Sends snapshot `version` to every collector whose previous one has gone out.
-  virtual void Publish(uint64_t version, std::span<const float> policy) = 0;
+  virtual void Publish(uint64_t version, uint64_t collection_seed,
+                       std::span<const float> policy) = 0;
   // Moves arrived episodes into `out` while it holds fewer than `capacity`;
   // refused messages are counted and their reasons printed.
   virtual void Poll(size_t capacity, std::deque<RemoteEpisode>* out) = 0;
@@ -49,10 +60,9 @@ class CollectorLink {
  public:
   virtual ~CollectorLink() = default;
   virtual int rank() const = 0;
-  // Takes the newest snapshot that has arrived into `version` and `policy`;
-  // with `wait`, blocks until one has (or the learner says stop). True when
-  // it took one.
-  virtual bool Weights(bool wait, uint64_t* version, std::vector<float>* policy) = 0;
+  // Takes the newest snapshot that has arrived into `out`; with `wait`,
+  // blocks until one has (or the learner says stop). True when it took one.
+  virtual bool Weights(bool wait, WeightsSnapshot* out) = 0;
   // Sends an episode once the previous one has gone out.
   virtual void Send(const EpisodeRecord& episode, double collect_seconds) = 0;
   // The learner has said stop.

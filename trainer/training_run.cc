@@ -169,6 +169,7 @@ class Trainer {
   LearnerLink* remote_;  // Null: no collector ranks.
   std::deque<RemoteEpisode> remote_queue_;
   bool remote_collecting_ = false;  // Snapshots go out from the first SAC episode, not before.
+  uint64_t collection_seed_ = 0;    // The workers' seeds' base (WorkerPool).
   TrainConfig config_;
   DiscreteSac sac_;
   ReplayBuffer replay_;
@@ -304,7 +305,7 @@ bool Trainer::InstallSnapshot(std::span<const float> policy, uint64_t version, s
 bool Trainer::PublishSnapshot(std::string* error) {
   if (!InstallSnapshot(sac_.state().policy, ++snapshot_version_, error)) return false;
   if (remote_ != nullptr && remote_collecting_) {
-    remote_->Publish(snapshot_version_, sac_.state().policy);
+    remote_->Publish(snapshot_version_, collection_seed_, sac_.state().policy);
   }
   return true;
 }
@@ -626,13 +627,24 @@ bool Trainer::WarmStart(std::string* error) {
 
 // Collection in worker threads: each draws maps and seeds from its own
 // generator and runs the latest snapshot; finished episodes queue up for the learner.
+// The collection workers of a run are numbered over its ranks: rank 0's
+// threads - 1 first, then each collector rank's threads. A run's worker of
+// index i draws the same maps and seeds on any layout, so that one collector
+// rank of one thread collects as the local worker of --threads 2 does.
+int WorkerIndexOnRank(int rank, int threads) {
+  return rank == 0 ? 0 : (threads - 1) + (rank - 1) * threads;
+}
+
 class WorkerPool {
  public:
   using Collect = std::function<bool(std::mt19937_64&, EpisodeRecord*, std::string*)>;
-  WorkerPool(int workers, uint64_t seed, Collect collect)
+  // Worker w's generator is seeded from `seed` and its index in the whole
+  // run, first_index + w (WorkerIndexOnRank()).
+  WorkerPool(int workers, uint64_t seed, Collect collect, int first_index = 0)
       : collect_(std::move(collect)), max_queue_(2 * size_t(workers)) {
     for (int w = 0; w < workers; ++w) {
-      threads_.emplace_back([this, w, seed] { Work(seed + 7919 * uint64_t(w + 1)); });
+      const uint64_t index = uint64_t(first_index + w);
+      threads_.emplace_back([this, index, seed] { Work(seed + 7919 * (index + 1)); });
     }
   }
   ~WorkerPool() {
@@ -724,18 +736,19 @@ bool Trainer::NextEpisode(WorkerPool* pool, RemoteEpisode* next, std::string* er
 
 bool Trainer::TrainLoop(std::string* error) {
   std::unique_ptr<WorkerPool> pool;
+  if (options_.threads > 1 || remote_ != nullptr) collection_seed_ = rng_();
   if (options_.threads > 1) {
     omp_set_num_threads(1);
     Eigen::setNbThreads(1);
     pool = std::make_unique<WorkerPool>(
-        options_.threads - 1, rng_(),
+        options_.threads - 1, collection_seed_,
         [this](std::mt19937_64& rng, EpisodeRecord* out, std::string* e) {
           return CollectOne(*snapshot(), rng, out, e);
         });
   }
   if (remote_ != nullptr) {
     remote_collecting_ = true;
-    remote_->Publish(snapshot_version_, sac_.state().policy);
+    remote_->Publish(snapshot_version_, collection_seed_, sac_.state().policy);
   }
   while (TimeLeft()) {
     RemoteEpisode next;
@@ -781,28 +794,29 @@ TrainOutcome Trainer::Collect(CollectorLink& link, std::string* error) {
   if (!LoadMaps(error)) return TrainOutcome::kBadInput;
   omp_set_num_threads(1);
   Eigen::setNbThreads(1);
-  uint64_t version = 0;
-  std::vector<float> policy;
-  if (!link.Weights(/*wait=*/true, &version, &policy)) {
+  WeightsSnapshot weights;
+  if (!link.Weights(/*wait=*/true, &weights)) {
     link.Finish();
     return TrainOutcome::kOk;
   }
-  if (!InstallSnapshot(policy, version, error)) return TrainOutcome::kFailed;
+  if (!InstallSnapshot(weights.policy, weights.version, error)) return TrainOutcome::kFailed;
   if (!options_.quiet) {
     std::printf("ariadne-train: rank %d (pid %d) collects with %d thread(s)\n", link.rank(),
                 int(getpid()), options_.threads);
     std::fflush(stdout);
   }
-  WorkerPool pool(options_.threads, options_.seed + 0x9e3779b97f4a7c15ull * uint64_t(link.rank()),
-                  [this](std::mt19937_64& rng, EpisodeRecord* out, std::string* e) {
-                    return CollectOne(*snapshot(), rng, out, e);
-                  });
+  WorkerPool pool(
+      options_.threads, weights.collection_seed,
+      [this](std::mt19937_64& rng, EpisodeRecord* out, std::string* e) {
+        return CollectOne(*snapshot(), rng, out, e);
+      },
+      WorkerIndexOnRank(link.rank(), options_.threads));
   // The learner's stop is heard between episodes too, so that it never
   // waits for an episode in progress here.
   int sent_on_snapshot = 0;
   while (!link.stopped()) {
-    if (link.Weights(sent_on_snapshot >= options_.max_staleness, &version, &policy)) {
-      if (!InstallSnapshot(policy, version, error)) return TrainOutcome::kFailed;
+    if (link.Weights(sent_on_snapshot >= options_.max_staleness, &weights)) {
+      if (!InstallSnapshot(weights.policy, weights.version, error)) return TrainOutcome::kFailed;
       sent_on_snapshot = 0;
     }
     RemoteEpisode next;

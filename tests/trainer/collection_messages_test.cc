@@ -122,17 +122,18 @@ TEST_F(CollectionMessagesTest, ASnapshotComesBackAsItWentAndMustFitTheNetwork) {
   for (size_t i = 0; i < policy.size(); ++i) policy[i] = 0.001f * float(i);
   DecodedMessage decoded;
   std::string reason;
-  ASSERT_TRUE(
-      DecodeMessage(EncodeWeights(42, policy, limits_.fingerprint, 0), limits_, &decoded, &reason))
+  ASSERT_TRUE(DecodeMessage(EncodeWeights(42, 7, policy, limits_.fingerprint, 0), limits_, &decoded,
+                            &reason))
       << reason;
   EXPECT_EQ(decoded.kind, DecodedMessage::Kind::kWeights);
-  EXPECT_EQ(decoded.version, 42u);
-  EXPECT_EQ(decoded.policy, policy);
+  EXPECT_EQ(decoded.weights.version, 42u);
+  EXPECT_EQ(decoded.weights.collection_seed, 7u);
+  EXPECT_EQ(decoded.weights.policy, policy);
   policy.pop_back();
-  EXPECT_NE(Refusal(EncodeWeights(43, policy, limits_.fingerprint, 0)).find("parameters"),
+  EXPECT_NE(Refusal(EncodeWeights(43, 7, policy, limits_.fingerprint, 0)).find("parameters"),
             std::string::npos);
   policy.push_back(INFINITY);
-  EXPECT_NE(Refusal(EncodeWeights(43, policy, limits_.fingerprint, 0)).find("non-finite"),
+  EXPECT_NE(Refusal(EncodeWeights(43, 7, policy, limits_.fingerprint, 0)).find("non-finite"),
             std::string::npos);
 }
 

@@ -76,7 +76,7 @@ int Collector(const MpiWorld& world, const MessageLimits& limits) {
   SendRaw(std::vector<uint8_t>(limits.max_bytes + 1, 0));
   SendRaw(EncodeEpisode(good, 1.0, limits.fingerprint + 1, 1));
   SendRaw(EncodeEpisode(good, 1.0, limits.fingerprint, 5));
-  SendRaw(EncodeWeights(1, std::vector<float>(limits.policy_size, 0.0f), limits.fingerprint, 1));
+  SendRaw(EncodeWeights(1, 0, std::vector<float>(limits.policy_size, 0.0f), limits.fingerprint, 1));
   auto link = MakeMpiCollectorLink(world, limits);
   link->Send(good, 1.0);
   link->Finish();

@@ -290,9 +290,9 @@ TEST_F(TrainCliTest, AMapOfAnotherSizeTrainsInTheScaleFreeSettingOnly) {
     return at == std::string::npos ? std::string() : out.substr(at, out.find('\n', at) - at);
   };
   const std::string scale_free = wide + "--set observation=scale_free --eval-maps '' ";
-  const auto own = Run(scale_free + "--max-episodes 1 --out a.ariadne");
+  const auto own = Run(scale_free + "--hours 1e-9 --out a.ariadne");
   const auto nearest =
-      Run(scale_free + "--set large_map_expert=nearest --max-episodes 1 --out b.ariadne");
+      Run(scale_free + "--set large_map_expert=nearest --hours 1e-9 --out b.ariadne");
   ASSERT_EQ(own.exit_code, 0) << own.err;
   ASSERT_EQ(nearest.exit_code, 0) << nearest.err;
   EXPECT_NE(warm_start(own.out), "");

@@ -204,7 +204,9 @@ endif()
 # Training over MPI (trainer/mpi_collection.h): the receiver fed bad messages,
 # and ariadne-train under mpirun end to end, killed and resumed.
 find_program(ARIADNE_MPIRUN mpirun)
-if(ARIADNE_BUILD_TOOLS AND ARIADNE_HAVE_MPI AND ARIADNE_MPIRUN)
+if(NOT ARIADNE_BUILD_TOOLS)
+  # No trainer in this build.
+elseif(ARIADNE_HAVE_MPI AND ARIADNE_MPIRUN)
   add_executable(ariadne_mpi_receiver_test trainer/mpi_receiver_test.cc)
   target_include_directories(ariadne_mpi_receiver_test PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(ariadne_mpi_receiver_test PRIVATE ariadne::trainer MPI::MPI_CXX)

@@ -38,14 +38,18 @@ std::string WithExtension(const std::string& path, const std::string& extension)
 
 // What a run's checkpoint must agree on with the command line that resumes it.
 nlohmann::json SettingsJson(const EvolutionOptions& o) {
-  return {{"init_model", std::filesystem::path(o.init_model).filename().string()},
-          {"tuned_prefixes", o.settings.tuned_prefixes},
-          {"pairs", o.settings.pairs},
-          {"sigma", o.settings.sigma},
-          {"learning_rate", o.settings.learning_rate},
-          {"maps_per_iteration", o.maps_per_iteration},
-          {"train_folders", o.train_maps.size()},
-          {"seed", o.seed}};
+  nlohmann::json settings = {
+      {"init_model", std::filesystem::path(o.init_model).filename().string()},
+      {"tuned_prefixes", o.settings.tuned_prefixes},
+      {"pairs", o.settings.pairs},
+      {"sigma", o.settings.sigma},
+      {"learning_rate", o.settings.learning_rate},
+      {"maps_per_iteration", o.maps_per_iteration},
+      {"seed", o.seed}};
+  // Only where it is not 1, so that a run of one folder resumes a checkpoint
+  // written before folders could repeat.
+  if (o.train_maps.size() != 1) settings["train_folders"] = o.train_maps.size();
+  return settings;
 }
 
 struct EpisodeOutcome {

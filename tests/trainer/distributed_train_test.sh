@@ -29,7 +29,7 @@ echo "distributed_train_test: 8 episodes from ranks $(ranks_in_log m.csv)"
 
 "${train[@]}" --hours 1 --checkpoint-every 1 --out k.ariadne > kill.txt 2>&1 &
 job=$!
-for _ in $(seq 600); do
+for _ in $(seq 1800); do  # up to 3 minutes: the sanitizer build is slow
   pid=$(sed -n 's/.*rank 1 (pid \([0-9]*\)).*/\1/p' kill.txt)
   [ -n "$pid" ] && [ -f k.ariadne.ckpt ] && [ "$(grep -c '^train,' k.csv || true)" -ge 2 ] && break
   sleep 0.1

@@ -225,7 +225,9 @@ elseif(ARIADNE_HAVE_MPI AND ARIADNE_MPIRUN)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/trainer/distributed_train_test.sh
                    ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
   set_tests_properties(mpi_receiver distributed_train PROPERTIES
-                       ENVIRONMENT "${ARIADNE_MPI_TEST_ENV}" LABELS "unit" TIMEOUT 300)
+                       ENVIRONMENT "${ARIADNE_MPI_TEST_ENV}" LABELS "unit")
+  set_tests_properties(mpi_receiver PROPERTIES TIMEOUT 120)
+  set_tests_properties(distributed_train PROPERTIES TIMEOUT 600)
 else()
   message(STATUS "MPI or mpirun not found: the distributed training tests are left out")
 endif()

@@ -156,6 +156,9 @@ class Trainer {
   // The next episode to learn from: the local workers' or the collector
   // ranks', whichever comes first; without either, one collected here.
   bool NextEpisode(WorkerPool* pool, RemoteEpisode* next, std::string* error);
+  // `workers` collection threads on the latest snapshot, seeded from
+  // collection_seed_ as the run's workers first_index onwards.
+  std::unique_ptr<WorkerPool> StartWorkers(int workers, int first_index);
   bool Evaluate(std::string* error);
   bool SaveCheckpoint(std::string* error);
   bool WriteModel(const std::string& path, std::string* error);
@@ -706,6 +709,15 @@ class WorkerPool {
   bool stop_ = false;
 };
 
+std::unique_ptr<WorkerPool> Trainer::StartWorkers(int workers, int first_index) {
+  return std::make_unique<WorkerPool>(
+      workers, collection_seed_,
+      [this](std::mt19937_64& rng, EpisodeRecord* out, std::string* e) {
+        return CollectOne(*snapshot(), rng, out, e);
+      },
+      first_index);
+}
+
 bool Trainer::NextEpisode(WorkerPool* pool, RemoteEpisode* next, std::string* error) {
   next->rank = 0;
   if (remote_ == nullptr) {
@@ -740,11 +752,7 @@ bool Trainer::TrainLoop(std::string* error) {
   if (options_.threads > 1) {
     omp_set_num_threads(1);
     Eigen::setNbThreads(1);
-    pool = std::make_unique<WorkerPool>(
-        options_.threads - 1, collection_seed_,
-        [this](std::mt19937_64& rng, EpisodeRecord* out, std::string* e) {
-          return CollectOne(*snapshot(), rng, out, e);
-        });
+    pool = StartWorkers(options_.threads - 1, WorkerIndexOnRank(0, options_.threads));
   }
   if (remote_ != nullptr) {
     remote_collecting_ = true;
@@ -789,7 +797,7 @@ bool Trainer::TrainLoop(std::string* error) {
 }
 
 // A collector rank: the trainer's collection, on the snapshots the learner
-// sends. Its workers draw maps and seeds from generators of their own rank.
+// sends. Its workers draw maps and seeds as the run's workers of their index.
 TrainOutcome Trainer::Collect(CollectorLink& link, std::string* error) {
   if (!LoadMaps(error)) return TrainOutcome::kBadInput;
   omp_set_num_threads(1);
@@ -805,12 +813,9 @@ TrainOutcome Trainer::Collect(CollectorLink& link, std::string* error) {
                 int(getpid()), options_.threads);
     std::fflush(stdout);
   }
-  WorkerPool pool(
-      options_.threads, weights.collection_seed,
-      [this](std::mt19937_64& rng, EpisodeRecord* out, std::string* e) {
-        return CollectOne(*snapshot(), rng, out, e);
-      },
-      WorkerIndexOnRank(link.rank(), options_.threads));
+  collection_seed_ = weights.collection_seed;
+  const std::unique_ptr<WorkerPool> pool =
+      StartWorkers(options_.threads, WorkerIndexOnRank(link.rank(), options_.threads));
   // The learner's stop is heard between episodes too, so that it never
   // waits for an episode in progress here.
   int sent_on_snapshot = 0;
@@ -821,7 +826,7 @@ TrainOutcome Trainer::Collect(CollectorLink& link, std::string* error) {
     }
     RemoteEpisode next;
     bool got = false;
-    if (!pool.Next(&next.episode, &next.collect_seconds, error, /*wait=*/false, &got)) {
+    if (!pool->Next(&next.episode, &next.collect_seconds, error, /*wait=*/false, &got)) {
       return TrainOutcome::kFailed;
     }
     if (got && !link.stopped()) {

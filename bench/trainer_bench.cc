@@ -1,8 +1,8 @@
 // Throughput of the trainer: simulated decisions per
 // second with a classical planner and with the policy acting, rollout-labelled
 // states per second, and SAC iterations per second with the learner's
-// GFLOP/s, for the `paper` and `fast` networks. Compare GFLOP/s with BM_Gemm
-// of the same run.
+// GFLOP/s, for the `paper` and `fast` networks, and the learner's products
+// one by one. Compare GFLOP/s with BM_Gemm of the same run.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
@@ -16,6 +16,7 @@
 #include "trainer/discrete_sac.h"
 #include "trainer/episode_collector.h"
 #include "trainer/heap_settings.h"
+#include "trainer/layers.h"
 #include "trainer/replay_buffer.h"
 #include "trainer/rollout_labeler.h"
 #include "trainer/train_config.h"
@@ -174,6 +175,38 @@ BENCHMARK(BM_SacIteration)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->UseRealTime();
+
+// One product of the `paper` learner at a batch's 16,100 nodes, in float
+// (the runtime's kernels): Args: input and output features, and which pass
+// (0 forward y = x W^T, 1 input gradient dx = dy W, 2 weight gradient
+// dW += dy^T x).
+void BM_LearnerProduct(benchmark::State& state) {
+  const int in = int(state.range(0)), out = int(state.range(1)), pass = int(state.range(2));
+  const int n = 16100;
+  std::vector<float> x(size_t(n) * in, 0.5f), y(size_t(n) * out, 0.25f);
+  std::vector<float> w(size_t(out) * in, 0.01f), dw(w.size(), 0.0f);
+  for (auto _ : state) {
+    if (pass == 0) {
+      LinearForward(x.data(), n, in, w.data(), static_cast<const float*>(nullptr), out, y.data());
+    } else if (pass == 1) {
+      LinearBackward(x.data(), n, in, w.data(), out, y.data(), x.data(),
+                     static_cast<float*>(nullptr), static_cast<float*>(nullptr),
+                     InputGradient::kOverwrite);
+    } else {
+      LinearBackward(x.data(), n, in, w.data(), out, y.data(), static_cast<float*>(nullptr),
+                     dw.data(), static_cast<float*>(nullptr));
+    }
+    benchmark::DoNotOptimize(x.data());
+    benchmark::DoNotOptimize(y.data());
+    benchmark::DoNotOptimize(dw.data());
+  }
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(2.0 * n * in * out * double(state.iterations()),
+                         benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_LearnerProduct)
+    ->ArgsProduct({{128, 512}, {128, 512}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ariadne::trainer

@@ -62,6 +62,7 @@ set(ARIADNE_TOOL_TEST_SOURCES
   trainer/ground_truth_graph_test.cc
   trainer/evolution_strategy_test.cc
   trainer/evolve_cli_test.cc
+  trainer/float_products_test.cc
   trainer/layers_test.cc
   trainer/privileged_features_test.cc
   trainer/replay_buffer_test.cc

@@ -28,6 +28,7 @@ add_library(ariadne_trainer
   episode_record.cc
   evolution_run.cc
   evolution_strategy.cc
+  float_products.cc
   data_parallel_network.cc
   graph_batch.cc
   ground_truth_graph.cc
@@ -57,6 +58,9 @@ if(MPI_CXX_FOUND)
   set_property(SOURCE mpi_collection.cc APPEND PROPERTY COMPILE_DEFINITIONS ARIADNE_HAVE_MPI)
 endif()
 set(ARIADNE_HAVE_MPI ${MPI_CXX_FOUND} PARENT_SCOPE)
+# The float products call the runtime's kernels through its private header.
+set_property(SOURCE float_products.cc APPEND PROPERTY INCLUDE_DIRECTORIES
+             ${PROJECT_SOURCE_DIR}/runtime/src)
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                 OUTPUT_VARIABLE ARIADNE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 set_source_files_properties(training_run.cc PROPERTIES COMPILE_DEFINITIONS

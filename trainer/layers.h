@@ -8,6 +8,8 @@
 // row-major. Weights keep the PyTorch layout of the model file
 // (../shared/docs/reference-setting.md, "Network"), so a trained tensor is written as it is.
 // Every Backward *adds* to its gradient outputs; callers clear them first.
+// The float products run on the runtime's GEMM kernels where their shapes
+// allow (float_products.h), the rest and every double product on Eigen.
 #ifndef ARIADNE_TRAINER_LAYERS_H_
 #define ARIADNE_TRAINER_LAYERS_H_
 
@@ -16,6 +18,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
+
+#include "trainer/float_products.h"
 
 namespace ariadne::trainer {
 
@@ -32,11 +37,22 @@ using RowVector = Eigen::Map<Eigen::Matrix<T, 1, Eigen::Dynamic>>;
 
 inline constexpr double kLayerNormEps = 1e-5;  // torch.nn.LayerNorm's default.
 
-// nn.Linear: y = x W^T + b, x n x in, W [out][in], y n x out; b may be null.
+// nn.Linear: y = x W^T + b (or y += x W^T + b), x n x in, W [out][in], y n x
+// out; b may be null.
 template <typename T>
-void LinearForward(const T* x, int n, int in, const T* w, const T* b, int out, T* y) {
+void LinearForward(const T* x, int n, int in, const T* w, const T* b, int out, T* y,
+                   ProductOutput mode = ProductOutput::kStore) {
   MatrixView<T> Y(y, n, out);
-  Y.noalias() = ConstMatrixView<T>(x, n, in) * ConstMatrixView<T>(w, out, in).transpose();
+  bool done = false;
+  if constexpr (std::is_same_v<T, float>) {
+    done = KernelProductTransposedB(RowMajor(x, in), n, in, w, out, y, mode);
+  }
+  const auto product = ConstMatrixView<T>(x, n, in) * ConstMatrixView<T>(w, out, in).transpose();
+  if (!done && mode == ProductOutput::kAccumulate) {
+    Y.noalias() += product;
+  } else if (!done) {
+    Y.noalias() = product;
+  }
   if (b != nullptr) Y.rowwise() += ConstRowVector<T>(b, out);
 }
 
@@ -44,27 +60,52 @@ void LinearForward(const T* x, int n, int in, const T* w, const T* b, int out, T
 // in place of it (saves clearing a buffer that is written whole).
 enum class InputGradient { kAdd, kOverwrite };
 
-// dx += dy W (or dx = dy W), dW += dy^T x, db += the column sums of dy; dx
-// and db may be null.
+inline ProductOutput ProductOutputFor(InputGradient mode) {
+  return mode == InputGradient::kAdd ? ProductOutput::kAccumulate : ProductOutput::kStore;
+}
+
+// dx += dy W (or dx = dy W), dW += dy^T x, db += the column sums of dy; each
+// output may be null.
 template <typename T>
 void LinearBackward(const T* x, int n, int in, const T* w, int out, const T* dy, T* dx, T* dw,
                     T* db, InputGradient mode = InputGradient::kAdd) {
   ConstMatrixView<T> dY(dy, n, out);
-  if (dx != nullptr && mode == InputGradient::kAdd) {
+  bool dx_done = dx == nullptr, dw_done = dw == nullptr;
+  if constexpr (std::is_same_v<T, float>) {
+    dx_done =
+        dx_done || KernelProduct(RowMajor(dy, out), n, out, w, in, dx, ProductOutputFor(mode));
+    dw_done = dw_done ||
+              KernelProduct(Transposed(dy, out), out, n, x, in, dw, ProductOutput::kAccumulate);
+  }
+  if (!dx_done && mode == InputGradient::kAdd) {
     MatrixView<T>(dx, n, in).noalias() += dY * ConstMatrixView<T>(w, out, in);
-  } else if (dx != nullptr) {
+  } else if (!dx_done) {
     MatrixView<T>(dx, n, in).noalias() = dY * ConstMatrixView<T>(w, out, in);
   }
-  MatrixView<T>(dw, out, in).noalias() += dY.transpose() * ConstMatrixView<T>(x, n, in);
-  if (db != nullptr) RowVector<T>(db, out) += dY.colwise().sum();
+  if (!dw_done) {
+    MatrixView<T>(dw, out, in).noalias() += dY.transpose() * ConstMatrixView<T>(x, n, in);
+  }
+  if (db != nullptr) {
+    // Row by row: Eigen's column sums of a row-major matrix walk it by columns.
+    RowVector<T> bias_gradient(db, out);
+    for (int i = 0; i < n; ++i) bias_gradient += dY.row(i);
+  }
 }
 
 // A plain product with the weight stored [in][out] (the attention and
-// pointer projections): y = x W.
+// pointer projections): y = x W (or y += x W).
 template <typename T>
-void MatMulForward(const T* x, int n, int in, const T* w, int out, T* y) {
-  MatrixView<T>(y, n, out).noalias() =
-      ConstMatrixView<T>(x, n, in) * ConstMatrixView<T>(w, in, out);
+void MatMulForward(const T* x, int n, int in, const T* w, int out, T* y,
+                   ProductOutput mode = ProductOutput::kStore) {
+  if constexpr (std::is_same_v<T, float>) {
+    if (KernelProduct(RowMajor(x, in), n, in, w, out, y, mode)) return;
+  }
+  const auto product = ConstMatrixView<T>(x, n, in) * ConstMatrixView<T>(w, in, out);
+  if (mode == ProductOutput::kAccumulate) {
+    MatrixView<T>(y, n, out).noalias() += product;
+  } else {
+    MatrixView<T>(y, n, out).noalias() = product;
+  }
 }
 
 // dx += dy W^T (or dx = dy W^T; dx may be null), dW += x^T dy.
@@ -72,12 +113,20 @@ template <typename T>
 void MatMulBackward(const T* x, int n, int in, const T* w, int out, const T* dy, T* dx, T* dw,
                     InputGradient mode = InputGradient::kAdd) {
   ConstMatrixView<T> dY(dy, n, out);
-  if (dx != nullptr && mode == InputGradient::kAdd) {
+  bool dx_done = dx == nullptr, dw_done = false;
+  if constexpr (std::is_same_v<T, float>) {
+    dx_done = dx_done || KernelProductTransposedB(RowMajor(dy, out), n, out, w, in, dx,
+                                                  ProductOutputFor(mode));
+    dw_done = KernelProduct(Transposed(x, in), in, n, dy, out, dw, ProductOutput::kAccumulate);
+  }
+  if (!dx_done && mode == InputGradient::kAdd) {
     MatrixView<T>(dx, n, in).noalias() += dY * ConstMatrixView<T>(w, in, out).transpose();
-  } else if (dx != nullptr) {
+  } else if (!dx_done) {
     MatrixView<T>(dx, n, in).noalias() = dY * ConstMatrixView<T>(w, in, out).transpose();
   }
-  MatrixView<T>(dw, in, out).noalias() += ConstMatrixView<T>(x, n, in).transpose() * dY;
+  if (!dw_done) {
+    MatrixView<T>(dw, in, out).noalias() += ConstMatrixView<T>(x, n, in).transpose() * dY;
+  }
 }
 
 // The published per-head projection weight [heads][d][head_dim] as one
@@ -152,6 +201,28 @@ void SoftmaxInPlace(T* s, int count) {
   a /= a.sum();
 }
 
+// Softmax of the first `count` of each of `rows` rows of `stride` values, in
+// place; the rest of each row is overwritten. One vectorised exp over the
+// whole block: a short row's own exp would run mostly in its scalar tail.
+template <typename T>
+void SoftmaxRowsInPlace(T* s, int rows, int count, int stride) {
+  for (int r = 0; r < rows; ++r) {
+    T* row = s + size_t(r) * stride;
+    const T max = *std::max_element(row, row + count);
+    for (int j = 0; j < count; ++j) row[j] -= max;
+    std::fill(row + count, row + stride, T(0));
+  }
+  Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>> block(s, size_t(rows) * stride);
+  block = block.exp();
+  for (int r = 0; r < rows; ++r) {
+    T* row = s + size_t(r) * stride;
+    T sum = 0;
+    for (int j = 0; j < count; ++j) sum += row[j];
+    const T inverse = T(1) / sum;
+    for (int j = 0; j < count; ++j) row[j] *= inverse;
+  }
+}
+
 // Multi-head attention of nodes [begin, end) over their neighbour lists (the
 // published edge mask): for head h, a_j = softmax_j(scale q_i,h . k_j,h) over
 // the list, out_i,h = sum_j a_j v_j,h. q, k, v, out are node-major (d a row);
@@ -169,26 +240,58 @@ template <int kHeadDim, typename T>
 using ConstHeadSlice =
     Eigen::Map<const Eigen::Matrix<T, (kHeadDim > 0 ? kHeadDim : Eigen::Dynamic), 1>>;
 
+// A head's sum over a node's neighbours: in registers when the head
+// dimension is known, so that the sum is not a chain of stores and reloads.
+template <int kHeadDim, typename T>
+struct HeadAccumulator {
+  Eigen::Matrix<T, kHeadDim, 1> sum = Eigen::Matrix<T, kHeadDim, 1>::Zero();
+  HeadAccumulator(T*, int) {}
+  template <typename Vector>
+  void Add(T weight, const Vector& x) {
+    sum += weight * x;
+  }
+  void AddTo(T* out) const { HeadSlice<kHeadDim, T>(out, kHeadDim) += sum; }
+};
+
+template <typename T>
+struct HeadAccumulator<0, T> {  // Any head dimension: the sum is kept in `out` itself.
+  T* out;
+  int dh;
+  HeadAccumulator(T* out_row, int head_dim) : out(out_row), dh(head_dim) {}
+  template <typename Vector>
+  void Add(T weight, const Vector& x) {
+    HeadSlice<0, T>(out, dh) += weight * x;
+  }
+  void AddTo(T*) const {}
+};
+
 template <int kHeadDim, typename T>
 void NeighbourAttentionForwardImpl(const T* q, const T* k, const T* v, int begin, int end, int d,
                                    int heads, const int32_t* lists, const uint8_t* counts,
                                    int stride, T scale, T* probs, T* out) {
-  using Slice = HeadSlice<kHeadDim, T>;
   using ConstSlice = ConstHeadSlice<kHeadDim, T>;
   const int dh = kHeadDim > 0 ? kHeadDim : d / heads;
   for (int i = begin; i < end; ++i) {
     const int32_t* list = lists + size_t(i) * stride;
     const int count = counts[i];
+    T* node_probs = probs + size_t(i) * heads * stride;
     for (int h = 0; h < heads; ++h) {
       const ConstSlice qi(q + size_t(i) * d + h * dh, dh);
-      T* a = probs + (size_t(i) * heads + h) * stride;
+      T* a = node_probs + size_t(h) * stride;
       for (int j = 0; j < count; ++j) {
         a[j] = scale * qi.dot(ConstSlice(k + size_t(list[j]) * d + h * dh, dh));
       }
-      SoftmaxInPlace(a, count);
-      Slice oi(out + size_t(i) * d + h * dh, dh);
-      oi.setZero();
-      for (int j = 0; j < count; ++j) oi += a[j] * ConstSlice(v + size_t(list[j]) * d + h * dh, dh);
+    }
+    SoftmaxRowsInPlace(node_probs, heads, count, stride);
+    for (int h = 0; h < heads; ++h) {
+      const T* a = node_probs + size_t(h) * stride;
+      T* oi = out + size_t(i) * d + h * dh;
+      std::fill(oi, oi + dh, T(0));
+      HeadAccumulator<kHeadDim, T> sum(oi, dh);
+      for (int j = 0; j < count; ++j) {
+        sum.Add(a[j], ConstSlice(v + size_t(list[j]) * d + h * dh, dh));
+      }
+      sum.AddTo(oi);
     }
   }
 }
@@ -229,13 +332,15 @@ void NeighbourAttentionBackwardImpl(const T* q, const T* k, const T* v, int begi
         weighted += a[j] * da[j];
       }
       const ConstSlice qi(q + size_t(i) * d + h * dh, dh);
-      Slice dqi(dq + size_t(i) * d + h * dh, dh);
+      T* dqi = dq + size_t(i) * d + h * dh;
+      HeadAccumulator<kHeadDim, T> sum(dqi, dh);
       for (int j = 0; j < count; ++j) {
         const T ds = scale * a[j] * (da[j] - weighted);
         const size_t row = size_t(list[j]) * d + h * dh;
-        dqi += ds * ConstSlice(k + row, dh);
+        sum.Add(ds, ConstSlice(k + row, dh));
         Slice(dk + row, dh) += ds * qi;
       }
+      sum.AddTo(dqi);
     }
   }
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 
 #include "trainer/layers.h"
 
@@ -32,6 +33,12 @@ T* Zeroed(std::vector<T>& v, size_t n) {
   T* p = Grow(v, n);
   std::fill(p, p + n, T(0));
   return p;
+}
+
+// Clears rows [first, last) of d values in each of `buffers`.
+template <typename T>
+void ZeroRows(int first, int last, int d, std::initializer_list<T*> buffers) {
+  for (T* x : buffers) std::fill(x + size_t(first) * d, x + size_t(last) * d, T(0));
 }
 
 // A d x (stride) block of a row-major weight, for the critic's split action_embedding.
@@ -168,10 +175,8 @@ void TrainableNetwork<T>::FeedForwardForward(const T* p, const Offsets& o,
   T* hidden = Grow(L.hidden, size_t(rows) * ff);
   LinearForward(L.norm2.data(), rows, d, p + o.ff0_weight, p + o.ff0_bias, ff, hidden);
   ReluInPlace(hidden, size_t(rows) * ff);
-  MatrixView<T> X(x, rows, d);
-  X.noalias() += ConstMatrixView<T>(hidden, rows, ff) *
-                 ConstMatrixView<T>(p + o.ff2_weight, d, ff).transpose();
-  X.rowwise() += ConstRowVector<T>(p + o.ff2_bias, d);
+  LinearForward(hidden, rows, ff, p + o.ff2_weight, p + o.ff2_bias, d, x,
+                ProductOutput::kAccumulate);
 }
 
 template <typename T>
@@ -207,7 +212,6 @@ void TrainableNetwork<T>::EncoderForward(const T* p, const GraphBatch& batch) {
   }
   T* h = Grow(c.h, nd);
   LinearForward(features, n, in, p + embed_weight_, p + embed_bias_, d, h);
-  MatrixView<T> H(h, n, d);
   const int graphs = batch.graphs();
   const int32_t* offset = batch.node_offset().data();
   for (size_t l = 0; l < encoder_.size(); ++l) {
@@ -227,7 +231,7 @@ void TrainableNetwork<T>::EncoderForward(const T* p, const GraphBatch& batch) {
                                 heads, batch.neighbors().data(), batch.neighbor_counts().data(),
                                 batch.stride(), scale, probs, attended);
     }
-    H.noalias() += ConstMatrixView<T>(attended, n, d) * ConstMatrixView<T>(p + o.w_out, d, d);
+    MatMulForward(attended, n, d, p + o.w_out, d, h, ProductOutput::kAccumulate);
     FeedForwardForward(p, o, L, n, h);
   }
   double attention = 0.0;
@@ -254,11 +258,14 @@ void TrainableNetwork<T>::EncoderBackward(const T* p, const GraphBatch& batch, T
     T* dattended = Grow(c.dx, nd);
     MatMulBackward(L.heads.data(), n, d, p + o.w_out, d, dh, dattended, g + o.w_out,
                    InputGradient::kOverwrite);
-    T* dq = Zeroed(c.dq, nd);
-    T* dk = Zeroed(c.dk, nd);
-    T* dv = Zeroed(c.dv, nd);
+    T* dq = Grow(c.dq, nd);
+    T* dk = Grow(c.dk, nd);
+    T* dv = Grow(c.dv, nd);
 #pragma omp parallel for schedule(dynamic) if (n > kParallelNodes)
     for (int b = 0; b < graphs; ++b) {
+      // Each graph's gradient rows are cleared just before its attention
+      // adds to them, while they are in cache, not in a pass of their own.
+      ZeroRows(offset[b], offset[b + 1], d, {dq, dk, dv});
       NeighbourAttentionBackward(L.q.data(), L.k.data(), L.v.data(), offset[b], offset[b + 1], d,
                                  heads, batch.neighbors().data(), batch.neighbor_counts().data(),
                                  batch.stride(), scale, L.probs.data(), dattended, dq, dk, dv);
@@ -297,7 +304,6 @@ void TrainableNetwork<T>::DecoderForward(const T* p, const GraphBatch& batch) {
   }
   T* t = Grow(c.target, bd);
   std::copy_n(current, bd, t);
-  MatrixView<T> Tm(t, graphs, d);
   for (size_t l = 0; l < decoder_.size(); ++l) {
     const Offsets& o = decoder_[l];
     typename Cache::Layer& L = c.decoder[l];
@@ -318,7 +324,7 @@ void TrainableNetwork<T>::DecoderForward(const T* p, const GraphBatch& batch) {
                             L.v.data() + first * d, offset[b + 1] - offset[b], d, heads, scale,
                             probs + first * heads, attended + size_t(b) * d);
     }
-    Tm.noalias() += ConstMatrixView<T>(attended, graphs, d) * ConstMatrixView<T>(p + o.w_out, d, d);
+    MatMulForward(attended, graphs, d, p + o.w_out, d, t, ProductOutput::kAccumulate);
     FeedForwardForward(p, o, L, graphs, t);
   }
   forward_flops_ += double(decoder_.size()) * (4.0 * n * d * d + 4.0 * n * d);
@@ -341,10 +347,11 @@ void TrainableNetwork<T>::DecoderBackward(const T* p, const GraphBatch& batch, T
     T* dattended = Zeroed(c.dx, bd);
     MatMulBackward(L.heads.data(), graphs, d, p + o.w_out, d, dt, dattended, g + o.w_out);
     T* dq = Zeroed(c.dq, bd);
-    T* dk = Zeroed(c.dk, nd);
-    T* dv = Zeroed(c.dv, nd);
+    T* dk = Grow(c.dk, nd);
+    T* dv = Grow(c.dv, nd);
 #pragma omp parallel for schedule(dynamic) if (n > kParallelNodes)
     for (int b = 0; b < graphs; ++b) {
+      ZeroRows(offset[b], offset[b + 1], d, {dk, dv});
       const size_t first = size_t(offset[b]);
       DenseAttentionBackward(L.q.data() + size_t(b) * d, L.k.data() + first * d,
                              L.v.data() + first * d, offset[b + 1] - offset[b], d, heads, scale,

@@ -36,16 +36,23 @@ bool Write(const fs::path& path, const std::vector<uint8_t>& bytes) {
 bool ModelSeeds(const fs::path& dir, std::string* error) {
   const ariadne::NetworkConfig n = ariadne::testing::CorridorNetwork();
   using ariadne::NetworkRole;
-  std::vector<uint8_t> policy_only, with_critic;
-  return ariadne::model_io::BuildModelFile(n, ariadne::testing::CorridorConfig(), 20,
-                                           ariadne::model_io::InitTensors(n, NetworkRole::kPolicy, 1),
-                                           {}, {}, &policy_only, error) &&
-         ariadne::model_io::BuildModelFile(n, ariadne::testing::CorridorConfig(), 20,
-                                           ariadne::model_io::InitTensors(n, NetworkRole::kPolicy, 2),
-                                           ariadne::model_io::InitTensors(n, NetworkRole::kCritic, 3),
-                                           {}, &with_critic, error) &&
+  std::vector<uint8_t> policy_only, with_critic, int8, bf16;
+  return ariadne::model_io::BuildModelFile(
+             n, ariadne::testing::CorridorConfig(), 20,
+             ariadne::model_io::InitTensors(n, NetworkRole::kPolicy, 1), {}, {}, &policy_only,
+             error) &&
+         ariadne::model_io::BuildModelFile(
+             n, ariadne::testing::CorridorConfig(), 20,
+             ariadne::model_io::InitTensors(n, NetworkRole::kPolicy, 2),
+             ariadne::model_io::InitTensors(n, NetworkRole::kCritic, 3), {}, &with_critic, error) &&
+         // Quantised files: their scales and narrower data are input to mutate too.
+         ariadne::model_io::QuantiseModelFile(with_critic, ariadne::TensorType::kInt8, &int8,
+                                              error) &&
+         ariadne::model_io::QuantiseModelFile(with_critic, ariadne::TensorType::kBFloat16, &bf16,
+                                              error) &&
          Write(dir / "policy_only.ariadne", policy_only) &&
-         Write(dir / "with_critic.ariadne", with_critic);
+         Write(dir / "with_critic.ariadne", with_critic) && Write(dir / "int8.ariadne", int8) &&
+         Write(dir / "bf16.ariadne", bf16);
 }
 
 bool PthSeeds(const fs::path& dir) {

@@ -1,6 +1,7 @@
 #include "model_io/model_writer.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -245,6 +246,125 @@ bool BuildModelFile(const NetworkConfig& network, const ObservationConfig& obser
   Model check;
   if (const Status s = check.Load(*out); !s.ok()) {
     *error = std::string("the written model does not load: ") + s.message();
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+// bfloat16 of a finite float: its top 16 bits, rounded to nearest even.
+uint16_t ToBFloat16(float value) {
+  const uint32_t bits = std::bit_cast<uint32_t>(value);
+  return static_cast<uint16_t>((bits + 0x7fffu + ((bits >> 16) & 1u)) >> 16);
+}
+
+// Rewrites `t` (float32, of `spec`) as `type`; false, with the reason, when a
+// value leaves bfloat16's range.
+bool QuantiseTensor(const TensorSpec& spec, TensorType type, schema::TensorT* t,
+                    std::string* error) {
+  std::vector<float> values(t->data.size() / sizeof(float));
+  std::memcpy(values.data(), t->data.data(), t->data.size());
+  if (type == TensorType::kBFloat16) {
+    t->data.resize(values.size() * 2);
+    for (size_t i = 0; i < values.size(); ++i) {
+      const uint16_t b = ToBFloat16(values[i]);
+      if ((b & 0x7f80u) == 0x7f80u) {
+        *error = "tensor '" + t->name + "' has a value beyond bfloat16's range";
+        return false;
+      }
+      t->data[2 * i] = static_cast<uint8_t>(b & 0xff);
+      t->data[2 * i + 1] = static_cast<uint8_t>(b >> 8);
+    }
+    t->dtype = schema::DType::BFloat16;
+    return true;
+  }
+  std::vector<float> largest(size_t(OutputChannelCount(spec)), 0.0f);
+  for (size_t i = 0; i < values.size(); ++i) {
+    float& m = largest[size_t(OutputChannel(spec, i))];
+    m = std::max(m, std::abs(values[i]));
+  }
+  // A channel of zeros keeps scale 1 (its values quantise to 0 under any scale).
+  t->channel_scales.resize(largest.size());
+  for (size_t c = 0; c < largest.size(); ++c) {
+    t->channel_scales[c] = largest[c] > 0.0f ? largest[c] / 127.0f : 1.0f;
+  }
+  t->data.resize(values.size());
+  for (size_t i = 0; i < values.size(); ++i) {
+    const float q = std::nearbyint(values[i] / t->channel_scales[size_t(OutputChannel(spec, i))]);
+    t->data[i] = static_cast<uint8_t>(static_cast<int8_t>(std::clamp(q, -127.0f, 127.0f)));
+  }
+  t->dtype = schema::DType::Int8;
+  t->scale = 0.0f;
+  t->zero_point = 0;
+  return true;
+}
+
+bool QuantiseTensors(const NetworkConfig& config, NetworkRole role, TensorType type,
+                     std::vector<std::unique_ptr<schema::TensorT>>* tensors, uint64_t* checksum,
+                     std::string* error) {
+  for (const auto& t : *tensors) {
+    // The loaded model holds exactly the expected tensors, so the name is found.
+    TensorSpec spec;
+    const int count = ExpectedTensorCount(config, role);
+    bool found = false;
+    for (int i = 0; i < count && !found; ++i) {
+      found = ExpectedTensor(config, role, i, &spec).ok() && t->name == spec.name;
+    }
+    if (!found) {
+      *error = "tensor '" + t->name + "' is not part of the network";
+      return false;
+    }
+    if (t->dtype != schema::DType::Float32) {
+      *error = "tensor '" + t->name + "' is quantised already";
+      return false;
+    }
+    if (spec.layout != ChannelLayout::kNone && !QuantiseTensor(spec, type, t.get(), error)) {
+      return false;
+    }
+    *checksum = WeightsChecksum(t->data, *checksum);
+    if (!t->channel_scales.empty()) {
+      *checksum = WeightsChecksum({reinterpret_cast<const uint8_t*>(t->channel_scales.data()),
+                                   t->channel_scales.size() * sizeof(float)},
+                                  *checksum);
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool QuantiseModelFile(std::span<const uint8_t> in, TensorType type, std::vector<uint8_t>* out,
+                       std::string* error) {
+  Model model;
+  if (const Status s = model.Load(in); !s.ok()) {
+    *error = std::string("the model does not load: ") + s.message();
+    return false;
+  }
+  if (type != TensorType::kInt8 && type != TensorType::kBFloat16) {
+    *error = "quantisation is to int8 or bfloat16";
+    return false;
+  }
+  std::unique_ptr<schema::ModelT> m = schema::UnPackModel(in.data());
+  uint64_t checksum = WeightsChecksum({});
+  if (!QuantiseTensors(model.network(), NetworkRole::kPolicy, type, &m->policy, &checksum, error) ||
+      !QuantiseTensors(model.network(), NetworkRole::kCritic, type, &m->critic, &checksum, error)) {
+    return false;
+  }
+  m->checksum = checksum;
+  m->schema_version = std::max(m->schema_version, kQuantisedSchemaVersion);
+  if (m->provenance == nullptr) m->provenance = std::make_unique<schema::ProvenanceT>();
+  m->provenance->source +=
+      type == TensorType::kInt8
+          ? "; weights quantised to int8 (symmetric, per output channel) by ariadne-model quantize"
+          : "; weights rounded to bfloat16 by ariadne-model quantize";
+  flatbuffers::FlatBufferBuilder builder;
+  builder.ForceDefaults(true);  // As BuildModelFile(): no field reads back as a default.
+  schema::FinishModelBuffer(builder, schema::Model::Pack(builder, m.get()));
+  out->assign(builder.GetBufferPointer(), builder.GetBufferPointer() + builder.GetSize());
+  Model check;
+  if (const Status s = check.Load(*out); !s.ok()) {
+    *error = std::string("the quantised model does not load: ") + s.message();
     return false;
   }
   return true;

@@ -40,6 +40,17 @@ bool BuildModelFile(const NetworkConfig& network, const ObservationConfig& obser
                     const std::vector<NamedTensor>& critic, const Provenance& provenance,
                     std::vector<uint8_t>* out, std::string* error);
 
+// A model file with every weight of both networks stored as `type` (int8 or
+// bfloat16; ChannelLayout says which tensors are weights): int8 symmetric per
+// output channel (scale = the channel's largest |w| / 127, values rounded to
+// nearest and clamped to [-127, 127]), bfloat16 rounded to nearest even.
+// Biases, LayerNorm and everything else are as in `in`, which must load; the
+// result says schema_version 3 and its provenance source names the
+// conversion, and it must pass ariadne::Model::Load() as a last check.
+// Fails on a tensor that is already quantised, naming it.
+bool QuantiseModelFile(std::span<const uint8_t> in, TensorType type, std::vector<uint8_t>* out,
+                       std::string* error);
+
 // Reads a weights manifest in the shared fixture format
 // (../shared/fixtures/reference/policy_weights.json):
 //   {"dtype": "float32 little-endian" (or "float32"), "total_floats": N,

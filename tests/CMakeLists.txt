@@ -32,6 +32,7 @@ set(ARIADNE_RUNTIME_TEST_SOURCES
   runtime/planner_guards_test.cc
   runtime/planner_rules_test.cc
   runtime/planner_test.cc
+  runtime/quantised_model_test.cc
   runtime/scale_free_planner_test.cc
   sim/episode_runner_test.cc
   sim/episode_test.cc

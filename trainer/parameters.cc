@@ -59,9 +59,10 @@ bool ReadModelParameters(const std::string& path, const NetworkConfig& config, N
   const ParameterLayout layout(config, role);
   params->assign(layout.total(), 0.0f);
   for (int i = 0; i < layout.tensor_count(); ++i) {
-    // Load() checked that every tensor is present with its shape.
+    // Load() checked that every tensor is present with its shape; a
+    // quantised one is widened to its float32 values.
     const TensorView view = model.tensor(role, layout.spec(i).name);
-    std::memcpy(params->data() + layout.offset(i), view.data, sizeof(float) * layout.size(i));
+    DequantiseTensor(view, layout.spec(i), params->data() + layout.offset(i));
   }
   return true;
 }

@@ -39,6 +39,22 @@ Sizes MakeSizes(const NetworkConfig& c, int max_nodes) {
   return s;
 }
 
+// Bytes of the float32 copies that Init() makes of `role`'s quantised
+// tensors, each an arena part of its own.
+uint64_t DequantisedBytes(const Model& model, NetworkRole role) {
+  uint64_t bytes = 0;
+  const int count = ExpectedTensorCount(model.network(), role);
+  for (int i = 0; i < count; ++i) {
+    TensorSpec spec;
+    if (!ExpectedTensor(model.network(), role, i, &spec).ok()) return 0;
+    const TensorView t = model.tensor(role, spec.name);
+    if (t.raw != nullptr && t.type != TensorType::kFloat32) {
+      bytes += planning::AlignUp(uint64_t(t.size()) * sizeof(float));
+    }
+  }
+  return bytes;
+}
+
 }  // namespace
 
 struct AttentionNetwork::Weights {
@@ -74,6 +90,14 @@ size_t AttentionNetwork::RequiredArenaBytes(const NetworkConfig& config, int max
                                        planning::PlacedBytes<Weights>()});
 }
 
+size_t AttentionNetwork::RequiredArenaBytes(const Model& model, NetworkRole role, int max_nodes) {
+  if (!model.loaded()) return 0;
+  const size_t activations = RequiredArenaBytes(model.network(), max_nodes);
+  const uint64_t weights = DequantisedBytes(model, role);
+  if (activations == 0 || weights > SIZE_MAX - activations) return 0;
+  return activations + size_t(weights);
+}
+
 Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_nodes,
                               std::span<std::byte> arena) {
   ARIADNE_ENSURE(weights_ == nullptr, kFailedPrecondition, "AttentionNetwork::Init called twice");
@@ -89,7 +113,7 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   ARIADNE_ENSURE(max_nodes >= 1 && max_nodes <= (1 << 20), kInvalidArgument,
                  "max_nodes must be in [1, 2^20]");
 
-  const size_t need = RequiredArenaBytes(config, max_nodes);
+  const size_t need = RequiredArenaBytes(model, role, max_nodes);
   planning::ArenaCursor cursor;
   ARIADNE_RETURN_IF_ERROR(
       planning::AcquireArena(need, arena, &owned_arena_,
@@ -127,8 +151,13 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
       return nullptr;
     }
     const TensorView t = model.tensor(role, spec.name);
-    missing |= t.data == nullptr;
-    return t.data;
+    missing |= t.raw == nullptr;
+    if (t.raw == nullptr || t.type == TensorType::kFloat32) return t.data;
+    // A quantised tensor runs on the float32 kernels from its values,
+    // widened here once.
+    float* values = cursor.Take<float>(t.size());
+    DequantiseTensor(t, spec, values);
+    return values;
   };
   auto bind_layer = [&](bool decoder, int index, Weights::Layer* layer) {
     auto get = [&](LayerTensor tensor) {

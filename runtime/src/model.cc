@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <initializer_list>
+#include <limits>
 
 #include "ariadne/cell_values.h"
 #include "ariadne/observation_builder.h"
@@ -42,7 +43,8 @@ constexpr size_t kMinModelBytes =
     sizeof(flatbuffers::uoffset_t) + flatbuffers::kFileIdentifierLength;
 
 void SetSpec(TensorSpec* out, const char* prefix, int layer, const char* suffix,
-             std::initializer_list<int32_t> shape) {
+             std::initializer_list<int32_t> shape, ChannelLayout layout = ChannelLayout::kNone) {
+  out->layout = layout;
   if (layer >= 0) {
     std::snprintf(out->name, sizeof(out->name), "%s%d.%s", prefix, layer, suffix);
   } else {
@@ -63,23 +65,27 @@ void SetLayerSpec(const NetworkConfig& c, const char* prefix, int layer, int ind
   const int32_t ff = c.feed_forward_dim;
   switch (index) {
     case kLayerWQuery:
-      return SetSpec(out, prefix, layer, "multiHeadAttention.w_query", {h, d, head_dim});
+      return SetSpec(out, prefix, layer, "multiHeadAttention.w_query", {h, d, head_dim},
+                     ChannelLayout::kHeadColumns);
     case kLayerWKey:
-      return SetSpec(out, prefix, layer, "multiHeadAttention.w_key", {h, d, head_dim});
+      return SetSpec(out, prefix, layer, "multiHeadAttention.w_key", {h, d, head_dim},
+                     ChannelLayout::kHeadColumns);
     case kLayerWValue:
-      return SetSpec(out, prefix, layer, "multiHeadAttention.w_value", {h, d, head_dim});
+      return SetSpec(out, prefix, layer, "multiHeadAttention.w_value", {h, d, head_dim},
+                     ChannelLayout::kHeadColumns);
     case kLayerWOut:
-      return SetSpec(out, prefix, layer, "multiHeadAttention.w_out", {h, head_dim, d});
+      return SetSpec(out, prefix, layer, "multiHeadAttention.w_out", {h, head_dim, d},
+                     ChannelLayout::kColumns);
     case kLayerNorm1Weight:
       return SetSpec(out, prefix, layer, "normalization1.normalizer.weight", {d});
     case kLayerNorm1Bias:
       return SetSpec(out, prefix, layer, "normalization1.normalizer.bias", {d});
     case kLayerFeedForward0Weight:
-      return SetSpec(out, prefix, layer, "feedForward.0.weight", {ff, d});
+      return SetSpec(out, prefix, layer, "feedForward.0.weight", {ff, d}, ChannelLayout::kRows);
     case kLayerFeedForward0Bias:
       return SetSpec(out, prefix, layer, "feedForward.0.bias", {ff});
     case kLayerFeedForward2Weight:
-      return SetSpec(out, prefix, layer, "feedForward.2.weight", {d, ff});
+      return SetSpec(out, prefix, layer, "feedForward.2.weight", {d, ff}, ChannelLayout::kRows);
     case kLayerFeedForward2Bias:
       return SetSpec(out, prefix, layer, "feedForward.2.bias", {d});
     case kLayerNorm2Weight:
@@ -110,8 +116,57 @@ const schema::Tensor* FindTensor(const TensorVector& tensors, const char* name, 
   return nullptr;
 }
 
-// Checks that `tensors` holds exactly the tensors of `role`, each float32 with
-// the expected shape, data size and finite values, and chains their data into
+// Checks a tensor's stored elements against its spec: the data size its type
+// and `values` imply, and for the quantised types that the tensor is a weight
+// (biases and LayerNorm stay float32) with valid scales.
+Status CheckElements(const schema::Tensor& t, const TensorSpec& spec, size_t values) {
+  const flatbuffers::Vector<float>* scales = t.channel_scales();
+  const bool has_scales = scales != nullptr && scales->size() > 0;
+  size_t element_bytes = 0;
+  switch (t.dtype()) {
+    case schema::DType::Float32:
+      element_bytes = sizeof(float);
+      break;
+    case schema::DType::Int8:
+      element_bytes = 1;
+      break;
+    case schema::DType::BFloat16:
+      element_bytes = 2;
+      break;
+    default:
+      return Status(StatusCode::kInvalidArgument,
+                    "model tensor dtype is not Float32, Int8 or BFloat16");
+  }
+  // The verifier checked that `data` lies inside the buffer and that its
+  // length prefix is 4-byte aligned; the values follow the prefix, so with a
+  // 4-byte aligned buffer float32 values are float-aligned too.
+  ARIADNE_ENSURE(t.data() != nullptr && t.data()->size() == values * element_bytes, kDataLoss,
+                 "model tensor data size does not match its shape and dtype");
+  const bool quantised = t.dtype() != schema::DType::Float32;
+  ARIADNE_ENSURE(!quantised || spec.layout != ChannelLayout::kNone, kInvalidArgument,
+                 "model tensor is quantised but is a bias or LayerNorm parameter (float32 only)");
+  if (t.dtype() != schema::DType::Int8) {
+    ARIADNE_ENSURE(!has_scales && t.scale() == 0.0f && t.zero_point() == 0, kInvalidArgument,
+                   "model tensor that is not int8 has quantisation scales or a zero point");
+    return Status::Ok();
+  }
+  ARIADNE_ENSURE(t.zero_point() == 0, kInvalidArgument,
+                 "model int8 tensor zero_point must be 0 (the weights are symmetric)");
+  ARIADNE_ENSURE(t.scale() == 0.0f, kInvalidArgument,
+                 "model int8 tensor has a per-tensor scale; its scales are channel_scales");
+  ARIADNE_ENSURE(has_scales && static_cast<int64_t>(scales->size()) == OutputChannelCount(spec),
+                 kDataLoss, "model int8 tensor has not one channel scale per output channel");
+  for (const float scale : *scales) {
+    // Written so that NaN fails too.
+    ARIADNE_ENSURE(scale > 0.0f && scale <= std::numeric_limits<float>::max(), kDataLoss,
+                   "model int8 tensor has a zero, negative, NaN or infinite channel scale");
+  }
+  return Status::Ok();
+}
+
+// Checks that `tensors` holds exactly the tensors of `role`, each with the
+// expected shape, a data size that fits its type, finite values and valid
+// scales, and chains their data (and an int8 tensor's scales) into
 // `checksum` in file order. On failure `culprit` names the tensor.
 Status CheckTensors(const NetworkConfig& config, NetworkRole role, const TensorVector& tensors,
                     uint64_t* checksum, char (&culprit)[kMaxTensorName]) {
@@ -129,8 +184,6 @@ Status CheckTensors(const NetworkConfig& config, NetworkRole role, const TensorV
                              "model is missing a critic tensor (a critic must be complete or "
                              "absent)");
     }
-    ARIADNE_ENSURE(t->dtype() == schema::DType::Float32, kInvalidArgument,
-                   "model tensor dtype is not Float32, the only one supported");
     const flatbuffers::Vector<int32_t>* shape = t->shape();
     ARIADNE_ENSURE(shape != nullptr && static_cast<int>(shape->size()) == spec.rank, kDataLoss,
                    "model tensor has the wrong shape");
@@ -140,11 +193,7 @@ Status CheckTensors(const NetworkConfig& config, NetworkRole role, const TensorV
                      "model tensor has the wrong shape");
       values *= static_cast<size_t>(spec.shape[dim]);
     }
-    // The verifier checked that `data` lies inside the buffer and that its
-    // length prefix is 4-byte aligned; the values follow the prefix, so with a
-    // 4-byte aligned buffer they are float-aligned too.
-    ARIADNE_ENSURE(t->data() != nullptr && t->data()->size() == values * sizeof(float), kDataLoss,
-                   "model tensor data size does not match its shape");
+    ARIADNE_RETURN_IF_ERROR(CheckElements(*t, spec, values));
   }
   // Every expected name was found and the names are distinct, so an equal
   // count means the file holds nothing else.
@@ -170,11 +219,24 @@ Status CheckTensors(const NetworkConfig& config, NetworkRole role, const TensorV
   for (const schema::Tensor* t : tensors) {
     name(t->name()->c_str());
     const flatbuffers::Vector<uint8_t>& data = *t->data();
-    for (size_t offset = 0; offset < data.size(); offset += sizeof(float)) {
-      ARIADNE_ENSURE(IsFinite(data.data() + offset), kDataLoss,
-                     "model tensor holds a NaN or infinite value");
+    if (t->dtype() == schema::DType::Float32) {
+      for (size_t offset = 0; offset < data.size(); offset += sizeof(float)) {
+        ARIADNE_ENSURE(IsFinite(data.data() + offset), kDataLoss,
+                       "model tensor holds a NaN or infinite value");
+      }
+    } else if (t->dtype() == schema::DType::BFloat16) {
+      for (size_t offset = 0; offset < data.size(); offset += 2) {
+        const uint32_t bits = uint32_t{data[offset]} | uint32_t{data[offset + 1]} << 8;
+        ARIADNE_ENSURE((bits & 0x7f80u) != 0x7f80u, kDataLoss,
+                       "model bfloat16 tensor holds a NaN or infinite value");
+      }
     }
     *checksum = WeightsChecksum({data.data(), data.size()}, *checksum);
+    if (const flatbuffers::Vector<float>* scales = t->channel_scales(); scales != nullptr) {
+      *checksum = WeightsChecksum(
+          {reinterpret_cast<const uint8_t*>(scales->data()), scales->size() * sizeof(float)},
+          *checksum);
+    }
   }
   culprit[0] = '\0';
   return Status::Ok();
@@ -242,13 +304,14 @@ Status ExpectedTensor(const NetworkConfig& config, NetworkRole role, int index, 
     const int32_t projection_in = (policy ? 2 : 3) * d;
     switch (index) {
       case kEmbeddingWeight:
-        SetSpec(out, "initial_embedding.", -1, "weight", {d, config.input_dim});
+        SetSpec(out, "initial_embedding.", -1, "weight", {d, config.input_dim},
+                ChannelLayout::kRows);
         break;
       case kEmbeddingBias:
         SetSpec(out, "initial_embedding.", -1, "bias", {d});
         break;
       case kProjectionWeight:
-        SetSpec(out, projection, -1, "weight", {d, projection_in});
+        SetSpec(out, projection, -1, "weight", {d, projection_in}, ChannelLayout::kRows);
         break;
       default:
         SetSpec(out, projection, -1, "bias", {d});
@@ -261,9 +324,10 @@ Status ExpectedTensor(const NetworkConfig& config, NetworkRole role, int index, 
     const int i = index - encoder_end;
     SetLayerSpec(config, "decoder.layers.", i / kTensorsPerLayer, i % kTensorsPerLayer, out);
   } else if (policy) {
-    SetSpec(out, "pointer.", -1, index == decoder_end ? "w_query" : "w_key", {d, d});
+    SetSpec(out, "pointer.", -1, index == decoder_end ? "w_query" : "w_key", {d, d},
+            ChannelLayout::kColumns);
   } else if (index == decoder_end) {
-    SetSpec(out, "q_values_layer.", -1, "weight", {1, d});
+    SetSpec(out, "q_values_layer.", -1, "weight", {1, d}, ChannelLayout::kRows);
   } else {
     SetSpec(out, "q_values_layer.", -1, "bias", {1});
   }
@@ -279,8 +343,66 @@ uint64_t WeightsChecksum(std::span<const uint8_t> bytes, uint64_t seed) {
   return hash;
 }
 
+int64_t OutputChannelCount(const TensorSpec& spec) {
+  switch (spec.layout) {
+    case ChannelLayout::kRows:
+      return spec.shape[0];
+    case ChannelLayout::kColumns:
+      return spec.shape[spec.rank - 1];
+    case ChannelLayout::kHeadColumns:
+      return int64_t{spec.shape[0]} * spec.shape[2];
+    case ChannelLayout::kNone:
+      break;
+  }
+  return 0;
+}
+
+int64_t OutputChannel(const TensorSpec& spec, size_t index) {
+  const size_t last = static_cast<size_t>(spec.shape[spec.rank - 1]);
+  switch (spec.layout) {
+    case ChannelLayout::kRows: {
+      size_t row = 1;
+      for (int i = 1; i < spec.rank; ++i) row *= static_cast<size_t>(spec.shape[i]);
+      return static_cast<int64_t>(index / row);
+    }
+    case ChannelLayout::kColumns:
+      return static_cast<int64_t>(index % last);
+    case ChannelLayout::kHeadColumns: {
+      const size_t head = static_cast<size_t>(spec.shape[1]) * last;
+      return static_cast<int64_t>(index / head * last + index % last);
+    }
+    case ChannelLayout::kNone:
+      break;
+  }
+  return 0;
+}
+
+void DequantiseTensor(const TensorView& view, const TensorSpec& spec, float* out) {
+  const size_t count = view.size();
+  switch (view.type) {
+    case TensorType::kFloat32:
+      std::memcpy(out, view.raw, count * sizeof(float));
+      return;
+    case TensorType::kInt8: {
+      const int8_t* q = static_cast<const int8_t*>(view.raw);
+      for (size_t i = 0; i < count; ++i) {
+        out[i] = view.channel_scales[OutputChannel(spec, i)] * static_cast<float>(q[i]);
+      }
+      return;
+    }
+    case TensorType::kBFloat16: {
+      const uint8_t* b = static_cast<const uint8_t*>(view.raw);
+      for (size_t i = 0; i < count; ++i) {
+        const uint32_t bits = (uint32_t{b[2 * i]} | uint32_t{b[2 * i + 1]} << 8) << 16;
+        std::memcpy(&out[i], &bits, sizeof(float));
+      }
+      return;
+    }
+  }
+}
+
 size_t TensorView::size() const {
-  if (data == nullptr) return 0;
+  if (raw == nullptr) return 0;
   size_t values = 1;
   for (int i = 0; i < rank; ++i) values *= static_cast<size_t>(shape[i]);
   return values;
@@ -364,8 +486,14 @@ TensorView Model::tensor(NetworkRole role, const char* name) const {
   if (tensors == nullptr) return view;
   for (const schema::Tensor* t : *tensors) {
     if (std::strcmp(t->name()->c_str(), name) != 0) continue;
-    // Load() checked the dtype, the rank (at most kMaxTensorRank) and the data size.
-    view.data = reinterpret_cast<const float*>(t->data()->data());
+    // Load() checked the dtype, the rank (at most kMaxTensorRank), the data
+    // size and an int8 tensor's scales.
+    view.raw = t->data()->data();
+    view.type = static_cast<TensorType>(t->dtype());
+    if (view.type == TensorType::kFloat32) view.data = static_cast<const float*>(view.raw);
+    if (t->channel_scales() != nullptr && t->channel_scales()->size() > 0) {
+      view.channel_scales = t->channel_scales()->data();
+    }
     view.rank = static_cast<int>(t->shape()->size());
     for (int i = 0; i < view.rank; ++i) view.shape[i] = t->shape()->Get(i);
     return view;

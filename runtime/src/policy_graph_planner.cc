@@ -31,8 +31,9 @@ size_t PolicyGraphPlanner::RequiredArenaBytes(const Model& model, int max_nodes)
     if (graph == 0) return 0;
     view = PlacedBytes<KeyNodeGraph>() + graph;
   }
-  return planning::ArenaBytesForParts({AttentionNetwork::RequiredArenaBytes(model.network(), nodes),
-                                       uint64_t(nodes) * kNodeFeatureDim * sizeof(float), view});
+  return planning::ArenaBytesForParts(
+      {AttentionNetwork::RequiredArenaBytes(model, NetworkRole::kPolicy, nodes),
+       uint64_t(nodes) * kNodeFeatureDim * sizeof(float), view});
 }
 
 Status PolicyGraphPlanner::Init(const Model& model, int max_nodes, bool greedy, uint64_t seed,
@@ -47,7 +48,7 @@ Status PolicyGraphPlanner::Init(const Model& model, int max_nodes, bool greedy, 
       need, arena, &owned_arena_, "arena smaller than PolicyGraphPlanner::RequiredArenaBytes()",
       &cursor));
   const int nodes = NetworkNodes(model, max_nodes);
-  const size_t network = AttentionNetwork::RequiredArenaBytes(model.network(), nodes);
+  const size_t network = AttentionNetwork::RequiredArenaBytes(model, NetworkRole::kPolicy, nodes);
   ARIADNE_RETURN_IF_ERROR(
       policy_.Init(model, NetworkRole::kPolicy, nodes, {cursor.Take(network), network}));
   features_ = cursor.Take<float>(uint64_t(nodes) * kNodeFeatureDim);

@@ -290,7 +290,7 @@ TEST(ModelTest, RejectsWrongShapes) {
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->policy[4]->shape.push_back(1); }),
                  "model tensor has the wrong shape", TensorName(NetworkRole::kPolicy, 4));
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->critic[1]->data.resize(4); }),
-                 "model tensor data size does not match its shape",
+                 "model tensor data size does not match its shape and dtype",
                  TensorName(NetworkRole::kCritic, 1));
 }
 
@@ -354,8 +354,13 @@ TEST(ModelTest, CriticIsCompleteOrAbsent) {
 
 TEST(ModelTest, RejectsOtherDtypes) {
   const std::vector<uint8_t> good = BuildModel(SmallConfig());
+  ExpectRejected(
+      Edit(good, [](schema::ModelT* m) { m->policy[0]->dtype = schema::DType::Float16; }),
+      "model tensor dtype is not Float32, Int8 or BFloat16", TensorName(NetworkRole::kPolicy, 0));
+  // Float32 data read as int8 has four times the bytes its shape needs
+  // (quantised files: quantised_model_test.cc).
   ExpectRejected(Edit(good, [](schema::ModelT* m) { m->policy[0]->dtype = schema::DType::Int8; }),
-                 "model tensor dtype is not Float32, the only one supported",
+                 "model tensor data size does not match its shape and dtype",
                  TensorName(NetworkRole::kPolicy, 0));
 }
 

@@ -74,6 +74,34 @@ TEST_F(ModelToolTest, InitInspectValidate) {
   EXPECT_EQ(LastLine(r.out), "valid");
 }
 
+TEST_F(ModelToolTest, QuantizeWritesAValidSmallerFileThatInspectDescribes) {
+  ASSERT_EQ(Run("init --seed 3 --out m.ariadne").exit_code, 0);
+  CliResult r = Run("quantize m.ariadne --dtype int8 --out q.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "wrote q.ariadne")) << r.out;
+  EXPECT_LT(std::filesystem::file_size(Path("q.ariadne")),
+            std::filesystem::file_size(Path("m.ariadne")) * 3 / 10);
+  r = Run("inspect q.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(Contains(r.out, "schema_version: 3"));
+  EXPECT_TRUE(Contains(r.out, "Int8"));
+  // The parameter count is the elements', whatever their type.
+  EXPECT_TRUE(Contains(r.out, "policy: 90 tensors, 1450624 parameters"));
+  EXPECT_TRUE(Contains(r.out, "weights quantised to int8"));
+  r = Run("validate q.ariadne");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(LastLine(r.out), "valid");
+  ASSERT_EQ(Run("quantize m.ariadne --dtype bf16 --out b.ariadne").exit_code, 0);
+  r = Run("inspect b.ariadne");
+  EXPECT_TRUE(Contains(r.out, "BFloat16"));
+  EXPECT_EQ(Run("validate b.ariadne").exit_code, 0);
+  // Refused: another type, an already quantised input.
+  EXPECT_EQ(Run("quantize m.ariadne --dtype int4 --out x.ariadne").exit_code, 2);
+  r = Run("quantize q.ariadne --dtype bf16 --out x.ariadne");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(Contains(r.err, "is quantised already")) << r.err;
+}
+
 TEST_F(ModelToolTest, InitIsDeterministicPerSeed) {
   ASSERT_EQ(Run("init --seed 3 --out a.ariadne").exit_code, 0);
   ASSERT_EQ(Run("init --seed 3 --out b.ariadne").exit_code, 0);

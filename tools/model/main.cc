@@ -61,6 +61,10 @@ constexpr char kUsage[] =
     "  init --seed S --out M.ariadne [--scale-free]\n"
     "      the published initialisation of the policy and the critic; in the\n"
     "      scale-free observation (maps of any size) with --scale-free\n"
+    "  quantize M.ariadne --dtype int8|bf16 --out Q.ariadne\n"
+    "      every weight of both networks as int8 (symmetric, one scale per output\n"
+    "      channel) or bfloat16; biases and LayerNorm stay float32. The runtime\n"
+    "      widens the weights to float32 at Init (its arena holds the copies)\n"
     "  export-c M.ariadne --out MODEL_DATA.c [--name SYMBOL]\n"
     "      after validate's checks, the model as a const, 64-byte aligned C array\n"
     "      for a firmware image without a file system: MODEL_DATA.c and beside it\n"
@@ -88,6 +92,12 @@ struct InitArgs {
   uint64_t seed = 0;
   std::string out;
   bool scale_free = false;
+};
+
+struct QuantizeArgs {
+  std::string model;
+  std::string dtype;
+  std::string out;
 };
 
 struct RunArgs {
@@ -209,6 +219,19 @@ int Init(const InitArgs& args) {
                     args.scale_free ? sim::ScaleFreeObservation() : ObservationConfig{});
 }
 
+int Quantize(const QuantizeArgs& args) {
+  cli::CheckOutputPaths({{"M.ariadne", args.model}}, {{"--out", args.out}});
+  std::vector<uint8_t> in, out;
+  std::string error;
+  if (!ReadFileBytes(args.model, &in, &error)) return Fail(error);
+  const TensorType type = args.dtype == "int8" ? TensorType::kInt8 : TensorType::kBFloat16;
+  if (!QuantiseModelFile(in, type, &out, &error)) return Fail(args.model + ": " + error);
+  if (!WriteFileBytes(args.out, out, &error)) return Fail(error);
+  std::printf("wrote %s: %zu bytes (%s weights), from %zu bytes\n", args.out.c_str(), out.size(),
+              args.dtype.c_str(), in.size());
+  return 0;
+}
+
 std::string ShapeText(const flatbuffers::Vector<int32_t>* shape) {
   std::string text = "[";
   for (uint32_t i = 0; shape != nullptr && i < shape->size(); ++i) {
@@ -228,10 +251,16 @@ uint64_t PrintTensors(const char* role,
   const uint32_t count = tensors == nullptr ? 0 : tensors->size();
   for (uint32_t i = 0; i < count; ++i) {
     const schema::Tensor* t = tensors->Get(i);
-    const uint64_t size = t->data()->size();
-    std::printf("  %-55s %-15s %10llu bytes\n", t->name()->c_str(), ShapeText(t->shape()).c_str(),
+    const uint64_t scales = t->channel_scales() == nullptr ? 0 : t->channel_scales()->size();
+    const uint64_t size = t->data()->size() + scales * sizeof(float);
+    uint64_t elements = 1;
+    for (uint32_t d = 0; t->shape() != nullptr && d < t->shape()->size(); ++d) {
+      elements *= uint64_t(t->shape()->Get(d));
+    }
+    std::printf("  %-55s %-15s %-8s %10llu bytes\n", t->name()->c_str(),
+                ShapeText(t->shape()).c_str(), schema::EnumNameDType(t->dtype()),
                 static_cast<unsigned long long>(size));
-    parameters += size / sizeof(float);
+    parameters += elements;
     bytes += size;
   }
   std::printf("%s: %u tensors, %llu parameters, %llu bytes\n", role, count,
@@ -304,10 +333,16 @@ int Inspect(const std::string& path) {
   }
 
   // Sized, as the Planner does, for graphs of the observation's max_nodes.
-  const size_t network_bytes = planning::AttentionNetwork::RequiredArenaBytes(n, o.max_nodes);
+  // A quantised model's arena also holds the float32 copies of its weights.
+  const size_t network_bytes =
+      planning::AttentionNetwork::RequiredArenaBytes(model, NetworkRole::kPolicy, o.max_nodes);
   const size_t builder_bytes = ObservationBuilder::RequiredArenaBytes(o);
   std::printf("arena bytes at %d nodes:\n", o.max_nodes);
-  std::printf("  network (each of policy, critic): %zu\n", network_bytes);
+  std::printf("  policy network: %zu\n", network_bytes);
+  if (model.has_critic()) {
+    std::printf("  critic network: %zu\n", planning::AttentionNetwork::RequiredArenaBytes(
+                                               model, NetworkRole::kCritic, o.max_nodes));
+  }
   std::printf("  observation builder: %zu\n", builder_bytes);
   std::printf("  network + observation builder: %zu\n", network_bytes + builder_bytes);
   std::printf("  planner (builder, policy, features): %zu\n",
@@ -1051,6 +1086,14 @@ int Main(int argc, char** argv) {
                      "the scale-free observation (sim::ScaleFreeObservation()), for maps of any "
                      "size");
 
+  QuantizeArgs quantize_args;
+  CLI::App* quantize_cmd = app.add_subcommand("quantize");
+  quantize_cmd->add_option("M.ariadne", quantize_args.model)->required()->check(cli::NonEmpty());
+  quantize_cmd->add_option("--dtype", quantize_args.dtype)
+      ->required()
+      ->check(CLI::IsMember({"int8", "bf16"}));
+  quantize_cmd->add_option("--out", quantize_args.out)->required()->check(cli::NonEmpty());
+
   ExportCArgs export_c_args;
   CLI::App* export_c_cmd = app.add_subcommand("export-c");
   export_c_cmd->add_option("M.ariadne", export_c_args.model)->required()->check(cli::NonEmpty());
@@ -1066,6 +1109,7 @@ int Main(int argc, char** argv) {
   if (validate_cmd->parsed()) return Validate(validate_path);
   if (run_cmd->parsed()) return RunCases(run_args);
   if (init_cmd->parsed()) return Init(init_args);
+  if (quantize_cmd->parsed()) return Quantize(quantize_args);
   if (export_c_cmd->parsed()) return ExportC(export_c_args);
   throw cli::UsageError("no command given");
 }

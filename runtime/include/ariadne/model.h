@@ -24,11 +24,14 @@ struct Model;
 }  // namespace schema
 
 // Files with a schema_version above this are rejected; older or equal are read.
-inline constexpr uint32_t kModelSchemaVersion = 2;
+inline constexpr uint32_t kModelSchemaVersion = 3;
 // The version that added the scale-free fields (Observation.lattice_spacing,
 // robot_relative_coords). A file that uses neither says version 1, which
 // runtimes before them read alike.
 inline constexpr uint32_t kScaleFreeSchemaVersion = 2;
+// The version that added quantised weights (Int8 with per-channel scales,
+// BFloat16); a file whose tensors are all Float32 says an older one.
+inline constexpr uint32_t kQuantisedSchemaVersion = 3;
 
 // Sizes of the published network (../shared/docs/reference-setting.md, "Network").
 struct NetworkConfig {
@@ -54,20 +57,53 @@ enum class NetworkRole : uint8_t {
 inline constexpr int kMaxTensorRank = 4;
 inline constexpr int kMaxTensorName = 80;
 
-// A float32 tensor read in place; data is null when absent.
+// The element types of a tensor's data (schema/model.fbs, DType).
+enum class TensorType : uint8_t {
+  kFloat32 = 0,
+  kInt8 = 2,      // Symmetric, one scale per output channel.
+  kBFloat16 = 3,  // The top 16 bits of a float32.
+};
+
+// Which output channel each element of a weight feeds, for the per-channel
+// scales of an int8 weight: how the network multiplies by it.
+enum class ChannelLayout : uint8_t {
+  kNone,         // Biases and LayerNorm: not quantisable, kept in float32.
+  kRows,         // nn.Linear [out][in]: channel = the row.
+  kColumns,      // Used as x W ([in][out]; the attention output [heads][head_dim][d] as
+                 // (heads head_dim) x d): channel = the last index.
+  kHeadColumns,  // Per-head projections [heads][in][head_dim]: channel = h head_dim + t.
+};
+
+// A tensor read in place; data is null when absent. `data` is the values of a
+// float32 tensor (null for a quantised one); `raw` is the stored elements of
+// `type` whatever it is, and `channel_scales` an int8 tensor's scales.
 struct TensorView {
   const float* data = nullptr;
   int rank = 0;
   int32_t shape[kMaxTensorRank] = {};
-  size_t size() const;  // The product of shape; 0 when data is null.
+  TensorType type = TensorType::kFloat32;
+  const void* raw = nullptr;
+  const float* channel_scales = nullptr;
+  size_t size() const;  // The product of shape; 0 when raw is null.
 };
 
-// One tensor a network needs: its PyTorch state_dict name and shape.
+// One tensor a network needs: its PyTorch state_dict name and shape, and how
+// its elements map to output channels.
 struct TensorSpec {
   char name[kMaxTensorName] = {};
   int rank = 0;
   int32_t shape[kMaxTensorRank] = {};
+  ChannelLayout layout = ChannelLayout::kNone;
 };
+
+// The output channels of a weight of `spec` (0 for ChannelLayout::kNone), and
+// the channel of its element `index` in row-major order.
+int64_t OutputChannelCount(const TensorSpec& spec);
+int64_t OutputChannel(const TensorSpec& spec, size_t index);
+
+// The float32 values of `view` (any type; `spec` its tensor's) into
+// out[0, view.size()): int8 scaled by its channel's scale, bfloat16 widened.
+void DequantiseTensor(const TensorView& view, const TensorSpec& spec, float* out);
 
 // The tensors a network of `role` with `config` consists of, in the
 // state_dict's order: index in [0, ExpectedTensorCount()). The count is 0 and

@@ -49,10 +49,16 @@ class AttentionNetwork {
   AttentionNetwork(const AttentionNetwork&) = delete;
   AttentionNetwork& operator=(const AttentionNetwork&) = delete;
 
+  // The arena of a network of `config` on float32 weights, read in place.
   static size_t RequiredArenaBytes(const NetworkConfig& config, int max_nodes);
+  // The arena of the `role` network of `model`: the above, plus float32
+  // copies of the model's quantised (int8, bfloat16) tensors, which run on
+  // the float32 kernels.
+  static size_t RequiredArenaBytes(const Model& model, NetworkRole role, int max_nodes);
 
   // Binds the `role` weights of `model`, which must outlive the network. With
-  // an empty `arena` the network allocates RequiredArenaBytes() here, once.
+  // an empty `arena` the network allocates RequiredArenaBytes(model, role,
+  // max_nodes) here, once.
   Status Init(const Model& model, NetworkRole role, int max_nodes, std::span<std::byte> arena = {});
 
   // Runs the network. The current node's neighbour list, padded to k with

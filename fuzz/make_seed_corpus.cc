@@ -46,10 +46,10 @@ bool ModelSeeds(const fs::path& dir, std::string* error) {
              ariadne::model_io::InitTensors(n, NetworkRole::kPolicy, 2),
              ariadne::model_io::InitTensors(n, NetworkRole::kCritic, 3), {}, &with_critic, error) &&
          // Quantised files: their scales and narrower data are input to mutate too.
-         ariadne::model_io::QuantiseModelFile(with_critic, ariadne::TensorType::kInt8, &int8,
+         ariadne::model_io::QuantiseModelFile(with_critic, ariadne::TensorType::kInt8, {}, &int8,
                                               error) &&
-         ariadne::model_io::QuantiseModelFile(with_critic, ariadne::TensorType::kBFloat16, &bf16,
-                                              error) &&
+         ariadne::model_io::QuantiseModelFile(with_critic, ariadne::TensorType::kBFloat16, {},
+                                              &bf16, error) &&
          Write(dir / "policy_only.ariadne", policy_only) &&
          Write(dir / "with_critic.ariadne", with_critic) && Write(dir / "int8.ariadne", int8) &&
          Write(dir / "bf16.ariadne", bf16);

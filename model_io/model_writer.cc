@@ -301,6 +301,7 @@ bool QuantiseTensor(const TensorSpec& spec, TensorType type, schema::TensorT* t,
 }
 
 bool QuantiseTensors(const NetworkConfig& config, NetworkRole role, TensorType type,
+                     const std::vector<std::string>& keep_float32,
                      std::vector<std::unique_ptr<schema::TensorT>>* tensors, uint64_t* checksum,
                      std::string* error) {
   for (const auto& t : *tensors) {
@@ -319,7 +320,11 @@ bool QuantiseTensors(const NetworkConfig& config, NetworkRole role, TensorType t
       *error = "tensor '" + t->name + "' is quantised already";
       return false;
     }
-    if (spec.layout != ChannelLayout::kNone && !QuantiseTensor(spec, type, t.get(), error)) {
+    const bool kept =
+        std::any_of(keep_float32.begin(), keep_float32.end(),
+                    [&](const std::string& prefix) { return t->name.starts_with(prefix); });
+    if (spec.layout != ChannelLayout::kNone && !kept &&
+        !QuantiseTensor(spec, type, t.get(), error)) {
       return false;
     }
     *checksum = WeightsChecksum(t->data, *checksum);
@@ -334,7 +339,8 @@ bool QuantiseTensors(const NetworkConfig& config, NetworkRole role, TensorType t
 
 }  // namespace
 
-bool QuantiseModelFile(std::span<const uint8_t> in, TensorType type, std::vector<uint8_t>* out,
+bool QuantiseModelFile(std::span<const uint8_t> in, TensorType type,
+                       const std::vector<std::string>& keep_float32, std::vector<uint8_t>* out,
                        std::string* error) {
   Model model;
   if (const Status s = model.Load(in); !s.ok()) {
@@ -347,8 +353,10 @@ bool QuantiseModelFile(std::span<const uint8_t> in, TensorType type, std::vector
   }
   std::unique_ptr<schema::ModelT> m = schema::UnPackModel(in.data());
   uint64_t checksum = WeightsChecksum({});
-  if (!QuantiseTensors(model.network(), NetworkRole::kPolicy, type, &m->policy, &checksum, error) ||
-      !QuantiseTensors(model.network(), NetworkRole::kCritic, type, &m->critic, &checksum, error)) {
+  if (!QuantiseTensors(model.network(), NetworkRole::kPolicy, type, keep_float32, &m->policy,
+                       &checksum, error) ||
+      !QuantiseTensors(model.network(), NetworkRole::kCritic, type, keep_float32, &m->critic,
+                       &checksum, error)) {
     return false;
   }
   m->checksum = checksum;
@@ -358,6 +366,8 @@ bool QuantiseModelFile(std::span<const uint8_t> in, TensorType type, std::vector
       type == TensorType::kInt8
           ? "; weights quantised to int8 (symmetric, per output channel) by ariadne-model quantize"
           : "; weights rounded to bfloat16 by ariadne-model quantize";
+  for (const std::string& prefix : keep_float32)
+    m->provenance->source += ", " + prefix + "* float32";
   flatbuffers::FlatBufferBuilder builder;
   builder.ForceDefaults(true);  // As BuildModelFile(): no field reads back as a default.
   schema::FinishModelBuffer(builder, schema::Model::Pack(builder, m.get()));

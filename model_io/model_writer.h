@@ -47,8 +47,11 @@ bool BuildModelFile(const NetworkConfig& network, const ObservationConfig& obser
 // Biases, LayerNorm and everything else are as in `in`, which must load; the
 // result says schema_version 3 and its provenance source names the
 // conversion, and it must pass ariadne::Model::Load() as a last check.
+// Weights whose names start with one of `keep_float32` stay float32 (a
+// mixed-precision file: the first and last layers are the usual ones).
 // Fails on a tensor that is already quantised, naming it.
-bool QuantiseModelFile(std::span<const uint8_t> in, TensorType type, std::vector<uint8_t>* out,
+bool QuantiseModelFile(std::span<const uint8_t> in, TensorType type,
+                       const std::vector<std::string>& keep_float32, std::vector<uint8_t>* out,
                        std::string* error);
 
 // Reads a weights manifest in the shared fixture format

@@ -50,7 +50,7 @@ std::vector<uint8_t> InitModel(uint64_t seed) {
 std::vector<uint8_t> Quantised(const std::vector<uint8_t>& bytes, TensorType type) {
   std::vector<uint8_t> out;
   std::string error;
-  EXPECT_TRUE(model_io::QuantiseModelFile(bytes, type, &out, &error)) << error;
+  EXPECT_TRUE(model_io::QuantiseModelFile(bytes, type, {}, &out, &error)) << error;
   return out;
 }
 
@@ -259,11 +259,28 @@ TEST(QuantisedModelTest, BadQuantisedTensorsAreRefusedByName) {
       "model tensor dtype is not Float32, Int8 or BFloat16", weight);
 }
 
+TEST(QuantisedModelTest, WeightsNamedToKeepStayFloat32) {
+  const std::vector<uint8_t> original = InitModel(4);
+  std::vector<uint8_t> bytes;
+  std::string error;
+  ASSERT_TRUE(model_io::QuantiseModelFile(original, TensorType::kInt8,
+                                          {"pointer.", "initial_embedding."}, &bytes, &error))
+      << error;
+  Model model;
+  ASSERT_TRUE(model.Load(bytes).ok());
+  EXPECT_EQ(model.tensor(NetworkRole::kPolicy, "pointer.w_query").type, TensorType::kFloat32);
+  EXPECT_EQ(model.tensor(NetworkRole::kPolicy, "pointer.w_key").type, TensorType::kFloat32);
+  EXPECT_EQ(model.tensor(NetworkRole::kCritic, "initial_embedding.weight").type,
+            TensorType::kFloat32);
+  EXPECT_EQ(model.tensor(NetworkRole::kPolicy, "current_embedding.weight").type, TensorType::kInt8);
+  EXPECT_EQ(model.tensor(NetworkRole::kCritic, "q_values_layer.weight").type, TensorType::kInt8);
+}
+
 TEST(QuantisedModelTest, AQuantisedFileIsNotQuantisedAgain) {
   const std::vector<uint8_t> int8 = Quantised(InitModel(2), TensorType::kInt8);
   std::vector<uint8_t> out;
   std::string error;
-  EXPECT_FALSE(model_io::QuantiseModelFile(int8, TensorType::kBFloat16, &out, &error));
+  EXPECT_FALSE(model_io::QuantiseModelFile(int8, TensorType::kBFloat16, {}, &out, &error));
   EXPECT_EQ(error, "tensor 'initial_embedding.weight' is quantised already");
 }
 

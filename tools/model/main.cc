@@ -61,10 +61,11 @@ constexpr char kUsage[] =
     "  init --seed S --out M.ariadne [--scale-free]\n"
     "      the published initialisation of the policy and the critic; in the\n"
     "      scale-free observation (maps of any size) with --scale-free\n"
-    "  quantize M.ariadne --dtype int8|bf16 --out Q.ariadne\n"
+    "  quantize M.ariadne --dtype int8|bf16 [--keep-float32 PREFIX ...] --out Q.ariadne\n"
     "      every weight of both networks as int8 (symmetric, one scale per output\n"
-    "      channel) or bfloat16; biases and LayerNorm stay float32. The runtime\n"
-    "      widens the weights to float32 at Init (its arena holds the copies)\n"
+    "      channel) or bfloat16, but those whose names start with a PREFIX; biases\n"
+    "      and LayerNorm stay float32. The runtime widens the weights to float32\n"
+    "      at Init (its arena holds the copies)\n"
     "  export-c M.ariadne --out MODEL_DATA.c [--name SYMBOL]\n"
     "      after validate's checks, the model as a const, 64-byte aligned C array\n"
     "      for a firmware image without a file system: MODEL_DATA.c and beside it\n"
@@ -97,6 +98,7 @@ struct InitArgs {
 struct QuantizeArgs {
   std::string model;
   std::string dtype;
+  std::vector<std::string> keep_float32;
   std::string out;
 };
 
@@ -225,7 +227,9 @@ int Quantize(const QuantizeArgs& args) {
   std::string error;
   if (!ReadFileBytes(args.model, &in, &error)) return Fail(error);
   const TensorType type = args.dtype == "int8" ? TensorType::kInt8 : TensorType::kBFloat16;
-  if (!QuantiseModelFile(in, type, &out, &error)) return Fail(args.model + ": " + error);
+  if (!QuantiseModelFile(in, type, args.keep_float32, &out, &error)) {
+    return Fail(args.model + ": " + error);
+  }
   if (!WriteFileBytes(args.out, out, &error)) return Fail(error);
   std::printf("wrote %s: %zu bytes (%s weights), from %zu bytes\n", args.out.c_str(), out.size(),
               args.dtype.c_str(), in.size());
@@ -1092,6 +1096,7 @@ int Main(int argc, char** argv) {
   quantize_cmd->add_option("--dtype", quantize_args.dtype)
       ->required()
       ->check(CLI::IsMember({"int8", "bf16"}));
+  quantize_cmd->add_option("--keep-float32", quantize_args.keep_float32)->check(cli::NonEmpty());
   quantize_cmd->add_option("--out", quantize_args.out)->required()->check(cli::NonEmpty());
 
   ExportCArgs export_c_args;

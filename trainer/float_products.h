@@ -1,8 +1,9 @@
 // The float products of the trainer's layers (layers.h) on the runtime's own
 // GEMM kernels (runtime/src/dense_kernels.h: one copy per instruction set,
-// chosen for the CPU at hand), which run these node-major shapes at about
-// twice the rate of Eigen's general product. The double instantiation of the
-// layers, which the gradient checks use, stays on Eigen.
+// chosen for the CPU at hand), faster on these node-major shapes than Eigen's
+// general product, which the default build compiles for baseline x86-64
+// (bench/RESULTS.md, the learner's products). The double instantiation of
+// the layers, which the gradient checks use, stays on Eigen.
 #ifndef ARIADNE_TRAINER_FLOAT_PRODUCTS_H_
 #define ARIADNE_TRAINER_FLOAT_PRODUCTS_H_
 

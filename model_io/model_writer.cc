@@ -102,7 +102,7 @@ bool CollectTensors(const NetworkConfig& config, NetworkRole role,
     tensor->dtype = schema::DType::Float32;
     tensor->data.resize(values * sizeof(float));
     std::memcpy(tensor->data.data(), t.data.data(), tensor->data.size());
-    *checksum = WeightsChecksum(tensor->data, *checksum);
+    *checksum = TensorChecksum(tensor->data, {}, *checksum);
     out->push_back(std::move(tensor));
   }
   for (const NamedTensor& t : tensors) {
@@ -327,12 +327,7 @@ bool QuantiseTensors(const NetworkConfig& config, NetworkRole role, TensorType t
         !QuantiseTensor(spec, type, t.get(), error)) {
       return false;
     }
-    *checksum = WeightsChecksum(t->data, *checksum);
-    if (!t->channel_scales.empty()) {
-      *checksum = WeightsChecksum({reinterpret_cast<const uint8_t*>(t->channel_scales.data()),
-                                   t->channel_scales.size() * sizeof(float)},
-                                  *checksum);
-    }
+    *checksum = TensorChecksum(t->data, t->channel_scales, *checksum);
   }
   return true;
 }

@@ -231,12 +231,12 @@ Status CheckTensors(const NetworkConfig& config, NetworkRole role, const TensorV
                        "model bfloat16 tensor holds a NaN or infinite value");
       }
     }
-    *checksum = WeightsChecksum({data.data(), data.size()}, *checksum);
-    if (const flatbuffers::Vector<float>* scales = t->channel_scales(); scales != nullptr) {
-      *checksum = WeightsChecksum(
-          {reinterpret_cast<const uint8_t*>(scales->data()), scales->size() * sizeof(float)},
-          *checksum);
-    }
+    const flatbuffers::Vector<float>* scales = t->channel_scales();
+    *checksum =
+        TensorChecksum({data.data(), data.size()},
+                       scales == nullptr ? std::span<const float>()
+                                         : std::span<const float>(scales->data(), scales->size()),
+                       *checksum);
   }
   culprit[0] = '\0';
   return Status::Ok();
@@ -399,6 +399,12 @@ void DequantiseTensor(const TensorView& view, const TensorSpec& spec, float* out
       return;
     }
   }
+}
+
+uint64_t TensorChecksum(std::span<const uint8_t> data, std::span<const float> channel_scales,
+                        uint64_t seed) {
+  const auto* scales = reinterpret_cast<const uint8_t*>(channel_scales.data());
+  return WeightsChecksum({scales, channel_scales.size_bytes()}, WeightsChecksum(data, seed));
 }
 
 size_t TensorView::size() const {

@@ -147,6 +147,10 @@ int TailTensorIndex(const NetworkConfig& config, int tail);
 
 // FNV-1a (64 bit) over the raw bytes of every tensor of both networks, in file order.
 uint64_t WeightsChecksum(std::span<const uint8_t> bytes, uint64_t seed = 0xcbf29ce484222325ull);
+// One tensor's part of the model checksum, chained on `seed`: its data bytes,
+// then an int8 tensor's channel scales (empty for the other types).
+uint64_t TensorChecksum(std::span<const uint8_t> data, std::span<const float> channel_scales,
+                        uint64_t seed);
 
 class Model {
  public:

@@ -34,7 +34,10 @@ Status ExplorationCore::Init(const Model& model, const ExplorationCoreConfig& co
                 "large_map_cells must be in [64, 32767] and large_map_spacing in [1, "
                 "large_map_cells]");
   }
-  const ObservationConfig& observation = model.observation_config();
+  // The model's setting for its policy; the classical planners take the test
+  // setting of ariadne-eval and ariadne-explore, whatever the model's.
+  const ObservationConfig observation =
+      config.planner == "ariadne" ? model.observation_config() : ObservationConfig{};
   const ObservationConfig whole = observation.WithSpacedLattice(
       config.large_map_cells, config.large_map_cells, config.large_map_spacing);
   MapAdapterConfig map;
@@ -44,11 +47,12 @@ Status ExplorationCore::Init(const Model& model, const ExplorationCoreConfig& co
   map.window_height = observation.map_height;
   map.occupied_threshold = config.occupied_threshold;
   if (const Status s = window_.adapter.Init(map); !s.ok()) return fail(s, s.message());
+  scale_free_ = config.planner == "ariadne" && observation.lattice_spacing > 0;
   map.window_width = map.window_height = config.large_map_cells;
+  map.align_cells = scale_free_ ? observation.lattice_spacing : config.large_map_spacing;
   if (const Status s = large_.adapter.Init(map); !s.ok()) return fail(s, s.message());
 
   Status planned;
-  scale_free_ = config.planner == "ariadne" && observation.lattice_spacing > 0;
   if (scale_free_) {
     // A model with a spaced lattice plans on the whole map itself, from the
     // first message, up to the capacity: no window and no fallback.

@@ -64,8 +64,9 @@ class ExplorationCore {
   ExplorationCore(const ExplorationCore&) = delete;
   ExplorationCore& operator=(const ExplorationCore&) = delete;
 
-  // `model` gives the observation setting (and the policy for "ariadne"); it
-  // must be loaded and outlive the core. Takes all memory here; once per
+  // `model` gives the policy and its observation setting for "ariadne"; the
+  // classical planners take the test setting of ariadne-eval, whatever the
+  // model's. The model must be loaded and outlive the core. Takes all memory here; once per
   // core. On error *error says what is wrong.
   Status Init(const Model& model, const ExplorationCoreConfig& config, std::string* error);
 

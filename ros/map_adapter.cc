@@ -38,6 +38,9 @@ Status MapAdapter::Init(const MapAdapterConfig& config) {
                  kInvalidArgument, "window sides must be in [2, 32767] cells");
   ARIADNE_ENSURE(config.occupied_threshold >= 1 && config.occupied_threshold <= 100,
                  kInvalidArgument, "occupied threshold must be in [1, 100]");
+  ARIADNE_ENSURE(config.align_cells >= 1 &&
+                     config.align_cells <= std::min(config.window_width, config.window_height),
+                 kInvalidArgument, "window alignment must be in [1, window side] cells");
   config_ = config;
   cell_size_ = config.sensor_range_m / config.model_sensor_range;
   cells_.assign(size_t(config.window_width) * config.window_height, kCellUnknown);
@@ -98,6 +101,15 @@ Status MapAdapter::Update(const OccupancyGridView& grid, Window* changed) {
                                           : 0.5 * (known_x0 + known_x1 - width_m);
     window_y_ = grid_h <= height_m + slack ? grid.origin_y + 0.5 * (grid_h - height_m)
                                            : 0.5 * (known_y0 + known_y1 - height_m);
+    // The grid's corner down to a multiple of the alignment in the window: a
+    // grid that fits keeps fitting, as it only moves towards the window's
+    // corner. The tolerance keeps a float32 resolution's offset of a
+    // millionth of a cell where it is.
+    if (config_.align_cells > 1) {
+      const double step = config_.align_cells * cell_size_;
+      window_x_ = grid.origin_x - std::floor((grid.origin_x - window_x_) / step + 1e-3) * step;
+      window_y_ = grid.origin_y - std::floor((grid.origin_y - window_y_) / step + 1e-3) * step;
+    }
     placed_ = true;
   }
   if (known_x0 < window_x_ - slack || known_x1 > window_x_ + width_m + slack ||

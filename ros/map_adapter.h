@@ -42,6 +42,11 @@ struct MapAdapterConfig {
   int window_width = 0;         // The model's map size in cells (ObservationConfig).
   int window_height = 0;
   int occupied_threshold = 65;  // Grid values at or above it are occupied, in [1, 100].
+  // The window's corner sits a whole multiple of this many window cells from
+  // the grid's origin, so that a lattice every align_cells window cells lies
+  // on the grid's cells 0, align_cells, ... as ariadne-explore lays it on the
+  // same map. In [1, window side].
+  int align_cells = 1;
 };
 
 class MapAdapter {

@@ -240,7 +240,8 @@ endif()
 if(ARIADNE_ROS_FOUND AND ARIADNE_BUILD_TOOLS)
   add_library(ariadne_ros_replay_world STATIC ros/replay_world.cc)
   target_include_directories(ariadne_ros_replay_world PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(ariadne_ros_replay_world PRIVATE ariadne::sim)
+  target_link_libraries(ariadne_ros_replay_world PRIVATE ariadne::sim ariadne::model_io
+                                                         ariadne::tools_common)
   add_executable(ariadne_ros_replay ros/replay_node.cc)
   # ROS 1's headers need C++17 (ros/node_bridge.h says why).
   set_target_properties(ariadne_ros_replay PROPERTIES CXX_STANDARD 17)

@@ -122,6 +122,26 @@ TEST(MapAdapterTest, AGridThatFitsTheWindowIsCentredOnIt) {
   EXPECT_EQ(cell, (Point{16, 16}));
 }
 
+// With align_cells the centred grid's corner moves down to a whole multiple of
+// it: a 30 x 20 grid in the 64 x 48 window is centred at (17, 14), aligned to
+// 5 cells at (15, 10), so window cells 15, 20, ... are the grid's 0, 5, ...
+TEST(MapAdapterTest, AnAlignedWindowPutsTheGridsCornerOnAMultipleOfTheAlignment) {
+  for (const int align : {1, 5}) {
+    MapAdapterConfig config = Config();
+    config.align_cells = align;
+    MapAdapter a;
+    ASSERT_TRUE(a.Init(config).ok());
+    Grid g(30, 20, 0.125, -1.0, 2.0);
+    g.Fill(-1.0, 2.0, 0.0, 3.0, 0);
+    Window changed;
+    ASSERT_TRUE(a.Update(g.view(), &changed).ok());
+    EXPECT_FALSE(a.outgrown());
+    Point cell;
+    ASSERT_TRUE(a.ToCell(-1.0 + 0.01, 2.0 + 0.01, &cell));
+    EXPECT_EQ(cell, align == 1 ? (Point{17, 14}) : (Point{15, 10})) << "align " << align;
+  }
+}
+
 // OccupancyGrid's resolution is a float32: 0.1 m arrives as 0.10000000149.
 // A 640 x 480 grid of it still maps cell for cell onto a window of 0.1 m cells.
 TEST(MapAdapterTest, AFloat32ResolutionStillMapsCellForCell) {
@@ -257,12 +277,14 @@ TEST(MapAdapterTest, InitChecksTheSetting) {
   MapAdapter a;
   Window changed;
   EXPECT_EQ(a.Update(Room(0.1).view(), &changed).code(), StatusCode::kFailedPrecondition);
-  std::vector<MapAdapterConfig> bad(5, Config());
+  std::vector<MapAdapterConfig> bad(7, Config());
   bad[0].sensor_range_m = 0.0;
   bad[1].sensor_range_m = std::numeric_limits<double>::quiet_NaN();
   bad[2].model_sensor_range = 0;
   bad[3].window_width = 1;
   bad[4].occupied_threshold = 101;
+  bad[5].align_cells = 0;
+  bad[6].align_cells = 49;  // Past the window's shorter side.
   for (const MapAdapterConfig& c : bad) EXPECT_EQ(a.Init(c).code(), StatusCode::kInvalidArgument);
 }
 

@@ -8,7 +8,9 @@
 // a map with no pose and a map that shrank, and checks that the node answers
 // each of the first five with an error status and goes on after all six. With
 // --odom the node reads the pose from /odom: the NaN pose then reaches it
-// (tf2 refuses one) and there is no "no pose" case.
+// (tf2 refuses one) and there is no "no pose" case. With --model the world's
+// graph is that model's observation (a scale-free model's spaced lattice),
+// as the node plans with it.
 //
 // A map_server .yaml is a robot's floor at its own resolution and origin: the
 // robot drives to each waypoint off the world's graph, and the world agrees
@@ -42,6 +44,7 @@ using ariadne::ros::testing::ReplayWorld;
 
 struct Args {
   std::string map;
+  std::string model;  // The graph of this model's observation (ReplayWorld::Load).
   double resolution = 0.1;
   double timeout = 300.0;
   bool bad_messages = false;
@@ -64,7 +67,7 @@ class Replay {
   explicit Replay(const Args& args) : args_(args) {}
 
   int Run() {
-    if (const std::string e = world_.Load(args_.map, args_.resolution); !e.empty()) {
+    if (const std::string e = world_.Load(args_.map, args_.resolution, args_.model); !e.empty()) {
       std::fprintf(stderr, "replay: %s\n", e.c_str());
       return 2;
     }
@@ -286,6 +289,8 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--map" && i + 1 < argc) {
       args.map = argv[++i];
+    } else if (a == "--model" && i + 1 < argc) {
+      args.model = argv[++i];
     } else if (a == "--resolution" && i + 1 < argc) {
       args.resolution = std::stod(argv[++i]);
     } else if (a == "--timeout" && i + 1 < argc) {
@@ -297,9 +302,10 @@ int main(int argc, char** argv) {
     } else if (a == "--min-explored" && i + 1 < argc) {
       args.min_explored = std::stod(argv[++i]);
     } else {
-      std::fprintf(stderr,
-                   "usage: ariadne_ros_replay --map FILE.png|FILE.yaml [--resolution M] "
-                   "[--timeout S] [--bad-messages] [--odom] [--min-explored SHARE]\n");
+      std::fprintf(
+          stderr,
+          "usage: ariadne_ros_replay --map FILE.png|FILE.yaml [--model M.ariadne] "
+          "[--resolution M] [--timeout S] [--bad-messages] [--odom] [--min-explored SHARE]\n");
       return 2;
     }
   }

@@ -7,6 +7,8 @@
 #include "ariadne/sim/episode.h"
 #include "ariadne/sim/map_png.h"
 #include "ariadne/sim/map_server.h"
+#include "model_io/model_writer.h"
+#include "tools/common/episode_options.h"
 
 namespace ariadne::ros::testing {
 
@@ -33,7 +35,8 @@ struct ReplayWorld::Impl {
 ReplayWorld::ReplayWorld() : impl_(std::make_unique<Impl>()) {}
 ReplayWorld::~ReplayWorld() = default;
 
-std::string ReplayWorld::Load(const std::string& map_path, double resolution) {
+std::string ReplayWorld::Load(const std::string& map_path, double resolution,
+                              const std::string& model_path) {
   std::string error;
   const bool map_server = map_path.size() > 5 && map_path.substr(map_path.size() - 5) == ".yaml";
   if (map_server) {
@@ -53,7 +56,16 @@ std::string ReplayWorld::Load(const std::string& map_path, double resolution) {
     if (!sim::LoadDungeonMap(map_path, &impl_->truth, &error)) return error;
     resolution_ = resolution;
   }
-  sim::EpisodeConfig config = sim::EpisodeConfigForMap(impl_->truth);
+  std::vector<uint8_t> bytes;
+  Model model;
+  if (!model_path.empty() && !model_io::LoadModelFile(model_path, &bytes, &model, &error)) {
+    return error;
+  }
+  sim::EpisodeConfig config;
+  if (!tools::EpisodeConfigFor(impl_->truth, model_path.empty() ? nullptr : &model, &config,
+                               &error)) {
+    return error;
+  }
   config.done_rule = sim::DoneRule::kTraining;
   config.max_steps = 100000;
   const Status s = impl_->episode.Reset(impl_->truth, config);

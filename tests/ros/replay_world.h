@@ -22,8 +22,11 @@ class ReplayWorld {
 
   // Loads the map and senses from its start; "" or what went wrong.
   // `resolution`: metres per map cell; a .yaml map is read at its own
-  // resolution and origin and `resolution` is not used.
-  std::string Load(const std::string& map_path, double resolution);
+  // resolution and origin and `resolution` is not used. `model_path`, when
+  // not empty: a DungeonMaps map's graph is that model's observation (as
+  // ariadne-explore --planner ariadne lays it), else the test setting's.
+  std::string Load(const std::string& map_path, double resolution,
+                   const std::string& model_path = "");
   int width() const;
   int height() const;
   double resolution() const { return resolution_; }

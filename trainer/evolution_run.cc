@@ -17,6 +17,7 @@
 #include "ariadne/sim/episode_runner.h"
 #include "model_io/model_writer.h"
 #include "trainer/episode_collector.h"
+#include "trainer/learning_curve.h"
 #include "trainer/map_source.h"
 #include "trainer/parameters.h"
 #include "trainer/training_run.h"
@@ -276,7 +277,10 @@ bool Evolution::Evaluate(std::string* error) {
     best_eval_ = relative;
     if (!WriteModel(BestModelPath(options_.out_model), es_.center(), error)) return false;
   }
-  return true;
+  // The curves of every evaluation so far, resumed runs' included: the log holds them.
+  return WriteEvolutionCurves(WithExtension(options_.out_model, ".csv"),
+                              WithExtension(options_.out_model, ".png"),
+                              "ariadne-evolve --init " + options_.init_model, error);
 }
 
 bool Evolution::WriteModel(const std::string& path, const std::vector<float>& policy,

@@ -8,11 +8,13 @@
 #include "cli/cli.h"
 #include "cli/tool_main.h"
 #include "trainer/evolution_run.h"
+#include "trainer/learning_curve.h"
 
 namespace {
 
 constexpr char kUsage[] =
     "usage: ariadne-evolve --init MODEL --train-maps DIR --out MODEL.ariadne [options]\n"
+    "       ariadne-evolve --plot LOG.csv --out CURVES.png   (a run's log as its curves)\n"
     "  --init MODEL             the start (its network, observation and critic)\n"
     "  --train-maps DIR         .png maps of the iterations (any size the model's observation\n"
     "                           takes); repeatable: each folder gives an equal share\n"
@@ -31,7 +33,8 @@ constexpr char kUsage[] =
     "  --seed S                 the seed of the noise and of the maps (default 1)\n"
     "  --threads N              episodes run on N threads; the result does not depend on N\n"
     "  --quiet                  no progress lines\n"
-    "writes OUT, OUT with .best.ariadne, OUT.ckpt and OUT with .csv\n"
+    "writes OUT, OUT with .best.ariadne, OUT.ckpt, OUT with .csv (the log) and with .png\n"
+    "(the evaluations' curves)\n"
     "exit status: 0 done, 1 failed, 2 bad command line or input\n";
 
 }  // namespace
@@ -42,9 +45,10 @@ int main(int argc, char** argv) {
     CLI::App app{"ariadne-evolve"};
     cli::SetUpApp(app, cli::RepeatedOption::kLastWins);
     trainer::EvolutionOptions o;
-    app.add_option("--init", o.init_model)->required()->check(CLI::ExistingFile);
+    std::string plot;
+    app.add_option("--plot", plot)->check(CLI::ExistingFile);
+    app.add_option("--init", o.init_model)->check(CLI::ExistingFile);
     app.add_option("--train-maps", o.train_maps)
-        ->required()
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
         ->allow_extra_args(false)
         ->check(CLI::ExistingDirectory);
@@ -71,6 +75,16 @@ int main(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       return 0;
     }
+    std::string error;
+    if (!plot.empty()) {
+      if (!trainer::WriteEvolutionCurves(plot, o.out_model, "ariadne-evolve log " + plot, &error)) {
+        throw cli::UsageError(error);
+      }
+      return 0;
+    }
+    if (o.init_model.empty() || o.train_maps.empty()) {
+      throw cli::UsageError("--init and --train-maps are required (or --plot LOG.csv)");
+    }
     if (!tune.empty()) {
       o.settings.tuned_prefixes.clear();
       std::istringstream list(tune);
@@ -78,7 +92,6 @@ int main(int argc, char** argv) {
         if (!prefix.empty()) o.settings.tuned_prefixes.push_back(prefix);
       }
     }
-    std::string error;
     const trainer::EvolutionOutcome outcome = trainer::RunEvolution(o, &error);
     if (outcome != trainer::EvolutionOutcome::kOk) {
       std::fprintf(stderr, "ariadne-evolve: error: %s\n", error.c_str());

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -33,7 +37,7 @@ void DrawAxes(cv::Mat& image, const Panel& panel, const std::string& label) {
     const cv::Point p = panel.At(0, y);
     cv::line(image, p, {kWidth - kRight, p.y}, kGrey, 1);
     char text[32];
-    std::snprintf(text, sizeof text, "%.4g", y);
+    std::snprintf(text, sizeof text, "%.6g", y);
     cv::putText(image, text, {6, p.y + 4}, font, 0.4, kBlack, 1, cv::LINE_AA);
   }
   for (int i = 0; i <= 5; ++i) {
@@ -55,7 +59,79 @@ void DrawSeries(cv::Mat& image, const Panel& panel, const std::vector<cv::Point2
   if (points.size() == 1) cv::circle(image, panel.At(points[0].x, points[0].y), 3, colour, cv::FILLED);
 }
 
+// The eval rows of an evolve log: folder -> iteration -> mean length, in the
+// order the folders first appear.
+bool ReadEvolutionLog(const std::string& log_csv,
+                      std::vector<std::pair<std::string, std::map<int, double>>>* folders,
+                      std::string* error) {
+  std::ifstream in(log_csv);
+  if (!in) {
+    *error = "cannot read " + log_csv;
+    return false;
+  }
+  std::string line;
+  std::getline(in, line);  // The header.
+  for (int number = 2; std::getline(in, line); ++number) {
+    std::vector<std::string> fields;
+    std::istringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    if (fields.empty() || fields[0] != "eval") continue;
+    char* end_iteration = nullptr;
+    char* end_length = nullptr;
+    const long iteration =
+        fields.size() >= 5 ? std::strtol(fields[1].c_str(), &end_iteration, 10) : -1;
+    const double length = fields.size() >= 5 ? std::strtod(fields[4].c_str(), &end_length) : 0.0;
+    if (fields.size() < 5 || *end_iteration != '\0' || *end_length != '\0' || iteration < 0 ||
+        !std::isfinite(length) || fields[3].empty()) {
+      *error = log_csv + " line " + std::to_string(number) +
+               ": not an eval row (kind,iteration,hours,folder,length,...)";
+      return false;
+    }
+    auto it = std::find_if(folders->begin(), folders->end(),
+                           [&](const auto& f) { return f.first == fields[3]; });
+    if (it == folders->end()) it = folders->insert(folders->end(), {fields[3], {}});
+    it->second[int(iteration)] = length;
+  }
+  if (folders->empty()) {
+    *error = log_csv + " has no eval rows";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+bool WriteEvolutionCurves(const std::string& log_csv, const std::string& path,
+                          const std::string& title, std::string* error) {
+  std::vector<std::pair<std::string, std::map<int, double>>> folders;
+  if (!ReadEvolutionLog(log_csv, &folders, error)) return false;
+  double x_max = 1.0;
+  for (const auto& [folder, lengths] : folders)
+    x_max = std::max(x_max, double(lengths.rbegin()->first));
+  const int height = kTop + int(folders.size()) * (kPanelHeight + kGap) + 20;
+  cv::Mat image(height, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(image, title, {kLeft, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, kBlack, 1, cv::LINE_AA);
+  for (size_t f = 0; f < folders.size(); ++f) {
+    const auto& [folder, lengths] = folders[f];
+    std::vector<cv::Point2d> points;
+    double lo = 1e300, hi = -1e300;
+    for (const auto& [iteration, length] : lengths) {
+      points.push_back({double(iteration), length});
+      lo = std::min(lo, length), hi = std::max(hi, length);
+    }
+    const double margin = std::max(1.0, 0.1 * (hi - lo));
+    const Panel panel{kTop + 10 + int(f) * (kPanelHeight + kGap), x_max, lo - margin, hi + margin};
+    DrawAxes(image, panel,
+             "greedy mean length on " + folder +
+                 " (red), the start (green), "
+                 "against the iteration");
+    const cv::Point start = panel.At(0, points.front().y);
+    cv::line(image, start, {kWidth - kRight, start.y}, kGreen, 1, cv::LINE_AA);
+    DrawSeries(image, panel, points, kRed, 2);
+    for (const cv::Point2d& p : points) cv::circle(image, panel.At(p.x, p.y), 3, kRed, cv::FILLED);
+  }
+  return cli::WritePng(image, path, error);
+}
 
 bool WriteLearningCurves(const std::string& path, const std::string& title,
                          const std::vector<CurveRow>& rows,

@@ -24,6 +24,14 @@ bool WriteLearningCurves(const std::string& path, const std::string& title,
                          const std::vector<std::pair<std::string, double>>& reference,
                          std::string* error);
 
+// The evaluations of an ariadne-evolve log (its OUT.csv: kind, iteration,
+// hours, folder, length, ...): a panel per evaluation folder, the mean length
+// against the iteration, with the first evaluation's as a line. A resumed
+// run that logged an iteration twice counts its last row. False with a
+// message when the log cannot be read, has a malformed eval row or none.
+bool WriteEvolutionCurves(const std::string& log_csv, const std::string& path,
+                          const std::string& title, std::string* error);
+
 }  // namespace ariadne::trainer
 
 #endif  // ARIADNE_TRAINER_LEARNING_CURVE_H_

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ariadne/model.h"
@@ -57,7 +58,7 @@ TEST_F(EvolveCliTest, AResumedRunOnTwoThreadsEndsAsOneRunOnOne) {
   EXPECT_TRUE(Contains(r.out, "iteration 1 |"));
   EXPECT_TRUE(Contains(r.out, "eval dev:"));
   for (const char* file :
-       {"whole.ariadne", "whole.best.ariadne", "whole.ariadne.ckpt", "whole.csv"}) {
+       {"whole.ariadne", "whole.best.ariadne", "whole.ariadne.ckpt", "whole.csv", "whole.png"}) {
     EXPECT_TRUE(std::filesystem::exists(Path(file))) << file;
   }
   r = Run(Common() + "--max-iterations 1 --out part.ariadne");
@@ -74,6 +75,45 @@ TEST_F(EvolveCliTest, AResumedRunOnTwoThreadsEndsAsOneRunOnOne) {
   EXPECT_TRUE(Contains(log, "\niteration,0,"));
   EXPECT_TRUE(Contains(log, "\niteration,1,"));
   EXPECT_TRUE(Contains(log, "\neval,2,"));
+}
+
+// Width and height from a PNG's header; {0, 0} when it is not a PNG.
+std::pair<int, int> PngSize(const std::string& bytes) {
+  if (bytes.size() < 24 || bytes.compare(1, 3, "PNG") != 0) return {0, 0};
+  const auto word = [&](size_t at) {
+    return int(uint8_t(bytes[at])) << 24 | int(uint8_t(bytes[at + 1])) << 16 |
+           int(uint8_t(bytes[at + 2])) << 8 | int(uint8_t(bytes[at + 3]));
+  };
+  return {word(16), word(20)};
+}
+
+// The run draws its evaluations as it goes; --plot draws a committed log, a
+// panel per evaluation folder, and refuses a log that is not one.
+TEST_F(EvolveCliTest, TheCurvesOfARunAndOfALogArePanelsPerEvaluationFolder) {
+  auto r = Run(Common() + "--max-iterations 1 --out run.ariadne");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::pair<int, int> one = PngSize(ariadne::testing::ReadText(Path("run.png")));
+  EXPECT_GT(one.first, 0);
+  {
+    std::ofstream log(Path("two.csv"));
+    log << "kind,iteration,hours,folder,length,done,score_rms,differ,step\n"
+        << "eval,0,0.01,dev,1200.0,1.000,,,\neval,0,0.02,x4,12000.0,1.000,,,\n"
+        << "iteration,0,0.03,,2400.0,1.000,0.01,0.5,0.2\n"
+        << "eval,5,0.04,dev,1190.0,1.000,,,\neval,5,0.05,x4,11900.0,1.000,,,\n";
+  }
+  r = Run("--plot two.csv --out two.png");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::pair<int, int> two = PngSize(ariadne::testing::ReadText(Path("two.png")));
+  EXPECT_EQ(two.first, one.first);
+  EXPECT_GT(two.second, one.second) << "two folders, two panels";
+  {
+    std::ofstream log(Path("bad.csv"));
+    log << "kind,iteration,hours,folder,length\neval,0,0.01,dev,1200.0\neval,one,0.02,dev,1.0\n";
+  }
+  r = Run("--plot bad.csv --out bad.png");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(Contains(r.err, "line 3")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(Path("bad.png")));
 }
 
 TEST_F(EvolveCliTest, EachTrainingFolderGivesAnIterationItsShare) {

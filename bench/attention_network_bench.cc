@@ -71,13 +71,26 @@ struct LatticeGraph {
   }
 };
 
-// The forward pass on `kernels` (null: the set Init() chooses).
-void PolicyForward(benchmark::State& state, const char* kernels) {
+// The init model as a quantised file of `type` (ariadne-model quantize).
+const std::vector<uint8_t>& ModelBytesOfType(TensorType type) {
+  static std::vector<uint8_t> files[3];
+  std::vector<uint8_t>& out = files[int(type) % 3];
+  if (type == TensorType::kFloat32) return InitModelBytes();
+  if (out.empty()) {
+    std::string error;
+    model_io::QuantiseModelFile(InitModelBytes(), type, {}, &out, &error);
+  }
+  return out;
+}
+
+// The forward pass of the model file `bytes` on `kernels` (null: the set
+// Init() chooses).
+void PolicyForward(benchmark::State& state, const char* kernels,
+                   const std::vector<uint8_t>& bytes = InitModelBytes()) {
   const int n = int(state.range(0));
   Model model;
   planning::AttentionNetwork policy;
-  if (!model.Load(InitModelBytes()).ok() ||
-      !policy.Init(model, NetworkRole::kPolicy, 360).ok()) {
+  if (!model.Load(bytes).ok() || !policy.Init(model, NetworkRole::kPolicy, 360).ok()) {
     state.SkipWithError("could not build the init model");
     return;
   }
@@ -101,6 +114,21 @@ void PolicyForward(benchmark::State& state, const char* kernels) {
 }
 
 void BM_PolicyForward(benchmark::State& state) { PolicyForward(state, nullptr); }
+
+// The same pass from the float32, int8 and bfloat16 files (range(1): 0, 1,
+// 2): int8 runs the encoder's feed-forward products in int8, bfloat16 its
+// weights widened to float32 at Init().
+void BM_PolicyForwardOfType(benchmark::State& state) {
+  const TensorType types[] = {TensorType::kFloat32, TensorType::kInt8, TensorType::kBFloat16};
+  const TensorType type = types[state.range(1)];
+  const std::vector<uint8_t>& bytes = ModelBytesOfType(type);
+  PolicyForward(state, nullptr, bytes);
+  state.counters["file_KiB"] = double(bytes.size()) / 1024;
+}
+BENCHMARK(BM_PolicyForwardOfType)
+    ->ArgsProduct({{100, 360}, {0, 1, 2}})
+    ->ArgNames({"nodes", "type"})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PolicyForward)
     ->Arg(50)   // a young graph
     ->Arg(100)
@@ -149,6 +177,39 @@ BENCHMARK(BM_Gemm)
     ->Args({128, 512})  // feed-forward 2
     ->Args({128, 128})  // attention output
     ->Args({16, 128});  // one head's projection
+
+// The same shapes through the int8 product, with and without quantising the
+// activations first (range(2): 1 quantises, as the network does each call).
+void BM_GemmS8(benchmark::State& state) {
+  const int out = int(state.range(0));
+  const int in = int(state.range(1));
+  const bool quantise = state.range(2) != 0;
+  const int cols = 360;
+  const int ld = internal::PaddedColumns(cols);
+  std::vector<int8_t> w(size_t(out) * in, 3);
+  std::vector<float> w_scales(out, 0.01f);
+  std::vector<int32_t> sums(out, 3 * in);
+  std::vector<float> bias(out, 0.1f);
+  std::vector<float> x(size_t(in) * ld, 0.5f);
+  std::vector<int8_t> packed(size_t(internal::PaddedDepth(in)) * ld);
+  std::vector<float> x_scales(ld);
+  std::vector<float> y(size_t(out) * ld);
+  const internal::DenseKernels& kernels = internal::BestDenseKernels();
+  kernels.quantise_columns(x.data(), in, ld, cols, packed.data(), x_scales.data());
+  state.SetLabel(kernels.name);
+  for (auto _ : state) {
+    if (quantise) {
+      kernels.quantise_columns(x.data(), in, ld, cols, packed.data(), x_scales.data());
+    }
+    kernels.gemm_s8(w.data(), w_scales.data(), sums.data(), bias.data(), out, in, packed.data(),
+                    x_scales.data(), ld, cols, y.data(), ld, internal::GemmOutput::kStore);
+    benchmark::DoNotOptimize(y.data());
+  }
+  state.counters["GOP/s"] =
+      benchmark::Counter(2.0 * out * in * cols * double(state.iterations()),
+                         benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_GemmS8)->ArgsProduct({{512}, {128}, {0, 1}})->Args({128, 512, 0})->Args({128, 512, 1});
 
 // The core's limit: independent FMA chains held in registers, no memory.
 void BM_FmaPeak(benchmark::State& state) {

@@ -23,5 +23,5 @@ if [ ! -d "$work/node_modules/onnxruntime-node" ]; then
 fi
 lscpu | grep 'Model name'
 NODE_PATH="$work/node_modules" node "$here/time_onnxruntime.js" "$work/policy.onnx" 100 360
-"$build/bin/ariadne-bench" --benchmark_filter='BM_PolicyForward/(100|360)$' \
+"$build/bin/ariadne-bench" --benchmark_filter='BM_PolicyForward/(100|360)$|BM_PolicyForwardOfType' \
   --benchmark_repetitions=5 --benchmark_report_aggregates_only=true 2>&1 | grep -E '_median'

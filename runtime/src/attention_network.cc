@@ -39,20 +39,67 @@ Sizes MakeSizes(const NetworkConfig& c, int max_nodes) {
   return s;
 }
 
-// Bytes of the float32 copies that Init() makes of `role`'s quantised
-// tensors, each an arena part of its own.
-uint64_t DequantisedBytes(const Model& model, NetworkRole role) {
+// Whether tensor `index` (ExpectedTensor()'s order) runs on the int8
+// product as it is stored: an encoder layer's feed-forward weight in int8
+// (nn.Linear's [out][in] rows) over whole groups of inputs. The rest of an
+// int8 model, the decoder's feed-forward weights included (one vector a
+// decision), is widened to float32 at Init().
+bool RunsInInt8(const NetworkConfig& c, int index, const TensorView& t) {
+  if (t.raw == nullptr || t.type != TensorType::kInt8 || t.rank != 2) return false;
+  for (int l = 0; l < c.encoder_layers; ++l) {
+    if (index == LayerTensorIndex(c, false, l, kLayerFeedForward0Weight) ||
+        index == LayerTensorIndex(c, false, l, kLayerFeedForward2Weight)) {
+      return t.shape[1] % internal::kDepthGroup == 0;
+    }
+  }
+  return false;
+}
+
+// Bytes of what Init() makes of `role`'s quantised tensors, each an arena
+// part of its own: float32 copies of the widened ones; for the int8
+// products each weight row's sum, and the quantised activations.
+uint64_t QuantisedWeightBytes(const Model& model, NetworkRole role, int max_nodes) {
+  const NetworkConfig& c = model.network();
   uint64_t bytes = 0;
-  const int count = ExpectedTensorCount(model.network(), role);
+  bool int8_products = false;
+  const int count = ExpectedTensorCount(c, role);
   for (int i = 0; i < count; ++i) {
     TensorSpec spec;
-    if (!ExpectedTensor(model.network(), role, i, &spec).ok()) return 0;
+    if (!ExpectedTensor(c, role, i, &spec).ok()) return 0;
     const TensorView t = model.tensor(role, spec.name);
-    if (t.raw != nullptr && t.type != TensorType::kFloat32) {
+    if (RunsInInt8(c, i, t)) {
+      bytes += planning::AlignUp(uint64_t(t.shape[0]) * sizeof(int32_t));
+      int8_products = true;
+    } else if (t.raw != nullptr && t.type != TensorType::kFloat32) {
       bytes += planning::AlignUp(uint64_t(t.size()) * sizeof(float));
     }
   }
+  if (int8_products) {
+    const uint64_t columns = uint64_t(PaddedColumns(max_nodes));
+    const int depth = internal::PaddedDepth(std::max(c.embedding_dim, c.feed_forward_dim));
+    bytes +=
+        planning::AlignUp(uint64_t(depth) * columns) + planning::AlignUp(columns * sizeof(float));
+  }
   return bytes;
+}
+
+// y (out x ld) (op)= W x + bias for nodes [0, n): on the int8 product when
+// the weight is int8 (x quantised into `packed` first), else in float32.
+struct Int8Weight {
+  const int8_t* w = nullptr;  // Null: the weight is float32.
+  const float* scales = nullptr;
+  const int32_t* sums = nullptr;
+};
+void Linear(const internal::DenseKernels& kernels, const float* weight, const Int8Weight& s8,
+            const float* bias, int out, int in, const float* x, int n, int ld, float* y,
+            GemmOutput mode, int8_t* packed, float* packed_scales) {
+  if (s8.w != nullptr) {
+    kernels.quantise_columns(x, in, ld, n, packed, packed_scales);
+    kernels.gemm_s8(s8.w, s8.scales, s8.sums, bias, out, in, packed, packed_scales, ld, n, y, ld,
+                    mode);
+    return;
+  }
+  kernels.gemm({weight, in, 1}, bias, out, in, x, ld, n, y, ld, mode);
 }
 
 }  // namespace
@@ -62,6 +109,7 @@ struct AttentionNetwork::Weights {
     const float *w_query, *w_key, *w_value, *w_out;
     const float *norm1_weight, *norm1_bias, *norm2_weight, *norm2_bias;
     const float *ff0_weight, *ff0_bias, *ff2_weight, *ff2_bias;
+    Int8Weight ff0_s8, ff2_s8;  // Set (and the float pointers null) on the int8 product.
   };
   const float *embed_weight, *embed_bias;
   Layer encoder[kMaxEncoderLayers];
@@ -93,7 +141,7 @@ size_t AttentionNetwork::RequiredArenaBytes(const NetworkConfig& config, int max
 size_t AttentionNetwork::RequiredArenaBytes(const Model& model, NetworkRole role, int max_nodes) {
   if (!model.loaded()) return 0;
   const size_t activations = RequiredArenaBytes(model.network(), max_nodes);
-  const uint64_t weights = DequantisedBytes(model, role);
+  const uint64_t weights = QuantisedWeightBytes(model, role, max_nodes);
   if (activations == 0 || weights > SIZE_MAX - activations) return 0;
   return activations + size_t(weights);
 }
@@ -159,9 +207,33 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
     DequantiseTensor(t, spec, values);
     return values;
   };
+  // An int8 weight kept as it is in the model, with its rows' sums.
+  bool any_int8 = false;
+  auto bind_int8 = [&](int index, Int8Weight* out) {
+    TensorSpec spec;
+    if (!ExpectedTensor(config, role, index, &spec).ok()) return false;
+    const TensorView t = model.tensor(role, spec.name);
+    if (!RunsInInt8(config, index, t)) return false;
+    const int rows = t.shape[0], in = t.shape[1];
+    const int8_t* q = static_cast<const int8_t*>(t.raw);
+    int32_t* sums = cursor.Take<int32_t>(size_t(rows));
+    for (int r = 0; r < rows; ++r) {
+      int32_t sum = 0;
+      for (int p = 0; p < in; ++p) sum += q[size_t(r) * in + p];
+      sums[r] = sum;
+    }
+    *out = {q, t.channel_scales, sums};
+    any_int8 = true;
+    return true;
+  };
   auto bind_layer = [&](bool decoder, int index, Weights::Layer* layer) {
     auto get = [&](LayerTensor tensor) {
       return bind(LayerTensorIndex(config, decoder, index, tensor));
+    };
+    auto get_product = [&](LayerTensor tensor, Int8Weight* s8) -> const float* {
+      *s8 = {};
+      const int i = LayerTensorIndex(config, decoder, index, tensor);
+      return bind_int8(i, s8) ? nullptr : bind(i);
     };
     layer->w_query = get(kLayerWQuery);
     layer->w_key = get(kLayerWKey);
@@ -169,9 +241,9 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
     layer->w_out = get(kLayerWOut);
     layer->norm1_weight = get(kLayerNorm1Weight);
     layer->norm1_bias = get(kLayerNorm1Bias);
-    layer->ff0_weight = get(kLayerFeedForward0Weight);
+    layer->ff0_weight = get_product(kLayerFeedForward0Weight, &layer->ff0_s8);
     layer->ff0_bias = get(kLayerFeedForward0Bias);
-    layer->ff2_weight = get(kLayerFeedForward2Weight);
+    layer->ff2_weight = get_product(kLayerFeedForward2Weight, &layer->ff2_s8);
     layer->ff2_bias = get(kLayerFeedForward2Bias);
     layer->norm2_weight = get(kLayerNorm2Weight);
     layer->norm2_bias = get(kLayerNorm2Bias);
@@ -191,6 +263,12 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   }
   // Model::Load checked names and shapes; this guards a model that was not.
   ARIADNE_ENSURE(!missing, kDataLoss, "model lacks a tensor the network needs");
+  if (any_int8) {
+    const int depth =
+        internal::PaddedDepth(std::max(config.embedding_dim, config.feed_forward_dim));
+    packed_ = cursor.Take<int8_t>(size_t(depth) * s.columns);
+    packed_scales_ = cursor.Take<float>(s.columns);
+  }
 
   arena_used_ = cursor.used();
 
@@ -345,10 +423,10 @@ void AttentionNetwork::EncoderLayer(const GraphInput& in, int l, int ld) {
   kernels_->gemm({layer.w_out, 1, d}, nullptr, d, d, heads_, ld, n, h_, ld,
                  GemmOutput::kAccumulate);
   kernels_->layer_norm_columns(h_, d, ld, n, layer.norm2_weight, layer.norm2_bias, norm_);
-  kernels_->gemm({layer.ff0_weight, d, 1}, layer.ff0_bias, c.feed_forward_dim, d, norm_, ld, n,
-                 hidden_, ld, GemmOutput::kStoreRelu);
-  kernels_->gemm({layer.ff2_weight, c.feed_forward_dim, 1}, layer.ff2_bias, d, c.feed_forward_dim,
-                 hidden_, ld, n, h_, ld, GemmOutput::kAccumulate);
+  Linear(*kernels_, layer.ff0_weight, layer.ff0_s8, layer.ff0_bias, c.feed_forward_dim, d, norm_, n,
+         ld, hidden_, GemmOutput::kStoreRelu, packed_, packed_scales_);
+  Linear(*kernels_, layer.ff2_weight, layer.ff2_s8, layer.ff2_bias, d, c.feed_forward_dim, hidden_,
+         n, ld, h_, GemmOutput::kAccumulate, packed_, packed_scales_);
 }
 
 namespace {

@@ -16,7 +16,9 @@ namespace ariadne::internal {
 #if defined(ARIADNE_KERNELS_X86)
 ARIADNE_DECLARE_KERNELS(baseline)
 ARIADNE_DECLARE_KERNELS(avx2)
+ARIADNE_DECLARE_KERNELS(avxvnni)
 ARIADNE_DECLARE_KERNELS(avx512)
+ARIADNE_DECLARE_KERNELS(avx512vnni)
 #elif defined(ARIADNE_KERNELS_AARCH64)
 ARIADNE_DECLARE_KERNELS(neon)
 #elif defined(ARIADNE_KERNELS_NATIVE)
@@ -32,9 +34,8 @@ namespace {
 // Best first.
 const DenseKernels* const kCompiled[] = {
 #if defined(ARIADNE_KERNELS_X86)
-    &avx512::kKernels,
-    &avx2::kKernels,
-    &baseline::kKernels,
+    &avx512vnni::kKernels, &avx512::kKernels,   &avxvnni::kKernels,
+    &avx2::kKernels,       &baseline::kKernels,
 #elif defined(ARIADNE_KERNELS_AARCH64)
     &neon::kKernels,
 #elif defined(ARIADNE_KERNELS_NATIVE)
@@ -48,14 +49,16 @@ bool CpuRuns(const DenseKernels& kernels) {
 #if defined(ARIADNE_KERNELS_X86)
   // The instruction sets the copies are compiled for (runtime/CMakeLists.txt);
   // __builtin_cpu_supports also checks that the OS saves the wider registers.
-  if (std::strcmp(kernels.name, "avx512") == 0) {
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-           __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl") &&
-           __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  const bool avx512 = avx2 && __builtin_cpu_supports("avx512f") &&
+                      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
+                      __builtin_cpu_supports("avx512vl");
+  if (std::strcmp(kernels.name, "avx512vnni") == 0) {
+    return avx512 && __builtin_cpu_supports("avx512vnni");
   }
-  if (std::strcmp(kernels.name, "avx2") == 0) {
-    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  }
+  if (std::strcmp(kernels.name, "avx512") == 0) return avx512;
+  if (std::strcmp(kernels.name, "avxvnni") == 0) return avx2 && __builtin_cpu_supports("avxvnni");
+  if (std::strcmp(kernels.name, "avx2") == 0) return avx2;
 #endif
   (void)kernels;
   return true;  // Baseline, NEON (every aarch64 CPU), or native: built for this machine.
@@ -156,5 +159,62 @@ void NeighbourAttentionReference(const float* query, const float* keys, const fl
   }
 }
 
+void QuantiseColumnsReference(const float* x, int in, int ld_x, int cols, int8_t* packed,
+                              float* scales) {
+  // Blocks of 16 columns, so that every loop runs along a row. Adding and
+  // taking off 1.5 x 2^23 rounds |v| < 2^22 to the nearest integer, ties to
+  // even, without a libm call.
+  constexpr float kRound = 12582912.0f;
+  const int padded = PaddedColumns(cols);
+  const int groups = PaddedDepth(in) / kDepthGroup;
+  for (int c0 = 0; c0 < padded; c0 += kColumnBlock) {
+    float top[kColumnBlock] = {};
+    for (int p = 0; p < in; ++p) {
+      const float* xr = x + size_t(p) * ld_x + c0;
+      for (int c = 0; c < kColumnBlock; ++c) top[c] = std::max(top[c], std::fabs(xr[c]));
+    }
+    float inv[kColumnBlock];
+    for (int c = 0; c < kColumnBlock; ++c) {
+      inv[c] = top[c] > 0.0f ? 127.0f / top[c] : 0.0f;
+      scales[c0 + c] = top[c] / 127.0f;
+    }
+    for (int g = 0; g < groups; ++g) {
+      int8_t* out = packed + (size_t(g) * ld_x + c0) * kDepthGroup;
+      for (int j = 0; j < kDepthGroup; ++j) {
+        const int p = g * kDepthGroup + j;
+        if (p >= in) {
+          for (int c = 0; c < kColumnBlock; ++c) out[c * kDepthGroup + j] = 0;
+          continue;
+        }
+        const float* xr = x + size_t(p) * ld_x + c0;
+        for (int c = 0; c < kColumnBlock; ++c) {
+          // |x * inv| <= 127 but for the float rounding of inv: the clamp.
+          const float q = (xr[c] * inv[c] + kRound) - kRound;
+          out[c * kDepthGroup + j] = int8_t(std::clamp(q, -127.0f, 127.0f));
+        }
+      }
+    }
+  }
+}
+
+void GemmS8Reference(const int8_t* w, const float* w_scales, const int32_t* w_sums,
+                     const float* bias, int out, int in, const int8_t* packed,
+                     const float* x_scales, int ld_x, int cols, float* y, int ld_y,
+                     GemmOutput mode) {
+  (void)w_sums;
+  for (int o = 0; o < out; ++o) {
+    for (int c = 0; c < cols; ++c) {
+      int32_t acc = 0;
+      for (int p = 0; p < in; ++p) {
+        acc += int32_t(w[size_t(o) * in + p]) *
+               packed[(size_t(p / kDepthGroup) * ld_x + c) * kDepthGroup + p % kDepthGroup];
+      }
+      const float value =
+          std::fma(float(acc), w_scales[o] * x_scales[c], bias != nullptr ? bias[o] : 0.0f);
+      float& out_value = y[size_t(o) * ld_y + c];
+      out_value = FinishGemm(value, mode, out_value);
+    }
+  }
+}
 
 }  // namespace ariadne::internal

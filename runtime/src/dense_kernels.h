@@ -6,8 +6,8 @@
 // kernel of every instruction set against its reference.
 //
 // The fast kernels are compiled once per instruction set (baseline x86-64,
-// AVX2 + FMA, AVX-512 on x86-64; NEON on aarch64; the build's own target
-// elsewhere, or with ARIADNE_NATIVE) and reached through a DenseKernels table: an
+// AVX2 + FMA, AVX2 + AVX-VNNI, AVX-512, AVX-512 + VNNI on x86-64; NEON on aarch64; the build's own
+// target elsewhere, or with ARIADNE_NATIVE) and reached through a DenseKernels table: an
 // AttentionNetwork takes BestDenseKernels() at Init(), which reads the CPU's
 // features once.
 #ifndef ARIADNE_SRC_DENSE_KERNELS_H_
@@ -22,6 +22,10 @@ namespace ariadne::internal {
 inline constexpr int kColumnBlock = 16;
 
 inline constexpr float kLayerNormEps = 1e-5f;  // As torch.nn.LayerNorm.
+
+// Int8 products take their activations in groups of four inputs of one node
+// (the operand of VNNI's vpdpbusd and of NEON's sdot).
+inline constexpr int kDepthGroup = 4;
 
 // A weight matrix W[out][in] read as w[o * row_stride + p * col_stride].
 struct StridedWeights {
@@ -38,6 +42,8 @@ enum class GemmOutput { kStore, kStoreRelu, kAccumulate };
 namespace {
 
 inline int PaddedColumns(int n) { return (n + kColumnBlock - 1) / kColumnBlock * kColumnBlock; }
+// The depth of a packed int8 operand: whole groups of kDepthGroup inputs.
+inline int PaddedDepth(int in) { return (in + kDepthGroup - 1) / kDepthGroup * kDepthGroup; }
 
 // A GEMM's output for accumulator `acc` over the old value `old`.
 inline float FinishGemm(float acc, GemmOutput mode, float old) {
@@ -79,17 +85,41 @@ void NeighbourAttentionReference(const float* query, const float* keys, const fl
                                  int d, int heads, const int32_t* list, int count, float scale,
                                  float* out);
 
+// Quantises the feature-major x (in x ld_x) per node column, symmetrically:
+// scales[c] = max_p |x[p][c]| / 127 and q = x * (127 / max) rounded to the
+// nearest integer, ties to even, in [-127, 127] (a column of zeros: scale 0, q 0), for every column
+// c < PaddedColumns(cols). Packed in groups of four inputs of a node:
+// packed[((p / 4) * ld_x + c) * 4 + p % 4], inputs in..PaddedDepth(in) zero.
+// Every set's copy writes the same bytes (the products below then agree
+// exactly): one float multiply and one rounding per element.
+void QuantiseColumnsReference(const float* x, int in, int ld_x, int cols, int8_t* packed,
+                              float* scales);
+
+// Y[o][c] (op)= fma(float(sum_p W[o][p] q[p][c]), w_scales[o] * x_scales[c], bias[o])
+// for o < out and c < cols: W is out x in int8, row-major, `in` a multiple of
+// kDepthGroup; w_sums[o] = sum_p W[o][p] (the VNNI kernels' offset
+// correction); packed and x_scales as QuantiseColumns() wrote them with
+// stride ld_x; `bias` may be null (0). The sums are exact in int32, and the
+// one rounding is the fma's, so every instruction set gives the same floats.
+void GemmS8Reference(const int8_t* w, const float* w_scales, const int32_t* w_sums,
+                     const float* bias, int out, int in, const int8_t* packed,
+                     const float* x_scales, int ld_x, int cols, float* y, int ld_y,
+                     GemmOutput mode);
+
 // The fast kernels of one instruction set; each entry computes what the
 // reference of the same name computes (within float rounding), and
 // `transpose` does y[c][r] = x[r][c]: feature-major (rows x ld_x) to
 // node-major (cols x rows) and back.
 struct DenseKernels {
-  const char* name;  // "baseline", "avx2", "avx512", "neon" or "native".
+  // "baseline", "avx2", "avxvnni", "avx512", "avx512vnni", "neon" or "native".
+  const char* name;
   decltype(&GemmReference) gemm;
   decltype(&ProjectHeadsNodeMajorReference) project_heads_node_major;
   decltype(&LayerNormColumnsReference) layer_norm_columns;
   decltype(&NeighbourAttentionReference) neighbour_attention;
   void (*transpose)(const float* x, int rows, int cols, int ld_x, float* y, int ld_y);
+  decltype(&QuantiseColumnsReference) quantise_columns;
+  decltype(&GemmS8Reference) gemm_s8;
 };
 
 // Every set this build holds, best first (the CPU may not run all of them).

@@ -366,12 +366,263 @@ void NeighbourAttention(const float* query, const float* keys, const float* valu
   NeighbourAttentionReference(query, keys, values, d, heads, list, count, scale, out);
 }
 
+namespace {
+
+// The int8 products' epilogue for one accumulator: dense_kernels.h's fma.
+inline float FinishS8(int32_t acc, float scale, float bias, GemmOutput mode, float old) {
+  return FinishGemm(__builtin_fmaf(float(acc), scale, bias), mode, old);
+}
+
+#if defined(__AVX512VNNI__)
+// R weight rows by 16 V node columns in R V zmm accumulators. vpdpbusd
+// multiplies unsigned by signed bytes: the activations go in as q + 128 (a
+// flipped sign bit), and 128 sum_p W[o][p] comes off at the end.
+template <int R, int V>
+inline void TileS8(const int8_t* w, const float* w_scales, const int32_t* w_sums, const float* bias,
+                   int o, int in, const int8_t* packed, const float* x_scales, int ld_x, int c0,
+                   float* y, int ld_y, GemmOutput mode) {
+  __m512i acc[R][V];
+  for (auto& row : acc) {
+    for (__m512i& a : row) a = _mm512_setzero_si512();
+  }
+  const __m512i flip = _mm512_set1_epi8(char(0x80));
+  for (int g = 0; g < in / kDepthGroup; ++g) {
+    const int8_t* xg = packed + (size_t(g) * ld_x + c0) * kDepthGroup;
+    __m512i xv[V];
+    for (int v = 0; v < V; ++v) xv[v] = _mm512_xor_si512(_mm512_loadu_si512(xg + 64 * v), flip);
+    for (int r = 0; r < R; ++r) {
+      int32_t group;
+      __builtin_memcpy(&group, w + size_t(o + r) * in + size_t(g) * kDepthGroup, sizeof group);
+      const __m512i wv = _mm512_set1_epi32(group);
+      for (int v = 0; v < V; ++v) acc[r][v] = _mm512_dpbusd_epi32(acc[r][v], xv[v], wv);
+    }
+  }
+  const __m512 zero = _mm512_setzero_ps();
+  for (int r = 0; r < R; ++r) {
+    const __m512i offset = _mm512_set1_epi32(128 * w_sums[o + r]);
+    const __m512 ws = _mm512_set1_ps(w_scales[o + r]);
+    const __m512 b = _mm512_set1_ps(bias != nullptr ? bias[o + r] : 0.0f);
+    float* yr = y + size_t(o + r) * ld_y + c0;
+    for (int v = 0; v < V; ++v) {
+      const __m512 sums = _mm512_cvtepi32_ps(_mm512_sub_epi32(acc[r][v], offset));
+      const __m512 scale = _mm512_mul_ps(ws, _mm512_loadu_ps(x_scales + c0 + 16 * v));
+      __m512 out = _mm512_fmadd_ps(sums, scale, b);
+      if (mode == GemmOutput::kStoreRelu) {
+        out = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(out, zero, _CMP_GT_OQ), out);
+      }
+      if (mode == GemmOutput::kAccumulate) out = _mm512_add_ps(out, _mm512_loadu_ps(yr + 16 * v));
+      _mm512_storeu_ps(yr + 16 * v, out);
+    }
+  }
+}
+constexpr int kRowBlockS8 = 8, kWideTilesS8 = 2;
+#elif defined(__AVX2__)
+// R weight rows by 16 node columns (two ymm of 8) in 2R ymm accumulators.
+// With AVX-VNNI one vpdpbusd a step (as the AVX-512 tile); without it the
+// exact pair: |w| times q with w's sign, whose pair sums stay below
+// vpmaddubsw's int16 saturation (2 x 128 x 127), then vpmaddwd by ones.
+template <int R, int V>
+inline void TileS8(const int8_t* w, const float* w_scales, const int32_t* w_sums, const float* bias,
+                   int o, int in, const int8_t* packed, const float* x_scales, int ld_x, int c0,
+                   float* y, int ld_y, GemmOutput mode) {
+  constexpr int kVectors = 2 * V;
+  __m256i acc[R][kVectors];
+  for (auto& row : acc) {
+    for (__m256i& a : row) a = _mm256_setzero_si256();
+  }
+#if defined(__AVXVNNI__)
+  const __m256i flip = _mm256_set1_epi8(char(0x80));
+#else
+  const __m256i ones = _mm256_set1_epi16(1);
+#endif
+  for (int g = 0; g < in / kDepthGroup; ++g) {
+    const int8_t* xg = packed + (size_t(g) * ld_x + c0) * kDepthGroup;
+    __m256i xv[kVectors];
+    for (int v = 0; v < kVectors; ++v) {
+      xv[v] = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(xg + 32 * v));
+#if defined(__AVXVNNI__)
+      xv[v] = _mm256_xor_si256(xv[v], flip);
+#endif
+    }
+    for (int r = 0; r < R; ++r) {
+      int32_t group;
+      __builtin_memcpy(&group, w + size_t(o + r) * in + size_t(g) * kDepthGroup, sizeof group);
+      const __m256i wv = _mm256_set1_epi32(group);
+#if defined(__AVXVNNI__)
+      for (int v = 0; v < kVectors; ++v) acc[r][v] = _mm256_dpbusd_avx_epi32(acc[r][v], xv[v], wv);
+#else
+      const __m256i magnitude = _mm256_abs_epi8(wv);
+      for (int v = 0; v < kVectors; ++v) {
+        const __m256i pairs = _mm256_maddubs_epi16(magnitude, _mm256_sign_epi8(xv[v], wv));
+        acc[r][v] = _mm256_add_epi32(acc[r][v], _mm256_madd_epi16(pairs, ones));
+      }
+#endif
+    }
+  }
+  const __m256 zero = _mm256_setzero_ps();
+  for (int r = 0; r < R; ++r) {
+#if defined(__AVXVNNI__)
+    const __m256i offset = _mm256_set1_epi32(128 * w_sums[o + r]);
+#else
+    const __m256i offset = _mm256_setzero_si256();
+    (void)w_sums;
+#endif
+    const __m256 ws = _mm256_set1_ps(w_scales[o + r]);
+    const __m256 b = _mm256_set1_ps(bias != nullptr ? bias[o + r] : 0.0f);
+    float* yr = y + size_t(o + r) * ld_y + c0;
+    for (int v = 0; v < kVectors; ++v) {
+      const __m256 sums = _mm256_cvtepi32_ps(_mm256_sub_epi32(acc[r][v], offset));
+      const __m256 scale = _mm256_mul_ps(ws, _mm256_loadu_ps(x_scales + c0 + 8 * v));
+      __m256 out = _mm256_fmadd_ps(sums, scale, b);
+      if (mode == GemmOutput::kStoreRelu) {
+        out = _mm256_and_ps(out, _mm256_cmp_ps(out, zero, _CMP_GT_OQ));
+      }
+      if (mode == GemmOutput::kAccumulate) out = _mm256_add_ps(out, _mm256_loadu_ps(yr + 8 * v));
+      _mm256_storeu_ps(yr + 8 * v, out);
+    }
+  }
+}
+constexpr int kRowBlockS8 = 4, kWideTilesS8 = 1;
+#else
+// Portable: R weight rows by 16 V node columns of int32 sums, which the
+// compiler vectorises over the columns.
+template <int R, int V>
+inline void TileS8(const int8_t* w, const float* w_scales, const int32_t* w_sums, const float* bias,
+                   int o, int in, const int8_t* packed, const float* x_scales, int ld_x, int c0,
+                   float* y, int ld_y, GemmOutput mode) {
+  (void)w_sums;
+  constexpr int kColumns = 16 * V;
+  int32_t acc[R][kColumns] = {};
+  for (int g = 0; g < in / kDepthGroup; ++g) {
+    const int8_t* xg = packed + (size_t(g) * ld_x + c0) * kDepthGroup;
+    for (int r = 0; r < R; ++r) {
+      const int8_t* wg = w + size_t(o + r) * in + size_t(g) * kDepthGroup;
+      for (int c = 0; c < kColumns; ++c) {
+        int32_t sum = 0;
+        for (int j = 0; j < kDepthGroup; ++j) sum += int32_t(wg[j]) * xg[c * kDepthGroup + j];
+        acc[r][c] += sum;
+      }
+    }
+  }
+  for (int r = 0; r < R; ++r) {
+    float* yr = y + size_t(o + r) * ld_y + c0;
+    const float b = bias != nullptr ? bias[o + r] : 0.0f;
+    for (int c = 0; c < kColumns; ++c) {
+      yr[c] = FinishS8(acc[r][c], w_scales[o + r] * x_scales[c0 + c], b, mode, yr[c]);
+    }
+  }
+}
+constexpr int kRowBlockS8 = 4, kWideTilesS8 = 1;
+#endif
+
+}  // namespace
+
+void QuantiseColumns(const float* x, int in, int ld_x, int cols, int8_t* packed, float* scales) {
+  const int padded = PaddedColumns(cols);
+  const int groups = PaddedDepth(in) / kDepthGroup;
+  for (int c0 = 0; c0 < padded; c0 += kColumnBlock) {
+    int8_t* block = packed + size_t(c0) * kDepthGroup;
+#if defined(__AVX512F__)
+    // 16 columns a register; four rows of bytes interleaved into the
+    // column-major groups with SSE2's unpacks.
+    __m512 top = _mm512_setzero_ps();
+    for (int p = 0; p < in; ++p) {
+      top = _mm512_max_ps(top, _mm512_abs_ps(_mm512_loadu_ps(x + size_t(p) * ld_x + c0)));
+    }
+    const __mmask16 known = _mm512_cmp_ps_mask(top, _mm512_setzero_ps(), _CMP_GT_OQ);
+    const __m512 inv = _mm512_maskz_div_ps(known, _mm512_set1_ps(127.0f), top);
+    _mm512_storeu_ps(scales + c0, _mm512_div_ps(top, _mm512_set1_ps(127.0f)));
+    const __m512i lo = _mm512_set1_epi32(-127), hi = _mm512_set1_epi32(127);
+    for (int g = 0; g < groups; ++g) {
+      __m128i rows[kDepthGroup];
+      for (int j = 0; j < kDepthGroup; ++j) {
+        const int p = g * kDepthGroup + j;
+        if (p >= in) {
+          rows[j] = _mm_setzero_si128();
+          continue;
+        }
+        // cvtps rounds to nearest, ties to even (the default MXCSR mode).
+        const __m512i q =
+            _mm512_cvtps_epi32(_mm512_mul_ps(_mm512_loadu_ps(x + size_t(p) * ld_x + c0), inv));
+        rows[j] = _mm512_cvtsepi32_epi8(_mm512_min_epi32(_mm512_max_epi32(q, lo), hi));
+      }
+      const __m128i ab_lo = _mm_unpacklo_epi8(rows[0], rows[1]);
+      const __m128i ab_hi = _mm_unpackhi_epi8(rows[0], rows[1]);
+      const __m128i cd_lo = _mm_unpacklo_epi8(rows[2], rows[3]);
+      const __m128i cd_hi = _mm_unpackhi_epi8(rows[2], rows[3]);
+      __m128i* out = reinterpret_cast<__m128i*>(block + size_t(g) * ld_x * kDepthGroup);
+      _mm_storeu_si128(out + 0, _mm_unpacklo_epi16(ab_lo, cd_lo));
+      _mm_storeu_si128(out + 1, _mm_unpackhi_epi16(ab_lo, cd_lo));
+      _mm_storeu_si128(out + 2, _mm_unpacklo_epi16(ab_hi, cd_hi));
+      _mm_storeu_si128(out + 3, _mm_unpackhi_epi16(ab_hi, cd_hi));
+    }
+#else
+    // Portable: rintf rounds to nearest, ties to even, as the reference.
+    float top[kColumnBlock] = {};
+    for (int p = 0; p < in; ++p) {
+      const float* xr = x + size_t(p) * ld_x + c0;
+      for (int c = 0; c < kColumnBlock; ++c) {
+        const float a = __builtin_fabsf(xr[c]);
+        top[c] = a > top[c] ? a : top[c];
+      }
+    }
+    float inv[kColumnBlock];
+    for (int c = 0; c < kColumnBlock; ++c) {
+      inv[c] = top[c] > 0.0f ? 127.0f / top[c] : 0.0f;
+      scales[c0 + c] = top[c] / 127.0f;
+    }
+    for (int g = 0; g < groups; ++g) {
+      int8_t* out = block + size_t(g) * ld_x * kDepthGroup;
+      for (int j = 0; j < kDepthGroup; ++j) {
+        const int p = g * kDepthGroup + j;
+        if (p >= in) {
+          for (int c = 0; c < kColumnBlock; ++c) out[c * kDepthGroup + j] = 0;
+          continue;
+        }
+        const float* xr = x + size_t(p) * ld_x + c0;
+        for (int c = 0; c < kColumnBlock; ++c) {
+          float q = __builtin_rintf(xr[c] * inv[c]);
+          q = q < -127.0f ? -127.0f : q > 127.0f ? 127.0f : q;
+          out[c * kDepthGroup + j] = int8_t(q);
+        }
+      }
+    }
+#endif
+  }
+}
+
+void GemmS8(const int8_t* w, const float* w_scales, const int32_t* w_sums, const float* bias,
+            int out, int in, const int8_t* packed, const float* x_scales, int ld_x, int cols,
+            float* y, int ld_y, GemmOutput mode) {
+  // As Gemm: tiles of 16 kWideTilesS8 columns, then 16, into the padding.
+  constexpr int kWide = kWideTilesS8 * kColumnBlock;
+  const int wide = cols / kWide * kWide;
+  const auto tiles = [&]<int R>(int o) {
+    for (int c = 0; c < wide; c += kWide) {
+      TileS8<R, kWideTilesS8>(w, w_scales, w_sums, bias, o, in, packed, x_scales, ld_x, c, y, ld_y,
+                              mode);
+    }
+    for (int c = wide; c < cols; c += kColumnBlock) {
+      TileS8<R, 1>(w, w_scales, w_sums, bias, o, in, packed, x_scales, ld_x, c, y, ld_y, mode);
+    }
+  };
+  int o = 0;
+  for (; o + kRowBlockS8 <= out; o += kRowBlockS8) tiles.template operator()<kRowBlockS8>(o);
+  for (; o < out; ++o) tiles.template operator()<1>(o);
+}
+
 #define ARIADNE_STRINGIFY_(x) #x
 #define ARIADNE_STRINGIFY(x) ARIADNE_STRINGIFY_(x)
 
 extern const DenseKernels kKernels = {
-    ARIADNE_STRINGIFY(ARIADNE_KERNEL_TARGET), Gemm, ProjectHeadsNodeMajor, LayerNormColumns,
-    NeighbourAttention, Transpose,
+    ARIADNE_STRINGIFY(ARIADNE_KERNEL_TARGET),
+    Gemm,
+    ProjectHeadsNodeMajor,
+    LayerNormColumns,
+    NeighbourAttention,
+    Transpose,
+    QuantiseColumns,
+    GemmS8,
 };
 
 }  // namespace ariadne::internal::ARIADNE_KERNEL_TARGET

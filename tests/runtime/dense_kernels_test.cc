@@ -44,17 +44,22 @@ TEST(DenseKernelsTest, TheBestRunnableSetIsChosen) {
   }
   std::printf("kernel sets: %s\n", names.c_str());
 #if defined(__x86_64__) && !defined(ARIADNE_TEST_NATIVE_KERNELS)
-  // The portable x86-64 build holds the three sets, best first.
-  ASSERT_EQ(compiled.size(), size_t(3));
-  EXPECT_STREQ(compiled[0]->name, "avx512");
-  EXPECT_STREQ(compiled[1]->name, "avx2");
-  EXPECT_STREQ(compiled[2]->name, "baseline");
-  EXPECT_EQ(FindDenseKernels("avx512") != nullptr, bool(__builtin_cpu_supports("avx512f") &&
-                                                        __builtin_cpu_supports("avx512dq") &&
-                                                        __builtin_cpu_supports("avx512bw") &&
-                                                        __builtin_cpu_supports("avx512vl")));
-  EXPECT_EQ(FindDenseKernels("avx2") != nullptr,
-            bool(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")));
+  // The portable x86-64 build holds the five sets, best first.
+  ASSERT_EQ(compiled.size(), size_t(5));
+  EXPECT_STREQ(compiled[0]->name, "avx512vnni");
+  EXPECT_STREQ(compiled[1]->name, "avx512");
+  EXPECT_STREQ(compiled[2]->name, "avxvnni");
+  EXPECT_STREQ(compiled[3]->name, "avx2");
+  EXPECT_STREQ(compiled[4]->name, "baseline");
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  const bool avx512 = avx2 && __builtin_cpu_supports("avx512f") &&
+                      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
+                      __builtin_cpu_supports("avx512vl");
+  EXPECT_EQ(FindDenseKernels("avx512vnni") != nullptr,
+            avx512 && __builtin_cpu_supports("avx512vnni"));
+  EXPECT_EQ(FindDenseKernels("avx512") != nullptr, avx512);
+  EXPECT_EQ(FindDenseKernels("avxvnni") != nullptr, avx2 && __builtin_cpu_supports("avxvnni"));
+  EXPECT_EQ(FindDenseKernels("avx2") != nullptr, avx2);
 #elif defined(__aarch64__) && !defined(ARIADNE_TEST_NATIVE_KERNELS)
   // NEON is part of ARMv8-A: one set, which every aarch64 CPU runs.
   ASSERT_EQ(compiled.size(), size_t(1));
@@ -105,6 +110,120 @@ INSTANTIATE_TEST_SUITE_P(
                       GemmCase{512, 128, 50, false, GemmOutput::kStoreRelu},   // feed-forward 0
                       GemmCase{128, 512, 100, false, GemmOutput::kAccumulate}, // feed-forward 2
                       GemmCase{13, 7, 5, false, GemmOutput::kStore}));         // ragged tails
+
+// Int8 weights in [-128, 127] (the file's range; the quantiser writes +-127).
+std::vector<int8_t> RandomS8(size_t n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<int8_t> v(n);
+  for (int8_t& x : v) x = int8_t(int(rng() % 256) - 128);
+  return v;
+}
+
+TEST(QuantiseColumnsTest, EachColumnToItsLargestAndThePaddingToZero) {
+  const int in = 7, cols = 20, ld = PaddedColumns(cols);
+  auto x = Random(size_t(in) * ld, 21);
+  for (int p = 0; p < in; ++p) x[size_t(p) * ld + 3] = 0.0f;  // A column of zeros.
+  x[size_t(2) * ld + 5] = -2.5f;                              // Column 5's largest.
+  std::vector<int8_t> packed(size_t(PaddedDepth(in)) * ld, 99);
+  std::vector<float> scales(ld, -1.0f);
+  QuantiseColumnsReference(x.data(), in, ld, cols, packed.data(), scales.data());
+  // Every set's copy writes the same bytes and scales.
+  for (const DenseKernels* kernels : RunnableKernels()) {
+    std::vector<int8_t> fast(packed.size(), 99);
+    std::vector<float> fast_scales(ld, -1.0f);
+    kernels->quantise_columns(x.data(), in, ld, cols, fast.data(), fast_scales.data());
+    EXPECT_EQ(fast, packed) << kernels->name;
+    EXPECT_EQ(std::memcmp(fast_scales.data(), scales.data(), ld * sizeof(float)), 0)
+        << kernels->name;
+  }
+  const auto q = [&](int p, int c) { return packed[(size_t(p / 4) * ld + c) * 4 + p % 4]; };
+  EXPECT_EQ(scales[3], 0.0f);
+  EXPECT_FLOAT_EQ(scales[5], 2.5f / 127.0f);
+  EXPECT_EQ(q(2, 5), -127);
+  for (int c = 0; c < ld; ++c) {
+    for (int p = 0; p < PaddedDepth(in); ++p) {
+      if (p >= in) {
+        EXPECT_EQ(q(p, c), 0) << "depth padding at " << p << ", " << c;
+        continue;
+      }
+      EXPECT_GE(q(p, c), -127);
+      EXPECT_NEAR(q(p, c) * scales[c], x[size_t(p) * ld + c], 0.5f * scales[c] + 1e-7f)
+          << p << ", " << c;
+    }
+  }
+}
+
+struct GemmS8Case {
+  int out, in, cols;
+  GemmOutput mode;
+};
+
+class GemmS8Test : public ::testing::TestWithParam<GemmS8Case> {};
+
+// The int8 product of every set is the reference's to the bit (integer sums,
+// one fma), and within the quantisation's error of the float product.
+TEST_P(GemmS8Test, FastIsTheReferenceToTheBit) {
+  const GemmS8Case c = GetParam();
+  const int ld = PaddedColumns(c.cols);
+  const auto w = RandomS8(size_t(c.out) * c.in, 31);
+  std::vector<int32_t> sums(c.out, 0);
+  for (int o = 0; o < c.out; ++o) {
+    for (int p = 0; p < c.in; ++p) sums[o] += w[size_t(o) * c.in + p];
+  }
+  auto w_scales = Random(c.out, 32);
+  for (float& s : w_scales) s = std::abs(s) / 64.0f + 1e-3f;
+  const auto bias = Random(c.out, 33);
+  const auto x = Random(size_t(c.in) * ld, 34);
+  std::vector<int8_t> packed(size_t(PaddedDepth(c.in)) * ld);
+  std::vector<float> x_scales(ld);
+  QuantiseColumnsReference(x.data(), c.in, ld, c.cols, packed.data(), x_scales.data());
+  std::vector<float> reference = Random(size_t(c.out) * ld, 35);
+  const std::vector<float> before = reference;
+  GemmS8Reference(w.data(), w_scales.data(), sums.data(), bias.data(), c.out, c.in, packed.data(),
+                  x_scales.data(), ld, c.cols, reference.data(), ld, c.mode);
+  for (const DenseKernels* kernels : RunnableKernels()) {
+    std::vector<int8_t> fast_packed(packed.size());
+    std::vector<float> fast_scales(ld);
+    kernels->quantise_columns(x.data(), c.in, ld, c.cols, fast_packed.data(), fast_scales.data());
+    EXPECT_EQ(fast_packed, packed) << kernels->name;
+    EXPECT_EQ(fast_scales, x_scales) << kernels->name;
+    std::vector<float> fast = before;
+    kernels->gemm_s8(w.data(), w_scales.data(), sums.data(), bias.data(), c.out, c.in,
+                     packed.data(), x_scales.data(), ld, c.cols, fast.data(), ld, c.mode);
+    int differ = 0;
+    for (int o = 0; o < c.out; ++o) {
+      for (int col = 0; col < c.cols; ++col) {
+        const size_t i = size_t(o) * ld + col;
+        differ += std::memcmp(&fast[i], &reference[i], sizeof(float)) != 0;
+      }
+    }
+    EXPECT_EQ(differ, 0) << kernels->name << ": out " << c.out << " in " << c.in << " cols "
+                         << c.cols;
+  }
+  // Against the float product of the dequantised weights and the float x.
+  std::vector<float> wf(w.size());
+  for (int o = 0; o < c.out; ++o) {
+    for (int p = 0; p < c.in; ++p) wf[size_t(o) * c.in + p] = w_scales[o] * w[size_t(o) * c.in + p];
+  }
+  std::vector<float> exact = before;
+  GemmReference({wf.data(), c.in, 1}, bias.data(), c.out, c.in, x.data(), ld, c.cols, exact.data(),
+                ld, c.mode);
+  for (int o = 0; o < c.out; ++o) {
+    double bound = 0.0;  // Each x off by at most half its column's step.
+    for (int p = 0; p < c.in; ++p) bound += std::abs(wf[size_t(o) * c.in + p]);
+    for (int col = 0; col < c.cols; ++col) {
+      const size_t i = size_t(o) * ld + col;
+      ASSERT_NEAR(reference[i], exact[i], 0.5 * x_scales[col] * bound + 1e-4) << o << ", " << col;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, GemmS8Test,
+    ::testing::Values(GemmS8Case{512, 128, 50, GemmOutput::kStoreRelu},    // feed-forward 0
+                      GemmS8Case{128, 512, 100, GemmOutput::kAccumulate},  // feed-forward 2
+                      GemmS8Case{256, 64, 360, GemmOutput::kStore},        // fast sizes, full
+                      GemmS8Case{13, 8, 5, GemmOutput::kStore}));          // ragged tails
 
 TEST(ProjectHeadsNodeMajorTest, FastMatchesReference) {
   const int heads = 8;

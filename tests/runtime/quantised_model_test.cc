@@ -1,10 +1,13 @@
 // Quantised model files (schema_version 3): int8 weights with one scale per
 // output channel and bfloat16 weights, written by model_io::QuantiseModelFile
 // (ariadne-model quantize), checked by Model::Load and run by the network on
-// their widened float32 values.
+// their widened float32 values, or, for int8 feed-forward weights, on the
+// int8 products.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <limits>
@@ -149,7 +152,9 @@ TEST(QuantisedModelTest, ScalesFollowEachWeightsOutputChannels) {
   EXPECT_EQ(OutputChannelCount(spec), 0);
 }
 
-TEST(QuantisedModelTest, NetworksRunOnTheWidenedWeightsExactly) {
+// bfloat16 runs on its widened weights, bit for bit; int8 too but for the
+// encoder's feed-forward weights, which stay int8 for the int8 products.
+TEST(QuantisedModelTest, NetworksRunOnTheWidenedWeightsOrTheInt8Products) {
   const std::vector<uint8_t> original = InitModel(7);
   std::mt19937_64 rng(3);
   const testing::Graph graph = testing::RandomGraph(40, 20, 5, rng);
@@ -166,7 +171,19 @@ TEST(QuantisedModelTest, NetworksRunOnTheWidenedWeightsExactly) {
       const std::vector<float> a = Outputs(model, role, graph);
       const std::vector<float> b = Outputs(widened, role, graph);
       ASSERT_EQ(a.size(), b.size());
-      EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);
+      if (type == TensorType::kInt8) {
+        // The encoder's feed-forward products run in int8 on activations
+        // quantised per node: other outputs, within that rounding.
+        EXPECT_NE(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);
+        double worst = 0.0;
+        for (size_t i = 0; i < a.size(); ++i)
+          worst = std::max(worst, double(std::abs(a[i] - b[i])));
+        EXPECT_LT(worst, 0.05) << "role " << int(role);
+        std::printf("int8 products against the widened weights, role %d: max |diff| %.4g\n",
+                    int(role), worst);
+      } else {
+        EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);
+      }
       // In a caller's arena of the model's size too.
       const size_t need = planning::AttentionNetwork::RequiredArenaBytes(model, role, 64);
       EXPECT_GT(need, planning::AttentionNetwork::RequiredArenaBytes(model.network(), 64));
@@ -181,10 +198,17 @@ TEST(QuantisedModelTest, NetworksRunOnTheWidenedWeightsExactly) {
     EXPECT_FALSE(s.ok());
     EXPECT_NE(std::string(s.message()).find("arena smaller"), std::string::npos) << s.message();
   }
-  Model fp32;
+  Model fp32, int8, bf16;
   ASSERT_TRUE(fp32.Load(original).ok());
   EXPECT_EQ(planning::AttentionNetwork::RequiredArenaBytes(fp32, NetworkRole::kPolicy, 64),
             planning::AttentionNetwork::RequiredArenaBytes(fp32.network(), 64));
+  // The int8 feed-forward weights are not widened: a smaller arena than bfloat16's.
+  const std::vector<uint8_t> int8_bytes = Quantised(original, TensorType::kInt8);
+  const std::vector<uint8_t> bf16_bytes = Quantised(original, TensorType::kBFloat16);
+  ASSERT_TRUE(int8.Load(int8_bytes).ok());
+  ASSERT_TRUE(bf16.Load(bf16_bytes).ok());
+  EXPECT_LT(planning::AttentionNetwork::RequiredArenaBytes(int8, NetworkRole::kPolicy, 64),
+            planning::AttentionNetwork::RequiredArenaBytes(bf16, NetworkRole::kPolicy, 64));
 }
 
 // The int8 file with one edit, which Load() must refuse naming the tensor.

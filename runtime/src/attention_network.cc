@@ -39,20 +39,50 @@ Sizes MakeSizes(const NetworkConfig& c, int max_nodes) {
   return s;
 }
 
-// Whether tensor `index` (ExpectedTensor()'s order) runs on the int8
-// product as it is stored: an encoder layer's feed-forward weight in int8
-// (nn.Linear's [out][in] rows) over whole groups of inputs. The rest of an
-// int8 model, the decoder's feed-forward weights included (one vector a
-// decision), is widened to float32 at Init().
-bool RunsInInt8(const NetworkConfig& c, int index, const TensorView& t) {
-  if (t.raw == nullptr || t.type != TensorType::kInt8 || t.rank != 2) return false;
+// Whether tensor `index` (ExpectedTensor()'s order) of `role` runs on the
+// int8 product: an encoder layer's attention projections (the three
+// together, as they share one quantised input), attention output or
+// feed-forward weight, stored as int8, over whole groups of inputs. The
+// rest of an int8 model, the decoder's included (one vector a decision), is
+// widened to float32 at Init().
+bool RunsInInt8(const Model& model, NetworkRole role, int index) {
+  const NetworkConfig& c = model.network();
+  const auto stored_int8 = [&](int i, int in) {
+    TensorSpec spec;
+    if (!ExpectedTensor(c, role, i, &spec).ok()) return false;
+    const TensorView t = model.tensor(role, spec.name);
+    return t.raw != nullptr && t.type == TensorType::kInt8 && in % internal::kDepthGroup == 0;
+  };
+  const int d = c.embedding_dim;
   for (int l = 0; l < c.encoder_layers; ++l) {
-    if (index == LayerTensorIndex(c, false, l, kLayerFeedForward0Weight) ||
-        index == LayerTensorIndex(c, false, l, kLayerFeedForward2Weight)) {
-      return t.shape[1] % internal::kDepthGroup == 0;
+    const auto at = [&](LayerTensor w) { return LayerTensorIndex(c, false, l, w); };
+    const int q = at(kLayerWQuery), k = at(kLayerWKey), v = at(kLayerWValue);
+    if (index == q || index == k || index == v) {
+      return stored_int8(q, d) && stored_int8(k, d) && stored_int8(v, d);
     }
+    if (index == at(kLayerWOut) || index == at(kLayerFeedForward0Weight)) {
+      return stored_int8(index, d);
+    }
+    if (index == at(kLayerFeedForward2Weight)) return stored_int8(index, c.feed_forward_dim);
   }
   return false;
+}
+
+// The input that element `index` of a weight of `spec` reads (the output
+// channel is OutputChannel()'s): the int8 product takes [out][in] rows.
+size_t InputOfElement(const TensorSpec& spec, size_t index) {
+  const size_t last = size_t(spec.shape[spec.rank - 1]);
+  switch (spec.layout) {
+    case ChannelLayout::kRows:
+      return index % (spec.rank > 1 ? size_t(spec.shape[1]) : 1);
+    case ChannelLayout::kColumns:
+      return index / last;
+    case ChannelLayout::kHeadColumns:
+      return index / last % size_t(spec.shape[1]);
+    case ChannelLayout::kNone:
+      break;
+  }
+  return 0;
 }
 
 // Bytes of what Init() makes of `role`'s quantised tensors, each an arena
@@ -67,8 +97,10 @@ uint64_t QuantisedWeightBytes(const Model& model, NetworkRole role, int max_node
     TensorSpec spec;
     if (!ExpectedTensor(c, role, i, &spec).ok()) return 0;
     const TensorView t = model.tensor(role, spec.name);
-    if (RunsInInt8(c, i, t)) {
-      bytes += planning::AlignUp(uint64_t(t.shape[0]) * sizeof(int32_t));
+    if (RunsInInt8(model, role, i)) {
+      // Each row's sum; rows of another layout are copied into [out][in].
+      bytes += planning::AlignUp(uint64_t(OutputChannelCount(spec)) * sizeof(int32_t));
+      if (spec.layout != ChannelLayout::kRows) bytes += planning::AlignUp(uint64_t(t.size()));
       int8_products = true;
     } else if (t.raw != nullptr && t.type != TensorType::kFloat32) {
       bytes += planning::AlignUp(uint64_t(t.size()) * sizeof(float));
@@ -83,14 +115,18 @@ uint64_t QuantisedWeightBytes(const Model& model, NetworkRole role, int max_node
   return bytes;
 }
 
-// y (out x ld) (op)= W x + bias for nodes [0, n): on the int8 product when
-// the weight is int8 (x quantised into `packed` first), else in float32.
+// An int8 weight as the int8 product reads it: [out][in] rows, a scale and
+// a sum a row.
 struct Int8Weight {
   const int8_t* w = nullptr;  // Null: the weight is float32.
   const float* scales = nullptr;
   const int32_t* sums = nullptr;
 };
-void Linear(const internal::DenseKernels& kernels, const float* weight, const Int8Weight& s8,
+
+// y (out x ld) (op)= W x + bias for nodes [0, n): on the int8 product when
+// the weight is int8 (x quantised into `packed` first), else in float32
+// with `weight`'s strides.
+void Linear(const internal::DenseKernels& kernels, StridedWeights weight, const Int8Weight& s8,
             const float* bias, int out, int in, const float* x, int n, int ld, float* y,
             GemmOutput mode, int8_t* packed, float* packed_scales) {
   if (s8.w != nullptr) {
@@ -99,7 +135,7 @@ void Linear(const internal::DenseKernels& kernels, const float* weight, const In
                     mode);
     return;
   }
-  kernels.gemm({weight, in, 1}, bias, out, in, x, ld, n, y, ld, mode);
+  kernels.gemm(weight, bias, out, in, x, ld, n, y, ld, mode);
 }
 
 }  // namespace
@@ -109,7 +145,9 @@ struct AttentionNetwork::Weights {
     const float *w_query, *w_key, *w_value, *w_out;
     const float *norm1_weight, *norm1_bias, *norm2_weight, *norm2_bias;
     const float *ff0_weight, *ff0_bias, *ff2_weight, *ff2_bias;
-    Int8Weight ff0_s8, ff2_s8;  // Set (and the float pointers null) on the int8 product.
+    // Set (and the float pointers null) on the int8 product; the three
+    // projections all or none.
+    Int8Weight query_s8, key_s8, value_s8, out_s8, ff0_s8, ff2_s8;
   };
   const float *embed_weight, *embed_bias;
   Layer encoder[kMaxEncoderLayers];
@@ -213,13 +251,21 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
     TensorSpec spec;
     if (!ExpectedTensor(config, role, index, &spec).ok()) return false;
     const TensorView t = model.tensor(role, spec.name);
-    if (!RunsInInt8(config, index, t)) return false;
-    const int rows = t.shape[0], in = t.shape[1];
+    if (!RunsInInt8(model, role, index)) return false;
+    const int64_t rows = OutputChannelCount(spec);
+    const size_t in = t.size() / size_t(rows);
     const int8_t* q = static_cast<const int8_t*>(t.raw);
     int32_t* sums = cursor.Take<int32_t>(size_t(rows));
-    for (int r = 0; r < rows; ++r) {
+    if (spec.layout != ChannelLayout::kRows) {
+      int8_t* copy = cursor.Take<int8_t>(t.size());
+      for (size_t i = 0; i < t.size(); ++i) {
+        copy[size_t(OutputChannel(spec, i)) * in + InputOfElement(spec, i)] = q[i];
+      }
+      q = copy;
+    }
+    for (int64_t r = 0; r < rows; ++r) {
       int32_t sum = 0;
-      for (int p = 0; p < in; ++p) sum += q[size_t(r) * in + p];
+      for (size_t p = 0; p < in; ++p) sum += q[size_t(r) * in + p];
       sums[r] = sum;
     }
     *out = {q, t.channel_scales, sums};
@@ -235,10 +281,10 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
       const int i = LayerTensorIndex(config, decoder, index, tensor);
       return bind_int8(i, s8) ? nullptr : bind(i);
     };
-    layer->w_query = get(kLayerWQuery);
-    layer->w_key = get(kLayerWKey);
-    layer->w_value = get(kLayerWValue);
-    layer->w_out = get(kLayerWOut);
+    layer->w_query = get_product(kLayerWQuery, &layer->query_s8);
+    layer->w_key = get_product(kLayerWKey, &layer->key_s8);
+    layer->w_value = get_product(kLayerWValue, &layer->value_s8);
+    layer->w_out = get_product(kLayerWOut, &layer->out_s8);
     layer->norm1_weight = get(kLayerNorm1Weight);
     layer->norm1_bias = get(kLayerNorm1Bias);
     layer->ff0_weight = get_product(kLayerFeedForward0Weight, &layer->ff0_s8);
@@ -399,7 +445,18 @@ void AttentionNetwork::EncoderLayer(const GraphInput& in, int l, int ld) {
   const int dh = d / c.heads;
   const float head_scale = 1.0f / std::sqrt(float(dh));
   kernels_->layer_norm_columns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
-  if (dh == 16) {
+  if (layer.query_s8.w != nullptr) {
+    // One quantised input for the three int8 projections, then node-major.
+    kernels_->quantise_columns(norm_, d, ld, n, packed_, packed_scales_);
+    const Int8Weight* weights[3] = {&layer.query_s8, &layer.key_s8, &layer.value_s8};
+    float* feature_major[3] = {q_, k_, v_};
+    float* node_major[3] = {q_nodes_, k_nodes_, v_nodes_};
+    for (int i = 0; i < 3; ++i) {
+      kernels_->gemm_s8(weights[i]->w, weights[i]->scales, weights[i]->sums, nullptr, d, d, packed_,
+                        packed_scales_, ld, n, feature_major[i], ld, GemmOutput::kStore);
+      kernels_->transpose(feature_major[i], d, n, ld, node_major[i], d);
+    }
+  } else if (dh == 16) {
     // Node-major straight from the projection: the attention reads rows.
     kernels_->project_heads_node_major(layer.w_query, c.heads, d, norm_, ld, n, q_nodes_, d);
     kernels_->project_heads_node_major(layer.w_key, c.heads, d, norm_, ld, n, k_nodes_, d);
@@ -420,13 +477,13 @@ void AttentionNetwork::EncoderLayer(const GraphInput& in, int l, int ld) {
   }
   kernels_->transpose(heads_nodes_, n, d, d, heads_, ld);
   // w_out is heads x dh x d: weights[e][p] = w_out[p][e] with p = (head, t).
-  kernels_->gemm({layer.w_out, 1, d}, nullptr, d, d, heads_, ld, n, h_, ld,
-                 GemmOutput::kAccumulate);
+  Linear(*kernels_, {layer.w_out, 1, d}, layer.out_s8, nullptr, d, d, heads_, n, ld, h_,
+         GemmOutput::kAccumulate, packed_, packed_scales_);
   kernels_->layer_norm_columns(h_, d, ld, n, layer.norm2_weight, layer.norm2_bias, norm_);
-  Linear(*kernels_, layer.ff0_weight, layer.ff0_s8, layer.ff0_bias, c.feed_forward_dim, d, norm_, n,
-         ld, hidden_, GemmOutput::kStoreRelu, packed_, packed_scales_);
-  Linear(*kernels_, layer.ff2_weight, layer.ff2_s8, layer.ff2_bias, d, c.feed_forward_dim, hidden_,
-         n, ld, h_, GemmOutput::kAccumulate, packed_, packed_scales_);
+  Linear(*kernels_, {layer.ff0_weight, d, 1}, layer.ff0_s8, layer.ff0_bias, c.feed_forward_dim, d,
+         norm_, n, ld, hidden_, GemmOutput::kStoreRelu, packed_, packed_scales_);
+  Linear(*kernels_, {layer.ff2_weight, c.feed_forward_dim, 1}, layer.ff2_s8, layer.ff2_bias, d,
+         c.feed_forward_dim, hidden_, n, ld, h_, GemmOutput::kAccumulate, packed_, packed_scales_);
 }
 
 namespace {

@@ -95,9 +95,12 @@ TEST(RobustnessTest, EveryPlannerOnGeneratedMapsOfEveryLevel) {
   for (int m = 0; m < maps; ++m) {
     const sim::GroundTruth truth =
         sim::GenerateDungeonMap({.level = levels[m % 3], .seed = kFirstSeed + uint64_t(m)});
-    sim::EpisodeConfig config;
-    config.observation = model.observation_config();
     for (size_t p = 0; p < names.size(); ++p) {
+      // As in ariadne-eval: the model's observation for the model, the test setting for the rest.
+      sim::EpisodeConfig config;
+      ASSERT_TRUE(
+          tools::EpisodeConfigFor(truth, names[p] == "ariadne" ? &model : nullptr, &config, &error))
+          << error;
       auto planner = baselines::MakePlanner(names[p], &model, config.observation.max_nodes,
                                             config.observation.k, uint64_t(m) + 1, &error);
       ASSERT_NE(planner, nullptr) << error;

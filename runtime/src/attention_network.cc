@@ -39,31 +39,42 @@ Sizes MakeSizes(const NetworkConfig& c, int max_nodes) {
   return s;
 }
 
-// Whether tensor `index` (ExpectedTensor()'s order) of `role` runs on the
-// int8 product: an encoder layer's attention projections (the three
-// together, as they share one quantised input), attention output or
-// feed-forward weight, stored as int8, over whole groups of inputs. The
-// rest of an int8 model, the decoder's included (one vector a decision), is
-// widened to float32 at Init().
-bool RunsInInt8(const Model& model, NetworkRole role, int index) {
+// Tensor `index` (ExpectedTensor()'s order) of `role`; empty when missing.
+TensorView TensorAt(const Model& model, NetworkRole role, int index) {
+  TensorSpec spec;
+  if (!ExpectedTensor(model.network(), role, index, &spec).ok()) return {};
+  return model.tensor(role, spec.name);
+}
+
+// Whether tensor `index` (ExpectedTensor()'s order) of `role` runs on a
+// quantised product (int8, or bfloat16 on a CPU with bfloat16 instructions,
+// `kernels`): an encoder layer's attention projections (the three together,
+// as they share one packed input), attention output or feed-forward
+// weight, over whole groups of inputs. The rest of a quantised model, the
+// decoder's included (one vector a decision), is widened to float32 at
+// Init().
+bool RunsOnProducts(const Model& model, NetworkRole role, int index,
+                    const internal::DenseKernels& kernels) {
   const NetworkConfig& c = model.network();
-  const auto stored_int8 = [&](int i, int in) {
+  const auto stored = [&](int i, int in) {
     TensorSpec spec;
     if (!ExpectedTensor(c, role, i, &spec).ok()) return false;
     const TensorView t = model.tensor(role, spec.name);
-    return t.raw != nullptr && t.type == TensorType::kInt8 && in % internal::kDepthGroup == 0;
+    if (t.raw == nullptr) return false;
+    if (t.type == TensorType::kInt8) return in % internal::kDepthGroup == 0;
+    return t.type == TensorType::kBFloat16 && kernels.bf16_native && in % 2 == 0;
   };
   const int d = c.embedding_dim;
   for (int l = 0; l < c.encoder_layers; ++l) {
     const auto at = [&](LayerTensor w) { return LayerTensorIndex(c, false, l, w); };
     const int q = at(kLayerWQuery), k = at(kLayerWKey), v = at(kLayerWValue);
     if (index == q || index == k || index == v) {
-      return stored_int8(q, d) && stored_int8(k, d) && stored_int8(v, d);
+      const TensorType type = TensorAt(model, role, q).type;
+      return stored(q, d) && stored(k, d) && stored(v, d) &&
+             TensorAt(model, role, k).type == type && TensorAt(model, role, v).type == type;
     }
-    if (index == at(kLayerWOut) || index == at(kLayerFeedForward0Weight)) {
-      return stored_int8(index, d);
-    }
-    if (index == at(kLayerFeedForward2Weight)) return stored_int8(index, c.feed_forward_dim);
+    if (index == at(kLayerWOut) || index == at(kLayerFeedForward0Weight)) return stored(index, d);
+    if (index == at(kLayerFeedForward2Weight)) return stored(index, c.feed_forward_dim);
   }
   return false;
 }
@@ -85,54 +96,91 @@ size_t InputOfElement(const TensorSpec& spec, size_t index) {
   return 0;
 }
 
+// The packed activations' buffer: int8 groups or bfloat16 pairs of the
+// widest input, for every column.
+uint64_t PackedBytes(const NetworkConfig& c, int max_nodes) {
+  const int widest = std::max(c.embedding_dim, c.feed_forward_dim);
+  const uint64_t columns = uint64_t(PaddedColumns(max_nodes));
+  return planning::AlignUp(std::max(uint64_t(internal::PaddedDepth(widest)),
+                                    uint64_t(internal::PaddedPairs(widest)) * 2) *
+                           columns);
+}
+
 // Bytes of what Init() makes of `role`'s quantised tensors, each an arena
-// part of its own: float32 copies of the widened ones; for the int8
-// products each weight row's sum, and the quantised activations.
+// part of its own: float32 copies of the widened ones; for the products
+// each int8 weight row's sum, the weights of another layout copied into
+// [out][in] rows, and the packed activations.
 uint64_t QuantisedWeightBytes(const Model& model, NetworkRole role, int max_nodes) {
   const NetworkConfig& c = model.network();
+  const internal::DenseKernels& kernels = internal::BestDenseKernels();
   uint64_t bytes = 0;
-  bool int8_products = false;
+  bool products = false;
   const int count = ExpectedTensorCount(c, role);
   for (int i = 0; i < count; ++i) {
     TensorSpec spec;
     if (!ExpectedTensor(c, role, i, &spec).ok()) return 0;
     const TensorView t = model.tensor(role, spec.name);
-    if (RunsInInt8(model, role, i)) {
-      // Each row's sum; rows of another layout are copied into [out][in].
-      bytes += planning::AlignUp(uint64_t(OutputChannelCount(spec)) * sizeof(int32_t));
-      if (spec.layout != ChannelLayout::kRows) bytes += planning::AlignUp(uint64_t(t.size()));
-      int8_products = true;
+    if (RunsOnProducts(model, role, i, kernels)) {
+      const uint64_t element = t.type == TensorType::kInt8 ? 1 : 2;
+      if (t.type == TensorType::kInt8) {
+        bytes += planning::AlignUp(uint64_t(OutputChannelCount(spec)) * sizeof(int32_t));
+      }
+      if (spec.layout != ChannelLayout::kRows) {
+        bytes += planning::AlignUp(uint64_t(t.size()) * element);
+      }
+      products = true;
     } else if (t.raw != nullptr && t.type != TensorType::kFloat32) {
       bytes += planning::AlignUp(uint64_t(t.size()) * sizeof(float));
     }
   }
-  if (int8_products) {
-    const uint64_t columns = uint64_t(PaddedColumns(max_nodes));
-    const int depth = internal::PaddedDepth(std::max(c.embedding_dim, c.feed_forward_dim));
+  if (products)
     bytes +=
-        planning::AlignUp(uint64_t(depth) * columns) + planning::AlignUp(columns * sizeof(float));
-  }
+        PackedBytes(c, max_nodes) + planning::AlignUp(PaddedColumns(max_nodes) * sizeof(float));
   return bytes;
 }
 
-// An int8 weight as the int8 product reads it: [out][in] rows, a scale and
-// a sum a row.
-struct Int8Weight {
-  const int8_t* w = nullptr;  // Null: the weight is float32.
+// A quantised weight as its product reads it: [out][in] rows of int8 (with
+// a scale and a sum a row) or of bfloat16 bits.
+struct PackedWeight {
+  TensorType type = TensorType::kFloat32;  // kFloat32: not on a product.
+  const void* w = nullptr;
   const float* scales = nullptr;
   const int32_t* sums = nullptr;
 };
 
-// y (out x ld) (op)= W x + bias for nodes [0, n): on the int8 product when
-// the weight is int8 (x quantised into `packed` first), else in float32
-// with `weight`'s strides.
-void Linear(const internal::DenseKernels& kernels, StridedWeights weight, const Int8Weight& s8,
+// Packs x (in x ld) for `type`'s product: int8 per node with its scales,
+// or bfloat16 pairs.
+void PackInput(const internal::DenseKernels& kernels, TensorType type, const float* x, int in,
+               int n, int ld, void* packed, float* packed_scales) {
+  if (type == TensorType::kInt8) {
+    kernels.quantise_columns(x, in, ld, n, static_cast<int8_t*>(packed), packed_scales);
+  } else {
+    kernels.pack_columns_bf16(x, in, ld, n, static_cast<uint16_t*>(packed));
+  }
+}
+
+// y (out x ld) (op)= W x + bias for nodes [0, n) from an input PackInput()
+// packed for q's type.
+void PackedProduct(const internal::DenseKernels& kernels, const PackedWeight& q, const float* bias,
+                   int out, int in, const void* packed, const float* packed_scales, int n, int ld,
+                   float* y, GemmOutput mode) {
+  if (q.type == TensorType::kInt8) {
+    kernels.gemm_s8(static_cast<const int8_t*>(q.w), q.scales, q.sums, bias, out, in,
+                    static_cast<const int8_t*>(packed), packed_scales, ld, n, y, ld, mode);
+  } else {
+    kernels.gemm_bf16(static_cast<const uint16_t*>(q.w), bias, out, in,
+                      static_cast<const uint16_t*>(packed), ld, n, y, ld, mode);
+  }
+}
+
+// y (out x ld) (op)= W x + bias for nodes [0, n): on the product of a
+// quantised weight (x packed first), else in float32 with `weight`'s strides.
+void Linear(const internal::DenseKernels& kernels, StridedWeights weight, const PackedWeight& q,
             const float* bias, int out, int in, const float* x, int n, int ld, float* y,
-            GemmOutput mode, int8_t* packed, float* packed_scales) {
-  if (s8.w != nullptr) {
-    kernels.quantise_columns(x, in, ld, n, packed, packed_scales);
-    kernels.gemm_s8(s8.w, s8.scales, s8.sums, bias, out, in, packed, packed_scales, ld, n, y, ld,
-                    mode);
+            GemmOutput mode, void* packed, float* packed_scales) {
+  if (q.w != nullptr) {
+    PackInput(kernels, q.type, x, in, n, ld, packed, packed_scales);
+    PackedProduct(kernels, q, bias, out, in, packed, packed_scales, n, ld, y, mode);
     return;
   }
   kernels.gemm(weight, bias, out, in, x, ld, n, y, ld, mode);
@@ -147,7 +195,7 @@ struct AttentionNetwork::Weights {
     const float *ff0_weight, *ff0_bias, *ff2_weight, *ff2_bias;
     // Set (and the float pointers null) on the int8 product; the three
     // projections all or none.
-    Int8Weight query_s8, key_s8, value_s8, out_s8, ff0_s8, ff2_s8;
+    PackedWeight query_q, key_q, value_q, out_q, ff0_q, ff2_q;
   };
   const float *embed_weight, *embed_bias;
   Layer encoder[kMaxEncoderLayers];
@@ -245,51 +293,58 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
     DequantiseTensor(t, spec, values);
     return values;
   };
-  // An int8 weight kept as it is in the model, with its rows' sums.
-  bool any_int8 = false;
-  auto bind_int8 = [&](int index, Int8Weight* out) {
+  // A weight for a product: int8 or bfloat16 kept as it is in the model
+  // (rows of another layout copied into [out][in]), int8 with its rows' sums.
+  const internal::DenseKernels& kernels = internal::BestDenseKernels();
+  bool any_product = false;
+  auto bind_packed = [&](int index, PackedWeight* out) {
     TensorSpec spec;
     if (!ExpectedTensor(config, role, index, &spec).ok()) return false;
     const TensorView t = model.tensor(role, spec.name);
-    if (!RunsInInt8(model, role, index)) return false;
+    if (!RunsOnProducts(model, role, index, kernels)) return false;
     const int64_t rows = OutputChannelCount(spec);
     const size_t in = t.size() / size_t(rows);
-    const int8_t* q = static_cast<const int8_t*>(t.raw);
-    int32_t* sums = cursor.Take<int32_t>(size_t(rows));
+    const size_t element = t.type == TensorType::kInt8 ? 1 : 2;
+    int32_t* sums = t.type == TensorType::kInt8 ? cursor.Take<int32_t>(size_t(rows)) : nullptr;
+    const std::byte* data = static_cast<const std::byte*>(t.raw);
     if (spec.layout != ChannelLayout::kRows) {
-      int8_t* copy = cursor.Take<int8_t>(t.size());
+      std::byte* copy = cursor.Take<std::byte>(t.size() * element);
       for (size_t i = 0; i < t.size(); ++i) {
-        copy[size_t(OutputChannel(spec, i)) * in + InputOfElement(spec, i)] = q[i];
+        const size_t to = size_t(OutputChannel(spec, i)) * in + InputOfElement(spec, i);
+        std::memcpy(copy + to * element, data + i * element, element);
       }
-      q = copy;
+      data = copy;
     }
-    for (int64_t r = 0; r < rows; ++r) {
-      int32_t sum = 0;
-      for (size_t p = 0; p < in; ++p) sum += q[size_t(r) * in + p];
-      sums[r] = sum;
+    if (sums != nullptr) {
+      const int8_t* q = reinterpret_cast<const int8_t*>(data);
+      for (int64_t r = 0; r < rows; ++r) {
+        int32_t sum = 0;
+        for (size_t p = 0; p < in; ++p) sum += q[size_t(r) * in + p];
+        sums[r] = sum;
+      }
     }
-    *out = {q, t.channel_scales, sums};
-    any_int8 = true;
+    *out = {t.type, data, t.channel_scales, sums};
+    any_product = true;
     return true;
   };
   auto bind_layer = [&](bool decoder, int index, Weights::Layer* layer) {
     auto get = [&](LayerTensor tensor) {
       return bind(LayerTensorIndex(config, decoder, index, tensor));
     };
-    auto get_product = [&](LayerTensor tensor, Int8Weight* s8) -> const float* {
-      *s8 = {};
+    auto get_product = [&](LayerTensor tensor, PackedWeight* q) -> const float* {
+      *q = {};
       const int i = LayerTensorIndex(config, decoder, index, tensor);
-      return bind_int8(i, s8) ? nullptr : bind(i);
+      return bind_packed(i, q) ? nullptr : bind(i);
     };
-    layer->w_query = get_product(kLayerWQuery, &layer->query_s8);
-    layer->w_key = get_product(kLayerWKey, &layer->key_s8);
-    layer->w_value = get_product(kLayerWValue, &layer->value_s8);
-    layer->w_out = get_product(kLayerWOut, &layer->out_s8);
+    layer->w_query = get_product(kLayerWQuery, &layer->query_q);
+    layer->w_key = get_product(kLayerWKey, &layer->key_q);
+    layer->w_value = get_product(kLayerWValue, &layer->value_q);
+    layer->w_out = get_product(kLayerWOut, &layer->out_q);
     layer->norm1_weight = get(kLayerNorm1Weight);
     layer->norm1_bias = get(kLayerNorm1Bias);
-    layer->ff0_weight = get_product(kLayerFeedForward0Weight, &layer->ff0_s8);
+    layer->ff0_weight = get_product(kLayerFeedForward0Weight, &layer->ff0_q);
     layer->ff0_bias = get(kLayerFeedForward0Bias);
-    layer->ff2_weight = get_product(kLayerFeedForward2Weight, &layer->ff2_s8);
+    layer->ff2_weight = get_product(kLayerFeedForward2Weight, &layer->ff2_q);
     layer->ff2_bias = get(kLayerFeedForward2Bias);
     layer->norm2_weight = get(kLayerNorm2Weight);
     layer->norm2_bias = get(kLayerNorm2Bias);
@@ -309,10 +364,8 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   }
   // Model::Load checked names and shapes; this guards a model that was not.
   ARIADNE_ENSURE(!missing, kDataLoss, "model lacks a tensor the network needs");
-  if (any_int8) {
-    const int depth =
-        internal::PaddedDepth(std::max(config.embedding_dim, config.feed_forward_dim));
-    packed_ = cursor.Take<int8_t>(size_t(depth) * s.columns);
+  if (any_product) {
+    packed_ = cursor.Take(PackedBytes(config, max_nodes));
     packed_scales_ = cursor.Take<float>(s.columns);
   }
 
@@ -322,7 +375,7 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   role_ = role;
   max_nodes_ = max_nodes;
   weights_ = weights;
-  kernels_ = &internal::BestDenseKernels();
+  kernels_ = &kernels;
   return Status::Ok();
 }
 
@@ -445,15 +498,15 @@ void AttentionNetwork::EncoderLayer(const GraphInput& in, int l, int ld) {
   const int dh = d / c.heads;
   const float head_scale = 1.0f / std::sqrt(float(dh));
   kernels_->layer_norm_columns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
-  if (layer.query_s8.w != nullptr) {
-    // One quantised input for the three int8 projections, then node-major.
-    kernels_->quantise_columns(norm_, d, ld, n, packed_, packed_scales_);
-    const Int8Weight* weights[3] = {&layer.query_s8, &layer.key_s8, &layer.value_s8};
+  if (layer.query_q.w != nullptr) {
+    // One packed input for the three projections (of one type), then node-major.
+    PackInput(*kernels_, layer.query_q.type, norm_, d, n, ld, packed_, packed_scales_);
+    const PackedWeight* weights[3] = {&layer.query_q, &layer.key_q, &layer.value_q};
     float* feature_major[3] = {q_, k_, v_};
     float* node_major[3] = {q_nodes_, k_nodes_, v_nodes_};
     for (int i = 0; i < 3; ++i) {
-      kernels_->gemm_s8(weights[i]->w, weights[i]->scales, weights[i]->sums, nullptr, d, d, packed_,
-                        packed_scales_, ld, n, feature_major[i], ld, GemmOutput::kStore);
+      PackedProduct(*kernels_, *weights[i], nullptr, d, d, packed_, packed_scales_, n, ld,
+                    feature_major[i], GemmOutput::kStore);
       kernels_->transpose(feature_major[i], d, n, ld, node_major[i], d);
     }
   } else if (dh == 16) {
@@ -477,12 +530,12 @@ void AttentionNetwork::EncoderLayer(const GraphInput& in, int l, int ld) {
   }
   kernels_->transpose(heads_nodes_, n, d, d, heads_, ld);
   // w_out is heads x dh x d: weights[e][p] = w_out[p][e] with p = (head, t).
-  Linear(*kernels_, {layer.w_out, 1, d}, layer.out_s8, nullptr, d, d, heads_, n, ld, h_,
+  Linear(*kernels_, {layer.w_out, 1, d}, layer.out_q, nullptr, d, d, heads_, n, ld, h_,
          GemmOutput::kAccumulate, packed_, packed_scales_);
   kernels_->layer_norm_columns(h_, d, ld, n, layer.norm2_weight, layer.norm2_bias, norm_);
-  Linear(*kernels_, {layer.ff0_weight, d, 1}, layer.ff0_s8, layer.ff0_bias, c.feed_forward_dim, d,
+  Linear(*kernels_, {layer.ff0_weight, d, 1}, layer.ff0_q, layer.ff0_bias, c.feed_forward_dim, d,
          norm_, n, ld, hidden_, GemmOutput::kStoreRelu, packed_, packed_scales_);
-  Linear(*kernels_, {layer.ff2_weight, c.feed_forward_dim, 1}, layer.ff2_s8, layer.ff2_bias, d,
+  Linear(*kernels_, {layer.ff2_weight, c.feed_forward_dim, 1}, layer.ff2_q, layer.ff2_bias, d,
          c.feed_forward_dim, hidden_, n, ld, h_, GemmOutput::kAccumulate, packed_, packed_scales_);
 }
 

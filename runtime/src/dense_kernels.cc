@@ -19,6 +19,7 @@ ARIADNE_DECLARE_KERNELS(avx2)
 ARIADNE_DECLARE_KERNELS(avxvnni)
 ARIADNE_DECLARE_KERNELS(avx512)
 ARIADNE_DECLARE_KERNELS(avx512vnni)
+ARIADNE_DECLARE_KERNELS(avx512bf16)
 #elif defined(ARIADNE_KERNELS_AARCH64)
 ARIADNE_DECLARE_KERNELS(neon)
 #elif defined(ARIADNE_KERNELS_NATIVE)
@@ -34,6 +35,7 @@ namespace {
 // Best first.
 const DenseKernels* const kCompiled[] = {
 #if defined(ARIADNE_KERNELS_X86)
+    &avx512bf16::kKernels,  // Best first.
     &avx512vnni::kKernels, &avx512::kKernels,   &avxvnni::kKernels,
     &avx2::kKernels,       &baseline::kKernels,
 #elif defined(ARIADNE_KERNELS_AARCH64)
@@ -53,9 +55,11 @@ bool CpuRuns(const DenseKernels& kernels) {
   const bool avx512 = avx2 && __builtin_cpu_supports("avx512f") &&
                       __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
                       __builtin_cpu_supports("avx512vl");
-  if (std::strcmp(kernels.name, "avx512vnni") == 0) {
-    return avx512 && __builtin_cpu_supports("avx512vnni");
+  const bool vnni = avx512 && __builtin_cpu_supports("avx512vnni");
+  if (std::strcmp(kernels.name, "avx512bf16") == 0) {
+    return vnni && __builtin_cpu_supports("avx512bf16");
   }
+  if (std::strcmp(kernels.name, "avx512vnni") == 0) return vnni;
   if (std::strcmp(kernels.name, "avx512") == 0) return avx512;
   if (std::strcmp(kernels.name, "avxvnni") == 0) return avx2 && __builtin_cpu_supports("avxvnni");
   if (std::strcmp(kernels.name, "avx2") == 0) return avx2;
@@ -161,10 +165,7 @@ void NeighbourAttentionReference(const float* query, const float* keys, const fl
 
 void QuantiseColumnsReference(const float* x, int in, int ld_x, int cols, int8_t* packed,
                               float* scales) {
-  // Blocks of 16 columns, so that every loop runs along a row. Adding and
-  // taking off 1.5 x 2^23 rounds |v| < 2^22 to the nearest integer, ties to
-  // even, without a libm call.
-  constexpr float kRound = 12582912.0f;
+  // Blocks of 16 columns, so that every loop runs along a row.
   const int padded = PaddedColumns(cols);
   const int groups = PaddedDepth(in) / kDepthGroup;
   for (int c0 = 0; c0 < padded; c0 += kColumnBlock) {
@@ -188,8 +189,12 @@ void QuantiseColumnsReference(const float* x, int in, int ld_x, int cols, int8_t
         }
         const float* xr = x + size_t(p) * ld_x + c0;
         for (int c = 0; c < kColumnBlock; ++c) {
-          // |x * inv| <= 127 but for the float rounding of inv: the clamp.
-          const float q = (xr[c] * inv[c] + kRound) - kRound;
+          // The product rounded to float, then to an integer (nearest, ties
+          // to even): two roundings, as every set's copy makes them, and no
+          // add for a compiler to fuse with the product. |q| <= 127 but for
+          // the float rounding of inv: the clamp.
+          const float product = xr[c] * inv[c];
+          const float q = std::rint(product);
           out[c * kDepthGroup + j] = int8_t(std::clamp(q, -127.0f, 127.0f));
         }
       }
@@ -211,6 +216,54 @@ void GemmS8Reference(const int8_t* w, const float* w_scales, const int32_t* w_su
       }
       const float value =
           std::fma(float(acc), w_scales[o] * x_scales[c], bias != nullptr ? bias[o] : 0.0f);
+      float& out_value = y[size_t(o) * ld_y + c];
+      out_value = FinishGemm(value, mode, out_value);
+    }
+  }
+}
+
+namespace {
+
+// float32 to bfloat16 bits: nearest, ties to even; a subnormal becomes zero.
+uint16_t ToBf16(float f) {
+  uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  if ((bits & 0x7F800000u) == 0) bits &= 0x80000000u;
+  return uint16_t((bits + 0x7FFFu + ((bits >> 16) & 1u)) >> 16);
+}
+
+float FromBf16(uint16_t b) {
+  const uint32_t bits = uint32_t(b) << 16;
+  float f;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
+}  // namespace
+
+void PackColumnsBf16Reference(const float* x, int in, int ld_x, int cols, uint16_t* packed) {
+  const int padded = PaddedColumns(cols);
+  for (int p = 0; p < PaddedPairs(in); ++p) {
+    for (int c = 0; c < padded; ++c) {
+      packed[(size_t(p / 2) * ld_x + c) * 2 + p % 2] = p < in ? ToBf16(x[size_t(p) * ld_x + c]) : 0;
+    }
+  }
+}
+
+void GemmBf16Reference(const uint16_t* w, const float* bias, int out, int in,
+                       const uint16_t* packed, int ld_x, int cols, float* y, int ld_y,
+                       GemmOutput mode) {
+  for (int o = 0; o < out; ++o) {
+    for (int c = 0; c < cols; ++c) {
+      float acc = 0.0f;
+      for (int g = 0; g < in / 2; ++g) {
+        const uint16_t* xg = packed + (size_t(g) * ld_x + c) * 2;
+        uint16_t wg[2];
+        std::memcpy(wg, w + size_t(o) * in + 2 * g, sizeof wg);
+        acc += FromBf16(wg[1]) * FromBf16(xg[1]);  // Exact products: one rounding each add.
+        acc += FromBf16(wg[0]) * FromBf16(xg[0]);
+      }
+      const float value = acc + (bias != nullptr ? bias[o] : 0.0f);
       float& out_value = y[size_t(o) * ld_y + c];
       out_value = FinishGemm(value, mode, out_value);
     }

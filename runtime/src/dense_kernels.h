@@ -6,7 +6,8 @@
 // kernel of every instruction set against its reference.
 //
 // The fast kernels are compiled once per instruction set (baseline x86-64,
-// AVX2 + FMA, AVX2 + AVX-VNNI, AVX-512, AVX-512 + VNNI on x86-64; NEON on aarch64; the build's own
+// AVX2 + FMA, AVX2 + AVX-VNNI, AVX-512, AVX-512 + VNNI, AVX-512 + VNNI + BF16
+// on x86-64; NEON on aarch64; the build's own
 // target elsewhere, or with ARIADNE_NATIVE) and reached through a DenseKernels table: an
 // AttentionNetwork takes BestDenseKernels() at Init(), which reads the CPU's
 // features once.
@@ -44,6 +45,8 @@ namespace {
 inline int PaddedColumns(int n) { return (n + kColumnBlock - 1) / kColumnBlock * kColumnBlock; }
 // The depth of a packed int8 operand: whole groups of kDepthGroup inputs.
 inline int PaddedDepth(int in) { return (in + kDepthGroup - 1) / kDepthGroup * kDepthGroup; }
+// The depth of a packed bfloat16 operand: whole pairs of inputs.
+inline int PaddedPairs(int in) { return (in + 1) / 2 * 2; }
 
 // A GEMM's output for accumulator `acc` over the old value `old`.
 inline float FinishGemm(float acc, GemmOutput mode, float old) {
@@ -106,12 +109,28 @@ void GemmS8Reference(const int8_t* w, const float* w_scales, const int32_t* w_su
                      const float* x_scales, int ld_x, int cols, float* y, int ld_y,
                      GemmOutput mode);
 
+// bfloat16 products (bfloat16 models). The activations rounded to bfloat16
+// (nearest, ties to even; a subnormal becomes zero, as AVX-512 BF16's
+// conversion makes it) in pairs of inputs of one node, the operand of
+// vdpbf16ps: packed[((p / 2) * ld_x + c) * 2 + p % 2] for every column
+// c < PaddedColumns(cols), inputs in..PaddedPairs(in) zero.
+void PackColumnsBf16Reference(const float* x, int in, int ld_x, int cols, uint16_t* packed);
+
+// Y[o][c] (op)= sum_p W[o][p] x[p][c] + bias[o] in float32, for o < out and
+// c < cols: W is out x in bfloat16 bits, row-major, `in` even; the products of
+// two bfloat16 values are exact in float32, and the sum goes pair by pair,
+// the odd input's product first, as vdpbf16ps adds them; `bias` may be null.
+void GemmBf16Reference(const uint16_t* w, const float* bias, int out, int in,
+                       const uint16_t* packed, int ld_x, int cols, float* y, int ld_y,
+                       GemmOutput mode);
+
 // The fast kernels of one instruction set; each entry computes what the
 // reference of the same name computes (within float rounding), and
 // `transpose` does y[c][r] = x[r][c]: feature-major (rows x ld_x) to
 // node-major (cols x rows) and back.
 struct DenseKernels {
-  // "baseline", "avx2", "avxvnni", "avx512", "avx512vnni", "neon" or "native".
+  // "baseline", "avx2", "avxvnni", "avx512", "avx512vnni", "avx512bf16",
+  // "neon" or "native".
   const char* name;
   decltype(&GemmReference) gemm;
   decltype(&ProjectHeadsNodeMajorReference) project_heads_node_major;
@@ -120,6 +139,11 @@ struct DenseKernels {
   void (*transpose)(const float* x, int rows, int cols, int ld_x, float* y, int ld_y);
   decltype(&QuantiseColumnsReference) quantise_columns;
   decltype(&GemmS8Reference) gemm_s8;
+  decltype(&PackColumnsBf16Reference) pack_columns_bf16;
+  decltype(&GemmBf16Reference) gemm_bf16;
+  // Whether gemm_bf16 runs on the CPU's own bfloat16 instructions; without
+  // them a network widens bfloat16 weights to float32 instead.
+  bool bf16_native;
 };
 
 // Every set this build holds, best first (the CPU may not run all of them).

@@ -611,6 +611,135 @@ void GemmS8(const int8_t* w, const float* w_scales, const int32_t* w_sums, const
   for (; o < out; ++o) tiles.template operator()<1>(o);
 }
 
+namespace {
+
+inline float FromBf16(uint16_t b) {
+  const uint32_t bits = uint32_t(b) << 16;
+  float f;
+  __builtin_memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
+#if defined(__AVX512BF16__)
+// R weight rows by 16 V node columns in R V zmm accumulators; each step one
+// pair of inputs: vdpbf16ps adds both products.
+template <int R, int V>
+inline void TileBf16(const uint16_t* w, const float* bias, int o, int in, const uint16_t* packed,
+                     int ld_x, int c0, float* y, int ld_y, GemmOutput mode) {
+  __m512 acc[R][V];
+  for (auto& row : acc) {
+    for (__m512& a : row) a = _mm512_setzero_ps();
+  }
+  for (int g = 0; g < in / 2; ++g) {
+    const uint16_t* xg = packed + (size_t(g) * ld_x + c0) * 2;
+    __m512bh xv[V];
+    for (int v = 0; v < V; ++v) xv[v] = (__m512bh)_mm512_loadu_si512(xg + 32 * v);
+    for (int r = 0; r < R; ++r) {
+      int32_t pair;
+      __builtin_memcpy(&pair, w + size_t(o + r) * in + 2 * size_t(g), sizeof pair);
+      const __m512bh wv = (__m512bh)_mm512_set1_epi32(pair);
+      for (int v = 0; v < V; ++v) acc[r][v] = _mm512_dpbf16_ps(acc[r][v], wv, xv[v]);
+    }
+  }
+  const __m512 zero = _mm512_setzero_ps();
+  for (int r = 0; r < R; ++r) {
+    const __m512 b = _mm512_set1_ps(bias != nullptr ? bias[o + r] : 0.0f);
+    float* yr = y + size_t(o + r) * ld_y + c0;
+    for (int v = 0; v < V; ++v) {
+      __m512 out = _mm512_add_ps(acc[r][v], b);
+      if (mode == GemmOutput::kStoreRelu) {
+        out = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(out, zero, _CMP_GT_OQ), out);
+      }
+      if (mode == GemmOutput::kAccumulate) out = _mm512_add_ps(out, _mm512_loadu_ps(yr + 16 * v));
+      _mm512_storeu_ps(yr + 16 * v, out);
+    }
+  }
+}
+constexpr bool kBf16Native = true;
+#else
+// Without bfloat16 instructions: the reference's sum in float32 (a network
+// widens bfloat16 weights instead; this serves a set chosen after Init).
+template <int R, int V>
+inline void TileBf16(const uint16_t* w, const float* bias, int o, int in, const uint16_t* packed,
+                     int ld_x, int c0, float* y, int ld_y, GemmOutput mode) {
+  constexpr int kColumns = 16 * V;
+  for (int r = 0; r < R; ++r) {
+    float acc[kColumns] = {};
+    for (int g = 0; g < in / 2; ++g) {
+      uint16_t wg[2];
+      __builtin_memcpy(wg, w + size_t(o + r) * in + 2 * size_t(g), sizeof wg);
+      const float w1 = FromBf16(wg[1]), w0 = FromBf16(wg[0]);
+      const uint16_t* xg = packed + (size_t(g) * ld_x + c0) * 2;
+      for (int c = 0; c < kColumns; ++c) {
+        acc[c] += w1 * FromBf16(xg[2 * c + 1]);
+        acc[c] += w0 * FromBf16(xg[2 * c]);
+      }
+    }
+    float* yr = y + size_t(o + r) * ld_y + c0;
+    const float b = bias != nullptr ? bias[o + r] : 0.0f;
+    for (int c = 0; c < kColumns; ++c) yr[c] = FinishGemm(acc[c] + b, mode, yr[c]);
+  }
+}
+constexpr bool kBf16Native = false;
+#endif
+
+}  // namespace
+
+void PackColumnsBf16(const float* x, int in, int ld_x, int cols, uint16_t* packed) {
+  const int padded = PaddedColumns(cols);
+  const int pairs = PaddedPairs(in) / 2;
+  for (int c0 = 0; c0 < padded; c0 += kColumnBlock) {
+    for (int g = 0; g < pairs; ++g) {
+      uint16_t* out = packed + (size_t(g) * ld_x + c0) * 2;
+#if defined(__AVX512BF16__)
+      // Two rows of 16 columns to bfloat16, interleaved column by column.
+      const __m512 zero = _mm512_setzero_ps();
+      const __m512 even = _mm512_loadu_ps(x + size_t(2 * g) * ld_x + c0);
+      const __m512 odd = 2 * g + 1 < in ? _mm512_loadu_ps(x + size_t(2 * g + 1) * ld_x + c0) : zero;
+      const __m512i both =
+          _mm512_inserti64x4(_mm512_castsi256_si512((__m256i)_mm512_cvtneps_pbh(even)),
+                             (__m256i)_mm512_cvtneps_pbh(odd), 1);
+      // Lane i takes element i / 2 of `even` (i even) or of `odd` (i odd).
+      const __m512i order =
+          _mm512_set_epi16(31, 15, 30, 14, 29, 13, 28, 12, 27, 11, 26, 10, 25, 9, 24, 8, 23, 7, 22,
+                           6, 21, 5, 20, 4, 19, 3, 18, 2, 17, 1, 16, 0);
+      _mm512_storeu_si512(out, _mm512_permutexvar_epi16(order, both));
+#else
+      for (int j = 0; j < 2; ++j) {
+        const int p = 2 * g + j;
+        for (int c = 0; c < kColumnBlock; ++c) {
+          uint16_t b = 0;
+          if (p < in) {
+            uint32_t bits;
+            __builtin_memcpy(&bits, x + size_t(p) * ld_x + c0 + c, sizeof bits);
+            if ((bits & 0x7F800000u) == 0) bits &= 0x80000000u;
+            b = uint16_t((bits + 0x7FFFu + ((bits >> 16) & 1u)) >> 16);
+          }
+          out[2 * c + j] = b;
+        }
+      }
+#endif
+    }
+  }
+}
+
+void GemmBf16(const uint16_t* w, const float* bias, int out, int in, const uint16_t* packed,
+              int ld_x, int cols, float* y, int ld_y, GemmOutput mode) {
+  // As Gemm: tiles of 32 columns, then 16, into the padding.
+  const int wide = cols / (2 * kColumnBlock) * (2 * kColumnBlock);
+  const auto tiles = [&]<int R>(int o) {
+    for (int c = 0; c < wide; c += 2 * kColumnBlock) {
+      TileBf16<R, 2>(w, bias, o, in, packed, ld_x, c, y, ld_y, mode);
+    }
+    for (int c = wide; c < cols; c += kColumnBlock) {
+      TileBf16<R, 1>(w, bias, o, in, packed, ld_x, c, y, ld_y, mode);
+    }
+  };
+  int o = 0;
+  for (; o + 8 <= out; o += 8) tiles.template operator()<8>(o);
+  for (; o < out; ++o) tiles.template operator()<1>(o);
+}
+
 #define ARIADNE_STRINGIFY_(x) #x
 #define ARIADNE_STRINGIFY(x) ARIADNE_STRINGIFY_(x)
 
@@ -623,6 +752,9 @@ extern const DenseKernels kKernels = {
     Transpose,
     QuantiseColumns,
     GemmS8,
+    PackColumnsBf16,
+    GemmBf16,
+    kBf16Native,
 };
 
 }  // namespace ariadne::internal::ARIADNE_KERNEL_TARGET

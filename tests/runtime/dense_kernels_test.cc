@@ -44,19 +44,25 @@ TEST(DenseKernelsTest, TheBestRunnableSetIsChosen) {
   }
   std::printf("kernel sets: %s\n", names.c_str());
 #if defined(__x86_64__) && !defined(ARIADNE_TEST_NATIVE_KERNELS)
-  // The portable x86-64 build holds the five sets, best first.
-  ASSERT_EQ(compiled.size(), size_t(5));
-  EXPECT_STREQ(compiled[0]->name, "avx512vnni");
-  EXPECT_STREQ(compiled[1]->name, "avx512");
-  EXPECT_STREQ(compiled[2]->name, "avxvnni");
-  EXPECT_STREQ(compiled[3]->name, "avx2");
-  EXPECT_STREQ(compiled[4]->name, "baseline");
+  // The portable x86-64 build holds the six sets, best first.
+  ASSERT_EQ(compiled.size(), size_t(6));
+  EXPECT_STREQ(compiled[0]->name, "avx512bf16");
+  EXPECT_STREQ(compiled[1]->name, "avx512vnni");
+  EXPECT_STREQ(compiled[2]->name, "avx512");
+  EXPECT_STREQ(compiled[3]->name, "avxvnni");
+  EXPECT_STREQ(compiled[4]->name, "avx2");
+  EXPECT_STREQ(compiled[5]->name, "baseline");
+  for (const DenseKernels* k : compiled) {
+    EXPECT_EQ(k->bf16_native, std::string(k->name) == "avx512bf16") << k->name;
+  }
   const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   const bool avx512 = avx2 && __builtin_cpu_supports("avx512f") &&
                       __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
                       __builtin_cpu_supports("avx512vl");
-  EXPECT_EQ(FindDenseKernels("avx512vnni") != nullptr,
-            avx512 && __builtin_cpu_supports("avx512vnni"));
+  const bool vnni = avx512 && __builtin_cpu_supports("avx512vnni");
+  EXPECT_EQ(FindDenseKernels("avx512bf16") != nullptr,
+            vnni && __builtin_cpu_supports("avx512bf16"));
+  EXPECT_EQ(FindDenseKernels("avx512vnni") != nullptr, vnni);
   EXPECT_EQ(FindDenseKernels("avx512") != nullptr, avx512);
   EXPECT_EQ(FindDenseKernels("avxvnni") != nullptr, avx2 && __builtin_cpu_supports("avxvnni"));
   EXPECT_EQ(FindDenseKernels("avx2") != nullptr, avx2);
@@ -224,6 +230,75 @@ INSTANTIATE_TEST_SUITE_P(
                       GemmS8Case{128, 512, 100, GemmOutput::kAccumulate},  // feed-forward 2
                       GemmS8Case{256, 64, 360, GemmOutput::kStore},        // fast sizes, full
                       GemmS8Case{13, 8, 5, GemmOutput::kStore}));          // ragged tails
+
+// float32 to bfloat16 bits by truncation, for weights of a test.
+std::vector<uint16_t> TruncatedBf16(const std::vector<float>& v) {
+  std::vector<uint16_t> out(v.size());
+  for (size_t i = 0; i < v.size(); ++i) {
+    uint32_t bits;
+    std::memcpy(&bits, &v[i], sizeof bits);
+    out[i] = uint16_t(bits >> 16);
+  }
+  return out;
+}
+
+float Bf16Value(uint16_t b) {
+  const uint32_t bits = uint32_t(b) << 16;
+  float f;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
+class GemmBf16Test : public ::testing::TestWithParam<GemmS8Case> {};
+
+// Every set packs the same bits, and its bfloat16 product is the
+// reference's to the bit (with AVX-512 BF16: vdpbf16ps).
+TEST_P(GemmBf16Test, FastIsTheReferenceToTheBit) {
+  const GemmS8Case c = GetParam();
+  const int ld = PaddedColumns(c.cols);
+  const std::vector<uint16_t> w = TruncatedBf16(Random(size_t(c.out) * c.in, 41));
+  const auto bias = Random(c.out, 42);
+  const auto x = Random(size_t(c.in) * ld, 43);
+  std::vector<uint16_t> packed(size_t(PaddedPairs(c.in)) * ld, 7);
+  PackColumnsBf16Reference(x.data(), c.in, ld, c.cols, packed.data());
+  for (int col = 0; col < c.cols; ++col) {
+    for (int p = 0; p < c.in; ++p) {
+      const float v = x[size_t(p) * ld + col];
+      const float b = Bf16Value(packed[(size_t(p / 2) * ld + col) * 2 + p % 2]);
+      ASSERT_LE(std::abs(b - v), std::abs(v) / 256.0f) << p << ", " << col;  // 8 bits kept.
+    }
+  }
+  std::vector<float> reference = Random(size_t(c.out) * ld, 44);
+  const std::vector<float> before = reference;
+  GemmBf16Reference(w.data(), bias.data(), c.out, c.in, packed.data(), ld, c.cols, reference.data(),
+                    ld, c.mode);
+  for (const DenseKernels* kernels : RunnableKernels()) {
+    std::vector<uint16_t> fast_packed(packed.size(), 7);
+    kernels->pack_columns_bf16(x.data(), c.in, ld, c.cols, fast_packed.data());
+    EXPECT_EQ(fast_packed, packed) << kernels->name;
+    std::vector<float> fast = before;
+    kernels->gemm_bf16(w.data(), bias.data(), c.out, c.in, packed.data(), ld, c.cols, fast.data(),
+                       ld, c.mode);
+    double worst = 0.0;
+    int differ = 0;
+    for (int o = 0; o < c.out; ++o) {
+      for (int col = 0; col < c.cols; ++col) {
+        const size_t i = size_t(o) * ld + col;
+        worst = std::max(worst, double(std::abs(fast[i] - reference[i])));
+        differ += fast[i] != reference[i];
+      }
+    }
+    // Exact products, the same order of adds: the same floats.
+    EXPECT_EQ(differ, 0) << kernels->name << ": largest difference " << worst;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, GemmBf16Test,
+    ::testing::Values(GemmS8Case{512, 128, 50, GemmOutput::kStoreRelu},
+                      GemmS8Case{128, 512, 100, GemmOutput::kAccumulate},
+                      GemmS8Case{13, 6, 5, GemmOutput::kStore},     // ragged tails
+                      GemmS8Case{16, 7, 20, GemmOutput::kStore}));  // an odd depth
 
 TEST(ProjectHeadsNodeMajorTest, FastMatchesReference) {
   const int heads = 8;

@@ -18,6 +18,7 @@
 #include "ariadne/model.h"
 #include "ariadne/planning/attention_network.h"
 #include "ariadne/schema/model_generated.h"
+#include "dense_kernels.h"
 #include "model_io/model_writer.h"
 #include "tests/test_graph.h"
 
@@ -152,8 +153,9 @@ TEST(QuantisedModelTest, ScalesFollowEachWeightsOutputChannels) {
   EXPECT_EQ(OutputChannelCount(spec), 0);
 }
 
-// bfloat16 runs on its widened weights, bit for bit; int8 too but for the
-// encoder's feed-forward weights, which stay int8 for the int8 products.
+// A quantised model runs on its widened weights, bit for bit, but for the
+// encoder's weights: int8 on the int8 products, bfloat16 on the bfloat16
+// ones where the CPU has bfloat16 instructions.
 TEST(QuantisedModelTest, NetworksRunOnTheWidenedWeightsOrTheInt8Products) {
   const std::vector<uint8_t> original = InitModel(7);
   std::mt19937_64 rng(3);
@@ -171,16 +173,17 @@ TEST(QuantisedModelTest, NetworksRunOnTheWidenedWeightsOrTheInt8Products) {
       const std::vector<float> a = Outputs(model, role, graph);
       const std::vector<float> b = Outputs(widened, role, graph);
       ASSERT_EQ(a.size(), b.size());
-      if (type == TensorType::kInt8) {
-        // The encoder's feed-forward products run in int8 on activations
-        // quantised per node: other outputs, within that rounding.
+      if (type == TensorType::kInt8 || internal::BestDenseKernels().bf16_native) {
+        // The encoder's products run in int8 on activations quantised per
+        // node, or in bfloat16 on activations rounded to it: other outputs,
+        // within that rounding.
         EXPECT_NE(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);
         double worst = 0.0;
         for (size_t i = 0; i < a.size(); ++i)
           worst = std::max(worst, double(std::abs(a[i] - b[i])));
         EXPECT_LT(worst, 0.05) << "role " << int(role);
-        std::printf("int8 products against the widened weights, role %d: max |diff| %.4g\n",
-                    int(role), worst);
+        std::printf("%s products against the widened weights, role %d: max |diff| %.4g\n",
+                    type == TensorType::kInt8 ? "int8" : "bfloat16", int(role), worst);
       } else {
         EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);
       }

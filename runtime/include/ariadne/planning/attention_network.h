@@ -130,10 +130,10 @@ class AttentionNetwork {
   float* heads_ = nullptr;        // d x max_nodes: the same, feature-major.
   float* hidden_ = nullptr;       // feed_forward_dim x max_nodes.
   float* small_ = nullptr;        // Decoder and head scratch.
-  // An int8 model's activations for its int8 products, quantised per node:
-  // PaddedDepth(max(d, feed_forward_dim)) x max_nodes bytes and a scale a
-  // node; null when no product runs in int8.
-  int8_t* packed_ = nullptr;
+  // A quantised model's activations for its products: int8 per node (with
+  // a scale a node) or bfloat16 pairs, for the widest input; null when no
+  // product runs.
+  void* packed_ = nullptr;
   float* packed_scales_ = nullptr;
 };
 

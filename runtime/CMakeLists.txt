@@ -62,7 +62,8 @@ endif()
 # features (src/dense_kernels.h): on x86-64 the baseline, AVX2 + FMA, the
 # same with AVX-VNNI, AVX-512 (F, DQ, BW, VL), the same with VNNI (the
 # int8 products' vpdpbusd) and with VNNI and BF16 (the bfloat16 products'
-# vdpbf16ps); on aarch64 NEON, which every ARMv8-A CPU has (the
+# vdpbf16ps); on aarch64 NEON, and NEON with the dot-product extension
+# (ARMv8.2's sdot, for the int8 products, found from HWCAP_ASIMDDP), which every ARMv8-A CPU has (the
 # compiler vectorises the portable loops with it); elsewhere (armhf, whose
 # Debian baseline has no NEON), or with ARIADNE_NATIVE, the build's own target
 # alone. The rest of the runtime is compiled for the baseline.
@@ -73,13 +74,14 @@ elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set(ARIADNE_KERNEL_SETS baseline avx2 avxvnni avx512 avx512vnni avx512bf16)
   target_compile_definitions(ariadne_runtime PRIVATE ARIADNE_KERNELS_X86)
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
-  set(ARIADNE_KERNEL_SETS neon)
+  set(ARIADNE_KERNEL_SETS neon neondot)
   target_compile_definitions(ariadne_runtime PRIVATE ARIADNE_KERNELS_AARCH64)
 else()
   set(ARIADNE_KERNEL_SETS baseline)
 endif()
 set(ARIADNE_KERNEL_FLAGS_avx2 -mavx2 -mfma)
 set(ARIADNE_KERNEL_FLAGS_avxvnni -mavx2 -mfma -mavxvnni)
+set(ARIADNE_KERNEL_FLAGS_neondot -march=armv8.2-a+dotprod)
 set(ARIADNE_KERNEL_FLAGS_avx512 -mavx512f -mavx512dq -mavx512bw -mavx512vl -mavx2 -mfma)
 set(ARIADNE_KERNEL_FLAGS_avx512vnni ${ARIADNE_KERNEL_FLAGS_avx512} -mavx512vnni)
 set(ARIADNE_KERNEL_FLAGS_avx512bf16 ${ARIADNE_KERNEL_FLAGS_avx512vnni} -mavx512bf16)

@@ -133,9 +133,10 @@ uint64_t QuantisedWeightBytes(const Model& model, NetworkRole role, int max_node
       bytes += planning::AlignUp(uint64_t(t.size()) * sizeof(float));
     }
   }
-  if (products)
-    bytes +=
-        PackedBytes(c, max_nodes) + planning::AlignUp(PaddedColumns(max_nodes) * sizeof(float));
+  if (products) {
+    bytes += PackedBytes(c, max_nodes) +
+             planning::AlignUp(uint64_t(PaddedColumns(max_nodes)) * sizeof(float));
+  }
   return bytes;
 }
 

@@ -6,6 +6,11 @@
 #include <cmath>
 #include <cstring>
 
+#if defined(ARIADNE_KERNELS_AARCH64)
+#include <asm/hwcap.h>
+#include <sys/auxv.h>
+#endif
+
 namespace ariadne::internal {
 
 // Each copy's table, from dense_kernels_target.cc.
@@ -22,6 +27,7 @@ ARIADNE_DECLARE_KERNELS(avx512vnni)
 ARIADNE_DECLARE_KERNELS(avx512bf16)
 #elif defined(ARIADNE_KERNELS_AARCH64)
 ARIADNE_DECLARE_KERNELS(neon)
+ARIADNE_DECLARE_KERNELS(neondot)
 #elif defined(ARIADNE_KERNELS_NATIVE)
 ARIADNE_DECLARE_KERNELS(native)
 #else
@@ -39,6 +45,7 @@ const DenseKernels* const kCompiled[] = {
     &avx512vnni::kKernels, &avx512::kKernels,   &avxvnni::kKernels,
     &avx2::kKernels,       &baseline::kKernels,
 #elif defined(ARIADNE_KERNELS_AARCH64)
+    &neondot::kKernels,
     &neon::kKernels,
 #elif defined(ARIADNE_KERNELS_NATIVE)
     &native::kKernels,
@@ -63,6 +70,10 @@ bool CpuRuns(const DenseKernels& kernels) {
   if (std::strcmp(kernels.name, "avx512") == 0) return avx512;
   if (std::strcmp(kernels.name, "avxvnni") == 0) return avx2 && __builtin_cpu_supports("avxvnni");
   if (std::strcmp(kernels.name, "avx2") == 0) return avx2;
+#endif
+#if defined(ARIADNE_KERNELS_AARCH64)
+  // The dot-product extension (sdot) is ARMv8.2's, optional before 8.4.
+  if (std::strcmp(kernels.name, "neondot") == 0) return (getauxval(AT_HWCAP) & HWCAP_ASIMDDP) != 0;
 #endif
   (void)kernels;
   return true;  // Baseline, NEON (every aarch64 CPU), or native: built for this machine.

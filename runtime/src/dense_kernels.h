@@ -7,7 +7,7 @@
 //
 // The fast kernels are compiled once per instruction set (baseline x86-64,
 // AVX2 + FMA, AVX2 + AVX-VNNI, AVX-512, AVX-512 + VNNI, AVX-512 + VNNI + BF16
-// on x86-64; NEON on aarch64; the build's own
+// on x86-64; NEON, and NEON with sdot, on aarch64; the build's own
 // target elsewhere, or with ARIADNE_NATIVE) and reached through a DenseKernels table: an
 // AttentionNetwork takes BestDenseKernels() at Init(), which reads the CPU's
 // features once.
@@ -130,7 +130,7 @@ void GemmBf16Reference(const uint16_t* w, const float* bias, int out, int in,
 // node-major (cols x rows) and back.
 struct DenseKernels {
   // "baseline", "avx2", "avxvnni", "avx512", "avx512vnni", "avx512bf16",
-  // "neon" or "native".
+  // "neon", "neondot" or "native".
   const char* name;
   decltype(&GemmReference) gemm;
   decltype(&ProjectHeadsNodeMajorReference) project_heads_node_major;

@@ -10,6 +10,9 @@
 #if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>
 #endif
+#if defined(__ARM_FEATURE_DOTPROD)
+#include <arm_neon.h>
+#endif
 
 #ifndef ARIADNE_KERNEL_TARGET
 #error "ARIADNE_KERNEL_TARGET names the instruction set this copy is compiled for"
@@ -479,6 +482,46 @@ inline void TileS8(const int8_t* w, const float* w_scales, const int32_t* w_sums
       }
       if (mode == GemmOutput::kAccumulate) out = _mm256_add_ps(out, _mm256_loadu_ps(yr + 8 * v));
       _mm256_storeu_ps(yr + 8 * v, out);
+    }
+  }
+}
+constexpr int kRowBlockS8 = 4, kWideTilesS8 = 1;
+#elif defined(__ARM_FEATURE_DOTPROD)
+// R weight rows by 16 V node columns in 4 R V int32x4 accumulators: sdot
+// multiplies signed by signed bytes, four inputs of a node a lane.
+template <int R, int V>
+inline void TileS8(const int8_t* w, const float* w_scales, const int32_t* w_sums, const float* bias,
+                   int o, int in, const int8_t* packed, const float* x_scales, int ld_x, int c0,
+                   float* y, int ld_y, GemmOutput mode) {
+  (void)w_sums;
+  constexpr int kVectors = 4 * V;  // Four nodes a vector.
+  int32x4_t acc[R][kVectors];
+  for (auto& row : acc) {
+    for (int32x4_t& a : row) a = vdupq_n_s32(0);
+  }
+  for (int g = 0; g < in / kDepthGroup; ++g) {
+    const int8_t* xg = packed + (size_t(g) * ld_x + c0) * kDepthGroup;
+    int8x16_t xv[kVectors];
+    for (int v = 0; v < kVectors; ++v) xv[v] = vld1q_s8(xg + 16 * v);
+    for (int r = 0; r < R; ++r) {
+      int32_t group;
+      __builtin_memcpy(&group, w + size_t(o + r) * in + size_t(g) * kDepthGroup, sizeof group);
+      const int8x16_t wv = vreinterpretq_s8_s32(vdupq_n_s32(group));
+      for (int v = 0; v < kVectors; ++v) acc[r][v] = vdotq_s32(acc[r][v], xv[v], wv);
+    }
+  }
+  const float32x4_t zero = vdupq_n_f32(0.0f);
+  for (int r = 0; r < R; ++r) {
+    const float32x4_t b = vdupq_n_f32(bias != nullptr ? bias[o + r] : 0.0f);
+    float* yr = y + size_t(o + r) * ld_y + c0;
+    for (int v = 0; v < kVectors; ++v) {
+      const float32x4_t scale = vmulq_n_f32(vld1q_f32(x_scales + c0 + 4 * v), w_scales[o + r]);
+      float32x4_t out = vfmaq_f32(b, vcvtq_f32_s32(acc[r][v]), scale);
+      if (mode == GemmOutput::kStoreRelu) {
+        out = vreinterpretq_f32_u32(vandq_u32(vreinterpretq_u32_f32(out), vcgtq_f32(out, zero)));
+      }
+      if (mode == GemmOutput::kAccumulate) out = vaddq_f32(out, vld1q_f32(yr + 4 * v));
+      vst1q_f32(yr + 4 * v, out);
     }
   }
 }

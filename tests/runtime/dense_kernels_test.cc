@@ -10,6 +10,11 @@
 #include <string>
 #include <vector>
 
+#if defined(__aarch64__)
+#include <asm/hwcap.h>
+#include <sys/auxv.h>
+#endif
+
 namespace ariadne::internal {
 namespace {
 
@@ -67,10 +72,13 @@ TEST(DenseKernelsTest, TheBestRunnableSetIsChosen) {
   EXPECT_EQ(FindDenseKernels("avxvnni") != nullptr, avx2 && __builtin_cpu_supports("avxvnni"));
   EXPECT_EQ(FindDenseKernels("avx2") != nullptr, avx2);
 #elif defined(__aarch64__) && !defined(ARIADNE_TEST_NATIVE_KERNELS)
-  // NEON is part of ARMv8-A: one set, which every aarch64 CPU runs.
-  ASSERT_EQ(compiled.size(), size_t(1));
-  EXPECT_STREQ(compiled[0]->name, "neon");
-  EXPECT_EQ(FindDenseKernels("neon"), compiled[0]);
+  // NEON is part of ARMv8-A, which every aarch64 CPU runs; the dot-product
+  // extension where HWCAP_ASIMDDP says so.
+  ASSERT_EQ(compiled.size(), size_t(2));
+  EXPECT_STREQ(compiled[0]->name, "neondot");
+  EXPECT_STREQ(compiled[1]->name, "neon");
+  EXPECT_EQ(FindDenseKernels("neon"), compiled[1]);
+  EXPECT_EQ(FindDenseKernels("neondot") != nullptr, (getauxval(AT_HWCAP) & HWCAP_ASIMDDP) != 0);
 #endif
 }
 

@@ -371,11 +371,6 @@ void NeighbourAttention(const float* query, const float* keys, const float* valu
 
 namespace {
 
-// The int8 products' epilogue for one accumulator: dense_kernels.h's fma.
-inline float FinishS8(int32_t acc, float scale, float bias, GemmOutput mode, float old) {
-  return FinishGemm(__builtin_fmaf(float(acc), scale, bias), mode, old);
-}
-
 #if defined(__AVX512VNNI__)
 // R weight rows by 16 V node columns in R V zmm accumulators. vpdpbusd
 // multiplies unsigned by signed bytes: the activations go in as q + 128 (a
@@ -527,6 +522,11 @@ inline void TileS8(const int8_t* w, const float* w_scales, const int32_t* w_sums
 }
 constexpr int kRowBlockS8 = 4, kWideTilesS8 = 1;
 #else
+// The int8 products' epilogue for one accumulator: dense_kernels.h's fma.
+inline float FinishS8(int32_t acc, float scale, float bias, GemmOutput mode, float old) {
+  return FinishGemm(__builtin_fmaf(float(acc), scale, bias), mode, old);
+}
+
 // Portable: R weight rows by 16 V node columns of int32 sums, which the
 // compiler vectorises over the columns.
 template <int R, int V>
@@ -656,13 +656,6 @@ void GemmS8(const int8_t* w, const float* w_scales, const int32_t* w_sums, const
 
 namespace {
 
-inline float FromBf16(uint16_t b) {
-  const uint32_t bits = uint32_t(b) << 16;
-  float f;
-  __builtin_memcpy(&f, &bits, sizeof f);
-  return f;
-}
-
 #if defined(__AVX512BF16__)
 // R weight rows by 16 V node columns in R V zmm accumulators; each step one
 // pair of inputs: vdpbf16ps adds both products.
@@ -700,6 +693,13 @@ inline void TileBf16(const uint16_t* w, const float* bias, int o, int in, const 
 }
 constexpr bool kBf16Native = true;
 #else
+inline float FromBf16(uint16_t b) {
+  const uint32_t bits = uint32_t(b) << 16;
+  float f;
+  __builtin_memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
 // Without bfloat16 instructions: the reference's sum in float32 (a network
 // widens bfloat16 weights instead; this serves a set chosen after Init).
 template <int R, int V>

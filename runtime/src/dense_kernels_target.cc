@@ -296,6 +296,40 @@ void LayerNormColumns(const float* x, int rows, int ld, int cols, const float* g
   }
 }
 
+#if defined(__AVX512F__)
+namespace {
+
+// y[c][r] = x[r][c] for a 16 x 16 tile in registers: pairs of rows
+// interleaved, then pairs of pairs, then 128-bit lanes twice.
+inline void Transpose16x16(const float* x, int ld_x, float* y, int ld_y) {
+  __m512 r[16], t[16];
+  for (int i = 0; i < 16; ++i) r[i] = _mm512_loadu_ps(x + size_t(i) * ld_x);
+  for (int i = 0; i < 16; i += 2) {
+    t[i] = _mm512_unpacklo_ps(r[i], r[i + 1]);
+    t[i + 1] = _mm512_unpackhi_ps(r[i], r[i + 1]);
+  }
+  for (int i = 0; i < 16; i += 4) {
+    r[i] = _mm512_shuffle_ps(t[i], t[i + 2], 0x44);
+    r[i + 1] = _mm512_shuffle_ps(t[i], t[i + 2], 0xEE);
+    r[i + 2] = _mm512_shuffle_ps(t[i + 1], t[i + 3], 0x44);
+    r[i + 3] = _mm512_shuffle_ps(t[i + 1], t[i + 3], 0xEE);
+  }
+  for (int half = 0; half < 16; half += 8) {
+    for (int i = 0; i < 4; ++i) {
+      t[half + i] = _mm512_shuffle_f32x4(r[half + i], r[half + i + 4], 0x88);
+      t[half + i + 4] = _mm512_shuffle_f32x4(r[half + i], r[half + i + 4], 0xDD);
+    }
+  }
+  for (int i = 0; i < 8; ++i) {
+    r[i] = _mm512_shuffle_f32x4(t[i], t[i + 8], 0x88);
+    r[i + 8] = _mm512_shuffle_f32x4(t[i], t[i + 8], 0xDD);
+  }
+  for (int i = 0; i < 16; ++i) _mm512_storeu_ps(y + size_t(i) * ld_y, r[i]);
+}
+
+}  // namespace
+#endif
+
 void Transpose(const float* x, int rows, int cols, int ld_x, float* y, int ld_y) {
   constexpr int kTile = 16;
   for (int r0 = 0; r0 < rows; r0 += kTile) {
@@ -304,15 +338,7 @@ void Transpose(const float* x, int rows, int cols, int ld_x, float* y, int ld_y)
       const int c1 = c0 + kTile < cols ? c0 + kTile : cols;
 #if defined(__AVX512F__)
       if (r1 - r0 == kTile && c1 - c0 == kTile) {
-        // Gather one source column per output row: 16 strided loads become
-        // one 16-lane gather.
-        const __m512i offsets = _mm512_mullo_epi32(
-            _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
-            _mm512_set1_epi32(ld_x));
-        for (int c = c0; c < c1; ++c) {
-          const __m512 column = _mm512_i32gather_ps(offsets, x + size_t(r0) * ld_x + c, 4);
-          _mm512_storeu_ps(y + size_t(c) * ld_y + r0, column);
-        }
+        Transpose16x16(x + size_t(r0) * ld_x + c0, ld_x, y + size_t(c0) * ld_y + r0, ld_y);
         continue;
       }
 #endif

@@ -380,13 +380,18 @@ TEST(TransposeTest, RoundTrip) {
   const int rows = 19;
   const int cols = 33;
   for (const DenseKernels* kernels : RunnableKernels()) {
-    // Whole 16 x 16 tiles (the gather path) and ragged edges.
+    // Whole 16 x 16 tiles (the register path) and ragged edges.
     for (const int r : {rows, 32}) {
       std::vector<float> t(size_t(cols) * r);
       std::vector<float> back(size_t(r) * 48, 0.0f);
       const auto xr = Random(size_t(r) * 48, 8);
       kernels->transpose(xr.data(), r, cols, 48, t.data(), r);
-      EXPECT_EQ(t[size_t(5) * r + 3], xr[size_t(3) * 48 + 5]) << kernels->name;
+      for (int i = 0; i < r; ++i) {
+        for (int c = 0; c < cols; ++c) {
+          ASSERT_EQ(t[size_t(c) * r + i], xr[size_t(i) * 48 + c])
+              << kernels->name << ": row " << i << ", column " << c;
+        }
+      }
       kernels->transpose(t.data(), cols, r, r, back.data(), 48);
       for (int i = 0; i < r; ++i) {
         for (int c = 0; c < cols; ++c) {

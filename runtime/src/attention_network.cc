@@ -79,23 +79,6 @@ bool RunsOnProducts(const Model& model, NetworkRole role, int index,
   return false;
 }
 
-// The input that element `index` of a weight of `spec` reads (the output
-// channel is OutputChannel()'s): the int8 product takes [out][in] rows.
-size_t InputOfElement(const TensorSpec& spec, size_t index) {
-  const size_t last = size_t(spec.shape[spec.rank - 1]);
-  switch (spec.layout) {
-    case ChannelLayout::kRows:
-      return index % (spec.rank > 1 ? size_t(spec.shape[1]) : 1);
-    case ChannelLayout::kColumns:
-      return index / last;
-    case ChannelLayout::kHeadColumns:
-      return index / last % size_t(spec.shape[1]);
-    case ChannelLayout::kNone:
-      break;
-  }
-  return 0;
-}
-
 // The packed activations' buffer: int8 groups or bfloat16 pairs of the
 // widest input, for every column.
 uint64_t PackedBytes(const NetworkConfig& c, int max_nodes) {
@@ -311,7 +294,7 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
     if (spec.layout != ChannelLayout::kRows) {
       std::byte* copy = cursor.Take<std::byte>(t.size() * element);
       for (size_t i = 0; i < t.size(); ++i) {
-        const size_t to = size_t(OutputChannel(spec, i)) * in + InputOfElement(spec, i);
+        const size_t to = size_t(OutputChannel(spec, i)) * in + size_t(InputOfElement(spec, i));
         std::memcpy(copy + to * element, data + i * element, element);
       }
       data = copy;

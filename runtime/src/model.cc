@@ -377,6 +377,24 @@ int64_t OutputChannel(const TensorSpec& spec, size_t index) {
   return 0;
 }
 
+int64_t InputOfElement(const TensorSpec& spec, size_t index) {
+  const size_t last = static_cast<size_t>(spec.shape[spec.rank - 1]);
+  switch (spec.layout) {
+    case ChannelLayout::kRows: {
+      size_t row = 1;
+      for (int i = 1; i < spec.rank; ++i) row *= static_cast<size_t>(spec.shape[i]);
+      return static_cast<int64_t>(index % row);
+    }
+    case ChannelLayout::kColumns:
+      return static_cast<int64_t>(index / last);
+    case ChannelLayout::kHeadColumns:
+      return static_cast<int64_t>(index / last % static_cast<size_t>(spec.shape[1]));
+    case ChannelLayout::kNone:
+      break;
+  }
+  return 0;
+}
+
 void DequantiseTensor(const TensorView& view, const TensorSpec& spec, float* out) {
   const size_t count = view.size();
   switch (view.type) {

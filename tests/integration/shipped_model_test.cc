@@ -25,9 +25,9 @@
 namespace ariadne {
 namespace {
 
-std::string PublishedSettingModelPath() {
-  return (std::filesystem::path(ARIADNE_SOURCE_DIR) / "models" / "published-setting.ariadne")
-      .string();
+// A model file of this checkout's models/.
+std::string ModelInTree(const char* file) {
+  return (std::filesystem::path(ARIADNE_SOURCE_DIR) / "models" / file).string();
 }
 
 class ShippedModelTest : public testing::CliTest {
@@ -94,15 +94,14 @@ TEST_F(ShippedModelTest, TheDefaultFinishesADevMapAndAFloorOfFourTimesTheArea) {
 
 // The same policy in int8, on the int8 products.
 TEST_F(ShippedModelTest, TheInt8DefaultFinishesADevMapAndAFloorOfFourTimesTheArea) {
-  ASSERT_NO_FATAL_FAILURE(LoadValid(
-      (std::filesystem::path(ARIADNE_SOURCE_DIR) / "models" / "default-int8.ariadne").string()));
+  ASSERT_NO_FATAL_FAILURE(LoadValid(ModelInTree("default-int8.ariadne")));
   EXPECT_GT(model_.observation_config().lattice_spacing, 0);
   ExpectDone(DevMapOrGenerated());
   ExpectDone(LargeFloor());
 }
 
 TEST_F(ShippedModelTest, ThePublishedSettingModelFinishesADevMapAndRefusesALargerOne) {
-  ASSERT_NO_FATAL_FAILURE(LoadValid(PublishedSettingModelPath()));
+  ASSERT_NO_FATAL_FAILURE(LoadValid(ModelInTree("published-setting.ariadne")));
   EXPECT_EQ(model_.observation_config().lattice_spacing, 0);
   ExpectDone(DevMapOrGenerated());
   sim::EpisodeConfig config;

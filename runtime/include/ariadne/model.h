@@ -100,6 +100,10 @@ struct TensorSpec {
 // the channel of its element `index` in row-major order.
 int64_t OutputChannelCount(const TensorSpec& spec);
 int64_t OutputChannel(const TensorSpec& spec, size_t index);
+// The input that element `index` reads (0 for ChannelLayout::kNone): with
+// OutputChannel(), its place in [out][in] rows, as the quantised products
+// take a weight.
+int64_t InputOfElement(const TensorSpec& spec, size_t index);
 
 // The float32 values of `view` (any type; `spec` its tensor's) into
 // out[0, view.size()): int8 scaled by its channel's scale, bfloat16 widened.

@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstring>
 
+#if defined(ARIADNE_KERNELS_X86)
+#include <cpuid.h>
+#endif
 #if defined(ARIADNE_KERNELS_AARCH64)
 #include <asm/hwcap.h>
 #include <sys/auxv.h>
@@ -54,6 +57,16 @@ const DenseKernels* const kCompiled[] = {
 #endif
 };
 
+#if defined(ARIADNE_KERNELS_X86)
+// CPUID leaf 7, subleaf 1, EAX: AVX-VNNI is bit 4, AVX512_BF16 bit 5. Read
+// here because clang 14's __builtin_cpu_supports knows neither name.
+bool CpuidLeaf7Subleaf1Eax(int bit) {
+  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+  if (!__get_cpuid_count(7, 1, &eax, &ebx, &ecx, &edx)) return false;
+  return (eax >> bit) & 1u;
+}
+#endif
+
 bool CpuRuns(const DenseKernels& kernels) {
 #if defined(ARIADNE_KERNELS_X86)
   // The instruction sets the copies are compiled for (runtime/CMakeLists.txt);
@@ -64,11 +77,11 @@ bool CpuRuns(const DenseKernels& kernels) {
                       __builtin_cpu_supports("avx512vl");
   const bool vnni = avx512 && __builtin_cpu_supports("avx512vnni");
   if (std::strcmp(kernels.name, "avx512bf16") == 0) {
-    return vnni && __builtin_cpu_supports("avx512bf16");
+    return vnni && CpuidLeaf7Subleaf1Eax(5);
   }
   if (std::strcmp(kernels.name, "avx512vnni") == 0) return vnni;
   if (std::strcmp(kernels.name, "avx512") == 0) return avx512;
-  if (std::strcmp(kernels.name, "avxvnni") == 0) return avx2 && __builtin_cpu_supports("avxvnni");
+  if (std::strcmp(kernels.name, "avxvnni") == 0) return avx2 && CpuidLeaf7Subleaf1Eax(4);
   if (std::strcmp(kernels.name, "avx2") == 0) return avx2;
 #endif
 #if defined(ARIADNE_KERNELS_AARCH64)

@@ -162,6 +162,18 @@ inline __m512 HorizontalSums8(const __m512 p[8]) {
   // Gather chunks 0 and 2 into lanes 0..7.
   return _mm512_shuffle_f32x4(r, r, 0x88);
 }
+
+// Lane h of the result (h < 4) is the sum of the 16 lanes of p[h]; every
+// 128-bit chunk holds the same four sums.
+inline __m512 HorizontalSums4(const __m512 p[4]) {
+  const __m512 t0 = _mm512_add_ps(_mm512_unpacklo_ps(p[0], p[1]), _mm512_unpackhi_ps(p[0], p[1]));
+  const __m512 t1 = _mm512_add_ps(_mm512_unpacklo_ps(p[2], p[3]), _mm512_unpackhi_ps(p[2], p[3]));
+  // Each chunk: [p0, p1, p2, p3], one partial per chunk.
+  const __m512 u = _mm512_add_ps(_mm512_shuffle_ps(t0, t1, 0x44), _mm512_shuffle_ps(t0, t1, 0xEE));
+  // Chunks swapped by halves, then by neighbours: every chunk holds the total.
+  const __m512 w = _mm512_add_ps(u, _mm512_shuffle_f32x4(u, u, 0x4E));
+  return _mm512_add_ps(w, _mm512_shuffle_f32x4(w, w, 0xB1));
+}
 #endif
 
 }  // namespace
@@ -268,30 +280,43 @@ void ProjectHeadsNodeMajor(const float* w, int heads, int in, const float* x, in
   }
 }
 
+namespace {
+
+// Sixteen floats, one column block, in as many registers as the target has
+// for them (one zmm, two ymm, four xmm or NEON q): the vector extension of
+// GCC and clang, so that one loop serves every instruction set.
+typedef float Lanes16 __attribute__((vector_size(64)));
+static_assert(sizeof(Lanes16) == kColumnBlock * sizeof(float));
+
+inline Lanes16 LoadLanes(const float* p) {
+  Lanes16 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+
+inline void StoreLanes(float* p, Lanes16 v) { __builtin_memcpy(p, &v, sizeof v); }
+
+}  // namespace
+
 void LayerNormColumns(const float* x, int rows, int ld, int cols, const float* gamma,
                       const float* beta, float* y) {
   const int padded = PaddedColumns(cols);
+  const float count = float(rows);
   for (int c0 = 0; c0 < padded; c0 += kColumnBlock) {
-    float mean[kColumnBlock] = {};
-    float var[kColumnBlock] = {};
+    Lanes16 mean = {};
+    for (int r = 0; r < rows; ++r) mean += LoadLanes(x + size_t(r) * ld + c0);
+    mean /= count;
+    Lanes16 var = {};
     for (int r = 0; r < rows; ++r) {
-      const float* xr = x + size_t(r) * ld + c0;
-      for (int c = 0; c < kColumnBlock; ++c) mean[c] += xr[c];
+      const Lanes16 d = LoadLanes(x + size_t(r) * ld + c0) - mean;
+      var += d * d;
     }
-    for (int c = 0; c < kColumnBlock; ++c) mean[c] /= float(rows);
+    var = var / count + kLayerNormEps;
+    Lanes16 inv;
+    for (int c = 0; c < kColumnBlock; ++c) inv[c] = 1.0f / __builtin_sqrtf(var[c]);
     for (int r = 0; r < rows; ++r) {
-      const float* xr = x + size_t(r) * ld + c0;
-      for (int c = 0; c < kColumnBlock; ++c) {
-        const float d = xr[c] - mean[c];
-        var[c] += d * d;
-      }
-    }
-    float inv[kColumnBlock];
-    for (int c = 0; c < kColumnBlock; ++c) inv[c] = 1.0f / __builtin_sqrtf(var[c] / float(rows) + kLayerNormEps);
-    for (int r = 0; r < rows; ++r) {
-      const float* xr = x + size_t(r) * ld + c0;
-      float* yr = y + size_t(r) * ld + c0;
-      for (int c = 0; c < kColumnBlock; ++c) yr[c] = (xr[c] - mean[c]) * inv[c] * gamma[r] + beta[r];
+      const Lanes16 normed = (LoadLanes(x + size_t(r) * ld + c0) - mean) * inv;
+      StoreLanes(y + size_t(r) * ld + c0, normed * gamma[r] + beta[r]);
     }
   }
 }
@@ -349,46 +374,93 @@ void Transpose(const float* x, int rows, int cols, int ld_x, float* y, int ld_y)
   }
 }
 
+#if defined(__AVX512F__)
+namespace {
+
+// Lane `lane` of v in all 16 lanes.
+inline __m512 BroadcastLane(__m512 v, int lane) {
+  return _mm512_permutexvar_ps(_mm512_set1_epi32(lane), v);
+}
+
+template <int kHeads>
+__m512 HorizontalSums(const __m512 p[kHeads]) {
+  static_assert(kHeads == 4 || kHeads == 8);
+  if constexpr (kHeads == 8) {
+    return HorizontalSums8(p);
+  } else {
+    return HorizontalSums4(p);
+  }
+}
+
+// One node's attention over its neighbour list, for heads of 16 lanes. The
+// list is taken in chunks of 16: the chunk's scores are independent of one
+// another, so they pipeline, and the online softmax (a new maximum rescales
+// what is summed so far) then runs once a chunk, not once a neighbour. The
+// stack holds one chunk's scores, whatever the list's length.
+template <int kHeads>
+void NeighbourAttentionHeadsOf16(const float* query, const float* keys, const float* values,
+                                 const int32_t* list, int count, float scale, float* out) {
+  constexpr int d = 16 * kHeads;
+  constexpr int kChunk = 16;
+  // The query is read from memory at each neighbour, which leaves the
+  // registers to the accumulators and the reductions.
+  __m512 acc[kHeads];
+  for (__m512& a : acc) a = _mm512_setzero_ps();
+  __m512 top = _mm512_set1_ps(-__builtin_inff());
+  __m512 sum = _mm512_setzero_ps();
+  // A chunk's scores, then (in place) its softmax weights.
+  alignas(64) float scores[kChunk][16];
+  for (int j0 = 0; j0 < count; j0 += kChunk) {
+    const int m = count - j0 < kChunk ? count - j0 : kChunk;
+    __m512 chunk_top = top;
+    for (int j = 0; j < m; ++j) {
+      const float* k = keys + size_t(list[j0 + j]) * d;
+      __m512 p[kHeads];
+      for (int h = 0; h < kHeads; ++h) {
+        p[h] = _mm512_mul_ps(_mm512_loadu_ps(query + h * 16), _mm512_loadu_ps(k + h * 16));
+      }
+      const __m512 score = _mm512_mul_ps(_mm512_set1_ps(scale), HorizontalSums<kHeads>(p));
+      _mm512_store_ps(scores[j], score);
+      chunk_top = _mm512_max_ps(chunk_top, score);
+    }
+    // exp(-inf) on the first chunk: Exp16 clamps it to about 1e-38, which
+    // multiplies sums of 0.
+    const __m512 rescale = Exp16(_mm512_sub_ps(top, chunk_top));
+    __m512 chunk_sum = _mm512_setzero_ps();
+    for (int j = 0; j < m; ++j) {
+      const __m512 e = Exp16(_mm512_sub_ps(_mm512_load_ps(scores[j]), chunk_top));
+      chunk_sum = _mm512_add_ps(chunk_sum, e);
+      _mm512_store_ps(scores[j], e);
+    }
+    sum = _mm512_fmadd_ps(sum, rescale, chunk_sum);
+    top = chunk_top;
+    for (int h = 0; h < kHeads; ++h) acc[h] = _mm512_mul_ps(acc[h], BroadcastLane(rescale, h));
+    for (int j = 0; j < m; ++j) {
+      const float* v = values + size_t(list[j0 + j]) * d;
+      for (int h = 0; h < kHeads; ++h) {
+        acc[h] = _mm512_fmadd_ps(_mm512_set1_ps(scores[j][h]), _mm512_loadu_ps(v + h * 16), acc[h]);
+      }
+    }
+  }
+  const __m512 inv = _mm512_div_ps(_mm512_set1_ps(1.0f), sum);
+  for (int h = 0; h < kHeads; ++h) {
+    _mm512_storeu_ps(out + h * 16, _mm512_mul_ps(acc[h], BroadcastLane(inv, h)));
+  }
+}
+
+}  // namespace
+#endif
+
 void NeighbourAttention(const float* query, const float* keys, const float* values, int d,
                         int heads, const int32_t* list, int count, float scale, float* out) {
 #if defined(__AVX512F__)
+  // The published sizes (d 128, 8 heads) and the shipped fast ones (d 64, 4).
   if (d == 128 && heads == 8) {
-    // Eight heads of 16: the eight dot products with one neighbour are reduced
-    // together, then the softmax runs on the eight heads at once, online (a
-    // running maximum rescales what is summed so far), so that no score is
-    // kept: the stack holds registers' worth, not a list's.
-    __m512 q[8];
-    for (int h = 0; h < 8; ++h) q[h] = _mm512_loadu_ps(query + h * 16);
-    __m512 top = _mm512_set1_ps(-__builtin_inff());
-    __m512 sum = _mm512_setzero_ps();
-    __m512 acc[8];
-    for (int h = 0; h < 8; ++h) acc[h] = _mm512_setzero_ps();
-    alignas(64) float rescale[16];
-    alignas(64) float weight[16];
-    for (int j = 0; j < count; ++j) {
-      const float* k = keys + size_t(list[j]) * d;
-      __m512 p[8];
-      for (int h = 0; h < 8; ++h) p[h] = _mm512_mul_ps(q[h], _mm512_loadu_ps(k + h * 16));
-      const __m512 s = _mm512_mul_ps(_mm512_set1_ps(scale), HorizontalSums8(p));
-      const __m512 next_top = _mm512_max_ps(top, s);
-      // exp(-inf) on the first neighbour: Exp16 clamps it to about 1e-38,
-      // which multiplies sums of 0.
-      const __m512 r = Exp16(_mm512_sub_ps(top, next_top));
-      const __m512 e = Exp16(_mm512_sub_ps(s, next_top));
-      sum = _mm512_fmadd_ps(sum, r, e);
-      top = next_top;
-      _mm512_store_ps(rescale, r);
-      _mm512_store_ps(weight, e);
-      const float* v = values + size_t(list[j]) * d;
-      for (int h = 0; h < 8; ++h) {
-        acc[h] = _mm512_fmadd_ps(_mm512_set1_ps(weight[h]), _mm512_loadu_ps(v + h * 16),
-                                 _mm512_mul_ps(acc[h], _mm512_set1_ps(rescale[h])));
-      }
-    }
-    alignas(64) float inv[16];
-    _mm512_store_ps(inv, _mm512_div_ps(_mm512_set1_ps(1.0f), sum));
-    for (int h = 0; h < 8; ++h) acc[h] = _mm512_mul_ps(acc[h], _mm512_set1_ps(inv[h]));
-    for (int h = 0; h < 8; ++h) _mm512_storeu_ps(out + h * 16, acc[h]);
+    NeighbourAttentionHeadsOf16<8>(query, keys, values, list, count, scale, out);
+    return;
+  }
+  if (d == 64 && heads == 4) {
+    NeighbourAttentionHeadsOf16<4>(query, keys, values, list, count, scale, out);
     return;
   }
 #endif

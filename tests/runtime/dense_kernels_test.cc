@@ -8,6 +8,7 @@
 #include <cstring>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #if defined(__aarch64__)
@@ -352,25 +353,29 @@ TEST(LayerNormColumnsTest, FastMatchesReference) {
   }
 }
 
+// The published sizes (d 128, 8 heads), the shipped fast ones (d 64, 4) and
+// one the fast paths do not take; lists shorter than, equal to and longer
+// than a 16-neighbour chunk, and lists that repeat a node.
 TEST(NeighbourAttentionTest, FastMatchesReference) {
-  const int d = 128;
-  const int heads = 8;
   const int nodes = 50;
-  const auto q = Random(size_t(nodes) * d, 9);
-  const auto k = Random(size_t(nodes) * d, 10);
-  const auto v = Random(size_t(nodes) * d, 11);
-  for (const int count : {1, 5, 16, 20, 32, 40}) {
-    std::vector<int32_t> list(count);
-    for (int j = 0; j < count; ++j) list[j] = (j * 7 + 3) % nodes;
-    std::vector<float> reference(d);
-    NeighbourAttentionReference(q.data(), k.data(), v.data(), d, heads, list.data(), count, 0.25f,
-                                reference.data());
-    for (const DenseKernels* kernels : RunnableKernels()) {
-      std::vector<float> fast(d);
-      kernels->neighbour_attention(q.data(), k.data(), v.data(), d, heads, list.data(), count,
-                                   0.25f, fast.data());
-      for (int e = 0; e < d; ++e) {
-        ASSERT_NEAR(fast[e], reference[e], 1e-5) << kernels->name << " " << count << " " << e;
+  for (const auto [d, heads] : {std::pair{128, 8}, std::pair{64, 4}, std::pair{32, 4}}) {
+    const auto q = Random(size_t(nodes) * d, 9);
+    const auto k = Random(size_t(nodes) * d, 10);
+    const auto v = Random(size_t(nodes) * d, 11);
+    for (const int count : {1, 5, 16, 17, 20, 32, 40, 70}) {
+      std::vector<int32_t> list(count);
+      for (int j = 0; j < count; ++j) list[j] = (j * 7 + 3) % nodes;
+      std::vector<float> reference(d);
+      NeighbourAttentionReference(q.data(), k.data(), v.data(), d, heads, list.data(), count, 0.25f,
+                                  reference.data());
+      for (const DenseKernels* kernels : RunnableKernels()) {
+        std::vector<float> fast(d);
+        kernels->neighbour_attention(q.data(), k.data(), v.data(), d, heads, list.data(), count,
+                                     0.25f, fast.data());
+        for (int e = 0; e < d; ++e) {
+          ASSERT_NEAR(fast[e], reference[e], 1e-5)
+              << kernels->name << " d " << d << " count " << count << " " << e;
+        }
       }
     }
   }

@@ -13,6 +13,7 @@ namespace ariadne::planning {
 namespace {
 
 using internal::GemmOutput;
+using internal::kColumnBlock;
 using internal::PaddedColumns;
 using internal::StridedWeights;
 
@@ -33,9 +34,10 @@ Sizes MakeSizes(const NetworkConfig& c, int max_nodes) {
   s.node_matrix = uint64_t(c.embedding_dim) * s.columns;
   s.hidden = uint64_t(c.feed_forward_dim) * s.columns;
   // Decoder vectors (d each, a dozen of them), the feed-forward hidden vector,
-  // attention scores over all nodes per head, and per-action scratch.
+  // attention scores over all nodes and two d-vectors per head, and
+  // per-action scratch.
   s.small = 16 * uint64_t(c.embedding_dim) + uint64_t(c.feed_forward_dim) +
-            uint64_t(c.heads) * s.columns + 4 * uint64_t(c.k);
+            uint64_t(c.heads) * (s.columns + 2 * uint64_t(c.embedding_dim)) + 4 * uint64_t(c.k);
   return s;
 }
 
@@ -386,8 +388,11 @@ struct AttentionNetwork::Scratch {
   float* base;       // d
   float* pointer_q;  // d
   float* pointer_u;  // d
+  float* projected;  // d
   float* hidden;     // feed_forward_dim
   float* scores;     // heads x ld
+  float* query_keys;  // heads x d
+  float* mixed;       // heads x d
 };
 
 Status AttentionNetwork::Forward(const GraphInput& in) {
@@ -407,8 +412,11 @@ Status AttentionNetwork::Forward(const GraphInput& in) {
   x.base = x.decoded + d;
   x.pointer_q = x.base + d;
   x.pointer_u = x.pointer_q + d;
-  x.hidden = x.pointer_u + d;
+  x.projected = x.pointer_u + d;
+  x.hidden = x.projected + d;
   x.scores = x.hidden + config_.feed_forward_dim;
+  x.query_keys = x.scores + size_t(config_.heads) * ld;
+  x.mixed = x.query_keys + size_t(config_.heads) * d;
   Decode(in, ld, x);
   SelectActions(in);
   if (role_ == NetworkRole::kPolicy) {
@@ -443,20 +451,28 @@ Status AttentionNetwork::CheckInput(const GraphInput& in) const {
 }
 
 // Embedding, feature-major: h[o][i] = sum_p W[o][p] features[i][p] + b[o].
-// Padding columns hold the bias alone, so every value stays finite.
+// A block of nodes at a time, one input feature after another, so that the
+// inner loop runs along h_'s rows. Padding columns hold the bias alone, so
+// every value stays finite.
 void AttentionNetwork::Embed(const GraphInput& in, int ld) {
   const NetworkConfig& c = config_;
   const Weights& w = *weights_;
   const int n = in.node_count;
-  for (int o = 0; o < c.embedding_dim; ++o) {
-    float* row = h_ + size_t(o) * ld;
-    const float* wo = w.embed_weight + size_t(o) * c.input_dim;
-    for (int i = 0; i < ld; ++i) {
-      float acc = w.embed_bias[o];
-      if (i < n) {
-        for (int p = 0; p < c.input_dim; ++p) acc += wo[p] * in.features[size_t(i) * c.input_dim + p];
+  for (int c0 = 0; c0 < ld; c0 += kColumnBlock) {
+    for (int o = 0; o < c.embedding_dim; ++o) {
+      float* row = h_ + size_t(o) * ld + c0;
+      for (int i = 0; i < kColumnBlock; ++i) row[i] = w.embed_bias[o];
+    }
+    for (int p = 0; p < c.input_dim; ++p) {
+      float feature[kColumnBlock];
+      for (int i = 0; i < kColumnBlock; ++i) {
+        feature[i] = c0 + i < n ? in.features[size_t(c0 + i) * c.input_dim + p] : 0.0f;
       }
-      row[i] = acc;
+      for (int o = 0; o < c.embedding_dim; ++o) {
+        const float wp = w.embed_weight[size_t(o) * c.input_dim + p];
+        float* row = h_ + size_t(o) * ld + c0;
+        for (int i = 0; i < kColumnBlock; ++i) row[i] += wp * feature[i];
+      }
     }
   }
 }
@@ -525,6 +541,30 @@ void AttentionNetwork::EncoderLayer(const GraphInput& in, int l, int ld) {
 
 namespace {
 
+// a . b over n in 16 running partial sums, which the compiler vectorises
+// (one running sum would be a chain of dependent adds).
+float Dot(const float* a, const float* b, int n) {
+  float part[16] = {};
+  int i = 0;
+  for (; i + 16 <= n; i += 16) {
+    for (int l = 0; l < 16; ++l) part[l] += a[i + l] * b[i + l];
+  }
+  float sum = 0.0f;
+  for (; i < n; ++i) sum += a[i] * b[i];
+  for (const float v : part) sum += v;
+  return sum;
+}
+
+// y (cols) = x (rows) W for W rows x cols, row-major: rows of W added in
+// turn, so the inner loop runs along y.
+void VectorTimesMatrix(const float* x, const float* w, int rows, int cols, float* y) {
+  for (int c = 0; c < cols; ++c) y[c] = 0.0f;
+  for (int r = 0; r < rows; ++r) {
+    const float* wr = w + size_t(r) * cols;
+    for (int c = 0; c < cols; ++c) y[c] += x[r] * wr[c];
+  }
+}
+
 void LayerNormVector(const float* x, const float* gamma, const float* beta, int d, float* y) {
   double mean = 0.0;
   for (int e = 0; e < d; ++e) mean += x[e];
@@ -538,7 +578,11 @@ void LayerNormVector(const float* x, const float* gamma, const float* beta, int 
 }  // namespace
 
 // Decoder: the current node's feature attends to every node; the result in
-// x.decoded, the current node's encoder output in x.current.
+// x.decoded, the current node's encoder output in x.current. There is one
+// query, so the key and value weights fold into it rather than into every
+// node: q_h . (Wk_h^T y_j) = (Wk_h q_h) . y_j and
+// sum_j p_j Wv_h^T y_j = Wv_h^T (sum_j p_j y_j), heads x d products a node
+// instead of the 2 d^2 of projecting its key and value.
 void AttentionNetwork::Decode(const GraphInput& in, int ld, const Scratch& x) {
   const NetworkConfig& c = config_;
   const int n = in.node_count;
@@ -551,50 +595,35 @@ void AttentionNetwork::Decode(const GraphInput& in, int ld, const Scratch& x) {
     const Weights::Layer& layer = weights_->decoder[l];
     LayerNormVector(x.target, layer.norm1_weight, layer.norm1_bias, d, x.normed);
     kernels_->layer_norm_columns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
-    ProjectHeads(layer.w_key, norm_, k_, n, ld);
-    ProjectHeads(layer.w_value, norm_, v_, n, ld);
     for (int h = 0; h < c.heads; ++h) {
-      const float* wq = layer.w_query + size_t(h) * d * dh;
-      for (int t = 0; t < dh; ++t) {
-        float acc = 0.0f;
-        for (int p = 0; p < d; ++p) acc += x.normed[p] * wq[size_t(p) * dh + t];
-        x.query[h * dh + t] = acc;
-      }
+      float* query = x.query + h * dh;
+      VectorTimesMatrix(x.normed, layer.w_query + size_t(h) * d * dh, d, dh, query);
+      const float* wk = layer.w_key + size_t(h) * d * dh;
+      float* query_key = x.query_keys + size_t(h) * d;
+      for (int p = 0; p < d; ++p) query_key[p] = head_scale * Dot(wk + size_t(p) * dh, query, dh);
+    }
+    kernels_->gemm({x.query_keys, d, 1}, nullptr, c.heads, d, norm_, ld, n, x.scores, ld,
+                   GemmOutput::kStore);
+    for (int h = 0; h < c.heads; ++h) {
       float* s = x.scores + size_t(h) * ld;
-      for (int j = 0; j < n; ++j) s[j] = 0.0f;
-      for (int t = 0; t < dh; ++t) {
-        const float qt = x.query[h * dh + t];
-        const float* kr = k_ + size_t(h * dh + t) * ld;
-        for (int j = 0; j < n; ++j) s[j] += qt * kr[j];
-      }
       float top = -INFINITY;
-      for (int j = 0; j < n; ++j) top = std::max(top, s[j] *= head_scale);
+      for (int j = 0; j < n; ++j) top = std::max(top, s[j]);
       float sum = 0.0f;
       for (int j = 0; j < n; ++j) sum += (s[j] = std::exp(s[j] - top));
-      for (int t = 0; t < dh; ++t) {
-        const float* vr = v_ + size_t(h * dh + t) * ld;
-        float acc = 0.0f;
-        for (int j = 0; j < n; ++j) acc += s[j] * vr[j];
-        x.attended[h * dh + t] = acc / sum;
-      }
+      float* mixed = x.mixed + size_t(h) * d;
+      for (int p = 0; p < d; ++p) mixed[p] = Dot(s, norm_ + size_t(p) * ld, n) / sum;
+      VectorTimesMatrix(mixed, layer.w_value + size_t(h) * d * dh, d, dh, x.attended + h * dh);
     }
-    for (int e = 0; e < d; ++e) {
-      float acc = 0.0f;
-      for (int p = 0; p < d; ++p) acc += x.attended[p] * layer.w_out[size_t(p) * d + e];
-      x.target[e] += acc;
-    }
+    VectorTimesMatrix(x.attended, layer.w_out, d, d, x.projected);
+    for (int e = 0; e < d; ++e) x.target[e] += x.projected[e];
     LayerNormVector(x.target, layer.norm2_weight, layer.norm2_bias, d, x.normed);
     for (int f = 0; f < c.feed_forward_dim; ++f) {
-      const float* wf = layer.ff0_weight + size_t(f) * d;
-      float acc = layer.ff0_bias[f];
-      for (int p = 0; p < d; ++p) acc += wf[p] * x.normed[p];
+      const float acc = layer.ff0_bias[f] + Dot(layer.ff0_weight + size_t(f) * d, x.normed, d);
       x.hidden[f] = acc > 0.0f ? acc : 0.0f;
     }
     for (int e = 0; e < d; ++e) {
       const float* we = layer.ff2_weight + size_t(e) * c.feed_forward_dim;
-      float acc = layer.ff2_bias[e];
-      for (int f = 0; f < c.feed_forward_dim; ++f) acc += we[f] * x.hidden[f];
-      x.target[e] += acc;
+      x.target[e] += layer.ff2_bias[e] + Dot(we, x.hidden, c.feed_forward_dim);
     }
   }
   std::memcpy(x.decoded, x.target, sizeof(float) * d);
@@ -619,9 +648,7 @@ void AttentionNetwork::ProjectDecodedAndCurrent(int row_width, const Scratch& x)
   const int d = config_.embedding_dim;
   for (int o = 0; o < d; ++o) {
     const float* wo = w.head_weight + size_t(o) * row_width;
-    float acc = w.head_bias[o];
-    for (int p = 0; p < d; ++p) acc += wo[p] * x.decoded[p] + wo[d + p] * x.current[p];
-    x.base[o] = acc;
+    x.base[o] = w.head_bias[o] + Dot(wo, x.decoded, d) + Dot(wo + d, x.current, d);
   }
 }
 
@@ -633,17 +660,8 @@ void AttentionNetwork::PolicyHead(int ld, const Scratch& x) {
   const Weights& w = *weights_;
   const int d = c.embedding_dim;
   ProjectDecodedAndCurrent(2 * d, x);
-  for (int o = 0; o < d; ++o) {
-    float acc = 0.0f;
-    for (int p = 0; p < d; ++p) acc += x.base[p] * w.pointer_query[size_t(p) * d + o];
-    x.pointer_q[o] = acc;
-  }
-  for (int p = 0; p < d; ++p) {
-    const float* wk = w.pointer_key + size_t(p) * d;
-    float acc = 0.0f;
-    for (int o = 0; o < d; ++o) acc += wk[o] * x.pointer_q[o];
-    x.pointer_u[p] = acc;
-  }
+  VectorTimesMatrix(x.base, w.pointer_query, d, d, x.pointer_q);
+  for (int p = 0; p < d; ++p) x.pointer_u[p] = Dot(w.pointer_key + size_t(p) * d, x.pointer_q, d);
   const float norm = 1.0f / std::sqrt(float(d));
   float top = -INFINITY;
   for (int a = 0; a < c.k; ++a) {

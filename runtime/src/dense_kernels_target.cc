@@ -664,8 +664,8 @@ void QuantiseColumns(const float* x, int in, int ld_x, int cols, int8_t* packed,
   for (int c0 = 0; c0 < padded; c0 += kColumnBlock) {
     int8_t* block = packed + size_t(c0) * kDepthGroup;
 #if defined(__AVX512F__)
-    // 16 columns a register; four rows of bytes interleaved into the
-    // column-major groups with SSE2's unpacks.
+    // 16 columns a register; a group's four rows of bytes packed into each
+    // column's 32-bit word by shifts, then stored in one go.
     __m512 top = _mm512_setzero_ps();
     for (int p = 0; p < in; ++p) {
       top = _mm512_max_ps(top, _mm512_abs_ps(_mm512_loadu_ps(x + size_t(p) * ld_x + c0)));
@@ -674,28 +674,19 @@ void QuantiseColumns(const float* x, int in, int ld_x, int cols, int8_t* packed,
     const __m512 inv = _mm512_maskz_div_ps(known, _mm512_set1_ps(127.0f), top);
     _mm512_storeu_ps(scales + c0, _mm512_div_ps(top, _mm512_set1_ps(127.0f)));
     const __m512i lo = _mm512_set1_epi32(-127), hi = _mm512_set1_epi32(127);
+    const __m512i byte = _mm512_set1_epi32(0xFF);
     for (int g = 0; g < groups; ++g) {
-      __m128i rows[kDepthGroup];
+      __m512i word = _mm512_setzero_si512();
       for (int j = 0; j < kDepthGroup; ++j) {
         const int p = g * kDepthGroup + j;
-        if (p >= in) {
-          rows[j] = _mm_setzero_si128();
-          continue;
-        }
+        if (p >= in) break;
         // cvtps rounds to nearest, ties to even (the default MXCSR mode).
-        const __m512i q =
+        __m512i q =
             _mm512_cvtps_epi32(_mm512_mul_ps(_mm512_loadu_ps(x + size_t(p) * ld_x + c0), inv));
-        rows[j] = _mm512_cvtsepi32_epi8(_mm512_min_epi32(_mm512_max_epi32(q, lo), hi));
+        q = _mm512_and_si512(_mm512_min_epi32(_mm512_max_epi32(q, lo), hi), byte);
+        word = _mm512_or_si512(word, _mm512_slli_epi32(q, 8 * j));
       }
-      const __m128i ab_lo = _mm_unpacklo_epi8(rows[0], rows[1]);
-      const __m128i ab_hi = _mm_unpackhi_epi8(rows[0], rows[1]);
-      const __m128i cd_lo = _mm_unpacklo_epi8(rows[2], rows[3]);
-      const __m128i cd_hi = _mm_unpackhi_epi8(rows[2], rows[3]);
-      __m128i* out = reinterpret_cast<__m128i*>(block + size_t(g) * ld_x * kDepthGroup);
-      _mm_storeu_si128(out + 0, _mm_unpacklo_epi16(ab_lo, cd_lo));
-      _mm_storeu_si128(out + 1, _mm_unpackhi_epi16(ab_lo, cd_lo));
-      _mm_storeu_si128(out + 2, _mm_unpacklo_epi16(ab_hi, cd_hi));
-      _mm_storeu_si128(out + 3, _mm_unpackhi_epi16(ab_hi, cd_hi));
+      _mm512_storeu_si512(block + size_t(g) * ld_x * kDepthGroup, word);
     }
 #else
     // Portable: rintf rounds to nearest, ties to even, as the reference.

@@ -81,6 +81,36 @@ bool RunsOnProducts(const Model& model, NetworkRole role, int index,
   return false;
 }
 
+// Whether the encoder's attention projections run on int8 products with the
+// weights as the second operand (their channels as QuantiseColumns'
+// columns) and the nodes as the first: the products then come out
+// node-major, as the attention reads them, and need no transpose. Whole
+// column blocks of channels (d a multiple of 16) keep the rows in bounds,
+// and weights in [-127, 127] (what the quantiser writes) keep AVX2's
+// sign trick exact on that operand; -128, which a file may hold, does not.
+bool ProjectsNodeMajorInInt8(const Model& model, NetworkRole role, int index,
+                             const internal::DenseKernels& kernels) {
+  const NetworkConfig& c = model.network();
+  if (c.embedding_dim % kColumnBlock != 0) return false;
+  if (!RunsOnProducts(model, role, index, kernels)) return false;
+  if (TensorAt(model, role, index).type != TensorType::kInt8) return false;
+  for (int l = 0; l < c.encoder_layers; ++l) {
+    const int projections[3] = {LayerTensorIndex(c, false, l, kLayerWQuery),
+                                LayerTensorIndex(c, false, l, kLayerWKey),
+                                LayerTensorIndex(c, false, l, kLayerWValue)};
+    if (std::find(std::begin(projections), std::end(projections), index) == std::end(projections)) {
+      continue;
+    }
+    for (const int i : projections) {
+      const TensorView t = TensorAt(model, role, i);
+      const int8_t* q = static_cast<const int8_t*>(t.raw);
+      if (std::find(q, q + t.size(), int8_t(-128)) != q + t.size()) return false;
+    }
+    return true;
+  }
+  return false;
+}
+
 // The packed activations' buffer: int8 groups or bfloat16 pairs of the
 // widest input, for every column.
 uint64_t PackedBytes(const NetworkConfig& c, int max_nodes) {
@@ -94,18 +124,22 @@ uint64_t PackedBytes(const NetworkConfig& c, int max_nodes) {
 // Bytes of what Init() makes of `role`'s quantised tensors, each an arena
 // part of its own: float32 copies of the widened ones; for the products
 // each int8 weight row's sum, the weights of another layout copied into
-// [out][in] rows, and the packed activations.
+// [out][in] rows (the node-major projections': into columns), and the
+// packed activations.
 uint64_t QuantisedWeightBytes(const Model& model, NetworkRole role, int max_nodes) {
   const NetworkConfig& c = model.network();
   const internal::DenseKernels& kernels = internal::BestDenseKernels();
   uint64_t bytes = 0;
-  bool products = false;
+  bool products = false, node_major = false;
   const int count = ExpectedTensorCount(c, role);
   for (int i = 0; i < count; ++i) {
     TensorSpec spec;
     if (!ExpectedTensor(c, role, i, &spec).ok()) return 0;
     const TensorView t = model.tensor(role, spec.name);
-    if (RunsOnProducts(model, role, i, kernels)) {
+    if (ProjectsNodeMajorInInt8(model, role, i, kernels)) {
+      bytes += planning::AlignUp(uint64_t(t.size()));  // Channels as columns.
+      node_major = true;
+    } else if (RunsOnProducts(model, role, i, kernels)) {
       const uint64_t element = t.type == TensorType::kInt8 ? 1 : 2;
       if (t.type == TensorType::kInt8) {
         bytes += planning::AlignUp(uint64_t(OutputChannelCount(spec)) * sizeof(int32_t));
@@ -118,20 +152,27 @@ uint64_t QuantisedWeightBytes(const Model& model, NetworkRole role, int max_node
       bytes += planning::AlignUp(uint64_t(t.size()) * sizeof(float));
     }
   }
-  if (products) {
-    bytes += PackedBytes(c, max_nodes) +
-             planning::AlignUp(uint64_t(PaddedColumns(max_nodes)) * sizeof(float));
+  const uint64_t columns = uint64_t(PaddedColumns(max_nodes));
+  if (products || node_major) {
+    bytes += PackedBytes(c, max_nodes) + planning::AlignUp(columns * sizeof(float));
+  }
+  if (node_major) {
+    bytes += planning::AlignUp(columns * uint64_t(c.embedding_dim)) +
+             planning::AlignUp(columns * sizeof(int32_t));
   }
   return bytes;
 }
 
 // A quantised weight as its product reads it: [out][in] rows of int8 (with
-// a scale and a sum a row) or of bfloat16 bits.
+// a scale and a sum a row) or of bfloat16 bits; or, for the node-major
+// projections, int8 in QuantiseColumns' layout with the channels as columns
+// (scales a channel, no sums).
 struct PackedWeight {
   TensorType type = TensorType::kFloat32;  // kFloat32: not on a product.
   const void* w = nullptr;
   const float* scales = nullptr;
   const int32_t* sums = nullptr;
+  bool channels_as_columns = false;
 };
 
 // Packs x (in x ld) for `type`'s product: int8 per node with its scales,
@@ -282,11 +323,25 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   // A weight for a product: int8 or bfloat16 kept as it is in the model
   // (rows of another layout copied into [out][in]), int8 with its rows' sums.
   const internal::DenseKernels& kernels = internal::BestDenseKernels();
-  bool any_product = false;
+  bool any_product = false, node_major_projections = false;
   auto bind_packed = [&](int index, PackedWeight* out) {
     TensorSpec spec;
     if (!ExpectedTensor(config, role, index, &spec).ok()) return false;
     const TensorView t = model.tensor(role, spec.name);
+    if (ProjectsNodeMajorInInt8(model, role, index, kernels)) {
+      const size_t channels = size_t(OutputChannelCount(spec));
+      int8_t* columns = cursor.Take<int8_t>(t.size());
+      const int8_t* q = static_cast<const int8_t*>(t.raw);
+      for (size_t i = 0; i < t.size(); ++i) {
+        const size_t p = size_t(InputOfElement(spec, i));
+        const size_t c = size_t(OutputChannel(spec, i));
+        columns[(p / internal::kDepthGroup * channels + c) * internal::kDepthGroup +
+                p % internal::kDepthGroup] = q[i];
+      }
+      *out = {t.type, columns, t.channel_scales, nullptr, true};
+      node_major_projections = true;
+      return true;
+    }
     if (!RunsOnProducts(model, role, index, kernels)) return false;
     const int64_t rows = OutputChannelCount(spec);
     const size_t in = t.size() / size_t(rows);
@@ -309,7 +364,7 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
         sums[r] = sum;
       }
     }
-    *out = {t.type, data, t.channel_scales, sums};
+    *out = {t.type, data, t.channel_scales, sums, false};
     any_product = true;
     return true;
   };
@@ -350,9 +405,13 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   }
   // Model::Load checked names and shapes; this guards a model that was not.
   ARIADNE_ENSURE(!missing, kDataLoss, "model lacks a tensor the network needs");
-  if (any_product) {
+  if (any_product || node_major_projections) {
     packed_ = cursor.Take(PackedBytes(config, max_nodes));
     packed_scales_ = cursor.Take<float>(s.columns);
+  }
+  if (node_major_projections) {
+    node_rows_ = cursor.Take<int8_t>(s.columns * uint64_t(config.embedding_dim));
+    node_sums_ = cursor.Take<int32_t>(s.columns);
   }
 
   arena_used_ = cursor.used();
@@ -488,6 +547,34 @@ void AttentionNetwork::ProjectHeads(const float* weight, const float* x, float* 
   }
 }
 
+// The three attention projections of norm_ on int8 products, node-major:
+// norm_ quantised per node as for any product, its groups of four bytes
+// turned node by node (the 32-bit words moved as floats, bits unchanged),
+// then each product with the nodes as the weight-side rows, so that it
+// writes q_nodes_[node][channel]. Sums and scales are the column product's,
+// so are the floats.
+void AttentionNetwork::ProjectNodeMajorInInt8(int l, int ld) {
+  const Weights::Layer& layer = weights_->encoder[l];
+  const int d = config_.embedding_dim;
+  const int words = d / internal::kDepthGroup;  // A node's groups of four bytes.
+  kernels_->quantise_columns(norm_, d, ld, ld, static_cast<int8_t*>(packed_), packed_scales_);
+  kernels_->transpose(static_cast<const float*>(packed_), words, ld, ld,
+                      reinterpret_cast<float*>(node_rows_), words);
+  for (int c = 0; c < ld; ++c) {
+    const int8_t* row = node_rows_ + size_t(c) * d;
+    int32_t sum = 0;
+    for (int p = 0; p < d; ++p) sum += row[p];
+    node_sums_[c] = sum;
+  }
+  const PackedWeight* weights[3] = {&layer.query_q, &layer.key_q, &layer.value_q};
+  float* node_major[3] = {q_nodes_, k_nodes_, v_nodes_};
+  for (int i = 0; i < 3; ++i) {
+    kernels_->gemm_s8(node_rows_, packed_scales_, node_sums_, nullptr, ld, d,
+                      static_cast<const int8_t*>(weights[i]->w), weights[i]->scales, d, d,
+                      node_major[i], d, GemmOutput::kStore);
+  }
+}
+
 // One encoder layer (pre-norm, as published): attention over each node's
 // neighbour list, then the feed-forward block, each added to h_.
 void AttentionNetwork::EncoderLayer(const GraphInput& in, int l, int ld) {
@@ -498,7 +585,9 @@ void AttentionNetwork::EncoderLayer(const GraphInput& in, int l, int ld) {
   const int dh = d / c.heads;
   const float head_scale = 1.0f / std::sqrt(float(dh));
   kernels_->layer_norm_columns(h_, d, ld, n, layer.norm1_weight, layer.norm1_bias, norm_);
-  if (layer.query_q.w != nullptr) {
+  if (layer.query_q.channels_as_columns) {
+    ProjectNodeMajorInInt8(l, ld);
+  } else if (layer.query_q.w != nullptr) {
     // One packed input for the three projections (of one type), then node-major.
     PackInput(*kernels_, layer.query_q.type, norm_, d, n, ld, packed_, packed_scales_);
     const PackedWeight* weights[3] = {&layer.query_q, &layer.key_q, &layer.value_q};

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -165,6 +166,61 @@ TEST(QuantiseColumnsTest, EachColumnToItsLargestAndThePaddingToZero) {
       EXPECT_NEAR(q(p, c) * scales[c], x[size_t(p) * ld + c], 0.5f * scales[c] + 1e-7f)
           << p << ", " << c;
     }
+  }
+}
+
+// The network's node-major projections: the nodes' groups of four bytes
+// turned node by node (transpose, moving 32-bit words as floats) and the
+// product taken with the nodes as the weight-side rows and the weights'
+// channels as columns give the column product transposed, to the bit. The
+// weights are in [-127, 127], as the network takes this path only then:
+// AVX2's sign trick cannot negate a -128 on the column side.
+TEST(GemmS8Test, SwappedOperandsGiveTheTransposeToTheBit) {
+  const int out = 32, in = 64, cols = 40, ld = PaddedColumns(cols), words = in / kDepthGroup;
+  auto w = RandomS8(size_t(out) * in, 41);
+  for (int8_t& q : w) q = std::max<int8_t>(q, -127);
+  std::vector<int32_t> w_sums(out, 0);
+  std::vector<int8_t> w_columns(size_t(out) * in);
+  for (int o = 0; o < out; ++o) {
+    for (int p = 0; p < in; ++p) {
+      w_sums[o] += w[size_t(o) * in + p];
+      w_columns[(size_t(p / kDepthGroup) * out + o) * kDepthGroup + p % kDepthGroup] =
+          w[size_t(o) * in + p];
+    }
+  }
+  auto w_scales = Random(out, 42);
+  for (float& s : w_scales) s = std::abs(s) / 64.0f + 1e-3f;
+  const auto x = Random(size_t(in) * ld, 43);
+  for (const DenseKernels* kernels : RunnableKernels()) {
+    std::vector<int8_t> packed(size_t(in) * ld);
+    std::vector<float> x_scales(ld);
+    kernels->quantise_columns(x.data(), in, ld, cols, packed.data(), x_scales.data());
+    std::vector<float> by_channel(size_t(out) * ld);
+    kernels->gemm_s8(w.data(), w_scales.data(), w_sums.data(), nullptr, out, in, packed.data(),
+                     x_scales.data(), ld, cols, by_channel.data(), ld, GemmOutput::kStore);
+    std::vector<int8_t> rows(size_t(ld) * in);
+    kernels->transpose(reinterpret_cast<const float*>(packed.data()), words, ld, ld,
+                       reinterpret_cast<float*>(rows.data()), words);
+    std::vector<int32_t> row_sums(ld, 0);
+    for (int c = 0; c < ld; ++c) {
+      for (int p = 0; p < in; ++p) {
+        row_sums[c] += rows[size_t(c) * in + p];
+        ASSERT_EQ(rows[size_t(c) * in + p],
+                  packed[(size_t(p / kDepthGroup) * ld + c) * kDepthGroup + p % kDepthGroup]);
+      }
+    }
+    std::vector<float> by_node(size_t(ld) * out);
+    kernels->gemm_s8(rows.data(), x_scales.data(), row_sums.data(), nullptr, ld, in,
+                     w_columns.data(), w_scales.data(), out, out, by_node.data(), out,
+                     GemmOutput::kStore);
+    int differ = 0;
+    for (int c = 0; c < cols; ++c) {
+      for (int o = 0; o < out; ++o) {
+        differ += std::memcmp(&by_node[size_t(c) * out + o], &by_channel[size_t(o) * ld + c],
+                              sizeof(float)) != 0;
+      }
+    }
+    EXPECT_EQ(differ, 0) << kernels->name;
   }
 }
 

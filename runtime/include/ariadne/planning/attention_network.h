@@ -102,6 +102,7 @@ class AttentionNetwork {
   void Embed(const GraphInput& in, int ld);
   void ProjectHeads(const float* weight, const float* x, float* y, int n, int ld) const;
   void EncoderLayer(const GraphInput& in, int layer, int ld);
+  void ProjectNodeMajorInInt8(int layer, int ld);
   void Decode(const GraphInput& in, int ld, const Scratch& x);
   void SelectActions(const GraphInput& in);
   void ProjectDecodedAndCurrent(int row_width, const Scratch& x) const;
@@ -135,6 +136,11 @@ class AttentionNetwork {
   // product runs.
   void* packed_ = nullptr;
   float* packed_scales_ = nullptr;
+  // The int8 attention projections' input node by node (max_nodes x d
+  // bytes) and each node's sum of bytes: the projections then come out
+  // node-major. Null when they do not run on int8 products.
+  int8_t* node_rows_ = nullptr;
+  int32_t* node_sums_ = nullptr;
 };
 
 }  // namespace ariadne::planning

@@ -25,13 +25,14 @@ constexpr float kMasked = -1e8f;  // The published masked_fill value.
 // Float counts, in 64 bits so that a size for a 32-bit target is checked
 // rather than wrapped (RequiredArenaBytes says 0 when it does not fit).
 struct Sizes {
-  uint64_t columns, node_matrix, hidden, small;
+  uint64_t columns, node_matrix, features, hidden, small;
 };
 
 Sizes MakeSizes(const NetworkConfig& c, int max_nodes) {
   Sizes s;
   s.columns = uint64_t(PaddedColumns(max_nodes));
   s.node_matrix = uint64_t(c.embedding_dim) * s.columns;
+  s.features = uint64_t(c.input_dim) * s.columns;
   s.hidden = uint64_t(c.feed_forward_dim) * s.columns;
   // Decoder vectors (d each, a dozen of them), the feed-forward hidden vector,
   // attention scores over all nodes and two d-vectors per head, and
@@ -244,7 +245,8 @@ size_t AttentionNetwork::RequiredArenaBytes(const NetworkConfig& config, int max
   const uint64_t k = uint64_t(config.k);
   return planning::ArenaBytesForParts({matrix, matrix, matrix, matrix, matrix, matrix, matrix,
                                        matrix, matrix, matrix,  // the ten node matrices
-                                       s.hidden * sizeof(float), s.small * sizeof(float),
+                                       s.features * sizeof(float), s.hidden * sizeof(float),
+                                       s.small * sizeof(float),
                                        k * sizeof(float),    // outputs
                                        k,                    // mask
                                        k * sizeof(int32_t),  // action nodes
@@ -292,6 +294,7 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
   v_nodes_ = matrices[7];
   heads_nodes_ = matrices[8];
   heads_ = matrices[9];
+  features_ = cursor.Take<float>(s.features);
   hidden_ = cursor.Take<float>(s.hidden);
   small_ = cursor.Take<float>(s.small);
   outputs_ = cursor.Take<float>(size_t(config.k));
@@ -509,31 +512,19 @@ Status AttentionNetwork::CheckInput(const GraphInput& in) const {
   return Status::Ok();
 }
 
-// Embedding, feature-major: h[o][i] = sum_p W[o][p] features[i][p] + b[o].
-// A block of nodes at a time, one input feature after another, so that the
-// inner loop runs along h_'s rows. Padding columns hold the bias alone, so
-// every value stays finite.
+// Embedding, feature-major: h[o][i] = sum_p W[o][p] features[i][p] + b[o],
+// as a product on the features turned feature-major. Padding columns hold
+// the bias alone (their features are zero), so every value stays finite.
 void AttentionNetwork::Embed(const GraphInput& in, int ld) {
   const NetworkConfig& c = config_;
-  const Weights& w = *weights_;
   const int n = in.node_count;
-  for (int c0 = 0; c0 < ld; c0 += kColumnBlock) {
-    for (int o = 0; o < c.embedding_dim; ++o) {
-      float* row = h_ + size_t(o) * ld + c0;
-      for (int i = 0; i < kColumnBlock; ++i) row[i] = w.embed_bias[o];
-    }
-    for (int p = 0; p < c.input_dim; ++p) {
-      float feature[kColumnBlock];
-      for (int i = 0; i < kColumnBlock; ++i) {
-        feature[i] = c0 + i < n ? in.features[size_t(c0 + i) * c.input_dim + p] : 0.0f;
-      }
-      for (int o = 0; o < c.embedding_dim; ++o) {
-        const float wp = w.embed_weight[size_t(o) * c.input_dim + p];
-        float* row = h_ + size_t(o) * ld + c0;
-        for (int i = 0; i < kColumnBlock; ++i) row[i] += wp * feature[i];
-      }
-    }
+  for (int p = 0; p < c.input_dim; ++p) {
+    float* row = features_ + size_t(p) * ld;
+    for (int i = 0; i < n; ++i) row[i] = in.features[size_t(i) * c.input_dim + p];
+    for (int i = n; i < ld; ++i) row[i] = 0.0f;
   }
+  kernels_->gemm({weights_->embed_weight, c.input_dim, 1}, weights_->embed_bias, c.embedding_dim,
+                 c.input_dim, features_, ld, n, h_, ld, GemmOutput::kStore);
 }
 
 // Per-head projections: Wq[h] is d x dh, read as weights[c][p] = Wq[h][p][c].

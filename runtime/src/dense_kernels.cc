@@ -200,7 +200,7 @@ void QuantiseColumnsReference(const float* x, int in, int ld_x, int cols, int8_t
     }
     float inv[kColumnBlock];
     for (int c = 0; c < kColumnBlock; ++c) {
-      inv[c] = top[c] > 0.0f ? 127.0f / top[c] : 0.0f;
+      inv[c] = top[c] > kSmallestQuantisedTop ? 127.0f / top[c] : 0.0f;
       scales[c0 + c] = top[c] / 127.0f;
     }
     for (int g = 0; g < groups; ++g) {

@@ -23,6 +23,9 @@ namespace ariadne::internal {
 inline constexpr int kColumnBlock = 16;
 
 inline constexpr float kLayerNormEps = 1e-5f;  // As torch.nn.LayerNorm.
+// A column's largest magnitude at or below which 127 / max would overflow:
+// the column quantises to zeros (with its tiny scale), in every set alike.
+inline constexpr float kSmallestQuantisedTop = 127.0f / 3.40282347e38f;
 
 // Int8 products take their activations in groups of four inputs of one node
 // (the operand of VNNI's vpdpbusd and of NEON's sdot).
@@ -90,7 +93,8 @@ void NeighbourAttentionReference(const float* query, const float* keys, const fl
 
 // Quantises the feature-major x (in x ld_x) per node column, symmetrically:
 // scales[c] = max_p |x[p][c]| / 127 and q = x * (127 / max) rounded to the
-// nearest integer, ties to even, in [-127, 127] (a column of zeros: scale 0, q 0), for every column
+// nearest integer, ties to even, in [-127, 127] (a column of zeros, or one no
+// larger than kSmallestQuantisedTop: q 0), for every column
 // c < PaddedColumns(cols). Packed in groups of four inputs of a node:
 // packed[((p / 4) * ld_x + c) * 4 + p % 4], inputs in..PaddedDepth(in) zero.
 // Every set's copy writes the same bytes (the products below then agree

@@ -670,10 +670,12 @@ void QuantiseColumns(const float* x, int in, int ld_x, int cols, int8_t* packed,
     for (int p = 0; p < in; ++p) {
       top = _mm512_max_ps(top, _mm512_abs_ps(_mm512_loadu_ps(x + size_t(p) * ld_x + c0)));
     }
-    const __mmask16 known = _mm512_cmp_ps_mask(top, _mm512_setzero_ps(), _CMP_GT_OQ);
+    const __mmask16 known =
+        _mm512_cmp_ps_mask(top, _mm512_set1_ps(kSmallestQuantisedTop), _CMP_GT_OQ);
     const __m512 inv = _mm512_maskz_div_ps(known, _mm512_set1_ps(127.0f), top);
     _mm512_storeu_ps(scales + c0, _mm512_div_ps(top, _mm512_set1_ps(127.0f)));
-    const __m512i lo = _mm512_set1_epi32(-127), hi = _mm512_set1_epi32(127);
+    // inv is finite, so |x inv| <= 127 (1 + 2^-23)^2 < 127.5 rounds into
+    // [-127, 127]: the reference's clamp never bites, and is left out.
     const __m512i byte = _mm512_set1_epi32(0xFF);
     for (int g = 0; g < groups; ++g) {
       __m512i word = _mm512_setzero_si512();
@@ -683,7 +685,7 @@ void QuantiseColumns(const float* x, int in, int ld_x, int cols, int8_t* packed,
         // cvtps rounds to nearest, ties to even (the default MXCSR mode).
         __m512i q =
             _mm512_cvtps_epi32(_mm512_mul_ps(_mm512_loadu_ps(x + size_t(p) * ld_x + c0), inv));
-        q = _mm512_and_si512(_mm512_min_epi32(_mm512_max_epi32(q, lo), hi), byte);
+        q = _mm512_and_si512(q, byte);
         word = _mm512_or_si512(word, _mm512_slli_epi32(q, 8 * j));
       }
       _mm512_storeu_si512(block + size_t(g) * ld_x * kDepthGroup, word);
@@ -700,7 +702,7 @@ void QuantiseColumns(const float* x, int in, int ld_x, int cols, int8_t* packed,
     }
     float inv[kColumnBlock];
     for (int c = 0; c < kColumnBlock; ++c) {
-      inv[c] = top[c] > 0.0f ? 127.0f / top[c] : 0.0f;
+      inv[c] = top[c] > kSmallestQuantisedTop ? 127.0f / top[c] : 0.0f;
       scales[c0 + c] = top[c] / 127.0f;
     }
     for (int g = 0; g < groups; ++g) {

@@ -29,11 +29,13 @@
 namespace ariadne {
 namespace {
 
-// Measured on the portable x86-64 build (GCC 12, Release): the arena on
-// 2026-12-16, the stack on 2026-12-18 (the rules' two frames and the policy's
-// virtual Plan() on the way to the kernels).
-constexpr size_t kPublishedArenaBytes = 7445056;
-constexpr int64_t kPlanStackBytes = 3936;
+// Measured on the portable x86-64 build (GCC 12, Release) on 2026-12-22:
+// the arena with the embedding's feature-major input and the decoder's
+// per-head vectors, the stack through the chunked neighbour attention (the
+// rules' two frames and the policy's virtual Plan() on the way to the
+// kernels).
+constexpr size_t kPublishedArenaBytes = 7473536;
+constexpr int64_t kPlanStackBytes = 4000;
 constexpr double kTolerance = 0.03;
 
 void ExpectWithinPin(double value, double pin, const char* what) {

@@ -139,6 +139,11 @@ TEST(QuantiseColumnsTest, EachColumnToItsLargestAndThePaddingToZero) {
   const int in = 7, cols = 20, ld = PaddedColumns(cols);
   auto x = Random(size_t(in) * ld, 21);
   for (int p = 0; p < in; ++p) x[size_t(p) * ld + 3] = 0.0f;  // A column of zeros.
+  // Columns too small for 127 / max (a subnormal, and one just above
+  // kSmallestQuantisedTop's float, still too small to matter): zeros, or
+  // the bytes of a finite inverse, the same in every set.
+  for (int p = 0; p < in; ++p) x[size_t(p) * ld + 7] = p == 1 ? -1e-39f : 1e-40f;
+  for (int p = 0; p < in; ++p) x[size_t(p) * ld + 8] = p == 4 ? 4e-37f : 1e-37f;
   x[size_t(2) * ld + 5] = -2.5f;                              // Column 5's largest.
   std::vector<int8_t> packed(size_t(PaddedDepth(in)) * ld, 99);
   std::vector<float> scales(ld, -1.0f);
@@ -154,6 +159,8 @@ TEST(QuantiseColumnsTest, EachColumnToItsLargestAndThePaddingToZero) {
   }
   const auto q = [&](int p, int c) { return packed[(size_t(p / 4) * ld + c) * 4 + p % 4]; };
   EXPECT_EQ(scales[3], 0.0f);
+  for (int p = 0; p < in; ++p) EXPECT_EQ(q(p, 7), 0) << p;
+  EXPECT_EQ(q(4, 8), 127);
   EXPECT_FLOAT_EQ(scales[5], 2.5f / 127.0f);
   EXPECT_EQ(q(2, 5), -127);
   for (int c = 0; c < ld; ++c) {

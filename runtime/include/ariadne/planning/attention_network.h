@@ -129,6 +129,7 @@ class AttentionNetwork {
   float* v_nodes_ = nullptr;
   float* heads_nodes_ = nullptr;  // max_nodes x d: attention outputs, all heads.
   float* heads_ = nullptr;        // d x max_nodes: the same, feature-major.
+  float* features_ = nullptr;     // input_dim x max_nodes: the input, feature-major.
   float* hidden_ = nullptr;       // feed_forward_dim x max_nodes.
   float* small_ = nullptr;        // Decoder and head scratch.
   // A quantised model's activations for its products: int8 per node (with

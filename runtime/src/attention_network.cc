@@ -621,20 +621,6 @@ void AttentionNetwork::EncoderLayer(const GraphInput& in, int l, int ld) {
 
 namespace {
 
-// a . b over n in 16 running partial sums, which the compiler vectorises
-// (one running sum would be a chain of dependent adds).
-float Dot(const float* a, const float* b, int n) {
-  float part[16] = {};
-  int i = 0;
-  for (; i + 16 <= n; i += 16) {
-    for (int l = 0; l < 16; ++l) part[l] += a[i + l] * b[i + l];
-  }
-  float sum = 0.0f;
-  for (; i < n; ++i) sum += a[i] * b[i];
-  for (const float v : part) sum += v;
-  return sum;
-}
-
 // y (cols) = x (rows) W for W rows x cols, row-major: rows of W added in
 // turn, so the inner loop runs along y.
 void VectorTimesMatrix(const float* x, const float* w, int rows, int cols, float* y) {
@@ -680,7 +666,8 @@ void AttentionNetwork::Decode(const GraphInput& in, int ld, const Scratch& x) {
       VectorTimesMatrix(x.normed, layer.w_query + size_t(h) * d * dh, d, dh, query);
       const float* wk = layer.w_key + size_t(h) * d * dh;
       float* query_key = x.query_keys + size_t(h) * d;
-      for (int p = 0; p < d; ++p) query_key[p] = head_scale * Dot(wk + size_t(p) * dh, query, dh);
+      kernels_->mat_vec(wk, dh, nullptr, d, dh, query, query_key);
+      for (int p = 0; p < d; ++p) query_key[p] *= head_scale;
     }
     kernels_->gemm({x.query_keys, d, 1}, nullptr, c.heads, d, norm_, ld, n, x.scores, ld,
                    GemmOutput::kStore);
@@ -691,20 +678,19 @@ void AttentionNetwork::Decode(const GraphInput& in, int ld, const Scratch& x) {
       float sum = 0.0f;
       for (int j = 0; j < n; ++j) sum += (s[j] = std::exp(s[j] - top));
       float* mixed = x.mixed + size_t(h) * d;
-      for (int p = 0; p < d; ++p) mixed[p] = Dot(s, norm_ + size_t(p) * ld, n) / sum;
+      kernels_->mat_vec(norm_, ld, nullptr, d, n, s, mixed);
+      for (int p = 0; p < d; ++p) mixed[p] /= sum;
       VectorTimesMatrix(mixed, layer.w_value + size_t(h) * d * dh, d, dh, x.attended + h * dh);
     }
     VectorTimesMatrix(x.attended, layer.w_out, d, d, x.projected);
     for (int e = 0; e < d; ++e) x.target[e] += x.projected[e];
     LayerNormVector(x.target, layer.norm2_weight, layer.norm2_bias, d, x.normed);
-    for (int f = 0; f < c.feed_forward_dim; ++f) {
-      const float acc = layer.ff0_bias[f] + Dot(layer.ff0_weight + size_t(f) * d, x.normed, d);
-      x.hidden[f] = acc > 0.0f ? acc : 0.0f;
-    }
-    for (int e = 0; e < d; ++e) {
-      const float* we = layer.ff2_weight + size_t(e) * c.feed_forward_dim;
-      x.target[e] += layer.ff2_bias[e] + Dot(we, x.hidden, c.feed_forward_dim);
-    }
+    kernels_->mat_vec(layer.ff0_weight, d, layer.ff0_bias, c.feed_forward_dim, d, x.normed,
+                      x.hidden);
+    for (int f = 0; f < c.feed_forward_dim; ++f) x.hidden[f] = std::max(x.hidden[f], 0.0f);
+    kernels_->mat_vec(layer.ff2_weight, c.feed_forward_dim, layer.ff2_bias, d, c.feed_forward_dim,
+                      x.hidden, x.projected);
+    for (int e = 0; e < d; ++e) x.target[e] += x.projected[e];
   }
   std::memcpy(x.decoded, x.target, sizeof(float) * d);
 }
@@ -726,10 +712,9 @@ void AttentionNetwork::SelectActions(const GraphInput& in) {
 void AttentionNetwork::ProjectDecodedAndCurrent(int row_width, const Scratch& x) const {
   const Weights& w = *weights_;
   const int d = config_.embedding_dim;
-  for (int o = 0; o < d; ++o) {
-    const float* wo = w.head_weight + size_t(o) * row_width;
-    x.base[o] = w.head_bias[o] + Dot(wo, x.decoded, d) + Dot(wo + d, x.current, d);
-  }
+  kernels_->mat_vec(w.head_weight, row_width, w.head_bias, d, d, x.decoded, x.base);
+  kernels_->mat_vec(w.head_weight + d, row_width, nullptr, d, d, x.current, x.projected);
+  for (int o = 0; o < d; ++o) x.base[o] += x.projected[o];
 }
 
 // current_embedding([decoded, current]) then the pointer:
@@ -741,7 +726,7 @@ void AttentionNetwork::PolicyHead(int ld, const Scratch& x) {
   const int d = c.embedding_dim;
   ProjectDecodedAndCurrent(2 * d, x);
   VectorTimesMatrix(x.base, w.pointer_query, d, d, x.pointer_q);
-  for (int p = 0; p < d; ++p) x.pointer_u[p] = Dot(w.pointer_key + size_t(p) * d, x.pointer_q, d);
+  kernels_->mat_vec(w.pointer_key, d, nullptr, d, d, x.pointer_q, x.pointer_u);
   const float norm = 1.0f / std::sqrt(float(d));
   float top = -INFINITY;
   for (int a = 0; a < c.k; ++a) {

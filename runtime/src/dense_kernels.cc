@@ -160,6 +160,15 @@ void LayerNormColumnsReference(const float* x, int rows, int ld, int cols, const
   }
 }
 
+void MatVecReference(const float* w, int ld_w, const float* bias, int out, int in, const float* x,
+                     float* y) {
+  for (int o = 0; o < out; ++o) {
+    double acc = bias != nullptr ? bias[o] : 0.0;
+    for (int p = 0; p < in; ++p) acc += double(w[size_t(o) * ld_w + p]) * x[p];
+    y[o] = float(acc);
+  }
+}
+
 void NeighbourAttentionReference(const float* query, const float* keys, const float* values,
                                  int d, int heads, const int32_t* list, int count, float scale,
                                  float* out) {

@@ -71,6 +71,12 @@ inline float FinishGemm(float acc, GemmOutput mode, float old) {
 void GemmReference(StridedWeights w, const float* bias, int out, int in, const float* x,
                    int ld_x, int cols, float* y, int ld_y, GemmOutput mode);
 
+// y[o] = sum_p W[o][p] x[p] (+ bias[o]) for o < out: one vector (the
+// decoder's query, the heads' inputs), W row-major with ld_w >= in floats a
+// row; `bias` may be null.
+void MatVecReference(const float* w, int ld_w, const float* bias, int out, int in, const float* x,
+                     float* y);
+
 // The per-head projections of multi-head attention, written node-major:
 // y[c][h * 16 + t] = sum_p w[h][p][t] * x[p][c] for every column c < PaddedColumns(cols)
 // and head h < heads; w is heads x in x 16 (the published w_query layout), x
@@ -137,6 +143,7 @@ struct DenseKernels {
   // "neon", "neondot" or "native".
   const char* name;
   decltype(&GemmReference) gemm;
+  decltype(&MatVecReference) mat_vec;
   decltype(&ProjectHeadsNodeMajorReference) project_heads_node_major;
   decltype(&LayerNormColumnsReference) layer_norm_columns;
   decltype(&NeighbourAttentionReference) neighbour_attention;

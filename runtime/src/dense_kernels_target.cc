@@ -298,6 +298,29 @@ inline void StoreLanes(float* p, Lanes16 v) { __builtin_memcpy(p, &v, sizeof v);
 
 }  // namespace
 
+void MatVec(const float* w, int ld_w, const float* bias, int out, int in, const float* x,
+            float* y) {
+  // Four rows at a time, 16 inputs a step in 16-lane partial sums: four
+  // independent chains, one load of x for four rows.
+  constexpr int kRows = 4;
+  const int whole = in / kColumnBlock * kColumnBlock;
+  for (int o0 = 0; o0 < out; o0 += kRows) {
+    const int rows = out - o0 < kRows ? out - o0 : kRows;
+    Lanes16 acc[kRows] = {};
+    for (int p = 0; p < whole; p += kColumnBlock) {
+      const Lanes16 xv = LoadLanes(x + p);
+      for (int r = 0; r < rows; ++r) acc[r] += LoadLanes(w + size_t(o0 + r) * ld_w + p) * xv;
+    }
+    for (int r = 0; r < rows; ++r) {
+      const float* wr = w + size_t(o0 + r) * ld_w;
+      float sum = bias != nullptr ? bias[o0 + r] : 0.0f;
+      for (int p = whole; p < in; ++p) sum += wr[p] * x[p];
+      for (int l = 0; l < kColumnBlock; ++l) sum += acc[r][l];
+      y[o0 + r] = sum;
+    }
+  }
+}
+
 void LayerNormColumns(const float* x, int rows, int ld, int cols, const float* gamma,
                       const float* beta, float* y) {
   const int padded = PaddedColumns(cols);
@@ -880,6 +903,7 @@ void GemmBf16(const uint16_t* w, const float* bias, int out, int in, const uint1
 extern const DenseKernels kKernels = {
     ARIADNE_STRINGIFY(ARIADNE_KERNEL_TARGET),
     Gemm,
+    MatVec,
     ProjectHeadsNodeMajor,
     LayerNormColumns,
     NeighbourAttention,

@@ -127,6 +127,34 @@ INSTANTIATE_TEST_SUITE_P(
                       GemmCase{128, 512, 100, false, GemmOutput::kAccumulate}, // feed-forward 2
                       GemmCase{13, 7, 5, false, GemmOutput::kStore}));         // ragged tails
 
+// The decoder's shapes (feed-forward in and out, a head's keys, the
+// attention-weighted mean over 100 nodes of a wider row), and ragged ones:
+// rows not a multiple of four, inputs not of 16, with and without a bias.
+TEST(MatVecTest, FastMatchesReference) {
+  struct Case {
+    int out, in, ld_w;
+    bool bias;
+  };
+  for (const Case c :
+       {Case{512, 128, 128, true}, Case{128, 512, 512, true}, Case{128, 16, 16, false},
+        Case{128, 100, 112, false}, Case{13, 7, 9, true}, Case{3, 40, 40, false}}) {
+    const auto w = Random(size_t(c.out) * c.ld_w, 51);
+    const auto x = Random(c.in, 52);
+    const auto bias = Random(c.out, 53);
+    const float* b = c.bias ? bias.data() : nullptr;
+    std::vector<float> reference(c.out);
+    MatVecReference(w.data(), c.ld_w, b, c.out, c.in, x.data(), reference.data());
+    for (const DenseKernels* kernels : RunnableKernels()) {
+      std::vector<float> fast(c.out, -7.0f);
+      kernels->mat_vec(w.data(), c.ld_w, b, c.out, c.in, x.data(), fast.data());
+      for (int o = 0; o < c.out; ++o) {
+        ASSERT_NEAR(fast[o], reference[o], 1e-5 * (1 + c.in))
+            << kernels->name << " out " << c.out << " in " << c.in << " row " << o;
+      }
+    }
+  }
+}
+
 // Int8 weights in [-128, 127] (the file's range; the quantiser writes +-127).
 std::vector<int8_t> RandomS8(size_t n, uint32_t seed) {
   std::mt19937 rng(seed);

@@ -296,6 +296,22 @@ inline Lanes16 LoadLanes(const float* p) {
 
 inline void StoreLanes(float* p, Lanes16 v) { __builtin_memcpy(p, &v, sizeof v); }
 
+// The sum of v's lanes, halves added in turn (a lane extraction is a shuffle
+// each; this is three vector adds and three scalar ones).
+inline float SumOfLanes(Lanes16 v) {
+  typedef float Lanes8 __attribute__((vector_size(32)));
+  typedef float Lanes4 __attribute__((vector_size(16)));
+  Lanes8 lo8, hi8;
+  __builtin_memcpy(&lo8, &v, sizeof lo8);
+  __builtin_memcpy(&hi8, reinterpret_cast<const char*>(&v) + sizeof lo8, sizeof hi8);
+  const Lanes8 s8 = lo8 + hi8;
+  Lanes4 lo4, hi4;
+  __builtin_memcpy(&lo4, &s8, sizeof lo4);
+  __builtin_memcpy(&hi4, reinterpret_cast<const char*>(&s8) + sizeof lo4, sizeof hi4);
+  const Lanes4 s4 = lo4 + hi4;
+  return (s4[0] + s4[2]) + (s4[1] + s4[3]);
+}
+
 }  // namespace
 
 void MatVec(const float* w, int ld_w, const float* bias, int out, int in, const float* x,
@@ -315,8 +331,7 @@ void MatVec(const float* w, int ld_w, const float* bias, int out, int in, const 
       const float* wr = w + size_t(o0 + r) * ld_w;
       float sum = bias != nullptr ? bias[o0 + r] : 0.0f;
       for (int p = whole; p < in; ++p) sum += wr[p] * x[p];
-      for (int l = 0; l < kColumnBlock; ++l) sum += acc[r][l];
-      y[o0 + r] = sum;
+      y[o0 + r] = sum + SumOfLanes(acc[r]);
     }
   }
 }

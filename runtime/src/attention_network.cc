@@ -35,10 +35,10 @@ Sizes MakeSizes(const NetworkConfig& c, int max_nodes) {
   s.features = uint64_t(c.input_dim) * s.columns;
   s.hidden = uint64_t(c.feed_forward_dim) * s.columns;
   // Decoder vectors (d each, a dozen of them), the feed-forward hidden vector,
-  // attention scores over all nodes and two d-vectors per head, and
+  // attention scores over all nodes and the folded keys per head, and
   // per-action scratch.
   s.small = 16 * uint64_t(c.embedding_dim) + uint64_t(c.feed_forward_dim) +
-            uint64_t(c.heads) * (s.columns + 2 * uint64_t(c.embedding_dim)) + 4 * uint64_t(c.k);
+            uint64_t(c.heads) * (s.columns + uint64_t(c.embedding_dim)) + 4 * uint64_t(c.k);
   return s;
 }
 
@@ -332,14 +332,12 @@ Status AttentionNetwork::Init(const Model& model, NetworkRole role, int max_node
     if (!ExpectedTensor(config, role, index, &spec).ok()) return false;
     const TensorView t = model.tensor(role, spec.name);
     if (ProjectsNodeMajorInInt8(model, role, index, kernels)) {
-      const size_t channels = size_t(OutputChannelCount(spec));
+      const int channels = int(OutputChannelCount(spec));
       int8_t* columns = cursor.Take<int8_t>(t.size());
       const int8_t* q = static_cast<const int8_t*>(t.raw);
       for (size_t i = 0; i < t.size(); ++i) {
-        const size_t p = size_t(InputOfElement(spec, i));
-        const size_t c = size_t(OutputChannel(spec, i));
-        columns[(p / internal::kDepthGroup * channels + c) * internal::kDepthGroup +
-                p % internal::kDepthGroup] = q[i];
+        const int p = int(InputOfElement(spec, i));
+        columns[internal::PackedS8Index(p, int(OutputChannel(spec, i)), channels)] = q[i];
       }
       *out = {t.type, columns, t.channel_scales, nullptr, true};
       node_major_projections = true;
@@ -451,10 +449,10 @@ struct AttentionNetwork::Scratch {
   float* pointer_q;  // d
   float* pointer_u;  // d
   float* projected;  // d
+  float* mixed;      // d
   float* hidden;     // feed_forward_dim
   float* scores;     // heads x ld
   float* query_keys;  // heads x d
-  float* mixed;       // heads x d
 };
 
 Status AttentionNetwork::Forward(const GraphInput& in) {
@@ -475,10 +473,10 @@ Status AttentionNetwork::Forward(const GraphInput& in) {
   x.pointer_q = x.base + d;
   x.pointer_u = x.pointer_q + d;
   x.projected = x.pointer_u + d;
-  x.hidden = x.projected + d;
+  x.mixed = x.projected + d;
+  x.hidden = x.mixed + d;
   x.scores = x.hidden + config_.feed_forward_dim;
   x.query_keys = x.scores + size_t(config_.heads) * ld;
-  x.mixed = x.query_keys + size_t(config_.heads) * d;
   Decode(in, ld, x);
   SelectActions(in);
   if (role_ == NetworkRole::kPolicy) {
@@ -677,10 +675,9 @@ void AttentionNetwork::Decode(const GraphInput& in, int ld, const Scratch& x) {
       for (int j = 0; j < n; ++j) top = std::max(top, s[j]);
       float sum = 0.0f;
       for (int j = 0; j < n; ++j) sum += (s[j] = std::exp(s[j] - top));
-      float* mixed = x.mixed + size_t(h) * d;
-      kernels_->mat_vec(norm_, ld, nullptr, d, n, s, mixed);
-      for (int p = 0; p < d; ++p) mixed[p] /= sum;
-      VectorTimesMatrix(mixed, layer.w_value + size_t(h) * d * dh, d, dh, x.attended + h * dh);
+      kernels_->mat_vec(norm_, ld, nullptr, d, n, s, x.mixed);
+      for (int p = 0; p < d; ++p) x.mixed[p] /= sum;
+      VectorTimesMatrix(x.mixed, layer.w_value + size_t(h) * d * dh, d, dh, x.attended + h * dh);
     }
     VectorTimesMatrix(x.attended, layer.w_out, d, d, x.projected);
     for (int e = 0; e < d; ++e) x.target[e] += x.projected[e];

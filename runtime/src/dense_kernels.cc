@@ -244,8 +244,7 @@ void GemmS8Reference(const int8_t* w, const float* w_scales, const int32_t* w_su
     for (int c = 0; c < cols; ++c) {
       int32_t acc = 0;
       for (int p = 0; p < in; ++p) {
-        acc += int32_t(w[size_t(o) * in + p]) *
-               packed[(size_t(p / kDepthGroup) * ld_x + c) * kDepthGroup + p % kDepthGroup];
+        acc += int32_t(w[size_t(o) * in + p]) * packed[PackedS8Index(p, c, ld_x)];
       }
       const float value =
           std::fma(float(acc), w_scales[o] * x_scales[c], bias != nullptr ? bias[o] : 0.0f);

@@ -48,6 +48,11 @@ namespace {
 inline int PaddedColumns(int n) { return (n + kColumnBlock - 1) / kColumnBlock * kColumnBlock; }
 // The depth of a packed int8 operand: whole groups of kDepthGroup inputs.
 inline int PaddedDepth(int in) { return (in + kDepthGroup - 1) / kDepthGroup * kDepthGroup; }
+// Where input p of column c lies in a packed int8 operand of ld columns:
+// groups of kDepthGroup inputs, a group of every column, then the next.
+inline size_t PackedS8Index(int p, int c, int ld) {
+  return (size_t(p / kDepthGroup) * size_t(ld) + size_t(c)) * kDepthGroup + size_t(p % kDepthGroup);
+}
 // The depth of a packed bfloat16 operand: whole pairs of inputs.
 inline int PaddedPairs(int in) { return (in + 1) / 2 * 2; }
 

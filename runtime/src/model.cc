@@ -357,14 +357,22 @@ int64_t OutputChannelCount(const TensorSpec& spec) {
   return 0;
 }
 
+namespace {
+
+// A kRows tensor's elements a row: every dimension but the first.
+size_t RowElements(const TensorSpec& spec) {
+  size_t row = 1;
+  for (int i = 1; i < spec.rank; ++i) row *= static_cast<size_t>(spec.shape[i]);
+  return row;
+}
+
+}  // namespace
+
 int64_t OutputChannel(const TensorSpec& spec, size_t index) {
   const size_t last = static_cast<size_t>(spec.shape[spec.rank - 1]);
   switch (spec.layout) {
-    case ChannelLayout::kRows: {
-      size_t row = 1;
-      for (int i = 1; i < spec.rank; ++i) row *= static_cast<size_t>(spec.shape[i]);
-      return static_cast<int64_t>(index / row);
-    }
+    case ChannelLayout::kRows:
+      return static_cast<int64_t>(index / RowElements(spec));
     case ChannelLayout::kColumns:
       return static_cast<int64_t>(index % last);
     case ChannelLayout::kHeadColumns: {
@@ -380,11 +388,8 @@ int64_t OutputChannel(const TensorSpec& spec, size_t index) {
 int64_t InputOfElement(const TensorSpec& spec, size_t index) {
   const size_t last = static_cast<size_t>(spec.shape[spec.rank - 1]);
   switch (spec.layout) {
-    case ChannelLayout::kRows: {
-      size_t row = 1;
-      for (int i = 1; i < spec.rank; ++i) row *= static_cast<size_t>(spec.shape[i]);
-      return static_cast<int64_t>(index % row);
-    }
+    case ChannelLayout::kRows:
+      return static_cast<int64_t>(index % RowElements(spec));
     case ChannelLayout::kColumns:
       return static_cast<int64_t>(index / last);
     case ChannelLayout::kHeadColumns:

@@ -34,7 +34,7 @@ namespace {
 // per-head vectors, the stack through the chunked neighbour attention (the
 // rules' two frames and the policy's virtual Plan() on the way to the
 // kernels).
-constexpr size_t kPublishedArenaBytes = 7473536;
+constexpr size_t kPublishedArenaBytes = 7469440;
 constexpr int64_t kPlanStackBytes = 4000;
 constexpr double kTolerance = 0.03;
 

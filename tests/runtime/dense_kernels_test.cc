@@ -185,7 +185,7 @@ TEST(QuantiseColumnsTest, EachColumnToItsLargestAndThePaddingToZero) {
     EXPECT_EQ(std::memcmp(fast_scales.data(), scales.data(), ld * sizeof(float)), 0)
         << kernels->name;
   }
-  const auto q = [&](int p, int c) { return packed[(size_t(p / 4) * ld + c) * 4 + p % 4]; };
+  const auto q = [&](int p, int c) { return packed[PackedS8Index(p, c, ld)]; };
   EXPECT_EQ(scales[3], 0.0f);
   for (int p = 0; p < in; ++p) EXPECT_EQ(q(p, 7), 0) << p;
   EXPECT_EQ(q(4, 8), 127);
@@ -219,8 +219,7 @@ TEST(GemmS8Test, SwappedOperandsGiveTheTransposeToTheBit) {
   for (int o = 0; o < out; ++o) {
     for (int p = 0; p < in; ++p) {
       w_sums[o] += w[size_t(o) * in + p];
-      w_columns[(size_t(p / kDepthGroup) * out + o) * kDepthGroup + p % kDepthGroup] =
-          w[size_t(o) * in + p];
+      w_columns[PackedS8Index(p, o, out)] = w[size_t(o) * in + p];
     }
   }
   auto w_scales = Random(out, 42);
@@ -240,8 +239,7 @@ TEST(GemmS8Test, SwappedOperandsGiveTheTransposeToTheBit) {
     for (int c = 0; c < ld; ++c) {
       for (int p = 0; p < in; ++p) {
         row_sums[c] += rows[size_t(c) * in + p];
-        ASSERT_EQ(rows[size_t(c) * in + p],
-                  packed[(size_t(p / kDepthGroup) * ld + c) * kDepthGroup + p % kDepthGroup]);
+        ASSERT_EQ(rows[size_t(c) * in + p], packed[PackedS8Index(p, c, ld)]);
       }
     }
     std::vector<float> by_node(size_t(ld) * out);
